@@ -1,0 +1,75 @@
+"""Controller parameters: Table I of the paper plus the decisions of DESIGN.md."""
+
+from typing import Literal
+
+from pydantic import Field, field_validator
+
+from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
+
+GainSetName = Literal["robust", "paper", "proposed"]
+GAIN_SETS: tuple[str, ...] = ("robust", "paper", "proposed")
+
+
+def _three(v: list[float]) -> list[float]:
+    if len(v) != 3:
+        raise ValueError(f"needs 3 values (x, y, z), got {len(v)}")
+    return v
+
+
+def _twelve(v: list[float]) -> list[float]:
+    if len(v) != 12:
+        raise ValueError(f"needs 12 values (support leg first, then swing leg), got {len(v)}")
+    return v
+
+
+class ControllerParams(StrictModel):
+    """Gains and observer settings of the whole-body controller (Table I, Sec. III-IV).
+
+    Joint-indexed vectors are ordered support leg first (hip yaw, hip roll, hip pitch, knee,
+    ankle pitch, ankle roll), then the swing leg in the same order, as Table I.
+
+    Attributes:
+        K_gp_robust, K_gv_robust: COG PD gains of the robust set [1/s², 1/s] (Table I).
+            The y and z entries are shared by every gain set.
+        K_fp, K_fv: swing-foot PD gains [1/s², 1/s] (eq. 23, Table I).
+        K_r: override of the reaction-force gain [1/kg] of the chosen set (``None``: the set's
+            own value). The sweep's ``K_r``.
+        workspace_observer_cutoff: g_g [rad/s] of the COG and swing-foot workspace observers.
+        joint_dob_cutoff: cut-off of each joint disturbance observer [rad/s].
+        null_Kp, null_Kv: K_p^null, K_v^null of eq. (19) [1/s², 1/s].
+        weights: diagonal of W of the weighted pseudo-inverse (Table I lists 11; the 12th is 1).
+        singularity_damping: λ² of the damped pseudo-inverse near singular J W⁻¹ Jᵀ [m²/s⁴].
+        ankle_spring_feedforward: feed the laser-estimated ankle-spring torque forward into
+            the support ankle-pitch command (DESIGN.md: DOB lag otherwise acts as negative
+            damping on the spring).
+        velocity_filter_cutoff: cut-off of the encoder velocity filter [rad/s].
+        deflection_filter_cutoff: cut-off of the low-pass on the laser Δx_g [rad/s].
+        laser_hold_time: how long the last good laser estimate is held when data is invalid [s].
+        laser_blend_time: time over which the gains blend to the robust set and back [s].
+    """
+
+    K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
+    K_gv_robust: list[Finite] = Field(default_factory=lambda: [100.0, 100.0, 100.0])
+    K_fp: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
+    K_fv: list[Finite] = Field(default_factory=lambda: [100.0, 100.0, 100.0])
+    K_r: Finite | None = None
+    workspace_observer_cutoff: Positive = 100.0
+    joint_dob_cutoff: Positive = 300.0
+    null_Kp: list[NonNegative] = Field(
+        default_factory=lambda: [400.0, 1600.0, 2500.0, 0, 0, 0, 400.0, 400.0, 0, 0, 1600.0, 4900.0]
+    )
+    null_Kv: list[NonNegative] = Field(
+        default_factory=lambda: [40.0, 80.0, 100.0, 0, 0, 0, 60.0, 60.0, 0, 0, 100.0, 140.0]
+    )
+    weights: list[Positive] = Field(
+        default_factory=lambda: [10.0, 10.0, 1, 1, 1, 10.0, 1, 1, 1, 1, 20.0, 1]
+    )
+    singularity_damping: NonNegative = 1e-6
+    ankle_spring_feedforward: bool = True
+    velocity_filter_cutoff: Positive = 500.0
+    deflection_filter_cutoff: Positive = 200.0
+    laser_hold_time: NonNegative = 0.05
+    laser_blend_time: Positive = 0.3
+
+    _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv")(_three)
+    _v12 = field_validator("null_Kp", "null_Kv", "weights")(_twelve)

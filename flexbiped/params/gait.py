@@ -1,0 +1,45 @@
+"""Walking pattern parameters (Sec. IV-C, Fig. 8)."""
+
+from pydantic import Field, model_validator
+
+from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
+
+
+class GaitParams(StrictModel):
+    """The paper's gait: 1.2 s steps (0.8 s single + 0.4 s double support), 0.25 m steps.
+
+    Attributes:
+        steps: number of steps (swing phases).
+        step_length: x distance between consecutive footprints [m].
+        first_step_length: the first step's length [m] (the paper's 0.125 m).
+        single_support: duration of a single-support phase [s].
+        double_support: duration of a double-support phase [s].
+        first_double_support: the initial double support that moves the COG onto the first
+            support foot [s] (2.0 s first step = 1.2 s double + 0.8 s single).
+        final_double_support: the last double support that brings the COG to rest [s].
+        foot_height: peak height of the swing sole above the floor [m].
+        step_width: y distance between the two feet's centre lines [m].
+        lateral_amplitude: peak lateral COG excursion toward the support foot [m]; ``None``
+            in TOML is not allowed, 0 keeps the COG in the sagittal plane.
+        z_g: COG height of the LIPM [m].
+        first_support: the support foot of the first single support ("right" as the paper).
+    """
+
+    steps: int = Field(default=8, ge=1, le=200)
+    step_length: Finite = Field(default=0.25, ge=-0.5, le=0.5)
+    first_step_length: Finite = Field(default=0.125, ge=-0.5, le=0.5)
+    single_support: Positive = 0.8
+    double_support: Positive = 0.4
+    first_double_support: Positive = 1.2
+    final_double_support: Positive = 1.2
+    foot_height: NonNegative = Field(default=0.045, le=0.3)
+    step_width: Positive = Field(default=0.16, le=0.6)
+    lateral_amplitude: NonNegative = Field(default=0.06, le=0.3)
+    z_g: Positive = Field(default=0.56, le=2.0)
+    first_support: str = "right"
+
+    @model_validator(mode="after")
+    def _check(self) -> "GaitParams":
+        if self.first_support not in ("right", "left"):
+            raise ValueError(f"first_support must be 'right' or 'left', got {self.first_support!r}")
+        return self

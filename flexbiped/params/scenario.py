@@ -1,0 +1,71 @@
+"""Simulation and scenario parameters: timing, the push of Figs. 3/12, the walk of Fig. 13."""
+
+from pydantic import Field, model_validator
+
+from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
+
+
+class SimParams(StrictModel):
+    """Physics and control timing.
+
+    Attributes:
+        timestep: MuJoCo physics step [s].
+        control_period: controller period [s]; an integer multiple of ``timestep``.
+        seed: seed of every random stream (noise, dropout) of a run.
+    """
+
+    timestep: Positive = Field(default=0.001, le=0.01)
+    control_period: Positive = Field(default=0.001, le=0.02)
+    seed: int = Field(default=0, ge=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> "SimParams":
+        ratio = self.control_period / self.timestep
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(
+                f"control_period ({self.control_period}) must be an integer multiple of "
+                f"timestep ({self.timestep})"
+            )
+        return self
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control period."""
+        return int(round(self.control_period / self.timestep))
+
+
+class PushParams(StrictModel):
+    """The push experiment: single-leg stance on the right foot, a pelvis push along x.
+
+    Attributes:
+        push_force: signed x force on the pelvis, world frame [N] (negative = backward).
+        push_duration: how long the force is held [s].
+        settle_time: stance time before the push starts [s].
+        duration: time logged after the release [s].
+        swing_lift: height of the lifted (left) foot's sole [m].
+    """
+
+    push_force: Finite = Field(default=-15.0, ge=-500, le=500)
+    push_duration: Positive = Field(default=0.5, le=10)
+    settle_time: Positive = Field(default=2.0, le=30)
+    duration: Positive = Field(default=7.0, le=120)
+    swing_lift: NonNegative = Field(default=0.05, le=0.2)
+
+
+class WalkParams(StrictModel):
+    """Options of the walking scenario.
+
+    Attributes:
+        push_at: time of an optional push during the walk [s] (``-1``: none).
+        walk_push_force: x force of that push [N].
+        walk_push_duration: its duration [s].
+        fall_height: the pelvis below this height [m] counts as a fall.
+        pattern_feedforward: feed the inverse pendulum plant forward (proposed/paper sets),
+            so that the true COG, not the motor side, follows the LIPM pattern.
+    """
+
+    push_at: Finite = -1.0
+    walk_push_force: Finite = Field(default=0.0, ge=-500, le=500)
+    walk_push_duration: Positive = 0.2
+    fall_height: Positive = 0.35
+    pattern_feedforward: bool = True

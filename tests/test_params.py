@@ -1,0 +1,71 @@
+"""Parameters: defaults are the paper's, TOML round-trips, bad values are refused by name."""
+
+import tomllib
+
+import pytest
+
+from flexbiped.errors import ConfigError
+from flexbiped.params import (
+    Config,
+    build_config,
+    load_config,
+    resolve_name,
+    to_toml,
+    with_overrides,
+)
+
+
+def test_defaults_are_the_papers():
+    c = Config()
+    assert (c.cog_model.mass, c.cog_model.damping, c.cog_model.stiffness) == (30, 30, 1200)
+    assert c.cog_model.z_g == 0.56
+    assert c.gait.single_support == 0.8 and c.gait.double_support == 0.4
+    assert c.gait.step_length == 0.25 and c.gait.first_step_length == 0.125
+    assert c.controller.weights[-1] == 1.0 and len(c.controller.weights) == 12
+    assert c.sensors.laser.spacing == 0.41 and c.sensors.laser.height == 0.69
+    assert abs(c.robot.total_mass - 35.0) < 1e-9
+    assert abs(c.robot.hip_height_upright - 0.895) < 1e-9
+
+
+def test_toml_round_trip(tmp_path):
+    c = with_overrides(Config(), {"K_r": 0.05, "push_force": -12.5})
+    text = to_toml(c)
+    assert build_config(tomllib.loads(text)) == c
+    f = tmp_path / "c.toml"
+    f.write_text(text)
+    assert load_config(f) == c
+
+
+@pytest.mark.parametrize(
+    "data, needle",
+    [
+        ({"cog_model": {"mass": 0}}, "cog_model.mass"),
+        ({"cog_model": {"stiffness": -5}}, "cog_model.stiffness"),
+        ({"cog_model": {"damping": float("nan")}}, "cog_model.damping"),
+        ({"robot": {"nonsense": 1}}, "robot.nonsense"),
+        ({"gait": {"steps": "many"}}, "gait.steps"),
+        ({"sim": {"timestep": 0.001, "control_period": 0.0015}}, "control_period"),
+    ],
+)
+def test_bad_values_name_the_key(data, needle):
+    with pytest.raises(ConfigError) as e:
+        build_config(data)
+    assert needle in str(e.value) and "\n" not in str(e.value)
+
+
+def test_names_resolve():
+    c = Config()
+    assert resolve_name(c, "K_r") == "controller.K_r"
+    assert resolve_name(c, "push_force") == "push.push_force"
+    assert resolve_name(c, "ankle_stiffness_scale") == "robot.ankle_stiffness_scale"
+    with pytest.raises(ConfigError):
+        resolve_name(c, "no_such_thing")
+
+
+def test_malformed_and_missing_toml(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[robot\nx=1")
+    with pytest.raises(ConfigError, match="malformed TOML"):
+        load_config(bad)
+    with pytest.raises(ConfigError, match="not found"):
+        load_config(tmp_path / "missing.toml")
