@@ -1,0 +1,1 @@
+"""Everything that would run on the real robot. Never imports flexbiped.sim."""

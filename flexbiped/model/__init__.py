@@ -1,0 +1,1 @@
+"""Builds the robot with mujoco.MjSpec from RobotParams; exports MJCF."""

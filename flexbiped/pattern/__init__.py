@@ -1,0 +1,1 @@
+"""LIPM walking pattern (eqs. 30-31, Sec. IV-C, Fig. 8)."""
