@@ -1,0 +1,48 @@
+"""The controller's contract with the robot: what it may see and what it returns.
+
+A real robot's driver fills a :class:`Measurement` every control period from its encoders and
+its two laser distance sensors, calls ``Controller.step`` and writes the :class:`Command`'s
+torques to the motor drivers. Nothing else reaches the controller: no IMU, no force sensor,
+no simulator state.
+
+Joint order (both types): the 12 actuated joints in the model's actuator order,
+``flexbiped.model.names.ACTUATED_JOINTS``: right hip yaw, hip roll, hip pitch, knee, ankle
+pitch, ankle roll, then the same six of the left leg. Angles follow the joint axes of the
+model (pitch about +y, roll about +x, yaw about +z; a positive knee angle bends the knee).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Measurement:
+    """One control period's sensor readings.
+
+    Attributes:
+        t: timestamp of the readings [s], monotonic, from the start of the run.
+        q: (12,) encoder joint angles [rad], quantized by the encoder resolution.
+        laser: (2,) beam lengths [m], ``[d_l, d_r]`` (left, right sensor, eq. 1); NaN where the
+            reading is invalid.
+        laser_valid: (2,) bool, False when the reading was lost, out of the 0.25–0.75 m range,
+            or the sensor saw nothing. An invalid reading's value is never a number.
+    """
+
+    t: float
+    q: np.ndarray
+    laser: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    laser_valid: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=bool))
+
+
+@dataclass
+class Command:
+    """One control period's output.
+
+    Attributes:
+        tau: (12,) motor torques [N m] in actuator order, already within the torque limits.
+    """
+
+    tau: np.ndarray
