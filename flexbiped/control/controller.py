@@ -1,0 +1,208 @@
+"""The whole-body controller of Fig. 5: ``Controller.step(measurement) -> command`` at 1 kHz.
+
+One period:
+1. encoders → joint velocities (filtered derivative); support-first order;
+2. rigid support-foot kinematics: p_g, J_g, p_f, J_f, laser geometry (eqs. 6–13);
+3. lasers → Δq_ankle, Δx_g (eqs. 1–4) with validity handling;
+4. COG law (22) with the reaction force (21), swing law (23);
+5. workspace observers; joint accelerations by eq. (18) with the null space (19)–(20);
+6. joint DOBs → torques τ = J_n q̈ + τ̂_dis (+ the ankle-spring feed-forward), saturated.
+
+The controller sees only :class:`Measurement`s and its own rigid copy of the robot model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from flexbiped.control.deflection import DeflectionEstimator
+from flexbiped.control.filters import LowPass, PseudoDifferentiator
+from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST, to_actuator_order
+from flexbiped.control.kinematics import SupportKinematics
+from flexbiped.control.measurement import Command, Measurement
+from flexbiped.control.nominal_inertia import effective_joint_inertia
+from flexbiped.control.observers import JointDisturbanceObserver, WorkspaceObserver
+from flexbiped.control.posture_constraints import null_space_acceleration
+from flexbiped.control.whole_body import joint_accelerations
+from flexbiped.model.names import LEG_JOINTS
+from flexbiped.params import Config
+
+
+@dataclass
+class Gains:
+    """The gains the COG law uses (any object with these attributes works, e.g. GainSet).
+
+    Attributes: K_gp (3,) [1/s²], K_gv (3,) [1/s], K_r [1/kg].
+    """
+
+    K_gp: np.ndarray
+    K_gv: np.ndarray
+    K_r: float
+
+
+class Controller:
+    """Robust acceleration controller with equivalent reaction-force feedback.
+
+    Args:
+        cfg: parameters (robot model, sensors, controller, COG model).
+        gains: COG gains (x: robust/paper/proposed; y, z robust).
+        reference: task reference with ``sample(t)`` (see ``control.reference``).
+        model: the controller's own rigid copy of the robot (built from cfg if None).
+        calibrate: (t0, t1) window [s] in which the laser zero reference is taken
+            (robot standing still); the reaction-force feedback starts at t1.
+    """
+
+    def __init__(self, cfg: Config, gains, reference, model: mujoco.MjModel | None = None,
+                 calibrate: tuple[float, float] = (0.3, 1.0)):
+        from flexbiped.model.biped import build_model
+
+        c = cfg.controller
+        self.cfg = cfg
+        self.dt = cfg.sim.control_period
+        self.gains = gains
+        self.reference = reference
+        if model is None:
+            _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g,
+                                   cfg.sim.timestep)
+        self.model = model
+        self.kin = SupportKinematics(model)
+        self.deflection = DeflectionEstimator(cfg.sensors.laser.spacing,
+                                              cfg.cog_model.pendulum_length)
+        self.calibrate = calibrate
+        self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
+        self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
+        self.w = np.array(c.weights)
+        self.damping = c.singularity_damping
+        r = cfg.robot
+        per_leg = np.array([getattr(r, f"torque_limit_{j}") for j in LEG_JOINTS])
+        self.tau_max = np.concatenate((per_leg, per_leg))  # actuator order
+        self.k_theta = r.ankle_stiffness  # the design value: the controller's belief
+        self.K_g = cfg.cog_model.stiffness
+        self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
+        self.dx_filter = LowPass(c.deflection_filter_cutoff, self.dt)
+        self.wob_g = WorkspaceObserver(c.workspace_observer_cutoff, self.dt)
+        self.wob_f = WorkspaceObserver(c.workspace_observer_cutoff, self.dt)
+        self.dob: JointDisturbanceObserver | None = None
+        self._inertia: dict[str, np.ndarray] = {}
+        self.support: str | None = None
+        self.tau = np.zeros(12)
+        self.tau_ff = np.zeros(12)
+        self._tau_dob_in = np.zeros(12)  # torque applied last period, minus the known part
+        self._a_g = np.zeros(3)
+        self._a_f = np.zeros(3)
+        self._last_good_t = -math.inf
+        self._dx_held = 0.0
+        # Telemetry (read by loggers; support-foot frame).
+        self.p_g = np.zeros(3)
+        self.v_g = np.zeros(3)
+        self.p_f = np.zeros(3)
+        self.p_g_cmd = np.zeros(3)
+        self.dx_g = 0.0
+        self.dq_ankle = 0.0
+        self.laser_ok = False
+        self.saturated = 0
+
+    # -- helpers -----------------------------------------------------------------------
+    def _nominal_inertia(self, q: np.ndarray, support: str) -> np.ndarray:
+        if support not in self._inertia:
+            self._inertia[support] = effective_joint_inertia(self.model, q, support)
+        return self._inertia[support]
+
+    def _switch_support(self, support: str, q: np.ndarray, qd: np.ndarray) -> None:
+        J_n = self._nominal_inertia(q, support)
+        if self.dob is None:
+            c = self.cfg.controller
+            self.dob = JointDisturbanceObserver(J_n, c.joint_dob_cutoff, self.dt)
+            self.dob.reset(qd, 0.0)
+        else:  # keep the torque estimate continuous across the new nominal inertias
+            tau_dis = self.dob.tau_dis.copy()
+            self.dob.J_n = J_n.copy()
+            self.dob.reset(qd, tau_dis)
+        self.support = support
+
+    def _deflection(self, m: Measurement) -> float:
+        """Δx_g [m] from the lasers; held, then faded out when the data are invalid."""
+        c = self.cfg.controller
+        t = m.t
+        valid = bool(m.laser_valid[0] and m.laser_valid[1])
+        self.laser_ok = valid
+        if valid:
+            diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,
+                                                  self.kin.laser_dir)
+            if self.calibrate[0] <= t < self.calibrate[1]:
+                self.deflection.add_calibration_sample(diff)
+            dq, dx = self.deflection.estimate(diff)
+            if math.isfinite(dx):
+                self.dq_ankle = dq
+                self._dx_held = float(self.dx_filter(dx))
+                self._last_good_t = t
+                return self._dx_held if t >= self.calibrate[1] else 0.0
+            self.laser_ok = False
+        age = t - self._last_good_t
+        if age <= c.laser_hold_time:
+            return self._dx_held
+        fade = max(0.0, 1.0 - (age - c.laser_hold_time) / c.laser_blend_time)
+        return self._dx_held * fade
+
+    # -- the 1 kHz step ----------------------------------------------------------------
+    def step(self, m: Measurement) -> Command:
+        """One control period: encoders and lasers in, motor torques out."""
+        ref = self.reference.sample(m.t)
+        q_act = m.q
+        qd_act = self.velocity(q_act) if self.support is not None else np.zeros(12)
+        if self.support is None:
+            self.velocity.reset(q_act)
+        if ref.support != self.support:
+            self._switch_support(ref.support, q_act, qd_act)
+            self.wob_f.reset(np.zeros(3))
+        perm = SUPPORT_FIRST[self.support]
+        q, qd = q_act[perm], qd_act[perm]
+        self.dob.update(self._tau_dob_in, qd_act)
+
+        kin = self.kin
+        kin.update(q_act, self.support)
+        v_g = kin.J_g @ qd
+        v_f = kin.J_f @ qd
+        self.p_g, self.v_g, self.p_f = kin.p_g, v_g, kin.p_f
+
+        # Workspace observers: the previous period's applied task accelerations.
+        d_g = self.wob_g.update(self._a_g, v_g)
+        d_f = self.wob_f.update(self._a_f, v_f)
+
+        dx = self._deflection(m)
+        self.dx_g = dx
+        g = self.gains
+        o = ref.support_pos
+        p_cmd = ref.com_pos - o
+        self.p_g_cmd = p_cmd
+        F_reac = np.array([-self.K_g * dx, 0.0, 0.0])  # eq. (21)
+        acc_g = (ref.com_acc + g.K_gp * (p_cmd - kin.p_g) + g.K_gv * (ref.com_vel - v_g)
+                 - g.K_r * F_reac)  # eq. (22)
+        acc_f = (ref.swing_acc + self.K_fp * (ref.swing_pos - o - kin.p_f)
+                 + self.K_fv * (ref.swing_vel - v_f))  # eq. (23)
+        self._a_g = acc_g + d_g
+        self._a_f = acc_f + d_f
+
+        phi = null_space_acceleration(q, qd, kin.R_swing_shank, self.null_Kp, self.null_Kv)
+        qdd = joint_accelerations(kin.J_f, kin.J_g, self._a_f, self._a_g, phi, self.w,
+                                  self.damping)
+
+        qdd_act = to_actuator_order(qdd, self.support)
+        tau_ff = self.tau_ff
+        tau_ff[:] = 0.0
+        if self.cfg.controller.ankle_spring_feedforward and self.laser_ok:
+            # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +).
+            tau_ff[perm[ANKLE_PITCH]] = self.k_theta * self.dq_ankle
+        tau = self.dob.torque(qdd_act) + tau_ff
+        tau_sat = np.clip(tau, -self.tau_max, self.tau_max)
+        self.saturated += int(np.any(tau_sat != tau))
+        if not np.all(np.isfinite(tau_sat)):
+            tau_sat = np.where(np.isfinite(tau_sat), tau_sat, 0.0)
+        self.tau = tau_sat
+        # The DOB will see the torque really applied over this period, minus the known part.
+        self._tau_dob_in = tau_sat - tau_ff
+        return Command(tau=tau_sat.copy())

@@ -1,0 +1,94 @@
+"""Laser-based deflection sensing, eqs. (1)–(4) of Sec. II.
+
+Sign conventions (DESIGN.md): Δq_ankle > 0 and Δx_g > 0 when the body leans forward on the
+flexible ankle (the true COG ahead of the encoder COG). The lever l is signed,
+l = x_sensor − x_axis along the support foot's x. A forward lean by Δq lowers a beam source
+that is ahead of the axis (l > 0) by l·Δq, so
+
+    Δq_ankle = atan((d_mid^des − d_mid) / l)          (eq. 3, with this sign convention)
+    Δx_g     = ℓ tan Δq_ankle = ℓ (d_mid^des − d_mid) / l   (eq. 4, ℓ above the flexible axis)
+
+The paper writes (d_mid − d_mid^des)/l; its angle is positive the other way. d_mid^des is
+what the two beams would read on the rigid robot (encoder kinematics), passed through the
+same eqs. (1)–(2) as the measurement, so that the rigid model's own hip tilt cancels.
+
+Calibration (Sec. II): a zero reference — the mean of d_mid^des − d_mid while standing still
+with the spring unloaded — absorbs the static sag of the rubber bushes and model offsets.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def hip_roll_angle(d_l: float, d_r: float, L: float) -> float:
+    """θ_hip = atan((d_l − d_r)/L) [rad] (eq. 1); L: sensor interval [m]."""
+    return math.atan((d_l - d_r) / L)
+
+
+def mid_distance(d_l: float, d_r: float, L: float) -> float:
+    """d_mid = (d_l + d_r)/2 · cos θ_hip [m] (eq. 2)."""
+    return 0.5 * (d_l + d_r) * math.cos(hip_roll_angle(d_l, d_r, L))
+
+
+def ankle_deflection(d_mid: float, d_mid_des: float, lever: float) -> float:
+    """Δq_ankle [rad] (eq. 3), positive = forward lean; ``lever`` l [m], signed."""
+    return math.atan((d_mid_des - d_mid) / lever)
+
+
+def cog_deviation(dq_ankle: float, ell: float) -> float:
+    """Δx_g = ℓ tan Δq_ankle [m] (eq. 4), ℓ the COG height above the flexible axis."""
+    return ell * math.tan(dq_ankle)
+
+
+def predicted_beams(laser_pos: np.ndarray, laser_dir: np.ndarray) -> tuple[float, float]:
+    """Beam lengths the rigid model predicts to the floor plane z = 0 of the support frame.
+
+    Args:
+        laser_pos: (2, 3) beam sources [left, right] in the support-foot frame [m].
+        laser_dir: (2, 3) unit beam directions.
+    """
+    return (-laser_pos[0, 2] / laser_dir[0, 2], -laser_pos[1, 2] / laser_dir[1, 2])
+
+
+class DeflectionEstimator:
+    """Δq_ankle and Δx_g from the two lasers and the rigid kinematics, with calibration.
+
+    Args:
+        spacing: L [m]. ell: ℓ [m]. min_lever: |l| below this is refused as ill-conditioned.
+    """
+
+    def __init__(self, spacing: float, ell: float, min_lever: float = 0.05):
+        self.L = spacing
+        self.ell = ell
+        self.min_lever = min_lever
+        self.offset = 0.0
+        self._cal_sum = 0.0
+        self._cal_n = 0
+        self.lever = float("nan")
+        self.d_mid = float("nan")
+        self.d_mid_des = float("nan")
+
+    def raw_difference(self, laser: np.ndarray, laser_pos: np.ndarray,
+                       laser_dir: np.ndarray) -> float:
+        """d_mid^des − d_mid [m] before calibration; also sets lever, d_mid, d_mid_des."""
+        dl_des, dr_des = predicted_beams(laser_pos, laser_dir)
+        self.d_mid_des = mid_distance(dl_des, dr_des, self.L)
+        self.d_mid = mid_distance(float(laser[0]), float(laser[1]), self.L)
+        self.lever = 0.5 * (laser_pos[0, 0] + laser_pos[1, 0])
+        return self.d_mid_des - self.d_mid
+
+    def add_calibration_sample(self, diff: float) -> None:
+        """Accumulate one zero-reference sample (robot standing still, spring unloaded)."""
+        self._cal_sum += diff
+        self._cal_n += 1
+        self.offset = self._cal_sum / self._cal_n
+
+    def estimate(self, diff: float) -> tuple[float, float]:
+        """(Δq_ankle [rad], Δx_g [m]) from a raw difference, after the zero reference."""
+        if abs(self.lever) < self.min_lever:
+            return float("nan"), float("nan")
+        dq = math.atan((diff - self.offset) / self.lever)
+        return dq, cog_deviation(dq, self.ell)

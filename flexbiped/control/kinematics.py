@@ -1,0 +1,110 @@
+"""Support-foot kinematics of the rigid belief model, eqs. (6)–(15), on MuJoCo.
+
+The controller owns a copy of the robot model (built from the same parameters as the
+simulated robot, never the simulation's MjData). The pelvis free joint is held at the
+identity and the passive ankle hinges at zero, so MuJoCo's forward kinematics give the rigid
+robot the paper assumes (Sec. II: "all links are assumed to be rigid"). Everything is then
+expressed in the support-foot frame: origin at the support sole point (on the floor below the
+ankle axes), axes along the foot. For a point p moving with the chain,
+
+    ṗ_S = R_sᵀ (J_p − J_s + [p − p_s]× J_ω,s) q̇,
+
+where p_s, R_s, J_s, J_ω,s are the support sole point, orientation and its linear/angular
+Jacobians in the root frame. This is eq. (8)/(9) with the chain re-rooted at the support
+foot; it equals the paper's column formulas (10)–(13) (j_i = −e_i × (p − r_i) with the chain
+running from the support foot), and the tests check it against finite differences.
+Columns are in the controller's joint order (support leg first, ``joint_order``).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from flexbiped.control.joint_order import SUPPORT_FIRST
+from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES, other
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+class SupportKinematics:
+    """COG, swing sole and laser geometry of the rigid model in the support-foot frame.
+
+    Call :meth:`update` with the encoder angles and the support leg; then read the attributes
+    (all in the support-foot frame, metres, controller joint order):
+
+    Attributes:
+        p_g: (3,) COG (eq. 7). J_g: (3, 12) COG Jacobian (eqs. 11–13).
+        p_f: (3,) swing sole point (eq. 6). J_f: (3, 12) its Jacobian (eq. 10).
+        R_f: (3, 3) swing foot orientation.
+        R_swing_shank: (3, 3) orientation of the swing shank (for eq. 20's foot angles).
+        laser_pos: (2, 3) beam sources [left, right]; laser_dir: (2, 3) unit beam directions.
+        pelvis_R: (3, 3) pelvis orientation.
+    """
+
+    def __init__(self, model: mujoco.MjModel):
+        self.model = model
+        self.data = mujoco.MjData(model)
+        m = model
+        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ACTUATED_JOINTS]
+        self._qadr = np.array([m.jnt_qposadr[j] for j in jid])
+        self._dadr = np.array([m.jnt_dofadr[j] for j in jid])
+        self._sole = {s.split("_")[0]: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
+                      for s in SOLE_SITES}
+        self._laser = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in LASER_SITES]
+        self._pelvis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
+        self._shank = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_shank")
+                       for s in ("right", "left")}
+        self._qpos0 = np.zeros(m.nq)
+        self._qpos0[3] = 1.0
+        nv = m.nv
+        self._jp = np.zeros((3, nv))
+        self._jr = np.zeros((3, nv))
+        self._js = np.zeros((3, nv))
+        self._jsr = np.zeros((3, nv))
+        self.support = "right"
+        self.p_g = np.zeros(3)
+        self.p_f = np.zeros(3)
+        self.J_g = np.zeros((3, 12))
+        self.J_f = np.zeros((3, 12))
+        self.R_f = np.eye(3)
+        self.R_swing_shank = np.eye(3)
+        self.pelvis_R = np.eye(3)
+        self.laser_pos = np.zeros((2, 3))
+        self.laser_dir = np.zeros((2, 3))
+
+    def update(self, q: np.ndarray, support: str) -> None:
+        """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
+        m, d = self.model, self.data
+        d.qpos[:] = self._qpos0
+        d.qpos[self._qadr] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        self.support = support
+        cols = self._dadr[SUPPORT_FIRST[support]]
+        s = self._sole[support]
+        p_s = d.site_xpos[s]
+        R_s = d.site_xmat[s].reshape(3, 3)
+        Rt = R_s.T
+        mujoco.mj_jacSite(m, d, self._js, self._jsr, s)
+        Js, Jw = self._js[:, cols], self._jsr[:, cols]
+
+        com = d.subtree_com[self._pelvis]
+        mujoco.mj_jacSubtreeCom(m, d, self._jp, self._pelvis)
+        r = com - p_s
+        self.p_g = Rt @ r
+        self.J_g = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
+
+        f = self._sole[other(support)]
+        mujoco.mj_jacSite(m, d, self._jp, self._jr, f)
+        r = d.site_xpos[f] - p_s
+        self.p_f = Rt @ r
+        self.J_f = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
+        self.R_f = Rt @ d.site_xmat[f].reshape(3, 3)
+        self.R_swing_shank = Rt @ d.xmat[self._shank[other(support)]].reshape(3, 3)
+        self.pelvis_R = Rt @ d.xmat[self._pelvis].reshape(3, 3)
+        for i, sid in enumerate(self._laser):
+            self.laser_pos[i] = Rt @ (d.site_xpos[sid] - p_s)
+            self.laser_dir[i] = Rt @ d.site_xmat[sid].reshape(3, 3)[:, 2]

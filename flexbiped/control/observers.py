@@ -1,0 +1,76 @@
+"""Disturbance observers: one per joint, and workspace observers for COG and swing foot.
+
+Both use the velocity-based form, which needs no second derivative of the encoder:
+for a plant a = u − d (a the measured acceleration of a velocity v),
+
+    d̂ = g/(s + g) (u − a) = g/(s + g) (u + g v) − g v.
+
+Joint DOB [14]: u = τ/J_n (torque over the nominal inertia) per joint, so the joint behaves as
+an ideal acceleration source q̈ = q̈_ref with τ = J_n q̈_ref + τ̂_dis. Workspace observer
+(Fig. 5, [15], [16]): u the applied task acceleration reference, v = J q̇; its estimate is
+added to the reference in eq. (18) and absorbs J̇q̇ and model error.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexbiped.control.filters import LowPass
+
+
+class VelocityDisturbanceObserver:
+    """d̂ of a = u − d from (u, v) samples, vectorised over channels.
+
+    Args:
+        cutoff: g [rad/s]. dt: control period [s]. n: number of channels.
+    """
+
+    def __init__(self, cutoff: float, dt: float, n: int):
+        self.g = cutoff
+        self._lp = LowPass(cutoff, dt, n)
+        self.estimate = np.zeros(n)
+
+    def reset(self, v: np.ndarray, d0: np.ndarray | float = 0.0) -> None:
+        """Start from velocity ``v`` with disturbance estimate ``d0``."""
+        self._lp.reset(d0 + self.g * v)
+        self.estimate = d0 + np.zeros_like(v)
+
+    def update(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Feed the input applied over the last period and the velocity now."""
+        self.estimate = self._lp(u + self.g * v) - self.g * v
+        return self.estimate
+
+
+class JointDisturbanceObserver:
+    """Per-joint DOB in torque units: τ̂_dis with J_n q̈ = τ − τ_dis.
+
+    Args:
+        inertia: (12,) nominal inertias J_n [kg m²]. cutoff [rad/s]. dt [s].
+    """
+
+    def __init__(self, inertia: np.ndarray, cutoff: float, dt: float):
+        self.J_n = np.asarray(inertia, dtype=float).copy()
+        self._obs = VelocityDisturbanceObserver(cutoff, dt, len(self.J_n))
+
+    @property
+    def tau_dis(self) -> np.ndarray:
+        return self.J_n * self._obs.estimate
+
+    def reset(self, qd: np.ndarray, tau_dis: np.ndarray | float = 0.0) -> None:
+        self._obs.reset(qd, np.asarray(tau_dis) / self.J_n)
+
+    def update(self, tau_applied: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """τ_applied: torque applied over the last period (after saturation) [N m]."""
+        self._obs.update(tau_applied / self.J_n, qd)
+        return self.tau_dis
+
+    def torque(self, qdd_ref: np.ndarray) -> np.ndarray:
+        """τ = J_n q̈_ref + τ̂_dis [N m]."""
+        return self.J_n * qdd_ref + self.tau_dis
+
+
+class WorkspaceObserver(VelocityDisturbanceObserver):
+    """Workspace disturbance observer for one task (3 channels, m/s²)."""
+
+    def __init__(self, cutoff: float, dt: float):
+        super().__init__(cutoff, dt, 3)
