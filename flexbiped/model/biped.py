@@ -158,6 +158,7 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.compiler.autolimits = True
+    spec.compiler.degree = False  # joint ranges are given in radians (MjSpec defaults to degrees)
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
     wb = spec.worldbody
