@@ -1,0 +1,169 @@
+"""Sensor models between MuJoCo and the controller: lasers, encoders, the Measurement.
+
+The controller sees only what a real robot's driver would give it (``Measurement``): the 12
+quantized encoder angles and the two laser beam lengths with validity flags. Everything here
+reads the simulation's ``MjData``; nothing here is imported by ``flexbiped.control``.
+
+Timing: ``sensordata`` (the rangefinders) is computed by MuJoCo's position stage, while
+``qpos`` is advanced by the integrator, so after ``mj_step`` the two belong to different
+instants (one physics step apart). Call :meth:`SensorSuite.measure` after ``mj_step1`` (the
+usual control split ``mj_step1 -> measure -> controller -> ctrl -> mj_step2``) or after
+``mj_forward``; or pass ``refresh=True`` to recompute the position stage first.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from flexbiped.control.measurement import Measurement
+from flexbiped.errors import FlexbipedError
+from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES
+from flexbiped.params import EncoderParams, LaserParams, SensorParams
+
+#: Fault modes of one laser: None (healthy), "stuck" (holds its last output), "out_of_range"
+#: (reports nothing, as when the floor is beyond the measuring range).
+LASER_FAULTS: tuple[str | None, ...] = (None, "stuck", "out_of_range")
+
+
+def quantize(x: np.ndarray, step: float) -> np.ndarray:
+    """Round to the nearest multiple of ``step`` (``step`` = 0: unchanged)."""
+    return x if step <= 0 else np.round(x / step) * step
+
+
+def _id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str) -> int:
+    i = mujoco.mj_name2id(model, obj, name)
+    if i < 0:
+        raise FlexbipedError(f"the model has no {obj.name[6:].lower()} named {name!r}")
+    return i
+
+
+class LaserModel:
+    """The two laser distance sensors (Keyence LK-500 like), ``[d_l, d_r]`` (eq. 1).
+
+    Each period, per beam: MuJoCo's rangefinder length (−1 when the ray hits nothing), plus
+    Gaussian noise (σ = ``noise``), quantized to ``resolution``; valid only if the ray hit
+    something, the value lies in [``range_min``, ``range_max``] and the reading was not lost
+    (probability ``dropout``). Invalid readings are NaN with ``valid = False``.
+
+    Args:
+        model: the compiled robot (sensors ``laser_left``, ``laser_right``).
+        laser: laser parameters.
+        rng: the random stream for noise and dropout (``numpy.random.Generator``).
+    """
+
+    def __init__(self, model: mujoco.MjModel, laser: LaserParams, rng: np.random.Generator):
+        ids = [_id(model, mujoco.mjtObj.mjOBJ_SENSOR, n) for n in LASER_SITES]
+        if any(model.sensor_type[i] != mujoco.mjtSensor.mjSENS_RANGEFINDER for i in ids):
+            raise FlexbipedError(f"sensors {LASER_SITES} must be rangefinders")
+        self._adr = model.sensor_adr[ids].astype(np.intp)
+        self.params = laser
+        self.rng = rng
+        self.faults: list[str | None] = [None, None]
+        self._last = np.full(2, np.nan)
+        self._last_valid = np.zeros(2, dtype=bool)
+
+    def set_fault(self, index: int, fault: str | None) -> None:
+        """Inject a fault in sensor ``index`` (0 = left, 1 = right); ``None`` heals it."""
+        if fault not in LASER_FAULTS:
+            raise FlexbipedError(f"laser fault {fault!r} is not one of {LASER_FAULTS}")
+        self.faults[index] = fault
+
+    def read(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """One period's readings.
+
+        Returns:
+            (values (2,) [m] with NaN where invalid, valid (2,) bool).
+        """
+        p = self.params
+        raw = data.sensordata[self._adr]
+        hit = raw >= 0.0  # MuJoCo reports "no intersection" as −1
+        d = raw + p.noise * self.rng.standard_normal(2) if p.noise > 0 else raw.copy()
+        d = quantize(d, p.resolution)
+        valid = hit & (d >= p.range_min) & (d <= p.range_max)
+        if p.dropout > 0:
+            valid &= self.rng.random(2) >= p.dropout
+        if self.faults != [None, None]:
+            for i, f in enumerate(self.faults):
+                if f == "out_of_range":
+                    valid[i] = False
+                elif f == "stuck":  # the sensor repeats its last output, flags and all
+                    d[i], valid[i] = self._last[i], self._last_valid[i]
+        d[~valid] = np.nan
+        self._last, self._last_valid = d, valid
+        return d.copy(), valid.copy()
+
+
+def beam_hits(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[int, int]:
+    """Ground truth for logs only: the geom id each beam hits (−1: nothing), ``(left, right)``.
+
+    Casts the ray the rangefinder casts — from the site along its +z, every geom group,
+    static geoms included, the site's own body (the pelvis) excluded — so a walk can check
+    that the beams only ever see the floor. Needs current kinematics (``site_xpos``).
+    """
+    out = []
+    gid = np.zeros(1, dtype=np.int32)
+    for name in LASER_SITES:
+        s = _id(model, mujoco.mjtObj.mjOBJ_SITE, name)
+        mujoco.mj_ray(model, data, data.site_xpos[s], data.site_xmat[s].reshape(3, 3)[:, 2],
+                      None, 1, int(model.site_bodyid[s]), gid)
+        out.append(int(gid[0]))
+    return out[0], out[1]
+
+
+class EncoderModel:
+    """Encoders of the 12 actuated joints, in actuator order, quantized to 2π/counts_per_rev.
+
+    Args:
+        model: the compiled robot; its actuators must drive ``ACTUATED_JOINTS`` in order.
+        encoder: encoder parameters.
+    """
+
+    def __init__(self, model: mujoco.MjModel, encoder: EncoderParams):
+        if model.nu != len(ACTUATED_JOINTS) or np.any(
+            model.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT
+        ):
+            raise FlexbipedError(f"expected {len(ACTUATED_JOINTS)} joint actuators")
+        jnt = model.actuator_trnid[:, 0]
+        names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in jnt)
+        if names != ACTUATED_JOINTS:
+            raise FlexbipedError(f"actuators drive {names}, expected {ACTUATED_JOINTS}")
+        self._qadr = model.jnt_qposadr[jnt].astype(np.intp)
+        self.step = 2.0 * math.pi / encoder.counts_per_rev
+
+    def read(self, data: mujoco.MjData) -> np.ndarray:
+        """(12,) quantized joint angles [rad] (error ≤ half a count)."""
+        return quantize(data.qpos[self._qadr], self.step)
+
+
+class SensorSuite:
+    """All the robot's sensors; :meth:`measure` fills the controller's :class:`Measurement`.
+
+    Args:
+        model: the compiled robot.
+        sensors: sensor parameters.
+        seed: seed of the noise/dropout stream (``numpy.random.default_rng``): same seed, same
+            readings.
+    """
+
+    def __init__(self, model: mujoco.MjModel, sensors: SensorParams, seed: int = 0):
+        self.model = model
+        self.rng = np.random.default_rng(seed)
+        self.laser = LaserModel(model, sensors.laser, self.rng)
+        self.encoder = EncoderModel(model, sensors.encoder)
+
+    def measure(self, data: mujoco.MjData, refresh: bool = False) -> Measurement:
+        """Readings at ``data.time`` (see the module note on timing).
+
+        Args:
+            data: the simulation state, with ``sensordata`` computed for its ``qpos``.
+            refresh: recompute kinematics and the position-stage sensors first (slower).
+        """
+        if refresh:
+            mujoco.mj_fwdPosition(self.model, data)
+            mujoco.mj_sensorPos(self.model, data)
+        laser, valid = self.laser.read(data)
+        return Measurement(t=float(data.time), q=self.encoder.read(data), laser=laser,
+                           laser_valid=valid)
