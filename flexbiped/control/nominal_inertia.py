@@ -1,17 +1,19 @@
 """Nominal inertias J_n of the joint disturbance observers: what each motor really sees.
 
-With the support foot on the floor and the passive ankle hinges free (they are springs, not
-locks), joint i's motor accelerates everything that is not held by the other (locked) joints.
-The diagonal of the full mass matrix would count the body above the support ankle for the
-ankle motor, although only the tiny bracket between the passive hinge and the actuated ankle
-and the motor's own rotor are rigidly attached to it — a DOB with that nominal inertia
-saturates (DESIGN.md findings). Here, for each actuated joint i the free coordinates are
-S = {base (6), passive hinges (2), q_i}; with the support sole's 6-D constraint J_c v = 0 the
-constrained inverse inertia is
+A joint DOB is robust when its nominal inertia J_n does not exceed the inertia the motor
+really sees at the observer's bandwidth; a J_n too large turns the observer loop into a
+high-gain loop that chatters against the torque limits. At 100–300 rad/s the passive ankle
+hinge and the rubber bushes decouple the support foot from the body: the support ankle pitch
+motor then moves only its rotor and the bracket below it (DESIGN.md findings), the ankle roll
+motor mostly the foot rocking on its bushes. Hence for each actuated joint i the free
+coordinates are S = {base (6), passive hinges (2), q_i} with all other actuated joints locked,
 
-    Λ = M_SS⁻¹ − M_SS⁻¹ J_cSᵀ (J_cS M_SS⁻¹ J_cSᵀ)⁻¹ J_cS M_SS⁻¹,   J_n,i = 1 / Λ_ii,
+    J_n,i = 1 / (M_SS⁻¹)_ii,
 
-i.e. a Schur complement of the mass matrix over the passive degrees of freedom.
+a Schur complement of the mass matrix over the free degrees of freedom. With
+``constrained=True`` the support sole's 6-D constraint J_c v = 0 is added (the low-frequency
+inertia, Λ = M_SS⁻¹ − M_SS⁻¹ J_cSᵀ (J_cS M_SS⁻¹ J_cSᵀ)⁻¹ J_cS M_SS⁻¹): measured on this robot
+it makes the support ankle-roll and knee DOBs chatter (J_n = 10 vs 0.2 kg m² for the roll).
 """
 
 from __future__ import annotations
@@ -22,9 +24,10 @@ import numpy as np
 from flexbiped.model.names import ACTUATED_JOINTS, FLEX_JOINTS
 
 
-def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str) -> np.ndarray:
+def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str,
+                            constrained: bool = False) -> np.ndarray:
     """(12,) nominal inertias [kg m²] in actuator order for encoder angles ``q`` (actuator
-    order) with the ``support`` sole fixed to the floor."""
+    order); ``constrained``: with the ``support`` sole fixed to the floor."""
     d = mujoco.MjData(model)
     d.qpos[3] = 1.0
     adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
@@ -42,9 +45,10 @@ def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str) 
     out = np.empty(12)
     for i, name in enumerate(ACTUATED_JOINTS):
         S = base + [dof(name)]
-        Mi = np.linalg.inv(M[np.ix_(S, S)])
-        A = Jc[:, S]
-        G = Mi @ A.T
-        Lam = Mi - G @ np.linalg.solve(A @ G, G.T)
+        Lam = np.linalg.inv(M[np.ix_(S, S)])
+        if constrained:
+            A = Jc[:, S]
+            G = Lam @ A.T
+            Lam = Lam - G @ np.linalg.solve(A @ G, G.T)
         out[i] = 1.0 / Lam[-1, -1]
     return out

@@ -54,7 +54,7 @@ class ControllerParams(StrictModel):
     K_fv: list[Finite] = Field(default_factory=lambda: [100.0, 100.0, 100.0])
     K_r: Finite | None = None
     workspace_observer_cutoff: Positive = 100.0
-    joint_dob_cutoff: Positive = 300.0
+    joint_dob_cutoff: Positive = 600.0
     null_Kp: list[NonNegative] = Field(
         default_factory=lambda: [400.0, 1600.0, 2500.0, 0, 0, 0, 400.0, 400.0, 0, 0, 1600.0, 4900.0]
     )

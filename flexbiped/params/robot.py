@@ -59,8 +59,8 @@ class RobotParams(StrictModel):
     foot_length: Positive = 0.22
     foot_width: Positive = 0.12
     heel_length: Positive = 0.09
-    ankle_stiffness: Positive = 520.0
-    ankle_damping: NonNegative = 9.0
+    ankle_stiffness: Positive = 650.0
+    ankle_damping: NonNegative = 9.5
     ankle_stiffness_scale: Positive = Field(default=1.0, le=10.0)
     armature: NonNegative = 0.15
     joint_friction: NonNegative = 0.3

@@ -1,0 +1,66 @@
+"""The closed loop at the control period: sensors → controller → motors → physics.
+
+Per control period: ``mj_step1`` (positions, sensors), the sensor suite fills a Measurement,
+the controller returns torques, ``mj_step2`` integrates; further physics substeps (if
+control_period > timestep) hold the torques. External forces (pushes) act on the pelvis.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from flexbiped.model.names import PELVIS
+from flexbiped.sim.sensors import SensorSuite
+
+
+class ClosedLoop:
+    """One simulated robot driven by one controller.
+
+    Args:
+        model, data: the simulated robot and its state (initialised by the caller).
+        controller: anything with ``step(measurement) -> Command``.
+        sensors: the sensor suite. substeps: physics steps per control period.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, controller,
+                 sensors: SensorSuite, substeps: int = 1):
+        self.model, self.data = model, data
+        self.controller = controller
+        self.sensors = sensors
+        self.substeps = substeps
+        self._pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
+        self.measurement = None
+
+    def set_push(self, force_x: float) -> None:
+        """Horizontal force on the pelvis (applied at its COM), world x [N]."""
+        self.data.xfrc_applied[self._pelvis, 0] = force_x
+
+    def step(self) -> None:
+        """Advance one control period."""
+        m, d = self.model, self.data
+        mujoco.mj_step1(m, d)
+        self.measurement = self.sensors.measure(d)
+        cmd = self.controller.step(self.measurement)
+        d.ctrl[:] = cmd.tau
+        mujoco.mj_step2(m, d)
+        for _ in range(self.substeps - 1):
+            mujoco.mj_step(m, d)
+
+    def run(self, n_periods: int, on_period: Callable[[int], bool] | None = None) -> int:
+        """Run ``n_periods``; ``on_period(k)`` after each may return True to stop early.
+
+        Returns the number of periods run.
+        """
+        for k in range(n_periods):
+            self.step()
+            if on_period is not None and on_period(k):
+                return k + 1
+        return n_periods
+
+
+def finite_state(data: mujoco.MjData) -> bool:
+    """False once the physics has blown up (NaN/inf state)."""
+    return bool(np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel)))

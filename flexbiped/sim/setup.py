@@ -1,0 +1,53 @@
+"""Building a simulated robot, its controller and the loop from a Config."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from flexbiped.control.controller import Controller
+from flexbiped.control.gain_sets import gain_set
+from flexbiped.model.biped import build_model
+from flexbiped.params import Config
+from flexbiped.sim.loop import ClosedLoop
+from flexbiped.sim.sensors import SensorSuite
+from flexbiped.sim.truth import GroundTruth
+
+
+@dataclass
+class Rig:
+    """Everything one run needs: robot, state, controller, sensors, loop, ground truth."""
+
+    cfg: Config
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    controller: Controller
+    loop: ClosedLoop
+    truth: GroundTruth
+
+
+def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | None = None,
+              calibrate: tuple[float, float] = (0.3, 1.0)) -> Rig:
+    """Simulated robot (flexible, ``ankle_stiffness_scale`` applied) + a controller with its
+    own rigid copy built from the unscaled parameters (its belief model)."""
+    r = cfg.robot
+    _, model = build_model(r, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
+    belief = r.model_copy(update={"ankle_stiffness_scale": 1.0})
+    _, ctrl_model = build_model(belief, cfg.sensors.laser, cfg.cog_model.z_g,
+                                cfg.sim.timestep)
+    _, rigid_truth = build_model(belief, cfg.sensors.laser, cfg.cog_model.z_g,
+                                 cfg.sim.timestep)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    if qpos0 is not None:
+        data.qpos[:] = qpos0
+    mujoco.mj_forward(model, data)
+    gains = gain_set(controller_name, cfg)
+    controller = Controller(cfg, gains, reference, model=ctrl_model, calibrate=calibrate)
+    sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed)
+    loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps)
+    truth = GroundTruth(model, rigid_truth, r.foot_length, r.foot_width, r.heel_length,
+                        cfg.walk.fall_height)
+    return Rig(cfg, model, data, controller, loop, truth)
