@@ -1,0 +1,325 @@
+"""The LIPM walking pattern of Sec. IV-C / Fig. 8, as issue 2 reads the paper's gait.
+
+Timeline (``gait`` = :class:`~flexbiped.params.GaitParams`):
+
+- t = 0: at rest, both feet side by side at x = 0 (y = ±step_width/2), COG midway (x = y = 0).
+- Initial double support (``first_double_support``, 1.2 s) moving the COG onto the first
+  support foot (``first_support``, right).
+- N steps (``steps``): single support (``single_support``, 0.8 s) while the other foot swings,
+  then double support (``double_support``, 0.4 s); after the last step a final double support
+  (``final_double_support``) brings the COG to rest midway (x and y) between the last two
+  footprints. Duration = T_d0 + N T_s + (N - 1) T_d + T_df (11.6 s for the defaults).
+- Footprints: the two initial ones, then landings at x = first_step_length,
+  first_step_length + step_length, ... (consecutive footprints ``step_length`` apart).
+
+COG (world frame, z = z_g constant):
+
+- Single support: the closed-form LIPM (eq. 31) with the ZMP exactly at the support ankle,
+  written about mid single support, q = p + c cosh ωτ + (d/ω) sinh ωτ, ω = sqrt(g/z_g).
+  Eq. (30) applied to it returns the ankle p.
+- Double support: quintics meeting position, velocity and acceleration at both ends (C²).
+- **Our choice of the single-support constants (c, d)**, per axis:
+
+  - x: all of them minimise the squared jerk ∫ (d³x_g/dt³)² dt over the whole walk, a small
+    linear least-squares problem solved once (the constants enter every phase linearly). The
+    regular steps (from the third on; the second follows the half first step) come out
+    symmetric: the COG passes over the ankle at mid single support (|c| < 0.1 mm for the
+    defaults, d ≈ 0.095 m/s); the first and last single supports adapt so that the COG
+    leaves and returns to rest without moving backward (minimising ∫ ẍ_g² instead made it
+    back up by 2 mm at the start).
+  - y (cosh functions): in the regular steps 2..N-1 the COG swings symmetrically about mid
+    single support, y - y_s = c cosh ωτ with its peak distance from the midline toward the
+    support foot equal to ``lateral_amplitude``. The first and last single supports (start
+    and stop) take their (c, d) from the same least-squares criterion, because a symmetric
+    swing there would need the COG to first move the wrong way by centimetres (their peak
+    is then 0.073 m from the midline for the defaults). With
+    ``lateral_amplitude = 0`` the COG stays at y = 0 and the lateral ZMP with it.
+
+Swing foot (the sole point below the ankle; z = 0 on the floor): x, y by fifth-order
+rest-to-rest polynomials, z by the eighth-order lift 256 h s⁴(1 - s)⁴ (peak ``foot_height`` at
+mid-swing).
+
+Kinematic root (``support``, DESIGN.md): switches at lift-off of the rear foot. During a double
+support the root is still the rear foot and the swing-foot signals are the front foot's (the
+one that last swung), held at its landing position; during the initial double support the root
+is ``first_support`` and the swing-foot signals are the foot that will swing next, at rest.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass
+
+import numpy as np
+
+from flexbiped.params import GaitParams
+from flexbiped.pattern.lipm import GRAVITY, lipm_omega
+from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
+
+_OTHER = {"right": "left", "left": "right"}
+_GAUSS = np.polynomial.legendre.leggauss(12)
+
+
+@dataclass(frozen=True)
+class PatternSample:
+    """The pattern at time t (world frame, SI units).
+
+    Attributes:
+        t: time [s].
+        phase: ``single`` or ``double``.
+        support: the kinematic root, ``right`` or ``left``.
+        com_pos, com_vel, com_acc: COG command p_g^cmd and its derivatives, shape (3,).
+        swing_pos, swing_vel, swing_acc: sole point of the non-root foot, shape (3,).
+        support_pos: sole point of the root foot (below its ankle), shape (3,).
+        zmp: reference ZMP (x, y) [m], eq. (30) on the COG, shape (2,).
+    """
+
+    t: float
+    phase: str
+    support: str
+    com_pos: np.ndarray
+    com_vel: np.ndarray
+    com_acc: np.ndarray
+    swing_pos: np.ndarray
+    swing_vel: np.ndarray
+    swing_acc: np.ndarray
+    support_pos: np.ndarray
+    zmp: np.ndarray
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One phase of the timeline.
+
+    Attributes:
+        kind: ``single`` or ``double``.
+        t0, t1: start and end [s].
+        step: 0 for the initial double support; k for single support k and the double
+            support after it.
+        support: root side; swing: the other side.
+        support_xy: root foot (x, y) [m].
+        swing_from, swing_to: (x, y) of the swing foot at t0 and t1 (equal in double support).
+    """
+
+    kind: str
+    t0: float
+    t1: float
+    step: int
+    support: str
+    swing: str
+    support_xy: tuple[float, float]
+    swing_from: tuple[float, float]
+    swing_to: tuple[float, float]
+
+
+def _side_y(gait: GaitParams, side: str) -> float:
+    return (0.5 if side == "left" else -0.5) * gait.step_width
+
+
+def _timeline(gait: GaitParams) -> tuple[list[tuple[str, float, float]], list[Phase]]:
+    """Footprints (side, x, y) and phases of the walk."""
+    first, other = gait.first_support, _OTHER[gait.first_support]
+    prints = [(first, 0.0, _side_y(gait, first)), (other, 0.0, _side_y(gait, other))]
+    last = {first: prints[0], other: prints[1]}  # each foot's current footprint
+    t = 0.0
+    phases = [Phase("double", t, t + gait.first_double_support, 0, first, other,
+                    prints[0][1:], prints[1][1:], prints[1][1:])]
+    t += gait.first_double_support
+    for k in range(1, gait.steps + 1):
+        sup = first if k % 2 == 1 else other
+        sw = _OTHER[sup]
+        land = (sw, gait.first_step_length + (k - 1) * gait.step_length, _side_y(gait, sw))
+        phases.append(Phase("single", t, t + gait.single_support, k, sup, sw,
+                            last[sup][1:], last[sw][1:], land[1:]))
+        t += gait.single_support
+        prints.append(land)
+        last[sw] = land
+        T = gait.final_double_support if k == gait.steps else gait.double_support
+        phases.append(Phase("double", t, t + T, k, sup, sw, last[sup][1:], land[1:], land[1:]))
+        t += T
+    return prints, phases
+
+
+def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
+               fixed: list[tuple[float, float] | None], start: float, end: float
+               ) -> tuple[list[tuple[float, float]], list[tuple[float, ...]]]:
+    """LIPM constants (c, d) of each single support and quintics of each double support.
+
+    The free (c, d) (``fixed[j] is None``) minimise the jerk ∫ (d³q/dt³)² dt over the walk
+    (Gauss-Legendre quadrature, exact for the quintics); the COG starts at rest at ``start`` and
+    ends at rest at ``end``.
+
+    Returns:
+        ([(c, d) per single support], [ascending quintic coefficients per double support]).
+    """
+    free = [j for j, f in enumerate(fixed) if f is None]
+    n = 2 * len(free)
+    col = {j: 2 * i for i, j in enumerate(free)}
+
+    def ss_state(j: int, tau: float) -> tuple[np.ndarray, np.ndarray]:
+        """(pos, vel, acc) of single support j at τ from its middle: E @ θ + e."""
+        ch, sh = math.cosh(omega * tau), math.sinh(omega * tau)
+        basis = np.array([[ch, sh / omega], [omega * sh, ch], [omega**2 * ch, omega * sh]])
+        E, e = np.zeros((3, n)), np.array([ankle[j], 0.0, 0.0])
+        if fixed[j] is None:
+            E[:, col[j]:col[j] + 2] = basis
+        else:
+            e += basis @ np.asarray(fixed[j])
+        return E, e
+
+    def rest(q: float) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros((3, n)), np.array([q, 0.0, 0.0])
+
+    half = [(ph.t1 - ph.t0) / 2 for ph in phases if ph.kind == "single"]
+    nodes, weights = _GAUSS
+    rows, consts, ds_maps = [], [], []
+    j = -1  # index of the last single support seen
+    for ph in phases:
+        T = ph.t1 - ph.t0
+        taus, wts = (nodes + 1) * T / 2, weights * T / 2
+        if ph.kind == "single":
+            j += 1
+            for tau, w in zip(taus, wts, strict=True):
+                E, e = ss_state(j, tau - T / 2)
+                rows.append(math.sqrt(w) * omega**2 * E[1])  # jerk = ω² q̇
+                consts.append(math.sqrt(w) * omega**2 * e[1])
+        else:
+            E0, e0 = rest(start) if j < 0 else ss_state(j, half[j])
+            E1, e1 = rest(end) if j + 1 == len(fixed) else ss_state(j + 1, -half[j + 1])
+            Q = quintic_map(T)
+            CE, ce = Q @ np.vstack([E0, E1]), Q @ np.concatenate([e0, e1])
+            ds_maps.append((CE, ce))
+            for tau, w in zip(taus, wts, strict=True):
+                jerk = np.array([0.0, 0.0, 0.0, 6.0, 24 * tau, 60 * tau**2])
+                rows.append(math.sqrt(w) * jerk @ CE)
+                consts.append(math.sqrt(w) * jerk @ ce)
+    theta = (np.linalg.lstsq(np.array(rows), -np.array(consts), rcond=None)[0] if n
+             else np.zeros(0))
+    cd = [fixed[j] if fixed[j] is not None else (float(theta[col[j]]), float(theta[col[j] + 1]))
+          for j in range(len(fixed))]
+    quintics = [tuple(float(c) for c in CE @ theta + ce) for CE, ce in ds_maps]
+    return cd, quintics
+
+
+class WalkingPattern:
+    """COG, ZMP and swing-foot commands of the walk (see the module docstring).
+
+    Args:
+        gait: the gait parameters.
+        gravity: g [m/s²] of the LIPM.
+
+    Attributes:
+        duration: length of the walk [s].
+        footprints: [(side, x, y)] in order, the two initial ones first.
+        planned_distance: final minus initial COG x [m].
+        phases: the timeline (:class:`Phase`).
+        omega: LIPM ω = sqrt(g/z_g) [rad/s].
+    """
+
+    def __init__(self, gait: GaitParams, gravity: float = GRAVITY) -> None:
+        self.gait = gait
+        self.gravity = gravity
+        self.omega = lipm_omega(gait.z_g, gravity)
+        self.footprints, self.phases = _timeline(gait)
+        self.duration = self.phases[-1].t1
+        singles = [ph for ph in self.phases if ph.kind == "single"]
+        (_, xa, ya), (_, xb, yb) = self.footprints[-2], self.footprints[-1]
+        self._end = (0.5 * (xa + xb), 0.5 * (ya + yb))
+        self.planned_distance = self._end[0]
+
+        cd_x, q_x = _plan_axis(self.phases, self.omega, [ph.support_xy[0] for ph in singles],
+                               [None] * len(singles), 0.0, self._end[0])
+        A = gait.lateral_amplitude
+        if A == 0.0:  # COG held on the sagittal plane; the lateral LIPM then pivots on y = 0
+            y_ankle = [0.0] * len(singles)
+            y_fixed: list[tuple[float, float] | None] = [(0.0, 0.0)] * len(singles)
+        else:
+            y_ankle = [ph.support_xy[1] for ph in singles]
+            # regular steps: peak distance A from the midline, toward the support foot
+            y_fixed = [(math.copysign(A, ys) - ys, 0.0) for ys in y_ankle]
+            y_fixed[0] = y_fixed[-1] = None
+        cd_y, q_y = _plan_axis(self.phases, self.omega, y_ankle, y_fixed, 0.0, self._end[1])
+
+        self._starts = [ph.t0 for ph in self.phases]
+        # per phase: (single?, phase, reference time, x constants, y constants, swing polys)
+        self._compiled: list[tuple] = []
+        singles_xy = iter(zip(cd_x, y_ankle, cd_y, strict=True))
+        doubles_xy = iter(zip(q_x, q_y, strict=True))
+        for ph in self.phases:
+            T = ph.t1 - ph.t0
+            if ph.kind == "single":
+                (cx, dx), py, (cy, dy) = next(singles_xy)
+                swing = (rest_to_rest(T, ph.swing_from[0], ph.swing_to[0]),
+                         rest_to_rest(T, ph.swing_from[1], ph.swing_to[1]),
+                         lift(T, gait.foot_height))
+                self._compiled.append((True, ph, ph.t0 + T / 2, (ph.support_xy[0], cx, dx),
+                                       (py, cy, dy), swing))
+            else:
+                qx, qy = next(doubles_xy)
+                self._compiled.append((False, ph, ph.t0, qx, qy, None))
+
+    def sample(self, t: float) -> PatternSample:
+        """The pattern at time t [s]; before 0 the initial state, after the end the final one."""
+        t = 0.0 if t < 0.0 else (self.duration if t > self.duration else float(t))
+        i = bisect_right(self._starts, t) - 1
+        single, ph, t_ref, ax, ay, swing = self._compiled[i]
+        tau = t - t_ref
+        w = self.omega
+        if single:
+            ch, sh = math.cosh(w * tau), math.sinh(w * tau)
+            tau = t - ph.t0
+            px, cx, dx = ax
+            py, cy, dy = ay
+            x, vx, accx = px + cx * ch + dx / w * sh, cx * w * sh + dx * ch, w * (cx * w * ch
+                                                                                + dx * sh)
+            y, vy, accy = py + cy * ch + dy / w * sh, cy * w * sh + dy * ch, w * (cy * w * ch
+                                                                                + dy * sh)
+            fx, fy, fz = (poly_eval(c, tau) for c in swing)
+        else:
+            x, vx, accx = poly_eval(ax, tau)
+            y, vy, accy = poly_eval(ay, tau)
+            fx = (ph.swing_to[0], 0.0, 0.0)
+            fy = (ph.swing_to[1], 0.0, 0.0)
+            fz = (0.0, 0.0, 0.0)
+        k = self.gait.z_g / self.gravity
+        return PatternSample(
+            t=t, phase=ph.kind, support=ph.support,
+            com_pos=np.array((x, y, self.gait.z_g)),
+            com_vel=np.array((vx, vy, 0.0)),
+            com_acc=np.array((accx, accy, 0.0)),
+            swing_pos=np.array((fx[0], fy[0], fz[0])),
+            swing_vel=np.array((fx[1], fy[1], fz[1])),
+            swing_acc=np.array((fx[2], fy[2], fz[2])),
+            support_pos=np.array((ph.support_xy[0], ph.support_xy[1], 0.0)),
+            zmp=np.array((x - k * accx, y - k * accy)),
+        )
+
+    def table(self, dt: float = 0.001) -> dict[str, np.ndarray]:
+        """The pattern sampled every ``dt`` [s] from 0 to the end (both included).
+
+        Columns (world frame, m, m/s, m/s²): ``t, x_g, y_g, z_g`` (COG command), ``x_f, y_f,
+        z_f`` (swing-foot sole point, as :meth:`sample`), ``x_zmp, y_zmp`` (reference ZMP),
+        ``support`` (root side), ``phase`` (single/double), and ``vx_g, vy_g, ax_g, ay_g``
+        (COG velocity, acceleration), ``x_s, y_s`` (root foot's sole point).
+        """
+        if not (dt > 0 and math.isfinite(dt)):
+            raise ValueError(f"dt must be > 0, got {dt!r}")
+        n = int(round(self.duration / dt)) + 1
+        t = np.arange(n) * dt
+        samples = [self.sample(float(tk)) for tk in t]
+        pos = np.array([s.com_pos for s in samples])
+        vel = np.array([s.com_vel for s in samples])
+        acc = np.array([s.com_acc for s in samples])
+        foot = np.array([s.swing_pos for s in samples])
+        zmp = np.array([s.zmp for s in samples])
+        sup = np.array([s.support_pos for s in samples])
+        return {
+            "t": t, "x_g": pos[:, 0], "y_g": pos[:, 1], "z_g": pos[:, 2],
+            "x_f": foot[:, 0], "y_f": foot[:, 1], "z_f": foot[:, 2],
+            "x_zmp": zmp[:, 0], "y_zmp": zmp[:, 1],
+            "support": np.array([s.support for s in samples]),
+            "phase": np.array([s.phase for s in samples]),
+            "vx_g": vel[:, 0], "vy_g": vel[:, 1], "ax_g": acc[:, 0], "ay_g": acc[:, 1],
+            "x_s": sup[:, 0], "y_s": sup[:, 1],
+        }
