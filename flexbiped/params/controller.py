@@ -67,7 +67,7 @@ class ControllerParams(StrictModel):
     singularity_damping: NonNegative = 1e-6
     ankle_spring_feedforward: bool = True
     velocity_filter_cutoff: Positive = 500.0
-    deflection_filter_cutoff: Positive = 200.0
+    deflection_filter_cutoff: Positive = 1000.0
     laser_hold_time: NonNegative = 0.05
     laser_blend_time: Positive = 0.3
 

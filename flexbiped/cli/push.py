@@ -1,0 +1,70 @@
+"""``flexbiped push``: the push experiment of Fig. 12."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    OutOption,
+    PrintConfigOption,
+    check_choice,
+    emit,
+    load,
+    out_dir,
+    print_config_and_exit,
+)
+from flexbiped.params import GAIN_SETS
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def push(
+        controller: str = typer.Option("proposed", "--controller",
+                                       help="Gain set: robust, paper or proposed."),
+        push_force: float = typer.Option(None, "--push-force",
+                                         help="Signed x force on the pelvis, world frame [N]."),
+        push_duration: float = typer.Option(None, "--push-duration", help="Push length [s]."),
+        duration: float = typer.Option(None, "--duration", help="Time logged after release [s]."),
+        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
+        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
+        laser_dropout: float = typer.Option(None, "--laser-dropout",
+                                            help="Probability a laser reading is lost."),
+        ankle_stiffness_scale: float = typer.Option(
+            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
+        config: Path = ConfigOption,
+        out: Path = OutOption,
+        as_json: bool = JsonOption,
+        print_config: bool = PrintConfigOption,
+    ) -> None:
+        """Single-leg stance, push the pelvis along x, release: the true COG's response."""
+        check_choice("--controller", controller, GAIN_SETS)
+        cfg = load(config, {
+            "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
+            "seed": seed, "laser.noise": laser_noise, "laser.dropout": laser_dropout,
+            "ankle_stiffness_scale": ankle_stiffness_scale,
+        })
+        if print_config:
+            print_config_and_exit(cfg)
+        folder = out_dir(out)
+        from flexbiped.cli.progress import progress_bar
+        from flexbiped.sim.push import run_push
+
+        with progress_bar(f"push {controller}", enabled=True) as tick:
+            cols, summary = run_push(cfg, controller, progress=tick)
+        if folder is not None:
+            from flexbiped.analysis.plot_push import plot_push
+            from flexbiped.log import write_csv, write_json
+
+            write_csv(folder / f"push_{controller}.csv", cols)
+            plot_push({controller: (cols, summary)}, folder / f"push_{controller}.png")
+            write_json(folder / f"push_{controller}.json", summary)
+        m = summary.get("metrics_x_com_true", {})
+        human = (f"push {controller}: fell={summary['fell']}"
+                 + (f" at {summary['fall_time']:.3f} s" if summary["fell"] else
+                    f", settling {m['settling_time_s']:.2f} s (±{m['band_m'] * 1e3:.0f} mm), "
+                    f"{m['crossings']} crossings, residual RMS {m['residual_rms_m'] * 1e3:.2f} mm"))
+        emit(summary, as_json, human)
