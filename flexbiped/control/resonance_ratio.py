@@ -184,8 +184,12 @@ def closed_loop_tf(
     import control
 
     sys = closed_loop_system(gains, mass, stiffness, damping, pendulum_length, gravity)
-    feedforward = control.tf([1.0, gains.k_gv, gains.k_gp], [1.0])
-    return control.ss2tf(sys[1, 0]) * feedforward
+    x_l_over_r = control.ss2tf(sys[1, 0])
+    num, den = x_l_over_r.num[0][0], x_l_over_r.den[0][0]
+    # ss2tf leaves round-off (~1e-14) in numerator powers the system does not have; x_l/r has
+    # relative degree >= 2 (the two motor integrators), drop them so the TF stays proper.
+    num = np.trim_zeros(np.where(np.abs(num) > 1e-9 * np.max(np.abs(num)), num, 0.0), "f")
+    return control.tf(np.polymul(num, [1.0, gains.k_gv, gains.k_gp]), den)
 
 
 def closed_loop_poles(
