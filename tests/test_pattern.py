@@ -143,7 +143,8 @@ def test_analytic_derivatives_match_finite_differences(gait):
 
 
 def test_regular_steps_are_symmetric(wp):
-    w = 0.5 * 0.16
+    gait = GaitParams()
+    w, A = 0.5 * gait.step_width, gait.lateral_amplitude
     for ph in wp.phases[5:-3:2]:  # single supports 3..7 (2 follows the half first step)
         assert ph.kind == "single"
         s = wp.sample(0.5 * (ph.t0 + ph.t1))
@@ -152,7 +153,7 @@ def test_regular_steps_are_symmetric(wp):
     for ph in wp.phases[3:-3:2]:  # single supports 2..7
         s = wp.sample(0.5 * (ph.t0 + ph.t1))
         # lateral: peak distance from the midline toward the support foot = lateral_amplitude
-        assert s.com_pos[1] == pytest.approx(math.copysign(0.06, ph.support_xy[1]), abs=1e-12)
+        assert s.com_pos[1] == pytest.approx(math.copysign(A, ph.support_xy[1]), abs=1e-12)
         assert abs(s.com_vel[1]) < 1e-12
         assert abs(ph.support_xy[1]) == w
     t = np.arange(0, wp.duration, 0.001)

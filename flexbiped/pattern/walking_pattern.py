@@ -32,7 +32,7 @@ COG (world frame, z = z_g constant):
     support foot equal to ``lateral_amplitude``. The first and last single supports (start
     and stop) take their (c, d) from the same least-squares criterion, because a symmetric
     swing there would need the COG to first move the wrong way by centimetres (their peak
-    is then 0.073 m from the midline for the defaults). With
+    is then about 0.07 m from the midline for the defaults). With
     ``lateral_amplitude = 0`` the COG stays at y = 0 and the lateral ZMP with it.
 
 Swing foot (the sole point below the ankle; z = 0 on the floor): x, y by fifth-order
