@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.deflection import DeflectionEstimator
+from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import LowPass, PseudoDifferentiator
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST, to_actuator_order
 from flexbiped.control.kinematics import SupportKinematics
@@ -73,6 +74,11 @@ class Controller:
         self.deflection = DeflectionEstimator(cfg.sensors.laser.spacing,
                                               cfg.cog_model.pendulum_length)
         self.calibrate = calibrate
+        self.gate = LaserGate(c.laser_gate)
+        cm = cfg.cog_model
+        self.inverse = PendulumInverse(cm.mass, cm.stiffness, cm.pendulum_length, cm.gravity)
+        self.feedforward = bool(c.pattern_feedforward and gains.K_r > 0)
+        self._ff_weight = LowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
         self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
         self.w = np.array(c.weights)
@@ -89,6 +95,9 @@ class Controller:
         self.dob: JointDisturbanceObserver | None = None
         self._inertia: dict[str, np.ndarray] = {}
         self.support: str | None = None
+        #: World position of the root sole as the controller believes it [m]: the pattern's
+        #: first footprint, then advanced at each re-rooting by the measured swing sole.
+        self.origin = np.zeros(3)
         self.tau = np.zeros(12)
         self.tau_ff = np.zeros(12)
         self._tau_dob_in = np.zeros(12)  # torque applied last period, minus the known part
@@ -128,7 +137,7 @@ class Controller:
         """Δx_g [m] from the lasers; held, then faded out when the data are invalid."""
         c = self.cfg.controller
         t = m.t
-        valid = bool(m.laser_valid[0] and m.laser_valid[1])
+        valid = bool(m.laser_valid[0] and m.laser_valid[1]) and self.gate.accept(t, m.laser)
         self.laser_ok = valid
         if valid:
             diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,
@@ -148,6 +157,29 @@ class Controller:
         fade = max(0.0, 1.0 - (age - c.laser_hold_time) / c.laser_blend_time)
         return self._dx_held * fade
 
+    def _cog_command(self, ref, t: float):
+        """COG command in the support frame: the pattern, or with the feed-forward through
+        the flexible ankle (single support, K_r > 0) its motor-side equivalent.
+
+        Returns (p (3,), v (3,), a (3,), expected Δx_g [m])."""
+        p = ref.com_pos - self.origin
+        v, a = ref.com_vel, ref.com_acc
+        w = float(self._ff_weight(1.0 if ref.phase == "single" else 0.0))
+        if not self.feedforward or w < 1e-6:
+            return p, v, a, 0.0
+        h = 2e-3  # jerk and snap of the (analytic) pattern by central differences
+        a_p = self.reference.sample(t + h).com_acc[0]
+        a_m = self.reference.sample(t - h).com_acc[0]
+        jerk = (a_p - a_m) / (2 * h)
+        snap = (a_p - 2 * a[0] + a_m) / (h * h)
+        xm, vm, am = self.inverse.motor_side(p[0], v[0], a[0], jerk, snap)
+        p, v, a = p.copy(), v.copy(), a.copy()
+        dx_expected = w * (p[0] - xm)
+        p[0] += w * (xm - p[0])
+        v[0] += w * (vm - v[0])
+        a[0] += w * (am - a[0])
+        return p, v, a, dx_expected
+
     # -- the 1 kHz step ----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
         """One control period: encoders and lasers in, motor torques out."""
@@ -156,7 +188,14 @@ class Controller:
         qd_act = self.velocity(q_act) if self.support is not None else np.zeros(12)
         if self.support is None:
             self.velocity.reset(q_act)
-        if ref.support != self.support:
+        switched = ref.support != self.support
+        if switched:
+            # Re-root at the measured position of the new root (the foot that landed), not
+            # the planned footprint: the COG error then stays continuous (no bump).
+            if self.support is None:
+                self.origin = np.array(ref.support_pos, dtype=float)
+            else:
+                self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
             self._switch_support(ref.support, q_act, qd_act)
             self.wob_f.reset(np.zeros(3))
         perm = SUPPORT_FIRST[self.support]
@@ -165,6 +204,7 @@ class Controller:
 
         kin = self.kin
         kin.update(q_act, self.support)
+        o = self.origin
         v_g = kin.J_g @ qd
         v_f = kin.J_f @ qd
         self.p_g, self.v_g, self.p_f = kin.p_g, v_g, kin.p_f
@@ -176,11 +216,10 @@ class Controller:
         dx = self._deflection(m)
         self.dx_g = dx
         g = self.gains
-        o = ref.support_pos
-        p_cmd = ref.com_pos - o
+        p_cmd, v_cmd, a_cmd, dx_expected = self._cog_command(ref, m.t)
         self.p_g_cmd = p_cmd
-        F_reac = np.array([-self.K_g * dx, 0.0, 0.0])  # eq. (21)
-        acc_g = (ref.com_acc + g.K_gp * (p_cmd - kin.p_g) + g.K_gv * (ref.com_vel - v_g)
+        F_reac = np.array([-self.K_g * (dx - dx_expected), 0.0, 0.0])  # eq. (21)
+        acc_g = (a_cmd + g.K_gp * (p_cmd - kin.p_g) + g.K_gv * (v_cmd - v_g)
                  - g.K_r * F_reac)  # eq. (22)
         acc_f = (ref.swing_acc + self.K_fp * (ref.swing_pos - o - kin.p_f)
                  + self.K_fv * (ref.swing_vel - v_f))  # eq. (23)

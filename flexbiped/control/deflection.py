@@ -92,3 +92,35 @@ class DeflectionEstimator:
             return float("nan"), float("nan")
         dq = math.atan((diff - self.offset) / self.lever)
         return dq, cog_deviation(dq, self.ell)
+
+
+class LaserGate:
+    """Plausibility check of each beam before it reaches eqs. (1)–(4).
+
+    The hip plate moves slowly (its height changes by ≲ 0.2 mm per millisecond), while a beam
+    that meets a foot, a spike or a glitch jumps by centimetres. A reading is accepted when it
+    lies within ``gate`` + ``v_max`` · (time since the last accepted reading) of the last
+    accepted reading of the same beam; after an outage the allowance grows, so the gate
+    re-opens even if the robot moved meanwhile.
+
+    Args:
+        gate: allowed jump [m]. v_max: largest plausible beam rate [m/s].
+    """
+
+    def __init__(self, gate: float, v_max: float = 0.2):
+        self.gate = gate
+        self.v_max = v_max
+        self._last = np.full(2, np.nan)
+        self._t = np.full(2, -np.inf)
+
+    def accept(self, t: float, laser: np.ndarray) -> bool:
+        """True when both beams are plausible; remembers the accepted ones."""
+        ok = True
+        for i in range(2):
+            d = float(laser[i])
+            if math.isfinite(self._last[i]) and \
+                    abs(d - self._last[i]) > self.gate + self.v_max * (t - self._t[i]):
+                ok = False
+            else:
+                self._last[i], self._t[i] = d, t
+        return ok

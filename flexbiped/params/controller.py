@@ -46,6 +46,11 @@ class ControllerParams(StrictModel):
         deflection_filter_cutoff: cut-off of the low-pass on the laser Δx_g [rad/s].
         laser_hold_time: how long the last good laser estimate is held when data is invalid [s].
         laser_blend_time: time over which the gains blend to the robust set and back [s].
+        pattern_feedforward: for gain sets with K_r > 0, command the motor side with the
+            inverse of the pendulum plant during single support, so that the true COG (the
+            load side), not the motor side, follows the pattern (``control.feedforward``).
+        laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
+            (e.g. a beam that meets a foot) marks the reading invalid.
     """
 
     K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
@@ -70,6 +75,8 @@ class ControllerParams(StrictModel):
     deflection_filter_cutoff: Positive = 1000.0
     laser_hold_time: NonNegative = 0.05
     laser_blend_time: Positive = 0.3
+    pattern_feedforward: bool = True
+    laser_gate: Positive = 0.005
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv")(_three)
     _v12 = field_validator("null_Kp", "null_Kv", "weights")(_twelve)

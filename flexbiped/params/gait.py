@@ -19,8 +19,11 @@ class GaitParams(StrictModel):
         final_double_support: the last double support that brings the COG to rest [s].
         foot_height: peak height of the swing sole above the floor [m].
         step_width: y distance between the two feet's centre lines [m].
-        lateral_amplitude: peak lateral COG excursion toward the support foot [m]; ``None``
-            in TOML is not allowed, 0 keeps the COG in the sagittal plane.
+        lateral_amplitude: peak lateral COG excursion toward the support foot [m]; 0 keeps
+            the COG in the sagittal plane. The default 0.065 m is the value for which the
+            double-support quintic moves the lateral ZMP monotonically from foot to foot
+            (0.060 m makes it swing right-left-right beyond the foot centres, which tipped
+            the simulated robot sideways in double support).
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -34,7 +37,7 @@ class GaitParams(StrictModel):
     final_double_support: Positive = 1.2
     foot_height: NonNegative = Field(default=0.045, le=0.3)
     step_width: Positive = Field(default=0.16, le=0.6)
-    lateral_amplitude: NonNegative = Field(default=0.06, le=0.3)
+    lateral_amplitude: NonNegative = Field(default=0.065, le=0.3)
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

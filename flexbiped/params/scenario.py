@@ -60,12 +60,9 @@ class WalkParams(StrictModel):
         walk_push_force: x force of that push [N].
         walk_push_duration: its duration [s].
         fall_height: the pelvis below this height [m] counts as a fall.
-        pattern_feedforward: feed the inverse pendulum plant forward (proposed/paper sets),
-            so that the true COG, not the motor side, follows the LIPM pattern.
     """
 
     push_at: Finite = -1.0
     walk_push_force: Finite = Field(default=0.0, ge=-500, le=500)
     walk_push_duration: Positive = 0.2
     fall_height: Positive = 0.35
-    pattern_feedforward: bool = True

@@ -20,7 +20,7 @@ class LaserParams(StrictModel):
 
     spacing: Positive = 0.41
     height: Positive = 0.69
-    forward_offset: Positive = Field(default=0.35, le=1.0)
+    forward_offset: Positive = Field(default=0.50, le=1.0)
     range_min: Positive = 0.25
     range_max: Positive = 0.75
     resolution: NonNegative = 50e-6

@@ -36,7 +36,7 @@ class Recorder:
     def record(self, rig, ref, push: float, beam_ok: bool = True) -> None:
         k = self.k
         c, d, truth = rig.controller, rig.data, rig.truth
-        o = ref.support_pos
+        o = c.origin
         col = self.cols
         col["t"][k] = d.time - rig.cfg.sim.control_period
         col["x_cmd"][k], col["y_cmd"][k] = ref.com_pos[0], ref.com_pos[1]
