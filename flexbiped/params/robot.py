@@ -60,7 +60,7 @@ class RobotParams(StrictModel):
     foot_width: Positive = 0.12
     heel_length: Positive = 0.09
     ankle_stiffness: Positive = 650.0
-    ankle_damping: NonNegative = 9.5
+    ankle_damping: NonNegative = 10.3
     ankle_stiffness_scale: Positive = Field(default=1.0, le=10.0)
     armature: NonNegative = 0.15
     joint_friction: NonNegative = 0.3

@@ -1,0 +1,73 @@
+"""``flexbiped identify``: eq. (5) from the natural response of Fig. 3 (or a user's CSV)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from pathlib import Path
+
+import typer
+
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    OutOption,
+    PrintConfigOption,
+    emit,
+    load,
+    out_dir,
+    print_config_and_exit,
+)
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def identify(
+        from_csv: Path = typer.Option(None, "--from-csv", dir_okay=False,
+                                      help="Fit a logged free response instead of simulating."),
+        column: str = typer.Option("dx_g_est", "--column", help="Column of --from-csv."),
+        mass: float = typer.Option(None, "--mass", help="M_g [kg] of the fit (default 30)."),
+        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
+        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
+        laser_dropout: float = typer.Option(None, "--laser-dropout",
+                                            help="Probability a laser reading is lost."),
+        config: Path = ConfigOption,
+        out: Path = OutOption,
+        as_json: bool = JsonOption,
+        print_config: bool = PrintConfigOption,
+    ) -> None:
+        """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
+        cfg = load(config, {"cog_model.mass": mass, "seed": seed, "laser.noise": laser_noise,
+                            "laser.dropout": laser_dropout})
+        if print_config:
+            print_config_and_exit(cfg)
+        if from_csv is not None:
+            from flexbiped.analysis.identification import fit_from_csv
+
+            fit = fit_from_csv(from_csv, column, cfg.cog_model.mass)
+            result = {"M_g": fit.mass, "K_g": fit.K_g, "D_g": fit.D_g,
+                      "omega_n": fit.omega_n, "zeta": fit.zeta, "release_time": fit.t_start,
+                      "source": str(from_csv), "column": column, "fit": asdict(fit)}
+            emit(result, as_json, f"K_g = {fit.K_g:.1f} N/m, D_g = {fit.D_g:.2f} N s/m "
+                                  f"(ω_n = {fit.omega_n:.3f} rad/s, ζ = {fit.zeta:.4f})")
+            return
+        folder = out_dir(out)
+        from flexbiped.cli.progress import progress_bar
+        from flexbiped.sim.identify import run_identification
+
+        with progress_bar("identify", enabled=not as_json) as tick:
+            cols, summary, fits = run_identification(cfg, tick)
+        if folder is not None:
+            from flexbiped.analysis.plot_identify import plot_identify
+            from flexbiped.log import write_csv, write_json
+
+            write_csv(folder / "identify.csv", {k: cols[k] for k in (
+                "t", "dx_g_est", "dx_g_true", "x_g", "x_com_true", "push_force")})
+            if fits:
+                plot_identify(cols, summary, fits, folder / "identify.png")
+            write_json(folder / "identify.json", summary)
+        human = ("the robot fell; no identification" if summary["fell"] else
+                 f"K_g = {summary['K_g']:.1f} N/m, D_g = {summary['D_g']:.2f} N s/m "
+                 f"(M_g = {summary['M_g']:.0f} kg, ω_n = {summary['omega_n']:.3f} rad/s, "
+                 f"ζ = {summary['zeta']:.4f}); true deviation: K_g = "
+                 f"{summary['true']['K_g']:.1f}, D_g = {summary['true']['D_g']:.2f}")
+        emit(summary, as_json, human)

@@ -1,0 +1,48 @@
+"""The identification experiment of Fig. 3 → eq. (5).
+
+Robust control holds the single-leg stance of Fig. 2(a); the pelvis is pushed backward for
+0.5 s and released (``sim.push``); the laser estimate Δx_g (eq. 4) of the free response after
+the release is fitted with the Fig. 4 two-mass model with the paper's M_g (30 kg), giving K_g
+and D_g. The same fit on the simulator's true deviation checks the estimator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict
+
+from flexbiped.analysis.identification import FreeResponseFit, fit_free_response
+from flexbiped.params import Config
+from flexbiped.sim.push import run_push
+
+
+def _fit_dict(fit: FreeResponseFit) -> dict:
+    return {k: v for k, v in asdict(fit).items()}
+
+
+def run_identification(cfg: Config, progress: Callable[[float], None] | None = None
+                       ) -> tuple[dict, dict, dict[str, FreeResponseFit]]:
+    """Returns (log columns, summary, {"estimate": fit, "true": fit}).
+
+    The summary has ``M_g, K_g, D_g, omega_n, zeta, release_time`` from the laser estimate
+    and ``true`` with the same fit of the true deviation.
+    """
+    cols, push = run_push(cfg, "robust", progress)
+    if push["fell"]:
+        return cols, {"fell": True, "fall_time": push["fall_time"],
+                      "release_time": push["release_time"]}, {}
+    t0 = push["release_time"]
+    M = cfg.cog_model.mass
+    est = fit_free_response(cols["t"], cols["dx_g_est"], M, t_start=t0)
+    true = fit_free_response(cols["t"], cols["dx_g_true"], M, t_start=t0)
+    summary = {
+        "fell": False,
+        "M_g": M, "K_g": est.K_g, "D_g": est.D_g, "omega_n": est.omega_n, "zeta": est.zeta,
+        "release_time": t0, "r_squared": est.r_squared, "fit_window": [est.t_start, est.t_end],
+        "push_force": push["push_force"], "push_duration": push["push_duration"],
+        "paper": {"M_g": 30.0, "K_g": 1200.0, "D_g": 30.0},
+        "estimate": _fit_dict(est), "true": _fit_dict(true),
+        "ankle_stiffness": cfg.robot.ankle_stiffness * cfg.robot.ankle_stiffness_scale,
+        "ankle_damping": cfg.robot.ankle_damping,
+    }
+    return cols, summary, {"estimate": est, "true": true}
