@@ -8,15 +8,20 @@ Geometry (default parameters; world frame x forward, y left, z up):
   knee (y); shank 0.40 m; ankle pitch (y) and ankle roll (x) meet 0.095 m above the sole
   (upright hip height 0.895 m, Sec. V-B); a short bracket down to the passive flexible
   pitch hinge (``<side>_ankle_flex``) 0.06 m above the sole, in series with the actuated ankle
-  pitch; the foot (0.22 m × 0.10 m, heel 0.09 m behind the hinge) stands on four rubber bushes
+  pitch; the foot (0.22 m × 0.12 m, heel 0.09 m behind the hinge) stands on four rubber bushes
   (soft sphere contacts at its corners). Total mass 35 kg; 33.5 kg above a support hinge.
-* Lasers: a bracket on the pelvis holds two downward rangefinders ``forward_offset`` = 0.35 m
+* Lasers: a bracket on the pelvis holds two downward rangefinders ``forward_offset`` = 0.50 m
   ahead of the hips, ``spacing`` L = 0.41 m apart (left y = +L/2, right y = −L/2), at
-  ``height`` = 0.69 m above the floor in the nominal posture. In the paper's gait the swing toe
-  stays behind the beams (toe ≤ 0.13 m ahead of its ankle, the beams ≥ 0.35 m ahead of the
-  hips) and the beams lie outside the feet laterally (|y| ≥ 0.205 − lateral sway 0.06 = 0.145 m
-  vs. foot edge 0.13 m), so they only see the floor; the lever l of eq. (3) between the
-  support hinge and the beams stays ≥ ~0.25 m while the COG passes over the support ankle.
+  ``height`` = 0.69 m above the floor in the nominal posture. In this crouched posture the
+  pelvis sits ~6 cm behind the COG, so at touchdown the swing toe (0.13 m ahead of its ankle,
+  the ankle 0.25 m ahead of the support ankle) reaches ~0.38 m ahead of the support ankle
+  while the hips are only ~0.0–0.07 m ahead of it: with the beams 0.35 m ahead of the hips
+  (DESIGN.md's first guess) the walk log showed them meeting the swing foot in 397 periods of
+  a robust walk; at 0.45 m still in some periods of a proposed walk (whose COG lags); at
+  0.50 m in none (``beam_hit_other`` in the walk log). Laterally the beams (|y| = 0.205 m
+  from the pelvis centre, minus ≤ 0.07 m of sway) pass the feet's outer edges (0.14 m) by
+  millimetres only, so the forward clearance is what keeps them on the floor. The lever l of
+  eq. (3) between the support hinge and the beams stays ≥ ~0.4 m.
 * Joint convention: positive pitch rotates +z toward +x (a positive knee angle bends the knee
   the natural way, moving the foot backward); positive roll rotates +y toward +z.
 
@@ -26,8 +31,11 @@ hinge and inertia I ≈ m ℓ² + I_c about the hinge, on a torsion spring k_θ:
 (k_θ − m g ℓ) θ = 0 with the motor side held. The paper identifies this, with Δx = ℓ θ, as the
 Fig. 4 model 30 ẍ + D_g ẋ + K_g x = 0 (M_g = 30 kg, eq. 5). Matching ω² = K_g/M_g = 40 s⁻²
 gives k_θ = 40 I + m g ℓ, and ζ = D_g/(2√(K_g M_g)) = 0.079 gives c_θ = 2 ζ ω I = (D_g/M_g) I.
-With I ≈ 9.3 kg m²: k_θ ≈ 370 + 164 ≈ 534 N m/rad, c_θ ≈ 9.3 N m s/rad. The defaults were then
-set by running the identification of Fig. 3 on the simulated robot (see ``flexbiped identify``).
+With I ≈ 9.3 kg m²: k_θ ≈ 370 + 164 ≈ 534 N m/rad, c_θ ≈ 9.3 N m s/rad. The robust closed loop
+is softer than a held motor side (the COG law's 2500/100 gains and the bushes are in series),
+so this first guess rang at 5.4 rad/s (K_g ≈ 870 N/m). Tuning on the Fig. 3 identification of
+the simulated robot (``flexbiped identify``) gave the defaults k_θ = 650 N m/rad,
+c_θ = 10.3 N m s/rad: K_g = 1191 N/m, D_g = 29.6 N s/m (eq. 5: 1200, 30).
 """
 
 from __future__ import annotations
