@@ -21,8 +21,10 @@ from flexbiped.sim.stance import single_stance
 
 
 def run_push(cfg: Config, controller: str,
-             progress: Callable[[float], None] | None = None) -> tuple[dict, dict]:
-    """Run the push experiment.
+             progress: Callable[[float], None] | None = None,
+             observer: Callable[[object, int], None] | None = None) -> tuple[dict, dict]:
+    """Run the push experiment; ``observer(rig, k)`` is called after every period (e.g. to
+    render frames).
 
     Returns:
         (columns, summary): the per-period log (see ``sim.recorder``) and a JSON-ready
@@ -50,6 +52,8 @@ def run_push(cfg: Config, controller: str,
         if rec.cols["pelvis_z"][k] < cfg.walk.fall_height or rig.truth.contacts(rig.data)[2]:
             fell, fall_time = True, t
             break
+        if observer is not None:
+            observer(rig, k)
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()

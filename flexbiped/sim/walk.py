@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.loop import finite_state
@@ -32,9 +33,12 @@ class DelayedReference:
         return self.pattern.sample(t - self.delay)
 
 
-def run_walk(cfg: Config, controller: str,
-             progress: Callable[[float], None] | None = None) -> tuple[dict, dict, WalkingPattern]:
-    """Run the walk; returns (columns, summary, pattern). See ``sim.recorder`` for columns."""
+def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | None = None,
+             observer: Callable[[object, int], None] | None = None
+             ) -> tuple[dict, dict, WalkingPattern]:
+    """Run the walk; returns (columns, summary, pattern). See ``sim.recorder`` for columns;
+    the walk adds ``x_zmp_est``, ``y_zmp_est`` (Sec. V-B estimate) and ``beam_hit_other``.
+    ``observer(rig, k)`` is called after every period (e.g. to render frames)."""
     pattern = WalkingPattern(cfg.gait, cfg.cog_model.gravity)
     ref = DelayedReference(pattern, SETTLE)
     rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
@@ -61,18 +65,36 @@ def run_walk(cfg: Config, controller: str,
         if rig.truth.contacts(rig.data)[2]:
             fell, fall_time, reason = True, t, "a body other than the feet touched the floor"
             break
+        if observer is not None:
+            observer(rig, k)
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()
     cols["beam_hit_other"] = rec.beam_hit_other[: rec.k]
+    t_end = SETTLE + pattern.duration
+    g = cfg.gait
     summary = {
         "controller": controller,
         "fell": fell,
         "fall_time": fall_time,
         "fall_reason": reason,
         "settle_time": SETTLE,
+        "pattern_duration": pattern.duration,
         "planned_distance": pattern.planned_distance,
-        "steps": cfg.gait.steps,
+        "travelled_distance": float(cols["x_com_true"][-1] - cols["x_com_true"][0]),
+        "steps": g.steps,
+        "steps_completed": _steps_completed(pattern, (fall_time or t_end) - SETTLE),
+        "pattern_feedforward": rig.controller.feedforward,
         "saturated_periods": rig.controller.saturated,
+        "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
+                  "K_r": rig.controller.gains.K_r},
     }
+    summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]),
+                                      g.single_support + g.double_support, g.z_g,
+                                      cfg.cog_model.gravity)
     return cols, summary, pattern
+
+
+def _steps_completed(pattern: WalkingPattern, t: float) -> int:
+    """Single-support phases that ended (touchdown) before pattern time t."""
+    return sum(1 for ph in pattern.phases if ph.kind == "single" and ph.t1 <= t)

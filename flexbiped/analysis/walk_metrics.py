@@ -1,0 +1,76 @@
+"""Metrics of a walk (Figs. 13–14), computed from its log.
+
+* vibration: Δx_g (true, and the laser estimate) band-passed around the ankle resonance —
+  4th-order zero-phase Butterworth band-pass ``BAND_HZ`` = 0.6–1.6 Hz around ω_a/2π = 1.0 Hz
+  (the step rate, 0.83 Hz, lies in it too: what is measured is the motion at the gait's
+  fundamental and the resonance together) — its RMS over the walk, and per step cycle
+  (1.2 s windows of the pattern after the first step), with the growth = RMS of the last two
+  cycles / RMS of the first two, and a linear slope per cycle;
+* tracking: RMS of the true COG minus the command x_cmd, and of the encoder COG x_g minus it;
+* ZMP: the estimate of Sec. V-B (eq. 30 on x_g + Δx_g, ``zmp_estimate``) against the true COP
+  of the bush contact forces, RMS over the walk (where a foot touches);
+* COP margin: the smallest distance of the true COP inside the support polygon (negative:
+  outside, the robot tips);
+* lasers: the share of valid periods, and the periods in which a beam met something other
+  than the floor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexbiped.analysis.zmp_estimate import estimate_zmp
+
+BAND_HZ = (0.6, 1.6)
+
+
+def band_pass(t: np.ndarray, x: np.ndarray, band=BAND_HZ) -> np.ndarray:
+    from scipy.signal import butter, sosfiltfilt
+
+    fs = 1.0 / float(t[1] - t[0])
+    sos = butter(4, band, btype="bandpass", fs=fs, output="sos")
+    return sosfiltfilt(sos, x) if len(x) > 100 else np.zeros_like(x)
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x**2))) if len(x) else float("nan")
+
+
+def walk_metrics(cols: dict, t_start: float, t_end: float, step_time: float,
+                 z_g: float, gravity: float = 9.81) -> dict:
+    """Metrics of one walk log; the pattern runs from ``t_start`` to ``t_end`` [s]."""
+    t = cols["t"]
+    walking = (t >= t_start) & (t <= t_end)
+    out: dict = {"band_hz": list(BAND_HZ)}
+    if len(t) < 200:
+        return out
+    for key in ("dx_g_true", "dx_g_est"):
+        bp = band_pass(t, cols[key])
+        out[f"{key}_band_rms_m"] = _rms(bp[walking])
+        out[f"{key}_max_abs_m"] = float(np.max(np.abs(cols[key][walking])))
+        if key == "dx_g_true":
+            cycles = []
+            t0 = t_start + step_time  # skip the first (longer, slower) step
+            while t0 + step_time <= min(t_end, t[-1]):
+                m = (t >= t0) & (t < t0 + step_time)
+                cycles.append(_rms(bp[m]))
+                t0 += step_time
+            out["dx_g_true_band_rms_per_cycle_m"] = cycles
+            if len(cycles) >= 4:
+                out["dx_g_true_growth"] = float(np.mean(cycles[-2:]) / np.mean(cycles[:2]))
+                out["dx_g_true_slope_m_per_cycle"] = float(
+                    np.polyfit(np.arange(len(cycles)), cycles, 1)[0])
+    out["tracking_rms_true_m"] = _rms((cols["x_com_true"] - cols["x_cmd"])[walking])
+    out["tracking_rms_encoder_m"] = _rms((cols["x_g"] - cols["x_cmd"])[walking])
+    x_zmp = estimate_zmp(t, cols["x_g"] + cols["dx_g_est"], z_g, gravity)
+    cols["x_zmp_est"] = x_zmp
+    cols["y_zmp_est"] = estimate_zmp(t, cols["y_g"], z_g, gravity)
+    ok = walking & np.isfinite(cols["x_cop_true"])
+    out["zmp_est_vs_cop_rms_m"] = _rms((x_zmp - cols["x_cop_true"])[ok])
+    out["zmp_est_vs_cop_rms_y_m"] = _rms((cols["y_zmp_est"] - cols["y_cop_true"])[ok])
+    margin = cols["cop_margin"][walking]
+    out["min_cop_margin_m"] = float(np.nanmin(margin)) if np.any(np.isfinite(margin)) else None
+    out["laser_valid_fraction"] = float(np.mean(cols["laser_valid"]))
+    if "beam_hit_other" in cols:
+        out["beam_hit_other_periods"] = int(np.sum(cols["beam_hit_other"]))
+    return out

@@ -1,0 +1,84 @@
+"""``flexbiped walk``: the walking experiment of Figs. 13 and 14."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    OutOption,
+    PrintConfigOption,
+    check_choice,
+    emit,
+    load,
+    out_dir,
+    print_config_and_exit,
+)
+from flexbiped.params import GAIN_SETS
+
+WALK_COLUMNS = (
+    "t", "support", "phase", "x_cmd", "x_g", "dx_g_est", "dx_g_true", "x_com_true",
+    "x_zmp_est", "x_cop_true", "y_cop_true", "pelvis_z", "y_cmd", "y_g", "y_com_true",
+    "y_zmp_est", "z_com_true", "dq_ankle_est", "flex_true", "cop_margin", "laser_valid",
+    "beam_hit_other", "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing",
+    "z_swing",
+)
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def walk(
+        controller: str = typer.Option("proposed", "--controller",
+                                       help="Gain set: robust, paper or proposed."),
+        steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
+        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
+        push_at: float = typer.Option(None, "--push-at", help="Time of a push [s]."),
+        push_force: float = typer.Option(None, "--push-force", help="Its x force [N]."),
+        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
+        laser_dropout: float = typer.Option(None, "--laser-dropout",
+                                            help="Probability a laser reading is lost."),
+        ankle_stiffness_scale: float = typer.Option(
+            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
+        feedforward: bool = typer.Option(
+            None, "--feedforward/--no-feedforward",
+            help="Pendulum-inverse feed-forward of the proposed/paper sets (default on)."),
+        config: Path = ConfigOption,
+        out: Path = OutOption,
+        as_json: bool = JsonOption,
+        print_config: bool = PrintConfigOption,
+    ) -> None:
+        """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
+        check_choice("--controller", controller, GAIN_SETS)
+        cfg = load(config, {
+            "gait.steps": steps, "seed": seed, "push_at": push_at,
+            "walk_push_force": push_force, "laser.noise": laser_noise,
+            "laser.dropout": laser_dropout, "ankle_stiffness_scale": ankle_stiffness_scale,
+            "pattern_feedforward": feedforward,
+        })
+        if print_config:
+            print_config_and_exit(cfg)
+        folder = out_dir(out)
+        from flexbiped.cli.progress import progress_bar
+        from flexbiped.sim.walk import run_walk
+
+        with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
+            cols, summary, _ = run_walk(cfg, controller, progress=tick)
+        if folder is not None:
+            from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
+            from flexbiped.log import write_csv, write_json
+
+            write_csv(folder / f"walk_{controller}.csv", {k: cols[k] for k in WALK_COLUMNS})
+            plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
+            plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
+            write_json(folder / f"walk_{controller}.json", summary)
+        m = summary["metrics"]
+        human = (f"walk {controller}: fell={summary['fell']}"
+                 + (f" at {summary['fall_time']:.2f} s ({summary['fall_reason']})"
+                    if summary["fell"] else "")
+                 + f", {summary['steps_completed']}/{summary['steps']} steps, travelled "
+                 f"{summary['travelled_distance']:.3f} of {summary['planned_distance']:.3f} m, "
+                 f"Δx_g band RMS {m.get('dx_g_true_band_rms_m', float('nan')) * 1e3:.1f} mm")
+        emit(summary, as_json, human)
