@@ -38,10 +38,8 @@ class SupportKinematics:
     Attributes:
         p_g: (3,) COG (eq. 7). J_g: (3, 12) COG Jacobian (eqs. 11–13).
         p_f: (3,) swing sole point (eq. 6). J_f: (3, 12) its Jacobian (eq. 10).
-        R_f: (3, 3) swing foot orientation.
         R_swing_shank: (3, 3) orientation of the swing shank (for eq. 20's foot angles).
         laser_pos: (2, 3) beam sources [left, right]; laser_dir: (2, 3) unit beam directions.
-        pelvis_R: (3, 3) pelvis orientation.
     """
 
     def __init__(self, model: mujoco.MjModel):
@@ -53,7 +51,8 @@ class SupportKinematics:
         self._dadr = np.array([m.jnt_dofadr[j] for j in jid])
         self._sole = {s.split("_")[0]: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
                       for s in SOLE_SITES}
-        self._laser = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in LASER_SITES]
+        self._laser = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
+                                for s in LASER_SITES])
         self._pelvis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
         self._shank = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_shank")
                        for s in ("right", "left")}
@@ -64,47 +63,47 @@ class SupportKinematics:
         self._jr = np.zeros((3, nv))
         self._js = np.zeros((3, nv))
         self._jsr = np.zeros((3, nv))
-        self.support = "right"
+        self.support = ""
+        self._cols = None
+        self._qpos0[self._qadr] = 0.0
+        self.data.qpos[:] = self._qpos0
         self.p_g = np.zeros(3)
         self.p_f = np.zeros(3)
         self.J_g = np.zeros((3, 12))
         self.J_f = np.zeros((3, 12))
-        self.R_f = np.eye(3)
         self.R_swing_shank = np.eye(3)
-        self.pelvis_R = np.eye(3)
         self.laser_pos = np.zeros((2, 3))
         self.laser_dir = np.zeros((2, 3))
 
     def update(self, q: np.ndarray, support: str) -> None:
         """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
         m, d = self.model, self.data
-        d.qpos[:] = self._qpos0
-        d.qpos[self._qadr] = q
+        d.qpos[self._qadr] = q  # base stays at the identity, passive hinges at zero
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
-        self.support = support
-        cols = self._dadr[SUPPORT_FIRST[support]]
-        s = self._sole[support]
+        if support != self.support or self._cols is None:
+            self.support = support
+            self._cols = self._dadr[SUPPORT_FIRST[support]]
+            self._s = self._sole[support]
+            self._f = self._sole[other(support)]
+            self._swing_shank = self._shank[other(support)]
+        cols, s, f = self._cols, self._s, self._f
         p_s = d.site_xpos[s]
-        R_s = d.site_xmat[s].reshape(3, 3)
-        Rt = R_s.T
+        Rt = d.site_xmat[s].reshape(3, 3).T
         mujoco.mj_jacSite(m, d, self._js, self._jsr, s)
-        Js, Jw = self._js[:, cols], self._jsr[:, cols]
+        Js = self._js[:, cols]
+        Jw = self._jsr[:, cols]
 
-        com = d.subtree_com[self._pelvis]
         mujoco.mj_jacSubtreeCom(m, d, self._jp, self._pelvis)
-        r = com - p_s
+        r = d.subtree_com[self._pelvis] - p_s
         self.p_g = Rt @ r
         self.J_g = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
 
-        f = self._sole[other(support)]
         mujoco.mj_jacSite(m, d, self._jp, self._jr, f)
         r = d.site_xpos[f] - p_s
         self.p_f = Rt @ r
         self.J_f = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
-        self.R_f = Rt @ d.site_xmat[f].reshape(3, 3)
-        self.R_swing_shank = Rt @ d.xmat[self._shank[other(support)]].reshape(3, 3)
-        self.pelvis_R = Rt @ d.xmat[self._pelvis].reshape(3, 3)
-        for i, sid in enumerate(self._laser):
-            self.laser_pos[i] = Rt @ (d.site_xpos[sid] - p_s)
-            self.laser_dir[i] = Rt @ d.site_xmat[sid].reshape(3, 3)[:, 2]
+        self.R_swing_shank = Rt @ d.xmat[self._swing_shank].reshape(3, 3)
+        # Beam sources and directions (the sites' +z) of both lasers at once.
+        self.laser_pos = (d.site_xpos[self._laser] - p_s) @ Rt.T
+        self.laser_dir = d.site_xmat[self._laser][:, 2::3] @ Rt.T  # the sites' z axes

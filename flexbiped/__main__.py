@@ -1,0 +1,5 @@
+"""``python -m flexbiped`` runs the CLI."""
+
+from flexbiped.cli import main
+
+main()

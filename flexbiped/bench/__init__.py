@@ -1,0 +1,1 @@
+"""Benchmarks behind ``flexbiped bench`` (timings on this machine; no asserts)."""

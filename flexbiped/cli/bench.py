@@ -1,0 +1,46 @@
+"""``flexbiped bench``: speed of the controller, the physics and the closed loop."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import typer
+
+from flexbiped.cli.common import ConfigOption, JsonOption, emit, load
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def bench(
+        controller: str = typer.Option("proposed", "--controller", help="Gain set."),
+        steps: int = typer.Option(None, "--steps", help="Steps of the timed walk (default 8)."),
+        process: bool = typer.Option(True, "--process/--no-process",
+                                     help="Also time `flexbiped walk` from process start."),
+        config: Path = ConfigOption,
+        as_json: bool = JsonOption,
+    ) -> None:
+        """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
+        from flexbiped.cli.common import check_choice
+        from flexbiped.params import GAIN_SETS
+
+        check_choice("--controller", controller, GAIN_SETS)
+        cfg = load(config, {"gait.steps": steps})
+        from flexbiped.bench.timing import run_all
+
+        result = run_all(cfg, controller)
+        if process:
+            args = [sys.executable, "-m", "flexbiped", "walk", "--controller", controller,
+                    "--steps", str(cfg.gait.steps)]
+            if config is not None:
+                args += ["--config", str(config)]
+            t0 = time.perf_counter()
+            subprocess.run(args, check=True, capture_output=True)
+            wall = time.perf_counter() - t0
+            result["walk_process_wall_s"] = wall
+            result["walk_process_realtime_factor"] = result["walk_sim_s"] / wall
+        human = "\n".join(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}"
+                          for k, v in result.items())
+        emit(result, as_json, human)
