@@ -202,8 +202,12 @@ def test_pelvis_and_laser_frames_are_consistent(model):
     """The beams point down the pelvis' −z and sit L apart, left at +y (eq. 1)."""
     cfg = Config()
     kin = SupportKinematics(model)
-    kin.update(_stance_q(model, "right"), "right")
-    np.testing.assert_allclose(kin.laser_dir, -np.tile(kin.pelvis_R[:, 2], (2, 1)), atol=1e-12)
+    q = _stance_q(model, "right")
+    kin.update(q, "right")
+    d = _rigid_data(model, q)
+    _, R_s = _sole_frame(model, d, "right")
+    pelvis_z = R_s.T @ d.xmat[model.body("pelvis").id].reshape(3, 3)[:, 2]
+    np.testing.assert_allclose(kin.laser_dir, -np.tile(pelvis_z, (2, 1)), atol=1e-12)
     assert np.linalg.norm(kin.laser_pos[0] - kin.laser_pos[1]) == pytest.approx(
         cfg.sensors.laser.spacing, abs=1e-12)
     assert kin.laser_pos[0, 1] > kin.laser_pos[1, 1]
