@@ -1,0 +1,190 @@
+"""Video clips of a run from MuJoCo's offscreen renderer, laser beams drawn in.
+
+A :class:`ClipRecorder` is the ``observer(rig, k)`` of ``run_push`` / ``run_walk``: every
+``stride`` control periods it renders the robot from a camera that tracks the pelvis from the
+side (the robot walks to the right of the picture), adds each laser beam as a red capsule from
+its site along the site's +z to the measured range (yellow to the full range when the beam
+finds nothing), and streams the frame to an MP4 (H.264, yuv420p, plays in browsers) or, if
+ffmpeg is unusable, a GIF. Rendering only reads the state, so the run is the same with or
+without a clip.
+
+:func:`~flexbiped.sim.gl_backend.select_gl_backend` must have run before ``mujoco`` was
+imported.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from flexbiped.model.names import LASER_SITES, PELVIS
+from flexbiped.sim.gl_backend import RenderUnavailableError
+
+BEAM_RGBA = np.array([1.0, 0.0, 0.0, 1.0], dtype=np.float32)
+NO_HIT_RGBA = np.array([1.0, 0.85, 0.0, 0.6], dtype=np.float32)
+BEAM_RADIUS = 0.004  # [m]: thin, but visible at 640 px across ~2.5 m
+MARK_RGBA = np.array([0.35, 0.35, 0.4, 1.0], dtype=np.float32)
+MARK_SPACING = 0.25  # floor marks every step length [m]: the tracking camera shows progress
+MARK_RANGE = (-1.0, 3.0)  # x extent of the floor marks [m]
+FOLLOW = 0.25  # share of the way the camera's look-at point moves toward the pelvis per frame
+
+
+class ClipRecorder:
+    """Renders every ``stride``-th period of a run into a video file.
+
+    The renderer is made at the first frame, for the rig's own model.
+
+    Args:
+        path: output file; ``.mp4`` (falls back to ``.gif`` beside it if ffmpeg fails).
+        control_period: the run's period [s].
+        fps: target frame rate [1/s]; the real rate is 1/(stride·period), played in real time.
+        width, height: frame size [px] (at most the model's offscreen buffer, 1280×720).
+        max_range: laser range drawn when a beam hits nothing [m].
+        t_end: stop recording after this run time [s] (``None``: the whole run).
+    """
+
+    def __init__(self, path: str | Path, control_period: float,
+                 fps: float = 30.0, width: int = 640, height: int = 360,
+                 max_range: float = 0.75, t_end: float | None = None):
+        self.stride = max(1, int(round(1.0 / (fps * control_period))))
+        self.fps = 1.0 / (self.stride * control_period)
+        self.dt = control_period
+        self.max_range = max_range
+        self.t_end = t_end
+        self.frames = 0
+        self.width, self.height = width, height
+        self.renderer: mujoco.Renderer | None = None
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+        self.camera.distance = 2.2
+        self.camera.azimuth = 75.0  # from the side (a little ahead): world x runs left to right
+        self.camera.elevation = -10.0
+        self.option = mujoco.MjvOption()
+        self._lookat: np.ndarray | None = None
+        self.path, self._writer = _open_writer(Path(path), self.fps)
+
+    def __call__(self, rig: Any, k: int) -> None:
+        """The run's observer: render period ``k`` if it falls on the stride."""
+        if k % self.stride or (self.t_end is not None and k * self.dt > self.t_end):
+            return
+        if self.renderer is None:
+            self._start(rig.model)
+        data = rig.data
+        target = data.subtree_com[self._pelvis].copy()
+        target[2] = 0.55
+        # Smoothed tracking: the camera follows the robot without the sway of every step.
+        self._lookat = target if self._lookat is None else \
+            self._lookat + FOLLOW * (target - self._lookat)
+        self.camera.lookat[:] = self._lookat
+        self.renderer.update_scene(data, self.camera, self.option)
+        self._brighten()
+        self._add_floor_marks()
+        self._add_beams(data)
+        self._writer.append_data(self.renderer.render())
+        self.frames += 1
+
+    def _start(self, model: mujoco.MjModel) -> None:
+        try:
+            self.renderer = mujoco.Renderer(model, self.height, self.width)
+        except Exception as err:  # noqa: BLE001 - any GL failure means "cannot render here"
+            raise RenderUnavailableError(f"cannot create the offscreen renderer: {err}") from None
+        self._sites = [model.site(s).id for s in LASER_SITES]
+        self._adr = [int(model.sensor_adr[model.sensor(s).id]) for s in LASER_SITES]
+        self._pelvis = model.body(PELVIS).id
+
+    def _brighten(self) -> None:
+        """Raise the scene's lights (the model's headlight is dim); the model is untouched."""
+        scene = self.renderer.scene
+        for i in range(scene.nlight):
+            scene.lights[i].ambient = np.maximum(scene.lights[i].ambient, 0.35)
+            scene.lights[i].diffuse = np.maximum(scene.lights[i].diffuse, 0.6)
+
+    def _add_floor_marks(self) -> None:
+        """Thin dark lines across the floor every ``MARK_SPACING``: a plain floor under a
+        tracking camera would hide that the robot moves."""
+        scene = self.renderer.scene
+        eye = np.eye(3).ravel()
+        for x in np.arange(MARK_RANGE[0], MARK_RANGE[1] + 1e-9, MARK_SPACING):
+            if scene.ngeom >= scene.maxgeom:
+                return
+            mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_BOX,
+                                np.array([0.004, 0.45, 0.0005]), np.array([x, 0.0, 0.0005]),
+                                eye, MARK_RGBA)
+            scene.ngeom += 1
+
+    def _add_beams(self, data: mujoco.MjData) -> None:
+        scene = self.renderer.scene
+        for site, adr in zip(self._sites, self._adr, strict=True):
+            if scene.ngeom >= scene.maxgeom:
+                return
+            start = data.site_xpos[site]
+            axis = data.site_xmat[site].reshape(3, 3)[:, 2]
+            dist = float(data.sensordata[adr])
+            hit = dist >= 0.0
+            end = start + axis * (dist if hit else self.max_range)
+            geom = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3),
+                                np.zeros(9), BEAM_RGBA if hit else NO_HIT_RGBA)
+            mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, BEAM_RADIUS, start, end)
+            geom.emission = 0.6  # glow: the beam reads as light, not as a rod
+            scene.ngeom += 1
+
+    def close(self) -> Path:
+        """Finish the file and free the GL context; returns the file written."""
+        self._writer.close()
+        if self.renderer is not None:
+            self.renderer.close()
+        return self.path
+
+
+def _open_writer(path: Path, fps: float):
+    """An imageio writer: MP4 through ffmpeg, else a GIF beside it. Returns (path, writer)."""
+    import imageio.v2 as imageio
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() != ".gif":
+        try:
+            return path, imageio.get_writer(path, fps=fps, codec="libx264", quality=7,
+                                            pixelformat="yuv420p", macro_block_size=8)
+        except Exception:  # noqa: BLE001 - no ffmpeg: fall back to a GIF
+            path = path.with_suffix(".gif")
+    return path, imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
+
+
+def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
+               progress: Any = None, seconds: float | None = None, width: int = 640,
+               height: int = 360) -> tuple[dict, dict, dict]:
+    """Run ``push`` or ``walk`` with a :class:`ClipRecorder` as its observer.
+
+    Args:
+        cfg: the run's Config. scenario: ``push`` or ``walk``. controller: gain-set name.
+        path: video file (``.mp4``). progress: ``tick(fraction)`` or ``None``.
+        seconds: record only the first ``seconds`` of the run [s] (``None``: all of it).
+        width, height: frame size [px].
+
+    Returns:
+        (columns, summary, clip) with clip = ``{"file", "frames", "fps", "seconds", "width",
+        "height", "backend"}``.
+    """
+    import os
+
+    from flexbiped.sim.push import run_push
+    from flexbiped.sim.walk import run_walk
+
+    if scenario not in ("push", "walk"):
+        raise ValueError(f"scenario {scenario!r} is not push or walk")
+    rec = ClipRecorder(path, cfg.sim.control_period, width=width,
+                       height=height, max_range=cfg.sensors.laser.range_max, t_end=seconds)
+    try:
+        run = run_push if scenario == "push" else run_walk
+        out = run(cfg, controller, progress=progress, observer=rec)
+    finally:
+        written = rec.close()
+    cols, summary = out[0], out[1]
+    clip = {"file": str(written), "frames": rec.frames, "fps": rec.fps,
+            "seconds": rec.frames / rec.fps, "width": width, "height": height,
+            "backend": os.environ.get("MUJOCO_GL", "")}
+    return cols, summary, clip
