@@ -22,7 +22,7 @@ import numpy as np
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import LowPass, PseudoDifferentiator
-from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST, to_actuator_order
+from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.nominal_inertia import effective_joint_inertia
@@ -81,7 +81,7 @@ class Controller:
         self._ff_weight = LowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
         self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
-        self.w = np.array(c.weights)
+        self.w_inv = 1.0 / np.array(c.weights)
         self.damping = c.singularity_damping
         r = cfg.robot
         per_leg = np.array([getattr(r, f"torque_limit_{j}") for j in LEG_JOINTS])
@@ -101,6 +101,9 @@ class Controller:
         self.tau = np.zeros(12)
         self.tau_ff = np.zeros(12)
         self._tau_dob_in = np.zeros(12)  # torque applied last period, minus the known part
+        self._a6 = np.zeros(6)
+        self._qdd_act = np.zeros(12)
+        self._acc_hist = [0.0, 0.0, 0.0]  # pattern ẍ at t, t − dt, t − 2 dt
         self._a_g = np.zeros(3)
         self._a_f = np.zeros(3)
         self._last_good_t = -math.inf
@@ -114,6 +117,8 @@ class Controller:
         self.dq_ankle = 0.0
         self.laser_ok = False
         self.saturated = 0
+        self.tau_max_abs = 0.0
+        self.ref = None
 
     # -- helpers -----------------------------------------------------------------------
     def _nominal_inertia(self, q: np.ndarray, support: str) -> np.ndarray:
@@ -164,14 +169,16 @@ class Controller:
         Returns (p (3,), v (3,), a (3,), expected Δx_g [m])."""
         p = ref.com_pos - self.origin
         v, a = ref.com_vel, ref.com_acc
+        hist = self._acc_hist
+        hist[2], hist[1], hist[0] = hist[1], hist[0], float(a[0])
         w = float(self._ff_weight(1.0 if ref.phase == "single" else 0.0))
         if not self.feedforward or w < 1e-6:
             return p, v, a, 0.0
-        h = 2e-3  # jerk and snap of the (analytic) pattern by central differences
-        a_p = self.reference.sample(t + h).com_acc[0]
-        a_m = self.reference.sample(t - h).com_acc[0]
-        jerk = (a_p - a_m) / (2 * h)
-        snap = (a_p - 2 * a[0] + a_m) / (h * h)
+        # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra
+        # pattern evaluations in the 1 kHz step; the one-period lag is 1 ms.
+        hist, dt = self._acc_hist, self.dt
+        jerk = (hist[0] - hist[1]) / dt
+        snap = (hist[0] - 2 * hist[1] + hist[2]) / (dt * dt)
         xm, vm, am = self.inverse.motor_side(p[0], v[0], a[0], jerk, snap)
         p, v, a = p.copy(), v.copy(), a.copy()
         dx_expected = w * (p[0] - xm)
@@ -184,6 +191,7 @@ class Controller:
     def step(self, m: Measurement) -> Command:
         """One control period: encoders and lasers in, motor torques out."""
         ref = self.reference.sample(m.t)
+        self.ref = ref
         q_act = m.q
         qd_act = self.velocity(q_act) if self.support is not None else np.zeros(12)
         if self.support is None:
@@ -227,20 +235,24 @@ class Controller:
         self._a_f = acc_f + d_f
 
         phi = null_space_acceleration(q, qd, kin.R_swing_shank, self.null_Kp, self.null_Kv)
-        qdd = joint_accelerations(kin.J_f, kin.J_g, self._a_f, self._a_g, phi, self.w,
-                                  self.damping)
-
-        qdd_act = to_actuator_order(qdd, self.support)
+        a = self._a6
+        a[0:3] = self._a_f
+        a[3:6] = self._a_g
+        qdd = joint_accelerations(kin.J, a, phi, self.w_inv, self.damping)
+        qdd_act = self._qdd_act
+        qdd_act[perm] = qdd
         tau_ff = self.tau_ff
         tau_ff[:] = 0.0
         if self.cfg.controller.ankle_spring_feedforward and self.laser_ok:
             # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +).
             tau_ff[perm[ANKLE_PITCH]] = self.k_theta * self.dq_ankle
         tau = self.dob.torque(qdd_act) + tau_ff
-        tau_sat = np.clip(tau, -self.tau_max, self.tau_max)
-        self.saturated += int(np.any(tau_sat != tau))
-        if not np.all(np.isfinite(tau_sat)):
-            tau_sat = np.where(np.isfinite(tau_sat), tau_sat, 0.0)
+        peak = float(np.max(np.abs(tau) - self.tau_max))
+        if peak > 0.0 or math.isnan(peak):  # saturated, or a NaN somewhere
+            tau = np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max)
+            self.saturated += 1
+        tau_sat = tau
+        self.tau_max_abs = float(np.max(np.abs(tau_sat)))
         self.tau = tau_sat
         # The DOB will see the torque really applied over this period, minus the known part.
         self._tau_dob_in = tau_sat - tau_ff

@@ -25,10 +25,6 @@ from flexbiped.control.joint_order import SUPPORT_FIRST
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES, other
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
 class SupportKinematics:
     """COG, swing sole and laser geometry of the rigid model in the support-foot frame.
 
@@ -38,6 +34,7 @@ class SupportKinematics:
     Attributes:
         p_g: (3,) COG (eq. 7). J_g: (3, 12) COG Jacobian (eqs. 11–13).
         p_f: (3,) swing sole point (eq. 6). J_f: (3, 12) its Jacobian (eq. 10).
+        J: (6, 12) the stacked [J_f; J_g] of eq. (18).
         R_swing_shank: (3, 3) orientation of the swing shank (for eq. 20's foot angles).
         laser_pos: (2, 3) beam sources [left, right]; laser_dir: (2, 3) unit beam directions.
     """
@@ -58,13 +55,12 @@ class SupportKinematics:
                        for s in ("right", "left")}
         self._qpos0 = np.zeros(m.nq)
         self._qpos0[3] = 1.0
-        nv = m.nv
-        self._jp = np.zeros((3, nv))
-        self._jr = np.zeros((3, nv))
-        self._js = np.zeros((3, nv))
-        self._jsr = np.zeros((3, nv))
+        self._jbuf = np.zeros((12, m.nv))
+        self._r = np.zeros((2, 3))
+        self._skew = np.zeros((6, 3))
+        self._Rt2 = np.zeros((6, 6))
+        self.J = np.zeros((6, 12))
         self.support = ""
-        self._cols = None
         self._qpos0[self._qadr] = 0.0
         self.data.qpos[:] = self._qpos0
         self.p_g = np.zeros(3)
@@ -81,29 +77,42 @@ class SupportKinematics:
         d.qpos[self._qadr] = q  # base stays at the identity, passive hinges at zero
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
-        if support != self.support or self._cols is None:
+        if support != self.support:
             self.support = support
             self._cols = self._dadr[SUPPORT_FIRST[support]]
             self._s = self._sole[support]
             self._f = self._sole[other(support)]
             self._swing_shank = self._shank[other(support)]
-        cols, s, f = self._cols, self._s, self._f
+        s, f, jb = self._s, self._f, self._jbuf
+        # Rows: 0-2 swing sole, 3-5 COG, 6-8 support sole (linear), 9-11 support (angular).
+        mujoco.mj_jacSite(m, d, jb[0:3], None, f)
+        mujoco.mj_jacSubtreeCom(m, d, jb[3:6], self._pelvis)
+        mujoco.mj_jacSite(m, d, jb[6:9], jb[9:12], s)
+        Jc = jb[:, self._cols]
         p_s = d.site_xpos[s]
         Rt = d.site_xmat[s].reshape(3, 3).T
-        mujoco.mj_jacSite(m, d, self._js, self._jsr, s)
-        Js = self._js[:, cols]
-        Jw = self._jsr[:, cols]
-
-        mujoco.mj_jacSubtreeCom(m, d, self._jp, self._pelvis)
-        r = d.subtree_com[self._pelvis] - p_s
-        self.p_g = Rt @ r
-        self.J_g = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
-
-        mujoco.mj_jacSite(m, d, self._jp, self._jr, f)
-        r = d.site_xpos[f] - p_s
-        self.p_f = Rt @ r
-        self.J_f = Rt @ (self._jp[:, cols] - Js + _skew(r) @ Jw)
+        r = self._r
+        r[0] = d.site_xpos[f] - p_s
+        r[1] = d.subtree_com[self._pelvis] - p_s
+        # ṗ = R_sᵀ (J_p − J_s + [r]× J_ω,s) q̇ for both points at once.
+        sk = self._skew
+        sk[0, 1], sk[0, 2], sk[1, 2] = -r[0, 2], r[0, 1], -r[0, 0]
+        sk[1, 0], sk[2, 0], sk[2, 1] = r[0, 2], -r[0, 1], r[0, 0]
+        sk[3, 1], sk[3, 2], sk[4, 2] = -r[1, 2], r[1, 1], -r[1, 0]
+        sk[4, 0], sk[5, 0], sk[5, 1] = r[1, 2], -r[1, 1], r[1, 0]
+        self._Rt2[0:3, 0:3] = Rt
+        self._Rt2[3:6, 3:6] = Rt
+        J6 = sk @ Jc[9:12]
+        J6 += Jc[0:6]
+        J6[0:3] -= Jc[6:9]
+        J6[3:6] -= Jc[6:9]
+        self.J = self._Rt2 @ J6
+        self.J_f = self.J[0:3]
+        self.J_g = self.J[3:6]
+        pr = r @ Rt.T
+        self.p_f = pr[0]
+        self.p_g = pr[1]
         self.R_swing_shank = Rt @ d.xmat[self._swing_shank].reshape(3, 3)
         # Beam sources and directions (the sites' +z) of both lasers at once.
         self.laser_pos = (d.site_xpos[self._laser] - p_s) @ Rt.T
-        self.laser_dir = d.site_xmat[self._laser][:, 2::3] @ Rt.T  # the sites' z axes
+        self.laser_dir = d.site_xmat[self._laser][:, 2::3] @ Rt.T

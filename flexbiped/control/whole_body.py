@@ -30,18 +30,23 @@ def weighted_pseudo_inverse(J: np.ndarray, w: np.ndarray, damping: float = 0.0) 
     return np.linalg.solve(A, JWi).T
 
 
-def joint_accelerations(J_f: np.ndarray, J_g: np.ndarray, a_f: np.ndarray, a_g: np.ndarray,
-                        phi: np.ndarray, w: np.ndarray, damping: float = 0.0) -> np.ndarray:
+def joint_accelerations(J: np.ndarray, a: np.ndarray, phi: np.ndarray, w_inv: np.ndarray,
+                        damping: float = 0.0) -> np.ndarray:
     """q̈ = J_f⁺ a_f + J_g⁺ a_g + (I − J⁺J) φ̈ (eq. 18), J = [J_f; J_g] stacked.
 
+    Evaluated as q̈ = φ̈ + W⁻¹Jᵀ (JW⁻¹Jᵀ + λ²I)⁻¹ (a − J φ̈): one 6×6 solve with a vector,
+    the same as forming J⁺ (see :func:`weighted_pseudo_inverse`).
+
     Args:
-        J_f, J_g: (3, 12) task Jacobians. a_f, a_g: (3,) task accelerations including the
-            workspace observers' estimates [m/s²]. phi: (12,) posture accelerations φ̈
-            [rad/s²] (eq. 19). w: (12,) weights of W.
+        J: (6, 12) stacked task Jacobian [J_f; J_g]. a: (6,) task accelerations [a_f; a_g]
+            including the workspace observers' estimates [m/s²]. phi: (12,) posture
+            accelerations φ̈ [rad/s²] (eq. 19). w_inv: (12,) 1/weights of W.
+        damping: λ² ≥ 0.
     Returns:
         (12,) joint accelerations [rad/s²], controller joint order.
     """
-    J = np.vstack((J_f, J_g))
-    Jp = weighted_pseudo_inverse(J, w, damping)
-    a = np.concatenate((a_f, a_g))
-    return Jp @ a + phi - Jp @ (J @ phi)
+    JWi = J * w_inv
+    A = JWi @ J.T
+    if damping > 0.0:
+        A.flat[::7] += damping
+    return phi + JWi.T @ np.linalg.solve(A, a - J @ phi)

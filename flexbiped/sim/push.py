@@ -38,7 +38,7 @@ def run_push(cfg: Config, controller: str,
     dt = cfg.sim.control_period
     t_on, t_off = settle, settle + p.push_duration
     n = int(round((t_off + p.duration) / dt))
-    rec = Recorder(n)
+    rec = Recorder(n, cfg.robot)
     fell, fall_time = False, None
     for k in range(n):
         t = k * dt
@@ -48,8 +48,9 @@ def run_push(cfg: Config, controller: str,
         if not finite_state(rig.data):
             fell, fall_time = True, t
             break
-        rec.record(rig, ref.sample(t), force)
-        if rec.cols["pelvis_z"][k] < cfg.walk.fall_height or rig.truth.contacts(rig.data)[2]:
+        rec.record(rig, force)
+        if rig.truth.pelvis_height(rig.data) < cfg.walk.fall_height or \
+                rig.truth.other_contact:
             fell, fall_time = True, t
             break
         if observer is not None:

@@ -37,8 +37,6 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     belief = r.model_copy(update={"ankle_stiffness_scale": 1.0})
     _, ctrl_model = build_model(belief, cfg.sensors.laser, cfg.cog_model.z_g,
                                 cfg.sim.timestep)
-    _, rigid_truth = build_model(belief, cfg.sensors.laser, cfg.cog_model.z_g,
-                                 cfg.sim.timestep)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)
     if qpos0 is not None:
@@ -48,6 +46,5 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     controller = Controller(cfg, gains, reference, model=ctrl_model, calibrate=calibrate)
     sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed)
     loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps)
-    truth = GroundTruth(model, rigid_truth, r.foot_length, r.foot_width, r.heel_length,
-                        cfg.walk.fall_height)
+    truth = GroundTruth(model)
     return Rig(cfg, model, data, controller, loop, truth)

@@ -44,7 +44,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
-    rec = Recorder(n)
+    rec = Recorder(n, cfg.robot)
     w = cfg.walk
     floor_id = 0
     fell, fall_time, reason = False, None, None
@@ -58,11 +58,11 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             fell, fall_time, reason = True, t, "simulation state not finite"
             break
         hits = beam_hits(rig.model, rig.data)
-        rec.record(rig, ref.sample(t), push, beam_ok=all(h == floor_id for h in hits))
-        if rec.cols["pelvis_z"][k] < w.fall_height:
+        rec.record(rig, push, beam_ok=hits[0] == floor_id and hits[1] == floor_id)
+        if rig.truth.pelvis_height(rig.data) < w.fall_height:
             fell, fall_time, reason = True, t, "pelvis below fall height"
             break
-        if rig.truth.contacts(rig.data)[2]:
+        if rig.truth.other_contact:
             fell, fall_time, reason = True, t, "a body other than the feet touched the floor"
             break
         if observer is not None:
@@ -70,7 +70,6 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()
-    cols["beam_hit_other"] = rec.beam_hit_other[: rec.k]
     t_end = SETTLE + pattern.duration
     g = cfg.gait
     summary = {
