@@ -53,6 +53,10 @@ class SupportKinematics:
         self._pelvis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
         self._shank = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_shank")
                        for s in ("right", "left")}
+        # Each leg's six actuated joints are contiguous in qpos (the model builds them so).
+        assert np.all(np.diff(self._qadr[:6]) == 1) and np.all(np.diff(self._qadr[6:]) == 1)
+        self._qr = slice(int(self._qadr[0]), int(self._qadr[0]) + 6)
+        self._ql = slice(int(self._qadr[6]), int(self._qadr[6]) + 6)
         self._qpos0 = np.zeros(m.nq)
         self._qpos0[3] = 1.0
         self._jbuf = np.zeros((12, m.nv))
@@ -74,7 +78,9 @@ class SupportKinematics:
     def update(self, q: np.ndarray, support: str) -> None:
         """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
         m, d = self.model, self.data
-        d.qpos[self._qadr] = q  # base stays at the identity, passive hinges at zero
+        # Base stays at the identity, passive hinges at zero; one slice per leg.
+        d.qpos[self._qr] = q[0:6]
+        d.qpos[self._ql] = q[6:12]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         if support != self.support:

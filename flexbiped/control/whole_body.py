@@ -13,6 +13,7 @@ so the solution stays bounded.
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import lapack
 
 
 def weighted_pseudo_inverse(J: np.ndarray, w: np.ndarray, damping: float = 0.0) -> np.ndarray:
@@ -49,4 +50,8 @@ def joint_accelerations(J: np.ndarray, a: np.ndarray, phi: np.ndarray, w_inv: np
     A = JWi @ J.T
     if damping > 0.0:
         A.flat[::7] += damping
-    return phi + JWi.T @ np.linalg.solve(A, a - J @ phi)
+    b = a - J @ phi
+    _, y, info = lapack.dposv(A, b)  # JW⁻¹Jᵀ is symmetric positive definite: Cholesky
+    if info != 0:  # singular without damping: least squares
+        y = np.linalg.lstsq(A, b, rcond=None)[0]
+    return phi + JWi.T @ y

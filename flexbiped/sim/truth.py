@@ -14,7 +14,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from flexbiped.model.names import FLEX_JOINTS, FLOOR, PELVIS, SOLE_SITES
+from flexbiped.model.names import FLEX_JOINTS, FLOOR, LASER_SITES, PELVIS, SOLE_SITES
 
 
 def _id(m, obj, name):
@@ -44,6 +44,9 @@ class GroundTruth:
                 if name.startswith(f"{s}_bush"):
                     self._foot_of[g] = i
         self._f6 = np.zeros(6)
+        self._laser_site = [_id(m, mujoco.mjtObj.mjOBJ_SITE, n) for n in LASER_SITES]
+        self._laser_adr = [int(m.sensor_adr[_id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
+                           for n in LASER_SITES]
         self.foot_force = np.zeros((2, 3))  # per foot: Σ f_n, Σ f_n x, Σ f_n y
         self.other_contact = False
 
@@ -91,6 +94,19 @@ class GroundTruth:
         if fz <= 1e-9:
             return float("nan"), float("nan")
         return (float(self.foot_force[:, 1].sum() / fz), float(self.foot_force[:, 2].sum() / fz))
+
+    def beams_on_floor(self, d: mujoco.MjData, tol: float = 1e-3) -> bool:
+        """True when both rangefinders read the distance to the floor plane along their beam
+        (within ``tol`` [m]): a shorter reading means the beam met the robot. Uses the
+        rangefinder values and site poses of the same position stage."""
+        for s, a in zip(self._laser_site, self._laser_adr, strict=True):
+            dz = d.site_xmat[s][8]  # the beam direction's world z
+            reading = d.sensordata[a]
+            if dz >= 0.0 or reading < 0.0:
+                return False
+            if reading < d.site_xpos[s][2] / -dz - tol:
+                return False
+        return True
 
     def pelvis_height(self, d: mujoco.MjData) -> float:
         return float(d.xpos[self._pelvis][2])

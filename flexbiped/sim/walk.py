@@ -16,7 +16,6 @@ from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.loop import finite_state
 from flexbiped.sim.recorder import Recorder
-from flexbiped.sim.sensors import beam_hits
 from flexbiped.sim.setup import build_rig
 
 SETTLE = 1.0  # standing still before the pattern starts [s]
@@ -46,7 +45,6 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     rec = Recorder(n, cfg.robot)
     w = cfg.walk
-    floor_id = 0
     fell, fall_time, reason = False, None, None
     for k in range(n):
         t = k * dt
@@ -57,8 +55,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         if not finite_state(rig.data):
             fell, fall_time, reason = True, t, "simulation state not finite"
             break
-        hits = beam_hits(rig.model, rig.data)
-        rec.record(rig, push, beam_ok=hits[0] == floor_id and hits[1] == floor_id)
+        rec.record(rig, push, beam_ok=rig.truth.beams_on_floor(rig.data))
         if rig.truth.pelvis_height(rig.data) < w.fall_height:
             fell, fall_time, reason = True, t, "pelvis below fall height"
             break
