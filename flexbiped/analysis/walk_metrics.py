@@ -3,9 +3,11 @@
 * vibration: Δx_g (true, and the laser estimate) band-passed around the ankle resonance —
   4th-order zero-phase Butterworth band-pass ``BAND_HZ`` = 0.6–1.6 Hz around ω_a/2π = 1.0 Hz
   (the step rate, 0.83 Hz, lies in it too: what is measured is the motion at the gait's
-  fundamental and the resonance together) — its RMS over the walk, and per step cycle
-  (1.2 s windows of the pattern after the first step), with the growth = RMS of the last two
-  cycles / RMS of the first two, and a linear slope per cycle;
+  fundamental and the resonance together) — its RMS over the walk, and per step cycle (from
+  one single-support start to the next), with the growth = mean RMS of the last two cycles /
+  mean RMS of the third and fourth, the first cycles of the regular gait (the first two
+  follow the start-up: the half step, then a swing of 0.375 m; NaN with fewer than 5
+  cycles — e.g. after a fall), and a linear slope per cycle;
 * tracking: RMS of the true COG minus the command x_cmd, and of the encoder COG x_g minus it;
 * ZMP: the estimate of Sec. V-B (eq. 30 on x_g + Δx_g, ``zmp_estimate``) against the true COP
   of the bush contact forces, RMS over the walk (where a foot touches);
@@ -36,8 +38,14 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(x**2))) if len(x) else float("nan")
 
 
-def walk_metrics(cols: dict, t_start: float, t_end: float, step_time: float,
-                 z_g: float, gravity: float = 9.81) -> dict:
+def _cycle_starts(t: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    """Times at which a single support begins."""
+    single = phase == "single"
+    return t[1:][single[1:] & ~single[:-1]]
+
+
+def walk_metrics(cols: dict, t_start: float, t_end: float, z_g: float,
+                 gravity: float = 9.81) -> dict:
     """Metrics of one walk log; the pattern runs from ``t_start`` to ``t_end`` [s]."""
     t = cols["t"]
     walking = (t >= t_start) & (t <= t_end)
@@ -49,17 +57,15 @@ def walk_metrics(cols: dict, t_start: float, t_end: float, step_time: float,
         out[f"{key}_band_rms_m"] = _rms(bp[walking])
         out[f"{key}_max_abs_m"] = float(np.max(np.abs(cols[key][walking])))
         if key == "dx_g_true":
-            cycles = []
-            t0 = t_start + step_time  # skip the first (longer, slower) step
-            while t0 + step_time <= min(t_end, t[-1]):
-                m = (t >= t0) & (t < t0 + step_time)
-                cycles.append(_rms(bp[m]))
-                t0 += step_time
+            starts = _cycle_starts(t, np.asarray(cols["phase"]))
+            cycles = [_rms(bp[(t >= a) & (t < b)]) for a, b in zip(starts[:-1], starts[1:],
+                                                                      strict=True)]
             out["dx_g_true_band_rms_per_cycle_m"] = cycles
-            if len(cycles) >= 4:
-                out["dx_g_true_growth"] = float(np.mean(cycles[-2:]) / np.mean(cycles[:2]))
-                out["dx_g_true_slope_m_per_cycle"] = float(
-                    np.polyfit(np.arange(len(cycles)), cycles, 1)[0])
+            out["dx_g_true_growth"] = (float(np.mean(cycles[-2:]) / np.mean(cycles[2:4]))
+                                       if len(cycles) >= 5 else float("nan"))
+            out["dx_g_true_slope_m_per_cycle"] = (
+                float(np.polyfit(np.arange(len(cycles)), cycles, 1)[0]) if len(cycles) >= 3
+                else float("nan"))
     out["tracking_rms_true_m"] = _rms((cols["x_com_true"] - cols["x_cmd"])[walking])
     out["tracking_rms_encoder_m"] = _rms((cols["x_g"] - cols["x_cmd"])[walking])
     x_zmp = estimate_zmp(t, cols["x_g"] + cols["dx_g_est"], z_g, gravity)

@@ -85,8 +85,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
     }
-    summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]),
-                                      g.single_support + g.double_support, g.z_g,
+    summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.cog_model.gravity)
     return cols, summary, pattern
 
