@@ -36,8 +36,9 @@ def register(app: typer.Typer) -> None:
         print_config: bool = PrintConfigOption,
     ) -> None:
         """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
-        cfg = load(config, {"cog_model.mass": mass, "seed": seed, "laser.noise": laser_noise,
-                            "laser.dropout": laser_dropout})
+        cfg = load(config, {"cog_model.mass": mass, "seed": seed,
+                            "sensors.laser.noise": laser_noise,
+                            "sensors.laser.dropout": laser_dropout})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:

@@ -44,7 +44,8 @@ def register(app: typer.Typer) -> None:
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {
             "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
-            "seed": seed, "laser.noise": laser_noise, "laser.dropout": laser_dropout,
+            "seed": seed, "sensors.laser.noise": laser_noise,
+            "sensors.laser.dropout": laser_dropout,
             "ankle_stiffness_scale": ankle_stiffness_scale,
         })
         if print_config:

@@ -54,8 +54,8 @@ def register(app: typer.Typer) -> None:
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {
             "gait.steps": steps, "seed": seed, "push_at": push_at,
-            "walk_push_force": push_force, "laser.noise": laser_noise,
-            "laser.dropout": laser_dropout, "ankle_stiffness_scale": ankle_stiffness_scale,
+            "walk_push_force": push_force, "sensors.laser.noise": laser_noise,
+            "sensors.laser.dropout": laser_dropout, "ankle_stiffness_scale": ankle_stiffness_scale,
             "pattern_feedforward": feedforward,
         })
         if print_config:

@@ -108,6 +108,10 @@ class Controller:
         self._a_f = np.zeros(3)
         self._last_good_t = -math.inf
         self._dx_held = 0.0
+        #: Laser-trust weight: 0 = fallback gains (robust x, K_r = 0), 1 = the chosen set.
+        self.beta = 0.0
+        self._K_gp_fallback = np.array(c.K_gp_robust)
+        self._K_gv_fallback = np.array(c.K_gv_robust)
         # Telemetry (read by loggers; support-foot frame).
         self.p_g = np.zeros(3)
         self.v_g = np.zeros(3)
@@ -139,28 +143,36 @@ class Controller:
         self.support = support
 
     def _deflection(self, m: Measurement) -> float:
-        """Δx_g [m] from the lasers; held, then faded out when the data are invalid."""
+        """Δx_g [m] from the lasers (eqs. 1–4), and the laser-trust weight β.
+
+        β ∈ [0, 1] blends the COG gains from the fallback set (robust x gains, no reaction
+        force) at 0 to the chosen set at 1. It rises while calibrated, plausible laser data
+        arrive, and falls once the data have been invalid for longer than the hold time —
+        both over ``laser_blend_time`` — so neither a fault nor its recovery puts a step into
+        the COG reference. While held, the last good estimate is used.
+        """
         c = self.cfg.controller
         t = m.t
         valid = bool(m.laser_valid[0] and m.laser_valid[1]) and self.gate.accept(t, m.laser)
-        self.laser_ok = valid
+        rate = self.dt / c.laser_blend_time
         if valid:
             diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,
                                                   self.kin.laser_dir)
             if self.calibrate[0] <= t < self.calibrate[1]:
                 self.deflection.add_calibration_sample(diff)
             dq, dx = self.deflection.estimate(diff)
-            if math.isfinite(dx):
+            valid = math.isfinite(dx)
+            if valid:
                 self.dq_ankle = dq
                 self._dx_held = float(self.dx_filter(dx))
                 self._last_good_t = t
-                return self._dx_held if t >= self.calibrate[1] else 0.0
-            self.laser_ok = False
-        age = t - self._last_good_t
-        if age <= c.laser_hold_time:
-            return self._dx_held
-        fade = max(0.0, 1.0 - (age - c.laser_hold_time) / c.laser_blend_time)
-        return self._dx_held * fade
+        self.laser_ok = valid
+        calibrated = t >= self.calibrate[1]
+        if valid and calibrated:
+            self.beta = min(1.0, self.beta + rate)
+        elif not calibrated or t - self._last_good_t > c.laser_hold_time:
+            self.beta = max(0.0, self.beta - rate)
+        return self._dx_held if calibrated else 0.0
 
     def _cog_command(self, ref, t: float):
         """COG command in the support frame: the pattern, or with the feed-forward through
@@ -171,7 +183,7 @@ class Controller:
         v, a = ref.com_vel, ref.com_acc
         hist = self._acc_hist
         hist[2], hist[1], hist[0] = hist[1], hist[0], float(a[0])
-        w = float(self._ff_weight(1.0 if ref.phase == "single" else 0.0))
+        w = float(self._ff_weight(1.0 if ref.phase == "single" else 0.0)) * self.beta
         if not self.feedforward or w < 1e-6:
             return p, v, a, 0.0
         # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra
@@ -224,11 +236,18 @@ class Controller:
         dx = self._deflection(m)
         self.dx_g = dx
         g = self.gains
+        b = self.beta
+        if b >= 1.0:
+            K_gp, K_gv, K_r = g.K_gp, g.K_gv, g.K_r
+        else:
+            K_gp = b * g.K_gp + (1.0 - b) * self._K_gp_fallback
+            K_gv = b * g.K_gv + (1.0 - b) * self._K_gv_fallback
+            K_r = b * g.K_r
         p_cmd, v_cmd, a_cmd, dx_expected = self._cog_command(ref, m.t)
         self.p_g_cmd = p_cmd
         F_reac = np.array([-self.K_g * (dx - dx_expected), 0.0, 0.0])  # eq. (21)
-        acc_g = (a_cmd + g.K_gp * (p_cmd - kin.p_g) + g.K_gv * (v_cmd - v_g)
-                 - g.K_r * F_reac)  # eq. (22)
+        acc_g = (a_cmd + K_gp * (p_cmd - kin.p_g) + K_gv * (v_cmd - v_g)
+                 - K_r * F_reac)  # eq. (22)
         acc_f = (ref.swing_acc + self.K_fp * (ref.swing_pos - o - kin.p_f)
                  + self.K_fv * (ref.swing_vel - v_f))  # eq. (23)
         self._a_g = acc_g + d_g
@@ -243,9 +262,10 @@ class Controller:
         qdd_act[perm] = qdd
         tau_ff = self.tau_ff
         tau_ff[:] = 0.0
-        if self.cfg.controller.ankle_spring_feedforward and self.laser_ok:
-            # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +).
-            tau_ff[perm[ANKLE_PITCH]] = self.k_theta * self.dq_ankle
+        if self.cfg.controller.ankle_spring_feedforward and self.beta > 0.0:
+            # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
+            # weighted by β like the reaction force, so a laser fault fades it out.
+            tau_ff[perm[ANKLE_PITCH]] = self.beta * self.k_theta * self.dq_ankle
         tau = self.dob.torque(qdd_act) + tau_ff
         peak = float(np.max(np.abs(tau) - self.tau_max))
         if peak > 0.0 or math.isnan(peak):  # saturated, or a NaN somewhere

@@ -45,7 +45,9 @@ class ControllerParams(StrictModel):
         velocity_filter_cutoff: cut-off of the encoder velocity filter [rad/s].
         deflection_filter_cutoff: cut-off of the low-pass on the laser Δx_g [rad/s].
         laser_hold_time: how long the last good laser estimate is held when data is invalid [s].
-        laser_blend_time: time over which the gains blend to the robust set and back [s].
+        laser_blend_time: time over which the COG gains blend to the fallback (robust x gains,
+            no reaction force) after a laser fault, and back when the data return [s]; also
+            the blend-in after the calibration.
         pattern_feedforward: for gain sets with K_r > 0, command the motor side with the
             inverse of the pendulum plant during single support, so that the true COG (the
             load side), not the motor side, follows the pattern (``control.feedforward``).
