@@ -4,13 +4,10 @@ analytic (continuous-time) responses.
 The plants are integrated exactly here: a single joint J q̈ = τ − τ_load with τ held over each
 1 ms period (constant acceleration within a period), and a 3-D task ẍ = u − d likewise.
 
-Measured with the defaults (dt = 1 ms) and the present implementation (see the xfails):
-* joint DOB, J = J_n: the estimate follows τ_load (1 − e^{−g t}) within 1.9 % of the load at
-  g = 100 rad/s, but 15 % at the configured g = 600 rad/s (its pole is 1 − g dt e^{−g dt}
-  instead of e^{−g dt}); with a constant acceleration reference the joint accelerates at
-  (e^{g dt} − 1)/(g dt) times the reference: 1.05 at 100 rad/s, 1.37 at 600 rad/s.
-* PseudoDifferentiator: a unit ramp reads g dt / (1 − e^{−g dt}): 1.05 at 100 rad/s, 1.27 at
-  the configured 500 rad/s; the controller's chain encoder → velocity filter → DOB gives 1.08.
+These tests found two discretisation errors, since fixed: the velocity-based DOB used g in
+its ±g·v terms although v ramps within a period (the joint then accelerated at
+(e^{g dt} − 1)/(g dt) times the reference: 1.37× at 600 rad/s), and the PseudoDifferentiator
+read a ramp g dt / (1 − e^{−g dt}) times too steep (1.27× at 500 rad/s).
 """
 
 import math
@@ -29,20 +26,6 @@ G_WS = CFG.workspace_observer_cutoff  # 100 rad/s (Table I)
 G_VEL = CFG.velocity_filter_cutoff  # 500 rad/s
 J_N = 0.2  # nominal inertia [kg m²]
 LOAD = 2.0  # constant load torque [N m]
-
-_DISCRETISATION = (
-    "VelocityDisturbanceObserver (observers.py) low-passes u + g·v with a zero-order hold "
-    "while v ramps within the period: with a constant acceleration reference the plant "
-    "accelerates at (e^{g dt} − 1)/(g dt) × the reference (1.05 at 100 rad/s, 1.37 at 600) "
-    "and the estimate's pole is 1 − g dt e^{−g dt}, not e^{−g dt}; using c = (e^{g dt} − 1)/dt "
-    "instead of g in the ±c·v terms makes both exact"
-)
-_PSEUDO_DIFF = (
-    "PseudoDifferentiator (filters.py) outputs g (x − x_f) with x_f the ZOH low-pass of x: a "
-    "unit ramp reads g dt/(1 − e^{−g dt}) (1.05 at 100 rad/s, 1.27 at 500 rad/s) and a step's "
-    "velocity integrates to that factor × the step; the gain (1 − e^{−g dt})/dt instead of g "
-    "makes both exact"
-)
 
 
 def _run_joint(cutoff, J, qdd_ref, n=1000, load=LOAD):
@@ -80,7 +63,7 @@ def test_joint_dob_rejects_a_constant_load(ratio):
 @pytest.mark.parametrize(("cutoff", "ratio"), [
     (100.0, 1.0),
     (100.0, 1.5),
-    pytest.param(G_JOINT, 1.0, marks=pytest.mark.xfail(strict=True, reason=_DISCRETISATION)),
+    (G_JOINT, 1.0),
 ])
 def test_joint_dob_estimate_converges_first_order_at_its_cutoff(cutoff, ratio):
     """τ̂_dis(t_k) vs τ_load (1 − e^{−g (J_n/J) t_k}): the velocity-based DOB's loop is first
@@ -96,7 +79,6 @@ def test_joint_dob_estimate_converges_first_order_at_its_cutoff(cutoff, ratio):
 
 @pytest.mark.parametrize("cutoff", [100.0, G_JOINT])
 @pytest.mark.parametrize("ratio", [1.0, 1.5])
-@pytest.mark.xfail(strict=True, reason=_DISCRETISATION)
 def test_joint_dob_follows_an_acceleration_reference_despite_a_load(cutoff, ratio):
     """q̈_ref = 5 rad/s² with a constant load: after 10/g the joint accelerates at q̈_ref
     (within 1 %), for J = J_n and J ≠ J_n."""
@@ -107,7 +89,6 @@ def test_joint_dob_follows_an_acceleration_reference_despite_a_load(cutoff, rati
     assert np.max(np.abs(acc[late] - qdd_ref)) < 0.01 * qdd_ref
 
 
-@pytest.mark.xfail(strict=True, reason=_DISCRETISATION + "; " + _PSEUDO_DIFF)
 def test_controller_velocity_chain_follows_an_acceleration_reference():
     """As the controller runs it: encoder angle → PseudoDifferentiator → joint DOB, the
     configured cut-offs; the joint must accelerate at q̈_ref (within 1 %) under a load."""
@@ -158,7 +139,6 @@ def test_workspace_observer_estimate_converges_first_order():
     assert np.max(np.abs(acc[t > 0.2])) < 1e-6
 
 
-@pytest.mark.xfail(strict=True, reason=_DISCRETISATION)
 def test_workspace_observer_follows_an_acceleration_reference():
     a_ref = np.array([1.0, -0.5, 2.0])
     t, _, acc = _run_workspace(a_ref, D_WS)
@@ -212,7 +192,6 @@ def test_pseudo_differentiator_step_decays_at_its_cutoff(g):
 
 
 @pytest.mark.parametrize("g", [100.0, G_VEL])
-@pytest.mark.xfail(strict=True, reason=_PSEUDO_DIFF)
 def test_pseudo_differentiator_step_velocity_integrates_to_the_step(g):
     """∫ v dt over a unit position step is 1 (∫ g e^{−g t} dt = 1): the velocity estimate
     integrates back to the displacement (within 1 %)."""
@@ -224,7 +203,6 @@ def test_pseudo_differentiator_step_velocity_integrates_to_the_step(g):
 
 
 @pytest.mark.parametrize("g", [100.0, G_VEL])
-@pytest.mark.xfail(strict=True, reason=_PSEUDO_DIFF)
 def test_pseudo_differentiator_ramp_gives_the_slope(g):
     """Unit ramp x = t: the continuous g s/(s + g) gives 1 − e^{−g t} → 1; after 10/g the
     estimate must be within 1 % of the true velocity 1."""

@@ -209,12 +209,6 @@ def test_swing_foot_level_angles_level_the_swing_sole(model, support):
         np.testing.assert_allclose(Rf, np.eye(3), atol=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "swing_foot_level_angles (posture_constraints.py) solves R_shank Ry(p) Rx(r) = I from "
-    "four entries, exact only when the swing shank has no yaw relative to the support sole; "
-    "when the support leg is off the eq. 20 constraints (transients, walking) the swing sole "
-    "stays tilted (0.1–0.8° for 0.02–0.05 rad errors). Aligning the sole normals, "
-    "p = atan2(M[2,0], M[2,2]), r = −asin(M[2,1]) with M = R_swing_shank, levels it exactly"))
 def test_swing_foot_level_angles_make_the_soles_parallel_in_any_posture(model):
     """Support leg off the eq. (20) constraints, hip yaws 0: the two ankle angles can still
     make the soles parallel (normals aligned; the yaw about the normal is not an ankle DOF)."""

@@ -29,12 +29,15 @@ class LowPass:
 class PseudoDifferentiator:
     """Velocity from a position signal: g s/(s + g), the encoder's filtered derivative.
 
-    Implemented as v = g (x − x_f), x_f the low-passed position, so no division by dt.
+    Implemented as v = (α/dt) (x − x_f), x_f the low-passed position before its update and
+    α = 1 − e^{−g dt} the low-pass step: then a ramp reads its exact slope (with g in place of
+    α/dt it would read g dt/α times it: 1.27× at 500 rad/s and 1 ms). α/dt → g as dt → 0.
     """
 
     def __init__(self, cutoff: float, dt: float, shape: tuple[int, ...] | int = ()):
         self.g = cutoff
         self._lp = LowPass(cutoff, dt, shape)
+        self._gain = self._lp.alpha / dt
         self.v = np.zeros(shape)
 
     def reset(self, x) -> None:
@@ -43,6 +46,6 @@ class PseudoDifferentiator:
 
     def __call__(self, x):
         # Output before the state update: the filtered derivative of the held signal.
-        self.v = self.g * (x - self._lp.y)
+        self.v = self._gain * (x - self._lp.y)
         self._lp(x)
         return self.v

@@ -5,6 +5,11 @@ for a plant a = u − d (a the measured acceleration of a velocity v),
 
     d̂ = g/(s + g) (u − a) = g/(s + g) (u + g v) − g v.
 
+Discretisation: the low-pass is exact for a held input, but v ramps within a period, so the
+two g·v terms use c = (e^{g dt} − 1)/dt instead of g; then a constant acceleration with no
+disturbance gives d̂ = 0 exactly (with g itself the plant would accelerate at
+(e^{g dt} − 1)/(g dt) times the reference: 1.37× at 600 rad/s and 1 ms).
+
 Joint DOB [14]: u = τ/J_n (torque over the nominal inertia) per joint, so the joint behaves as
 an ideal acceleration source q̈ = q̈_ref with τ = J_n q̈_ref + τ̂_dis. Workspace observer
 (Fig. 5, [15], [16]): u the applied task acceleration reference, v = J q̇; its estimate is
@@ -12,6 +17,8 @@ added to the reference in eq. (18) and absorbs J̇q̇ and model error.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -27,17 +34,18 @@ class VelocityDisturbanceObserver:
 
     def __init__(self, cutoff: float, dt: float, n: int):
         self.g = cutoff
+        self.c = math.expm1(cutoff * dt) / dt  # g, corrected for the ramping velocity
         self._lp = LowPass(cutoff, dt, n)
         self.estimate = np.zeros(n)
 
     def reset(self, v: np.ndarray, d0: np.ndarray | float = 0.0) -> None:
         """Start from velocity ``v`` with disturbance estimate ``d0``."""
-        self._lp.reset(d0 + self.g * v)
+        self._lp.reset(d0 + self.c * v)
         self.estimate = d0 + np.zeros_like(v)
 
     def update(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Feed the input applied over the last period and the velocity now."""
-        self.estimate = self._lp(u + self.g * v) - self.g * v
+        self.estimate = self._lp(u + self.c * v) - self.c * v
         return self.estimate
 
 

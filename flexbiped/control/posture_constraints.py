@@ -20,10 +20,12 @@ import numpy as np
 
 def swing_foot_level_angles(R_swing_shank: np.ndarray) -> tuple[float, float]:
     """(q_pitch, q_roll) of the swing ankle that make the swing sole parallel to the support
-    sole, given the swing shank's orientation in the support frame (ankle pitch about the
-    shank's y, then roll about x: R_foot = R_shank Ry(p) Rx(r) = I)."""
-    M = R_swing_shank.T
-    return math.atan2(-M[2, 0], M[0, 0]), math.atan2(-M[1, 2], M[1, 1])
+    sole, given the swing shank's orientation M in the support frame (ankle pitch about the
+    shank's y, then roll about x). The sole normal M Ry(p) Rx(r) e_z must equal e_z, i.e.
+    Ry(p) Rx(r) e_z = (cos r sin p, −sin r, cos r cos p) = Mᵀ e_z, which holds whatever the
+    shank's yaw: p = atan2(M₂₀, M₂₂), r = −asin(M₂₁)."""
+    M = R_swing_shank
+    return math.atan2(M[2, 0], M[2, 2]), -math.asin(max(-1.0, min(1.0, M[2, 1])))
 
 
 def posture_command(q: np.ndarray, R_swing_shank: np.ndarray) -> np.ndarray:
