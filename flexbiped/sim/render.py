@@ -166,8 +166,8 @@ def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
         width, height: frame size [px].
 
     Returns:
-        (columns, summary, clip) with clip = ``{"file", "frames", "fps", "seconds", "width",
-        "height", "backend"}``.
+        (columns, summary, clip) with clip = ``{"file", "frames", "fps", "seconds" (recorded),
+        "limit_s" (the ``seconds`` asked for), "width", "height", "backend"}``.
     """
     import os
 
@@ -185,6 +185,6 @@ def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
         written = rec.close()
     cols, summary = out[0], out[1]
     clip = {"file": str(written), "frames": rec.frames, "fps": rec.fps,
-            "seconds": rec.frames / rec.fps, "width": width, "height": height,
+            "seconds": rec.frames / rec.fps, "limit_s": seconds, "width": width, "height": height,
             "backend": os.environ.get("MUJOCO_GL", "")}
     return cols, summary, clip

@@ -1,0 +1,1 @@
+"""The reproduction of the paper in one run: stages, orchestration, report writers."""

@@ -1,0 +1,134 @@
+"""The whole report from a run's summary: introduction, "paper vs flexbiped", the sections."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from flexbiped.params import GAIN_SETS
+from flexbiped.report import paper_values as paper
+from flexbiped.report import sections_extra, sections_paper
+from flexbiped.report.document import Bullets, Paragraph, Report, Section, Table
+from flexbiped.report.format import DASH, finite, get, mm, num
+from flexbiped.report.outcomes import push_outcome, walk_outcome
+
+TITLE = ("flexbiped: Oda & Ito, “Motion Stabilization using Laser Distance Sensor for Biped "
+         "Robots with Flexible Joint”, reproduced on a simulated robot")
+
+
+def build_report(s: dict[str, Any]) -> Report:
+    """The report of the run whose summary is ``s`` (as written to ``summary.json``)."""
+    sections = [intro(s), comparison(s)]
+    for build in (sections_paper.fig3, sections_paper.design, sections_paper.fig8,
+                  sections_paper.fig9, sections_paper.fig12, sections_paper.fig13,
+                  sections_paper.fig14, sections_extra.beyond, sections_extra.rerun):
+        try:
+            sections.append(build(s))
+        except (KeyError, TypeError) as err:  # a stage's result is missing: say so, go on
+            sections.append(Section(build.__name__, f"{build.__name__}: not available", [
+                Paragraph(f"This section could not be written ({type(err).__name__}: {err}); "
+                          "see the errors above.", note=True)]))
+    return Report(TITLE, sections)
+
+
+def intro(s: dict[str, Any]) -> Section:
+    """What this is, how it was made, the headline results."""
+    sec = Section("intro", "About this run", [Paragraph(
+        "flexbiped rebuilds the paper's robot in MuJoCo — 12 actuated joints, a passive "
+        "spring-damper hinge in each ankle, two downward laser distance sensors on the hip — "
+        "and runs the paper's controller on it (encoders and lasers only). Every figure and "
+        f"number below comes from one run of `{s['command']}`, which took "
+        f"{s['elapsed_s']:.0f} s on {s['workers']} worker processes. The paper's values are "
+        "quoted as the paper's; where the simulation differs from them, the text says so.")])
+    if s["quick"]:
+        sec.blocks.append(Paragraph(
+            "QUICK RUN (--quick): the push is logged for 3 s after the release, the stance "
+            "settles 1.2 s, the walk has 2 steps and the clips are short or missing. This "
+            "checks that everything runs; it is not the reproduction — run without --quick "
+            "for that.", note=True))
+    if s.get("errors"):
+        sec.blocks.append(Paragraph("Stages that failed: " + "; ".join(
+            f"{k}: {v}" for k, v in s["errors"].items()) + ".", note=True))
+    if not s["render"]["available"]:
+        sec.blocks.append(Paragraph("No video clips: " + s["render"]["reason"] + ".",
+                                    note=True))
+    items = []
+    i = s["identify"]
+    if not i.get("error") and not i.get("fell"):
+        items.append(f"Identification (Fig. 3 → eq. 5): K_g = {i['K_g']:.0f} N/m, "
+                     f"D_g = {i['D_g']:.1f} N s/m (paper ≈ {paper.K_G:g}, ≈ {paper.D_G:g}).")
+    items += [f"Push (Fig. 12), {n}: {push_outcome(s['push'][n])}"
+              + _push_brief(s["push"][n]) for n in GAIN_SETS]
+    items += [f"Walk (Fig. 13), {n}: {walk_outcome(s['walk'][n])}." for n in GAIN_SETS]
+    top = get(s, "design", "paper_pendulum_max_real_pole")
+    if top is not None:
+        items.append(f"The eq. (29) gains put a pole at {top:+.3f} rad/s on the pendulum plant "
+                     "(the two-mass model without gravity hides it); the `proposed` set is "
+                     "the gravity-aware redesign — see “Beyond the paper”.")
+    sec.blocks += [Paragraph("This run at a glance:"), Bullets(items)]
+    return sec
+
+
+def _push_brief(r: dict[str, Any]) -> str:
+    m = r.get("metrics_x_com_true")
+    if not m:
+        return "."
+    return (f" — {m['crossings']} crossings of ±{mm(m['band_m'], 0)}, settled in "
+            f"{m['settling_time_s']:.2f} s, residual RMS {mm(m['residual_rms_m'], 2)}.")
+
+
+def comparison(s: dict[str, Any]) -> Section:
+    """The table "paper vs flexbiped"."""
+    d, i = s["design"], s["identify"]
+    ga = d.get("gravity_aware", {})
+    rows: list[list[str]] = []
+
+    def row(q: str, p: str, ours: str, note: str = "") -> None:
+        rows.append([q, p, ours, note])
+
+    row("M_g [kg]", f"{paper.M_G:g} (eq. 5)", num(d.get("mass")), "design input")
+    row("K_g [N/m]", f"≈ {paper.K_G:g} (eq. 5)", num(i.get("K_g"), 5),
+        f"identified from the lasers (true deviation: {num(get(i, 'true', 'K_g'), 5)})")
+    row("D_g [N s/m]", f"≈ {paper.D_G:g} (eq. 5)", num(i.get("D_g"), 4),
+        f"identified (true deviation: {num(get(i, 'true', 'D_g'), 4)})")
+    row("ω_a [rad/s]", f"{paper.OMEGA_A:.3f} (derived, eq. 25)", num(d.get("omega_a"), 5),
+        "from the design inputs M_g, K_g")
+    row("resonance ratio K", f"{paper.RESONANCE_RATIO:.3f} (√5, eq. 27)",
+        f"paper set {num(d.get('resonance_ratio'), 4)}; proposed "
+        f"{num(ga.get('resonance_ratio'), 4)}", "K = √(1 + K_r M_g)")
+    row("k_gp [1/s²]", f"≈ {paper.K_GP:g} (eq. 29)",
+        f"paper set {num(d.get('k_gp'), 5)}; proposed {num(ga.get('k_gp'), 5)}",
+        "robust: 2500 (Table I)")
+    row("k_gv [1/s]", f"≈ {paper.K_GV:g} (eq. 29)",
+        f"paper set {num(d.get('k_gv'), 5)}; proposed {num(ga.get('k_gv'), 5)}",
+        "robust: 100 (Table I)")
+    row("K_r [1/kg]", f"≈ {paper.K_R:g} (eq. 29)",
+        f"paper set {num(d.get('K_r'), 4)}; proposed {num(ga.get('K_r'), 4)}", "robust: 0")
+    for n in GAIN_SETS:
+        r = s["push"][n]
+        m = r.get("metrics_x_com_true") or {}
+        ours = push_outcome(r) if not m else (
+            f"{m['crossings']} crossings, settles {m['settling_time_s']:.2f} s, residual "
+            f"{mm(m['residual_rms_m'], 2)}, ζ {num(m.get('damping_ratio'), 3)}")
+        p = {"robust": "oscillates (Fig. 12)", "paper": "vibration suppressed (Fig. 12)",
+             "proposed": "— (not in the paper)"}[n]
+        row(f"push, {n}", p, ours, "true COG after the release, band ±1 mm")
+    for n in GAIN_SETS:
+        r = s["walk"][n]
+        m = r.get("metrics", {})
+        growth = m.get("dx_g_true_growth")
+        ours = (f"{walk_outcome(r)}; {r.get('travelled_distance', 0):.2f} of "
+                f"{r.get('planned_distance', 0):.2f} m; Δx_g band RMS "
+                f"{mm(m.get('dx_g_true_band_rms_m'))}"
+                + (f", growth ×{growth:.2f}" if finite(growth) else ""))
+        p = {"robust": "oscillation gradually raised (Fig. 13)",
+             "paper": "keeps stable (Fig. 13)", "proposed": "— (not in the paper)"}[n]
+        row(f"walk, {n}", p, ours if not r.get("error") else walk_outcome(r))
+    for n in GAIN_SETS:
+        rms = get(s, "walk", n, "metrics", "zmp_est_vs_cop_rms_m")
+        p = {"robust": "vibrated (Fig. 14a)", "paper": "smaller vibration, large "
+             "unreliable fluctuations (Fig. 14b)", "proposed": DASH}[n]
+        row(f"ZMP estimate − true COP RMS, {n}", p, mm(rms), "x; the paper had no true COP")
+    return Section("compare", "Paper vs flexbiped", [Table(
+        ["quantity", "paper", "flexbiped (this run)", "note"], rows,
+        "The paper's “proposed control” is our `paper` gain set (eq. 29 exactly); our "
+        "`proposed` set is the gravity-aware redesign. Paper values as printed.")])

@@ -1,0 +1,121 @@
+"""End to end: ``flexbiped reproduce --quick`` writes a complete report; ``render`` works or
+says clearly why it cannot."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import run_cli
+
+SECTIONS = ("compare", "fig3", "design", "fig8", "fig9", "fig12", "fig13", "fig14", "beyond",
+            "rerun")
+STAGES = ("design", "linear", "pattern", "identify", "push", "walk")
+CONTROLLERS = ("robust", "paper", "proposed")
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory) -> tuple[Path, object]:
+    out = tmp_path_factory.mktemp("reproduce")
+    res = run_cli("reproduce", "--quick", "--out", str(out), "--json", timeout=240)
+    return out, res
+
+
+def test_reproduce_quick_exits_cleanly_with_json(quick_run):
+    out, res = quick_run
+    assert res.returncode == 0, res.stderr[-2000:]
+    result = json.loads(res.stdout)  # stdout is one JSON object, progress went to stderr
+    assert result["quick"] is True and result["errors"] == {}
+    assert Path(result["report"]) == out / "report.html"
+
+
+def test_report_files_and_images_exist(quick_run):
+    out, _ = quick_run
+    page = (out / "report.html").read_text(encoding="utf-8")
+    assert (out / "report.md").is_file()
+    assert (out / "params.toml").is_file() and (out / "biped.xml").is_file()
+    srcs = re.findall(r'<(?:img|video)[^>]*\ssrc="([^"]+)"', page)
+    assert len(srcs) >= 7  # design, identify, pattern, linear, push, walk COG, walk ZMP
+    for src in srcs:
+        assert not src.startswith(("/", "http")), src  # relative: the folder is portable
+        assert (out / src).is_file(), f"missing {src}"
+    for href in re.findall(r'<a href="([^"#]+)"', page):
+        assert (out / href).is_file(), f"broken link {href}"
+
+
+def test_report_has_a_section_per_paper_figure(quick_run):
+    out, _ = quick_run
+    page = (out / "report.html").read_text(encoding="utf-8")
+    md = (out / "report.md").read_text(encoding="utf-8")
+    for sid in SECTIONS:
+        assert f'<section id="{sid}">' in page
+        assert f'<a id="{sid}"></a>' in md
+    for fig in ("Fig. 3", "Fig. 8", "Fig. 9", "Fig. 12", "Fig. 13", "Fig. 14", "eq. (29)"):
+        assert fig in page and fig in md
+    assert "Paper vs flexbiped" in page and "Beyond the paper" in page
+    assert "QUICK RUN" in page and "QUICK RUN" in md  # a quick run says so
+    assert page.count("<b>The paper:</b>") >= 7  # the paper's claim quoted per figure
+
+
+def test_summary_json_schema(quick_run):
+    out, _ = quick_run
+    s = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert isinstance(s["schema_version"], int)
+    assert s["quick"] is True
+    for key in STAGES:
+        assert key in s, key
+    for key in ("linear", "push", "walk"):
+        for c in CONTROLLERS:
+            assert c in s[key], (key, c)
+    for c in CONTROLLERS:
+        assert isinstance(s["push"][c]["fell"], bool)
+        assert isinstance(s["walk"][c]["fell"], bool)
+    assert s["design"]["k_gp"] == pytest.approx(40.0)
+    assert set(s["versions"]) >= {"python", "flexbiped", "mujoco", "numpy", "scipy",
+                                  "control", "matplotlib"}
+    # A fall is stated in the report, in words.
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for c in CONTROLLERS:
+        if s["push"][c]["fell"] or s["walk"][c]["fell"]:
+            assert f"With the {c} gains the robot fell" in page
+
+
+def test_clips_present_or_explained(quick_run):
+    out, _ = quick_run
+    s = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for c in CONTROLLERS:
+        clip = s["push"][c].get("clip")
+        if clip:
+            assert (out / clip["file"]).stat().st_size > 1000
+        else:
+            assert f"push, {c}: no clip" in page
+
+
+def test_render_writes_a_video_or_says_why(tmp_path):
+    res = run_cli("render", "push", "--controller", "robust", "--seconds", "0.5",
+                  "--width", "160", "--height", "96", "--out", str(tmp_path), "--json",
+                  "--config", str(_short_push(tmp_path)), timeout=120)
+    if res.returncode == 0:
+        clip = json.loads(res.stdout)
+        assert Path(clip["file"]).is_file() and Path(clip["file"]).stat().st_size > 500
+        assert clip["frames"] >= 10
+    else:
+        assert res.returncode == 2
+        lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+        assert len(lines) == 1 and lines[0].startswith("flexbiped: error:"), res.stderr
+        assert "Traceback" not in res.stderr
+
+
+def test_render_refuses_an_unknown_scenario():
+    res = run_cli("render", "dance")
+    assert res.returncode == 2 and "push, walk" in res.stderr
+
+
+def _short_push(folder: Path) -> Path:
+    cfg = folder / "short.toml"
+    cfg.write_text("[push]\nduration = 0.5\nsettle_time = 1.0\n", encoding="utf-8")
+    return cfg
