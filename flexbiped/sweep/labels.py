@@ -57,9 +57,10 @@ def param_unit(cfg: Config, name: str) -> str | None:
 
 
 def param_label(cfg: Config, name: str) -> str:
-    """``name [unit]`` (or ``name`` for a dimensionless parameter)."""
+    """``name [unit]``; ``name [–]`` for a parameter whose docstring states no unit
+    (dimensionless: a scale, a count, a seed)."""
     unit = param_unit(cfg, name)
-    return f"{name} [{unit}]" if unit else name
+    return f"{name} [{unit or '–'}]"
 
 
 def metric_scale(metric: str) -> tuple[str | None, float]:
