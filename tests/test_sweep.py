@@ -95,7 +95,7 @@ def test_seed_is_stable_and_order_independent():
     a = {"push.push_force": -15.0, "robot.ankle_stiffness_scale": 0.8}
     b = {"robot.ankle_stiffness_scale": 0.8, "push.push_force": -15.0}
     canon = repr((0, [("push.push_force", -15.0), ("robot.ankle_stiffness_scale", 0.8)]))
-    expected = int.from_bytes(hashlib.sha256(canon.encode()).digest()[:8], "big") >> 1
+    expected = int.from_bytes(hashlib.sha256(canon.encode()).digest()[:8], "big") >> 11
     assert derive_seed(a) == derive_seed(b) == expected
     # the same in a fresh interpreter with another hash seed (no use of Python's hash())
     code = ("from flexbiped.sweep.run_one import derive_seed; "
@@ -171,6 +171,8 @@ def test_local_and_ray_give_identical_csvs(cli, tmp_path):
     c = read_csv(tmp_path / "local" / "sweep.csv")
     assert list(c["push_force"]) == [-10.0, -20.0]
     assert len(set(c["seed"])) == 2
+    assert list(c["seed"]) == [float(task_seed(Task(Config(), "push", "proposed", {
+        "push_force": f, "ankle_stiffness_scale": 0.9}))) for f in (-10.0, -20.0)]
     # the harder push moves the true COG further: the rows are real, distinct runs
     assert c["peak_x_com_true_m"][1] > c["peak_x_com_true_m"][0] > 0
 

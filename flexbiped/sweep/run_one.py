@@ -50,8 +50,10 @@ def derive_seed(point: Mapping[str, Value], base_seed: int = 0) -> int:
     and the order of ``point``.
 
     SHA-256 of the canonical ``repr`` of ``(base_seed, sorted((name, float(value))))``; the
-    first 8 bytes, shifted to 63 bits (a valid ``numpy.random.default_rng`` seed). Names should
+    first 8 bytes shifted to 53 bits (a valid ``numpy.random.default_rng`` seed that a CSV
+    reader parsing numbers as float64 still reads exactly). Names should
     be canonical (dotted paths) so that ``K_r`` and ``controller.K_r`` give the same seed.
+    The controller is not hashed: every gain set meets the same noise at the same point.
 
     Args:
         point: ``{name: value}``.
@@ -60,7 +62,7 @@ def derive_seed(point: Mapping[str, Value], base_seed: int = 0) -> int:
     """
     canon = repr((int(base_seed), sorted((str(k), float(v)) for k, v in point.items())))
     digest = hashlib.sha256(canon.encode("utf-8")).digest()
-    return int.from_bytes(digest[:8], "big") >> 1
+    return int.from_bytes(digest[:8], "big") >> 11
 
 
 def canonical_point(cfg: Config, point: Mapping[str, Value]) -> dict[str, Value]:
