@@ -108,6 +108,8 @@ class Controller:
         self._a_f = np.zeros(3)
         self._last_good_t = -math.inf
         self._dx_held = 0.0
+        self._dy_held = 0.0
+        self.dy_g = 0.0
         #: Laser-trust weight: 0 = fallback gains (robust x, K_r = 0), 1 = the chosen set.
         self.beta = 0.0
         self._K_gp_fallback = np.array(c.K_gp_robust)
@@ -165,6 +167,7 @@ class Controller:
             if valid:
                 self.dq_ankle = dq
                 self._dx_held = float(self.dx_filter(dx))
+                self._dy_held = self.deflection.lateral_deviation(self.cfg.cog_model.z_g)
                 self._last_good_t = t
         self.laser_ok = valid
         calibrated = t >= self.calibrate[1]
@@ -244,6 +247,13 @@ class Controller:
             K_gv = b * g.K_gv + (1.0 - b) * self._K_gv_fallback
             K_r = b * g.K_r
         p_cmd, v_cmd, a_cmd, dx_expected = self._cog_command(ref, m.t)
+        if self.cfg.controller.lateral_tilt_compensation and m.t >= self.calibrate[1]:
+            # Beyond the paper: the whole robot rolling on a foot edge moves the true COG by
+            # Δy_g, unseen by the encoders; shift the encoder COG the other way (β-weighted).
+            lim = self.cfg.controller.lateral_tilt_limit
+            self.dy_g = b * max(-lim, min(lim, self._dy_held))
+            p_cmd = p_cmd.copy()
+            p_cmd[1] += self.dy_g
         self.p_g_cmd = p_cmd
         F_reac = np.array([-self.K_g * (dx - dx_expected), 0.0, 0.0])  # eq. (21)
         acc_g = (a_cmd + K_gp * (p_cmd - kin.p_g) + K_gv * (v_cmd - v_g)

@@ -65,6 +65,9 @@ class DeflectionEstimator:
         self.ell = ell
         self.min_lever = min_lever
         self.offset = 0.0
+        self.roll = 0.0
+        self.roll_offset = 0.0
+        self._roll_sum = 0.0
         self._cal_sum = 0.0
         self._cal_n = 0
         self.lever = float("nan")
@@ -78,13 +81,26 @@ class DeflectionEstimator:
         self.d_mid_des = mid_distance(dl_des, dr_des, self.L)
         self.d_mid = mid_distance(float(laser[0]), float(laser[1]), self.L)
         self.lever = 0.5 * (laser_pos[0, 0] + laser_pos[1, 0])
+        # Eq. (1) on the measurement and on the rigid prediction: their difference is the
+        # whole body's roll about the floor, which the encoders cannot see.
+        self.roll = hip_roll_angle(float(laser[0]), float(laser[1]), self.L) - \
+            hip_roll_angle(dl_des, dr_des, self.L)
         return self.d_mid_des - self.d_mid
 
     def add_calibration_sample(self, diff: float) -> None:
-        """Accumulate one zero-reference sample (robot standing still, spring unloaded)."""
+        """Accumulate one zero-reference sample (robot standing still, spring unloaded); the
+        roll of the last :meth:`raw_difference` gets its zero reference too."""
         self._cal_sum += diff
+        self._roll_sum += self.roll
         self._cal_n += 1
         self.offset = self._cal_sum / self._cal_n
+        self.roll_offset = self._roll_sum / self._cal_n
+
+    def lateral_deviation(self, z_g: float) -> float:
+        """Δy_g [m]: the COG's lateral shift by the whole-body roll about the floor,
+        −z_g tan(ρ − ρ₀) (ρ the roll from eq. 1 relative to the rigid prediction; a positive
+        roll lifts the left side and moves the COG toward −y)."""
+        return -z_g * math.tan(self.roll - self.roll_offset)
 
     def estimate(self, diff: float) -> tuple[float, float]:
         """(Δq_ankle [rad], Δx_g [m]) from a raw difference, after the zero reference."""

@@ -51,6 +51,15 @@ class ControllerParams(StrictModel):
         pattern_feedforward: for gain sets with K_r > 0, command the motor side with the
             inverse of the pendulum plant during single support, so that the true COG (the
             load side), not the motor side, follows the pattern (``control.feedforward``).
+        lateral_tilt_compensation: beyond the paper — eq. (1) on the measured beams minus the
+            same on the rigid prediction is the whole robot's roll on the floor (a foot
+            tipping on its edge), which the encoders cannot see; its lateral COG shift
+            Δy_g = −z_g tan(roll), limited to ±``lateral_tilt_limit``, is added to the y
+            command. Without it the stiff y law keeps pulling the encoder COG back, which
+            demands a lateral ZMP beyond the foot edge and feeds the tipping: with it the
+            proposed walk survives ankle stiffness scales 0.8–2.0 instead of 0.8–1.2
+            (measured; see the note). Set false for the paper's controller exactly.
+        lateral_tilt_limit: bound of that y-command shift [m].
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
     """
@@ -78,6 +87,8 @@ class ControllerParams(StrictModel):
     laser_hold_time: NonNegative = 0.05
     laser_blend_time: Positive = 0.3
     pattern_feedforward: bool = True
+    lateral_tilt_compensation: bool = True
+    lateral_tilt_limit: NonNegative = 0.02
     laser_gate: Positive = 0.005
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv")(_three)
