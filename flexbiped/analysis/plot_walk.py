@@ -33,7 +33,8 @@ def plot_walk_cog(runs: Mapping[str, tuple[dict, dict]], path: str | Path) -> Pa
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7), sharex=True,
                                  gridspec_kw={"height_ratios": [3, 2]})
-    first = next(iter(runs.values()))[0]
+    # The longest run carries the whole command and phase timeline (others may have fallen).
+    first = max((c for c, _ in runs.values()), key=lambda c: len(c["t"]))
     a1.plot(first["t"], first["x_cmd"], "k--", lw=1.0, label="command x_cmd (LIPM pattern)")
     for name, (cols, summ) in runs.items():
         c = COLORS.get(name)
@@ -49,7 +50,8 @@ def plot_walk_cog(runs: Mapping[str, tuple[dict, dict]], path: str | Path) -> Pa
     a1.set_ylabel("COG x [m]")
     a2.set_ylabel("Δx_g [mm]")
     a2.set_xlabel("time [s] (grey: double support)")
-    a1.set_title("Fig. 13: COG while walking (8 steps of the Fig. 8 pattern)")
+    steps = next(iter(runs.values()))[1].get("steps", "?")
+    a1.set_title(f"Fig. 13: COG while walking ({steps} steps of the Fig. 8 pattern)")
     a1.legend(fontsize=7, loc="upper left")
     a2.legend(fontsize=7, ncol=3, loc="lower left")
     a2.set_ylim(-60, 60)
@@ -85,8 +87,9 @@ def plot_walk_zmp(runs: Mapping[str, tuple[dict, dict]], path: str | Path) -> Pa
         _shade_double(ax, cols)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper left")
-        lo, hi = np.nanmin(cols["x_cop_true"]), np.nanmax(cols["x_cop_true"])
-        ax.set_ylim(lo - 0.15, hi + 0.15)
+        cop = cols["x_cop_true"]
+        lo, hi = (np.nanmin(cop), np.nanmax(cop)) if np.any(np.isfinite(cop)) else (-0.2, 2.0)
+        ax.set_ylim(lo - 0.15, hi + 0.15)  # a fallen robot's estimate may leave the axes
     axes[-1, 0].set_xlabel("time [s] (grey: double support)")
     fig.tight_layout()
     path = Path(path)

@@ -54,7 +54,7 @@ def register(app: typer.Typer) -> None:
         from flexbiped.cli.progress import progress_bar
         from flexbiped.sim.push import run_push
 
-        with progress_bar(f"push {controller}", enabled=True) as tick:
+        with progress_bar(f"push {controller}", enabled=not as_json) as tick:
             cols, summary = run_push(cfg, controller, progress=tick)
         if folder is not None:
             from flexbiped.analysis.plot_push import plot_push
