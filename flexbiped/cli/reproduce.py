@@ -57,12 +57,20 @@ def register(app: typer.Typer) -> None:
                                    help="Short runs (for tests): not the reproduction."),
         workers: int = typer.Option(None, "--workers", min=1,
                                     help="Worker processes (default: one per core)."),
+        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
+        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
+        laser_dropout: float = typer.Option(None, "--laser-dropout",
+                                            help="Probability a laser reading is lost."),
+        ankle_stiffness_scale: float = typer.Option(
+            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
         config: Path = ConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
         """Run every stage (design, linear, pattern, model, identify, push ×3, walk ×3, clips)
         in parallel; write report.html, report.md and summary.json."""
-        cfg = load(config)
+        cfg = load(config, {"seed": seed, "sensors.laser.noise": laser_noise,
+                            "sensors.laser.dropout": laser_dropout,
+                            "ankle_stiffness_scale": ankle_stiffness_scale})
         folder = out_dir(out)
         from flexbiped.errors import FlexbipedError
         from flexbiped.report.reproduce import reproduce as run
