@@ -50,6 +50,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -61,9 +62,9 @@ _OTHER = {"right": "left", "left": "right"}
 _GAUSS = np.polynomial.legendre.leggauss(12)
 
 
-@dataclass(frozen=True)
-class PatternSample:
-    """The pattern at time t (world frame, SI units).
+class PatternSample(NamedTuple):
+    """The pattern at time t (world frame, SI units). A NamedTuple (immutable, and cheap to
+    build at 1 kHz); its arrays are views of one buffer per sample.
 
     Attributes:
         t: time [s].
@@ -283,17 +284,11 @@ class WalkingPattern:
             fy = (ph.swing_to[1], 0.0, 0.0)
             fz = (0.0, 0.0, 0.0)
         k = self.gait.z_g / self.gravity
-        return PatternSample(
-            t=t, phase=ph.kind, support=ph.support,
-            com_pos=np.array((x, y, self.gait.z_g)),
-            com_vel=np.array((vx, vy, 0.0)),
-            com_acc=np.array((accx, accy, 0.0)),
-            swing_pos=np.array((fx[0], fy[0], fz[0])),
-            swing_vel=np.array((fx[1], fy[1], fz[1])),
-            swing_acc=np.array((fx[2], fy[2], fz[2])),
-            support_pos=np.array((ph.support_xy[0], ph.support_xy[1], 0.0)),
-            zmp=np.array((x - k * accx, y - k * accy)),
-        )
+        b = np.array((x, y, self.gait.z_g, vx, vy, 0.0, accx, accy, 0.0,
+                      fx[0], fy[0], fz[0], fx[1], fy[1], fz[1], fx[2], fy[2], fz[2],
+                      ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx, y - k * accy))
+        return PatternSample(t, ph.kind, ph.support, b[0:3], b[3:6], b[6:9], b[9:12],
+                             b[12:15], b[15:18], b[18:21], b[21:23])
 
     def table(self, dt: float = 0.001) -> dict[str, np.ndarray]:
         """The pattern sampled every ``dt`` [s] from 0 to the end (both included).
