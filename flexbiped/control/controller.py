@@ -90,8 +90,7 @@ class Controller:
         self.K_g = cfg.cog_model.stiffness
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
         self.dx_filter = LowPass(c.deflection_filter_cutoff, self.dt)
-        self.wob_g = WorkspaceObserver(c.workspace_observer_cutoff, self.dt)
-        self.wob_f = WorkspaceObserver(c.workspace_observer_cutoff, self.dt)
+        self.wob = WorkspaceObserver(c.workspace_observer_cutoff, self.dt, 6)
         self.dob: JointDisturbanceObserver | None = None
         self._inertia: dict[str, np.ndarray] = {}
         self.support: str | None = None
@@ -99,13 +98,17 @@ class Controller:
         #: first footprint, then advanced at each re-rooting by the measured swing sole.
         self.origin = np.zeros(3)
         self.tau = np.zeros(12)
-        self.tau_ff = np.zeros(12)
         self._tau_dob_in = np.zeros(12)  # torque applied last period, minus the known part
-        self._a6 = np.zeros(6)
+        self._a6 = np.zeros(6)  # task accelerations applied last period [a_f; a_g]
+        self._pos6, self._vel6, self._acc6 = np.zeros(6), np.zeros(6), np.zeros(6)
+        self._Kp6 = np.concatenate((self.K_fp, np.zeros(3)))
+        self._Kv6 = np.concatenate((self.K_fv, np.zeros(3)))
+        self._perm = SUPPORT_FIRST["right"]
+        self.spring_ff = c.ankle_spring_feedforward
+        self.lateral_tilt = c.lateral_tilt_compensation
+        self.lateral_tilt_limit = c.lateral_tilt_limit
         self._qdd_act = np.zeros(12)
         self._acc_hist = [0.0, 0.0, 0.0]  # pattern ẍ at t, t − dt, t − 2 dt
-        self._a_g = np.zeros(3)
-        self._a_f = np.zeros(3)
         self._last_good_t = -math.inf
         self._dx_held = 0.0
         self._dy_held = 0.0
@@ -204,15 +207,19 @@ class Controller:
 
     # -- the 1 kHz step ----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
-        """One control period: encoders and lasers in, motor torques out."""
+        """One control period: encoders and lasers in, motor torques out.
+
+        The two tasks run stacked, swing foot first (rows 0–2) and COG second (rows 3–5), as
+        the Jacobian of eq. (18)."""
         ref = self.reference.sample(m.t)
         self.ref = ref
         q_act = m.q
-        qd_act = self.velocity(q_act) if self.support is not None else np.zeros(12)
         if self.support is None:
             self.velocity.reset(q_act)
-        switched = ref.support != self.support
-        if switched:
+            qd_act = np.zeros(12)
+        else:
+            qd_act = self.velocity(q_act)
+        if ref.support != self.support:
             # Re-root at the measured position of the new root (the foot that landed), not
             # the planned footprint: the COG error then stays continuous (no bump).
             if self.support is None:
@@ -220,70 +227,71 @@ class Controller:
             else:
                 self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
             self._switch_support(ref.support, q_act, qd_act)
-            self.wob_f.reset(np.zeros(3))
-        perm = SUPPORT_FIRST[self.support]
+            self._perm = SUPPORT_FIRST[self.support]
+            self.wob.reset_channels(slice(0, 3), np.zeros(3))
+        perm = self._perm
         q, qd = q_act[perm], qd_act[perm]
         self.dob.update(self._tau_dob_in, qd_act)
 
         kin = self.kin
         kin.update(q_act, self.support)
-        o = self.origin
-        v_g = kin.J_g @ qd
-        v_f = kin.J_f @ qd
-        self.p_g, self.v_g, self.p_f = kin.p_g, v_g, kin.p_f
-
+        v6 = kin.J @ qd
+        self.p_g, self.p_f, self.v_g = kin.p_g, kin.p_f, v6[3:6]
         # Workspace observers: the previous period's applied task accelerations.
-        d_g = self.wob_g.update(self._a_g, v_g)
-        d_f = self.wob_f.update(self._a_f, v_f)
+        d6 = self.wob.update(self._a6, v6)
 
         dx = self._deflection(m)
         self.dx_g = dx
         g = self.gains
         b = self.beta
+        Kp6, Kv6 = self._Kp6, self._Kv6
         if b >= 1.0:
-            K_gp, K_gv, K_r = g.K_gp, g.K_gv, g.K_r
+            Kp6[3:6], Kv6[3:6], K_r = g.K_gp, g.K_gv, g.K_r
         else:
-            K_gp = b * g.K_gp + (1.0 - b) * self._K_gp_fallback
-            K_gv = b * g.K_gv + (1.0 - b) * self._K_gv_fallback
+            Kp6[3:6] = b * g.K_gp + (1.0 - b) * self._K_gp_fallback
+            Kv6[3:6] = b * g.K_gv + (1.0 - b) * self._K_gv_fallback
             K_r = b * g.K_r
         p_cmd, v_cmd, a_cmd, dx_expected = self._cog_command(ref, m.t)
-        if self.cfg.controller.lateral_tilt_compensation and m.t >= self.calibrate[1]:
+        pos6, vel6, acc6 = self._pos6, self._vel6, self._acc6
+        pos6[0:3] = ref.swing_pos
+        pos6[0:3] -= self.origin
+        pos6[3:6] = p_cmd
+        vel6[0:3], vel6[3:6] = ref.swing_vel, v_cmd
+        acc6[0:3], acc6[3:6] = ref.swing_acc, a_cmd
+        if self.lateral_tilt and m.t >= self.calibrate[1]:
             # Beyond the paper: the whole robot rolling on a foot edge moves the true COG by
-            # Δy_g, unseen by the encoders; shift the encoder COG the other way (β-weighted).
-            lim = self.cfg.controller.lateral_tilt_limit
+            # Δy_g, unseen by the encoders; the y command follows it (bounded, β-weighted)
+            # instead of pulling the encoder COG back against the tipping.
+            lim = self.lateral_tilt_limit
             self.dy_g = b * max(-lim, min(lim, self._dy_held))
-            p_cmd = p_cmd.copy()
-            p_cmd[1] += self.dy_g
-        self.p_g_cmd = p_cmd
-        F_reac = np.array([-self.K_g * (dx - dx_expected), 0.0, 0.0])  # eq. (21)
-        acc_g = (a_cmd + K_gp * (p_cmd - kin.p_g) + K_gv * (v_cmd - v_g)
-                 - K_r * F_reac)  # eq. (22)
-        acc_f = (ref.swing_acc + self.K_fp * (ref.swing_pos - o - kin.p_f)
-                 + self.K_fv * (ref.swing_vel - v_f))  # eq. (23)
-        self._a_g = acc_g + d_g
-        self._a_f = acc_f + d_f
+            pos6[4] += self.dy_g
+        self.p_g_cmd = pos6[3:6]
+        # Eqs. (23) and (22); the reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as
+        # −K_r F_reac (relative to the deflection the feed-forward expects).
+        a6 = acc6 + Kp6 * (pos6 - kin.p6) + Kv6 * (vel6 - v6)
+        a6[3] += K_r * self.K_g * (dx - dx_expected)
+        a6 += d6
+        self._a6 = a6
 
         phi = null_space_acceleration(q, qd, kin.R_swing_shank, self.null_Kp, self.null_Kv)
-        a = self._a6
-        a[0:3] = self._a_f
-        a[3:6] = self._a_g
-        qdd = joint_accelerations(kin.J, a, phi, self.w_inv, self.damping)
+        qdd = joint_accelerations(kin.J, a6, phi, self.w_inv, self.damping)
         qdd_act = self._qdd_act
         qdd_act[perm] = qdd
-        tau_ff = self.tau_ff
-        tau_ff[:] = 0.0
-        if self.cfg.controller.ankle_spring_feedforward and self.beta > 0.0:
+        tau = self.dob.torque(qdd_act)
+        ff = 0.0
+        if self.spring_ff and b > 0.0:
             # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
             # weighted by β like the reaction force, so a laser fault fades it out.
-            tau_ff[perm[ANKLE_PITCH]] = self.beta * self.k_theta * self.dq_ankle
-        tau = self.dob.torque(qdd_act) + tau_ff
+            ff = b * self.k_theta * self.dq_ankle
+            tau[perm[ANKLE_PITCH]] += ff
         peak = float(np.max(np.abs(tau) - self.tau_max))
         if peak > 0.0 or math.isnan(peak):  # saturated, or a NaN somewhere
             tau = np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max)
             self.saturated += 1
-        tau_sat = tau
-        self.tau_max_abs = float(np.max(np.abs(tau_sat)))
-        self.tau = tau_sat
+        self.tau_max_abs = float(np.max(np.abs(tau)))
+        self.tau = tau
         # The DOB will see the torque really applied over this period, minus the known part.
-        self._tau_dob_in = tau_sat - tau_ff
-        return Command(tau=tau_sat.copy())
+        tau_in = tau.copy()
+        tau_in[perm[ANKLE_PITCH]] -= ff
+        self._tau_dob_in = tau_in
+        return Command(tau=tau.copy())

@@ -64,6 +64,7 @@ class SupportKinematics:
         self._skew = np.zeros((6, 3))
         self._Rt2 = np.zeros((6, 6))
         self.J = np.zeros((6, 12))
+        self.p6 = np.zeros(6)
         self.support = ""
         self._qpos0[self._qadr] = 0.0
         self.data.qpos[:] = self._qpos0
@@ -116,8 +117,9 @@ class SupportKinematics:
         self.J_f = self.J[0:3]
         self.J_g = self.J[3:6]
         pr = r @ Rt.T
-        self.p_f = pr[0]
-        self.p_g = pr[1]
+        self.p6 = pr.ravel()  # [p_f; p_g], matching the rows of J
+        self.p_f = self.p6[0:3]
+        self.p_g = self.p6[3:6]
         self.R_swing_shank = Rt @ d.xmat[self._swing_shank].reshape(3, 3)
         # Beam sources and directions (the sites' +z) of both lasers at once.
         self.laser_pos = (d.site_xpos[self._laser] - p_s) @ Rt.T

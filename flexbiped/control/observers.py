@@ -43,6 +43,11 @@ class VelocityDisturbanceObserver:
         self._lp.reset(d0 + self.c * v)
         self.estimate = d0 + np.zeros_like(v)
 
+    def reset_channels(self, channels: slice, v: np.ndarray) -> None:
+        """Restart some channels from velocity ``v`` (their slice) with a zero estimate."""
+        self._lp.y[channels] = self.c * v
+        self.estimate[channels] = 0.0
+
     def update(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Feed the input applied over the last period and the velocity now."""
         self.estimate = self._lp(u + self.c * v) - self.c * v
@@ -78,7 +83,8 @@ class JointDisturbanceObserver:
 
 
 class WorkspaceObserver(VelocityDisturbanceObserver):
-    """Workspace disturbance observer for one task (3 channels, m/s²)."""
+    """Workspace disturbance observers of the tasks, stacked: ``n`` = 3 per task (m/s²);
+    the controller runs the swing foot and the COG as one 6-channel observer."""
 
-    def __init__(self, cutoff: float, dt: float):
-        super().__init__(cutoff, dt, 3)
+    def __init__(self, cutoff: float, dt: float, n: int = 3):
+        super().__init__(cutoff, dt, n)
