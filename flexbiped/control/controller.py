@@ -21,7 +21,7 @@ import numpy as np
 
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.feedforward import PendulumInverse
-from flexbiped.control.filters import LowPass, PseudoDifferentiator
+from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
@@ -78,7 +78,7 @@ class Controller:
         cm = cfg.cog_model
         self.inverse = PendulumInverse(cm.mass, cm.stiffness, cm.pendulum_length, cm.gravity)
         self.feedforward = bool(c.pattern_feedforward and gains.K_r > 0)
-        self._ff_weight = LowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
+        self._ff_weight = ScalarLowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
         self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
         self.w_inv = 1.0 / np.array(c.weights)
@@ -89,7 +89,7 @@ class Controller:
         self.k_theta = r.ankle_stiffness  # the design value: the controller's belief
         self.K_g = cfg.cog_model.stiffness
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
-        self.dx_filter = LowPass(c.deflection_filter_cutoff, self.dt)
+        self.dx_filter = ScalarLowPass(c.deflection_filter_cutoff, self.dt)
         self.wob = WorkspaceObserver(c.workspace_observer_cutoff, self.dt, 6)
         self.dob: JointDisturbanceObserver | None = None
         self._inertia: dict[str, np.ndarray] = {}
@@ -158,7 +158,8 @@ class Controller:
         """
         c = self.cfg.controller
         t = m.t
-        valid = bool(m.laser_valid[0] and m.laser_valid[1]) and self.gate.accept(t, m.laser)
+        ok_l, ok_r = m.laser_valid.tolist()
+        valid = ok_l and ok_r and self.gate.accept(t, m.laser)
         rate = self.dt / c.laser_blend_time
         if valid:
             diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,
@@ -169,7 +170,7 @@ class Controller:
             valid = math.isfinite(dx)
             if valid:
                 self.dq_ankle = dq
-                self._dx_held = float(self.dx_filter(dx))
+                self._dx_held = self.dx_filter(dx)
                 self._dy_held = self.deflection.lateral_deviation(self.cfg.cog_model.z_g)
                 self._last_good_t = t
         self.laser_ok = valid
@@ -189,7 +190,7 @@ class Controller:
         v, a = ref.com_vel, ref.com_acc
         hist = self._acc_hist
         hist[2], hist[1], hist[0] = hist[1], hist[0], float(a[0])
-        w = float(self._ff_weight(1.0 if ref.phase == "single" else 0.0)) * self.beta
+        w = self._ff_weight(1.0 if ref.phase == "single" else 0.0) * self.beta
         if not self.feedforward or w < 1e-6:
             return p, v, a, 0.0
         # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra

@@ -50,7 +50,8 @@ def predicted_beams(laser_pos: np.ndarray, laser_dir: np.ndarray) -> tuple[float
         laser_pos: (2, 3) beam sources [left, right] in the support-foot frame [m].
         laser_dir: (2, 3) unit beam directions.
     """
-    return (-laser_pos[0, 2] / laser_dir[0, 2], -laser_pos[1, 2] / laser_dir[1, 2])
+    pz, dz = laser_pos[:, 2].tolist(), laser_dir[:, 2].tolist()
+    return (-pz[0] / dz[0], -pz[1] / dz[1])
 
 
 class DeflectionEstimator:
@@ -78,13 +79,15 @@ class DeflectionEstimator:
                        laser_dir: np.ndarray) -> float:
         """d_mid^des − d_mid [m] before calibration; also sets lever, d_mid, d_mid_des."""
         dl_des, dr_des = predicted_beams(laser_pos, laser_dir)
-        self.d_mid_des = mid_distance(dl_des, dr_des, self.L)
-        self.d_mid = mid_distance(float(laser[0]), float(laser[1]), self.L)
-        self.lever = 0.5 * (laser_pos[0, 0] + laser_pos[1, 0])
+        dl, dr = laser.tolist()
+        L = self.L
+        th_des, th = math.atan((dl_des - dr_des) / L), math.atan((dl - dr) / L)  # eq. (1)
+        self.d_mid_des = 0.5 * (dl_des + dr_des) * math.cos(th_des)  # eq. (2)
+        self.d_mid = 0.5 * (dl + dr) * math.cos(th)
+        self.lever = 0.5 * float(laser_pos[0, 0] + laser_pos[1, 0])
         # Eq. (1) on the measurement and on the rigid prediction: their difference is the
         # whole body's roll about the floor, which the encoders cannot see.
-        self.roll = hip_roll_angle(float(laser[0]), float(laser[1]), self.L) - \
-            hip_roll_angle(dl_des, dr_des, self.L)
+        self.roll = th - th_des
         return self.d_mid_des - self.d_mid
 
     def add_calibration_sample(self, diff: float) -> None:
@@ -126,17 +129,16 @@ class LaserGate:
     def __init__(self, gate: float, v_max: float = 0.2):
         self.gate = gate
         self.v_max = v_max
-        self._last = np.full(2, np.nan)
-        self._t = np.full(2, -np.inf)
+        self._last = [math.nan, math.nan]
+        self._t = [-math.inf, -math.inf]
 
     def accept(self, t: float, laser: np.ndarray) -> bool:
         """True when both beams are plausible; remembers the accepted ones."""
         ok = True
-        for i in range(2):
-            d = float(laser[i])
-            if math.isfinite(self._last[i]) and \
-                    abs(d - self._last[i]) > self.gate + self.v_max * (t - self._t[i]):
-                ok = False
+        last, tl = self._last, self._t
+        for i, d in enumerate(laser.tolist()):
+            if last[i] == last[i] and abs(d - last[i]) > self.gate + self.v_max * (t - tl[i]):
+                ok = False  # (last[i] == last[i]: not NaN, i.e. a reading was accepted)
             else:
-                self._last[i], self._t[i] = d, t
+                last[i], tl[i] = d, t
         return ok

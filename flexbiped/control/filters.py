@@ -26,6 +26,18 @@ class LowPass:
         return self.y
 
 
+class ScalarLowPass:
+    """:class:`LowPass` for one Python float (no array overhead in the 1 kHz step)."""
+
+    def __init__(self, cutoff: float, dt: float, y0: float = 0.0):
+        self.alpha = 1.0 - math.exp(-cutoff * dt)
+        self.y = y0
+
+    def __call__(self, u: float) -> float:
+        self.y += self.alpha * (u - self.y)
+        return self.y
+
+
 class PseudoDifferentiator:
     """Velocity from a position signal: g s/(s + g), the encoder's filtered derivative.
 
