@@ -260,7 +260,8 @@ def _parses_float(s):
 
 def _valid_extra(draw):
     """A few valid entries around the bad one (the error must still name the bad one)."""
-    keys = draw(st.lists(st.sampled_from(sorted(LEAVES)), max_size=3, unique=True))
+    keys = draw(st.lists(st.sampled_from(sorted(k for k, v in LEAVES.items() if v is not None)),
+                         max_size=3, unique=True))
     return {k: LEAVES[k] for k in keys}
 
 
@@ -280,8 +281,6 @@ def bad_config(draw):
         path = draw(st.sampled_from(FLOAT_KEYS))
         value = draw(st.one_of(_NON_NUMERIC_STR, st.lists(st.integers(), min_size=1, max_size=3),
                                st.dates(), st.just({"a": 1})))
-        if path == ("robot", "torso_size"):
-            return None
     elif kind == "nonfinite":
         path = draw(st.sampled_from(FLOAT_KEYS))
         value = draw(st.sampled_from([math.nan, math.inf, -math.inf]))
@@ -322,7 +321,7 @@ _CMDS = st.sampled_from(["push", "walk", "identify", "model", "pattern", "design
 
 
 @settings(max_examples=90, **SETTINGS)
-@given(case=bad_config().filter(lambda c: c is not None), cmd=_CMDS)
+@given(case=bad_config(), cmd=_CMDS)
 def test_bad_config_values(work, case, cmd):
     text, names = case
     n = next(_counter)
