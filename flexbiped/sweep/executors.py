@@ -71,6 +71,26 @@ def import_ray() -> Any:
     return ray
 
 
+#: Seconds to wait for a TCP connection to a cluster's address before giving up.
+CONNECT_TIMEOUT_S = 5.0
+
+
+def check_reachable(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """Refuse an unreachable ``host:port`` / ``ray://host:port`` address in seconds (Ray
+    itself retries for minutes). ``auto`` and addresses without a port are left to Ray."""
+    import socket
+
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s):
+            pass
+    except OSError as err:
+        raise ConfigError(f"cannot reach the Ray cluster at {address!r}: {err}") from None
+
+
 def run_ray(tasks: Sequence[Task], workers: int | None = None, address: str | None = None,
             progress: Progress | None = None) -> list[Row]:
     """Run every task as a Ray task; rows in task order.
@@ -91,10 +111,13 @@ def run_ray(tasks: Sequence[Task], workers: int | None = None, address: str | No
     if not ray.is_initialized():
         try:
             if address:
+                check_reachable(address)
                 ray.init(address=address, log_to_driver=False)
             else:
-                ray.init(num_cpus=workers or os.cpu_count() or 1, include_dashboard=False,
-                         log_to_driver=False)
+                # "local": always a fresh cluster, never one recorded by an earlier
+                # ``ray start`` in /tmp/ray (Ray's default for address=None).
+                ray.init(address="local", num_cpus=workers or os.cpu_count() or 1,
+                         include_dashboard=False, log_to_driver=False)
         except (ConnectionError, RuntimeError, ValueError) as err:
             where = f"at {address!r}" if address else "locally"
             msg = " ".join(str(err).split())
