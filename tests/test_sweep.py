@@ -203,3 +203,38 @@ def test_overrides_combination_seeded_like_run(monkeypatch):
     assert cfg.sim.seed == row["seed"] == derive_seed(
         {"push.push_force": -18.0, "controller.K_r": 0.05}, 3)
     assert row["status"] == "ok" and row["fell"] is True and row["fall_time"] == 1.25
+
+
+def test_unreachable_ray_address_is_refused_quickly(capsys):
+    pytest.importorskip("ray", reason="ray is not installed (pip install 'flexbiped[ray]')")
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(SystemExit) as ex:
+        main(["sweep", "--param", "push_force=-10:-20:2", "--executor", "ray",
+              "--address", "127.0.0.1:1"])
+    assert ex.value.code == 2 and time.perf_counter() - t0 < 10
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot reach the Ray cluster at '127.0.0.1:1'" in err[0]
+
+
+def test_robustness_map_rows_and_figure(tmp_path):
+    from flexbiped.sweep.robustness import robustness_map
+
+    r = robustness_map(controllers=("robust", "proposed"), push_forces=(-12.0,),
+                       stiffness_scales=(0.9, 1.1), workers=2, out=tmp_path,
+                       run_length={"push.settle_time": 0.6, "push.duration": 1.5})
+    assert (r["runs"], r["failed"]) == (4, 0)
+    assert [(x["controller"], x["ankle_stiffness_scale"]) for x in r["rows"]] == [
+        ("robust", 0.9), ("robust", 1.1), ("proposed", 0.9), ("proposed", 1.1)]
+    assert set(r["fell_by_controller"]) == {"robust", "proposed"}
+    assert set(r["residual_rms_m_by_controller"]["robust"]) == {"-12.0,0.9", "-12.0,1.1"}
+    # same point, same seed for both gain sets (common noise), different results
+    seeds = {(x["push_force"], x["ankle_stiffness_scale"]): set() for x in r["rows"]}
+    for x in r["rows"]:
+        seeds[(x["push_force"], x["ankle_stiffness_scale"])].add(x["seed"])
+    assert all(len(s) == 1 for s in seeds.values())
+    assert r["rows"][0]["peak_x_com_true_m"] != r["rows"][2]["peak_x_com_true_m"]
+    assert (tmp_path / "robustness.png").stat().st_size > 20_000
+    assert read_csv(tmp_path / "robustness.csv")["controller"].tolist() == [
+        "robust", "robust", "proposed", "proposed"]

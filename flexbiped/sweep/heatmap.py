@@ -92,8 +92,7 @@ def plot_heatmaps(panels: Mapping[str, Sequence[Row]], x: str, y: str, metric: s
         norm = Normalize(lo, hi if hi > lo else lo + 1.0)
     else:
         norm = Normalize(0.0, 1.0)
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("0.85")
+    cmap = plt.get_cmap("viridis").with_extremes(bad="0.85")
 
     n = len(grids)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n + 1.2, 4.2), squeeze=False,
