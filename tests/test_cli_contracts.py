@@ -128,15 +128,6 @@ def test_walk_json_and_files(runs):
                              else round((1.0 + d["pattern_duration"] + 1.0) / 0.001))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "pattern/walking_pattern.py: WalkingPattern ends at the midpoint of footprints[-2] and "
-    "footprints[-1]; with steps = 1 both are the LEFT foot (its initial and landed prints), "
-    "so the final double support drives the COG to y = +0.08 (over the left foot) instead of "
-    "midway between the feet (y = 0); the root stays on the unloaded right foot, the laser "
-    "estimate runs away (-31 mm vs -0.4 mm true) and the robot falls backward at ~5.08 s. "
-    "Fix: take each foot's last footprint, e.g. [next(f for f in reversed(self.footprints) "
-    "if f[0] == s) for s in ('right', 'left')]; with it the 1-step walk does not fall "
-    "(travelled 0.060 of 0.0625 m)."))
 def test_one_step_walk_does_not_fall(runs):
     d = _json(runs["walk"][0])
     assert d["fell"] is False

@@ -381,14 +381,8 @@ def test_print_config_round_trips(work, force, seed, steps):
     assert tomllib.loads(out)["gait"]["steps"] == steps
 
 
-# --------------------------------------------------------------------------- found bugs
+# ------------------------------------------------- bugs these tests found (since fixed)
 
-@pytest.mark.xfail(strict=True, reason=(
-    "params/base.py: StrictModel validates in pydantic's lax mode, so TOML values of the "
-    "wrong type are coerced instead of refused: a string \"30\" becomes 30.0 kg, `true` "
-    "becomes steps = 1 (a boolean seed runs a whole simulation). Fix: "
-    "ConfigDict(extra='forbid', strict=True, validate_assignment=True) — strict mode still "
-    "accepts TOML ints for floats and tables for sections (checked with pydantic 2)."))
 @pytest.mark.parametrize("entry,names", [
     ('[cog_model]\nmass = "30"\n', ("cog_model.mass",)),
     ("[gait]\nsteps = true\n", ("gait.steps",)),
@@ -400,11 +394,6 @@ def test_wrong_type_is_not_coerced(work, entry, names):
     assert_refused(["pattern", "--config", str(path)], names)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "params/config.py _describe: an unknown key is printed raw (f\"unknown key '{loc}'\"), so "
-    "a quoted TOML key with a newline (\"a\\nb\" = 1) puts two lines on stderr. Fix: "
-    "format it with repr (unknown key {loc!r}) — or make cli.fail() escape newlines in every "
-    "message."))
 def test_unknown_key_with_a_newline_is_one_line(work):
     path = work / f"n{next(_counter)}.toml"
     path.write_text('[robot]\n"a\\nb" = 1\n', encoding="utf-8")

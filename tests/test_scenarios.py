@@ -131,14 +131,9 @@ def test_noisy_push_is_reproducible_per_seed(tmp_path):
 
 
 
-_PATTERN_BUG = pytest.mark.xfail(strict=True, reason=(
-    "pattern/walking_pattern.py: the final rest point is the midpoint of footprints[-2:] "
-    "which, for steps = 1, are both LEFT prints (initial and landed): the COG ends at "
-    "y = +0.08 over the left foot instead of y = 0 between the feet (and the 1-step walk "
-    "falls, see test_cli_contracts). Fix: the midpoint of each foot's last footprint."))
 
 
-@pytest.mark.parametrize("steps", [pytest.param(1, marks=_PATTERN_BUG), 2, 3, 8])
+@pytest.mark.parametrize("steps", [1, 2, 3, 8])
 def test_pattern_ends_between_the_feet(steps):
     """The walk comes to rest midway between the two feet (each foot's last print)."""
     from flexbiped.pattern.walking_pattern import WalkingPattern

@@ -64,7 +64,8 @@ _NoArgsIsHelp = getattr(
 
 def fail(message: str) -> None:
     """Print one error line on stderr and exit with status 2."""
-    print(f"flexbiped: error: {message}", file=sys.stderr)
+    one_line = " ".join(str(message).splitlines())
+    print(f"flexbiped: error: {one_line}", file=sys.stderr)
     sys.exit(2)
 
 

@@ -17,4 +17,7 @@ Probability = Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)]
 class StrictModel(BaseModel):
     """Base of every parameter section: unknown keys and wrong types are errors."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+    # strict: a TOML "30" or true is refused for a number, not converted (ints still pass as
+    # floats).
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False,
+                              strict=True)

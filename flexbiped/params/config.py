@@ -36,6 +36,8 @@ def _describe(err: ValidationError) -> str:
     """One line naming the first bad key and what is wrong with it."""
     e = err.errors()[0]
     loc = ".".join(str(p) for p in e["loc"]) or "<root>"
+    if not loc.isprintable():
+        loc = repr(loc)[1:-1]  # keep the message on one line
     msg = e["msg"]
     if e["type"] == "extra_forbidden":
         return f"unknown key '{loc}'"

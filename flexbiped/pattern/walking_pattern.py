@@ -225,7 +225,10 @@ class WalkingPattern:
         self.footprints, self.phases = _timeline(gait)
         self.duration = self.phases[-1].t1
         singles = [ph for ph in self.phases if ph.kind == "single"]
-        (_, xa, ya), (_, xb, yb) = self.footprints[-2], self.footprints[-1]
+        # The walk ends midway between each foot's last footprint (with one step the last two
+        # footprints are both the left foot's).
+        last = {side: (x, y) for side, x, y in self.footprints}
+        (xa, ya), (xb, yb) = last["right"], last["left"]
         self._end = (0.5 * (xa + xb), 0.5 * (ya + yb))
         self.planned_distance = self._end[0]
 
