@@ -9,7 +9,14 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import ConfigOption, JsonOption, emit, load
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    PrintConfigOption,
+    emit,
+    load,
+    print_config_and_exit,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -20,6 +27,7 @@ def register(app: typer.Typer) -> None:
         process: bool = typer.Option(True, "--process/--no-process",
                                      help="Also time `flexbiped walk` from process start."),
         config: Path = ConfigOption,
+        print_config: bool = PrintConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
         """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
@@ -28,6 +36,8 @@ def register(app: typer.Typer) -> None:
 
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {"gait.steps": steps})
+        if print_config:
+            print_config_and_exit(cfg)
         from flexbiped.bench.timing import run_all
 
         result = run_all(cfg, controller)

@@ -6,7 +6,16 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import ConfigOption, JsonOption, OutOption, emit, load, out_dir
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    OutOption,
+    PrintConfigOption,
+    emit,
+    load,
+    out_dir,
+    print_config_and_exit,
+)
 
 
 def _pairs(poles) -> list[list[float]]:
@@ -30,10 +39,13 @@ def register(app: typer.Typer) -> None:
         as_json: bool = JsonOption,
         out: Path = OutOption,
         config: Path = ConfigOption,
+        print_config: bool = PrintConfigOption,
     ) -> None:
         """Gains k_gp, k_gv, K_r of eq. (29) and of the gravity-aware design, and their poles."""
         cfg = load(config, {"mass": mass, "stiffness": stiffness, "damping": damping,
                             "pendulum_length": pendulum_length})
+        if print_config:
+            print_config_and_exit(cfg)
         folder = out_dir(out)
         from flexbiped.control.resonance_ratio import (
             closed_loop_poles,

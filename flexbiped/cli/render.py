@@ -10,10 +10,12 @@ from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
     OutOption,
+    PrintConfigOption,
     check_choice,
     emit,
     load,
     out_dir,
+    print_config_and_exit,
 )
 from flexbiped.params import GAIN_SETS
 
@@ -33,6 +35,7 @@ def register(app: typer.Typer) -> None:
         width: int = typer.Option(640, "--width", min=64, max=1280, help="Frame width [px]."),
         height: int = typer.Option(360, "--height", min=64, max=720, help="Frame height [px]."),
         config: Path = ConfigOption,
+        print_config: bool = PrintConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
     ) -> None:
@@ -40,6 +43,8 @@ def register(app: typer.Typer) -> None:
         check_choice("scenario", scenario, SCENARIOS)
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config)
+        if print_config:
+            print_config_and_exit(cfg)
         folder = out_dir(out if out is not None else Path("results"))
         # The GL backend must be chosen before mujoco is first imported.
         from flexbiped.sim.gl_backend import select_gl_backend

@@ -8,7 +8,15 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import ConfigOption, JsonOption, emit, load, out_dir
+from flexbiped.cli.common import (
+    ConfigOption,
+    JsonOption,
+    PrintConfigOption,
+    emit,
+    load,
+    out_dir,
+    print_config_and_exit,
+)
 
 
 def _display(as_json: bool):
@@ -64,6 +72,7 @@ def register(app: typer.Typer) -> None:
         ankle_stiffness_scale: float = typer.Option(
             None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
         config: Path = ConfigOption,
+        print_config: bool = PrintConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
         """Run every stage (design, linear, pattern, model, identify, push ×3, walk ×3, clips)
@@ -71,6 +80,8 @@ def register(app: typer.Typer) -> None:
         cfg = load(config, {"seed": seed, "sensors.laser.noise": laser_noise,
                             "sensors.laser.dropout": laser_dropout,
                             "ankle_stiffness_scale": ankle_stiffness_scale})
+        if print_config:
+            print_config_and_exit(cfg)
         folder = out_dir(out)
         from flexbiped.errors import FlexbipedError
         from flexbiped.report.reproduce import reproduce as run

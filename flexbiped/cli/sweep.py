@@ -10,10 +10,12 @@ from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
     OutOption,
+    PrintConfigOption,
     check_choice,
     emit,
     load,
     out_dir,
+    print_config_and_exit,
 )
 
 #: Default metric coloured in the heat map, per scenario.
@@ -42,6 +44,7 @@ def register(app: typer.Typer) -> None:
                                    help="Metric coloured in the heat map (default: "
                                    "residual_rms_m for push, dx_g_true_band_rms_m for walk)."),
         config: Path = ConfigOption,
+        print_config: bool = PrintConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
     ) -> None:
@@ -63,6 +66,8 @@ def register(app: typer.Typer) -> None:
 
             raise ConfigError(f"--workers {workers} must be at least 1")
         cfg = load(config)
+        if print_config:
+            print_config_and_exit(cfg)
         specs = parse_specs(cfg, param or [])
         metric = metric or DEFAULT_METRIC[scenario]
         check_choice("--metric", metric, tuple(metric_names(scenario)))
