@@ -171,10 +171,11 @@ def test_per_cycle_rms_and_growth_of_a_growing_oscillation():
     # RMS over one full period of a slowly growing sine ≈ amplitude at mid-cycle / √2
     expected = [0.002 * math.exp(lam * (k + 0.5) * 1.2) / math.sqrt(2) for k in range(len(per))]
     np.testing.assert_allclose(per[1:-1], expected[1:-1], rtol=0.06)
-    # growth = mean(last two) / mean(cycles 3, 4) = 1.25^4 on the analytic envelope
+    # growth = mean(last two, cycles 6-7) / mean(cycles 3-4): three cycles apart, so
+    # 1.25^3 ≈ 1.95 on the analytic envelope
     g_expected = np.mean(expected[-2:]) / np.mean(expected[2:4])
+    assert g_expected == pytest.approx(1.25**3, rel=0.01)
     assert m["dx_g_true_growth"] == pytest.approx(g_expected, rel=0.08)
-    assert m["dx_g_true_growth"] > 2.0
     assert m["dx_g_true_slope_m_per_cycle"] == pytest.approx(
         np.polyfit(np.arange(len(expected)), expected, 1)[0], rel=0.1)
     # the other metrics on the same synthetic log

@@ -42,7 +42,39 @@ def cop_margin(cop: np.ndarray, feet: np.ndarray, contact: np.ndarray, heel: flo
         u = np.cos(yaw) * dx + np.sin(yaw) * dy
         v = -np.sin(yaw) * dx + np.cos(yaw) * dy
         out[one] = np.minimum.reduce([toe - u, u - heel, half_width - np.abs(v)])
-    for k in np.flatnonzero(ok & contact[:, 0] & contact[:, 1]):  # both: their hull
-        pts = np.vstack([_rect_corners(*feet[k, i], heel, toe, half_width) for i in (0, 1)])
-        out[k] = _hull_margin(pts, cop[k])
+    both = np.flatnonzero(ok & contact[:, 0] & contact[:, 1])
+    if len(both):
+        pts = np.concatenate([_corners(feet[both, i], heel, toe, half_width) for i in (0, 1)],
+                             axis=1)
+        out[both] = _hull_margins(pts, cop[both])
     return out
+
+
+def _corners(feet: np.ndarray, heel: float, toe: float, half_w: float) -> np.ndarray:
+    """(N, 4, 2) sole corners of N feet given as rows (x, y, yaw)."""
+    x, y, yaw = feet[:, 0:1], feet[:, 1:2], feet[:, 2:3]
+    fx = np.array([heel, heel, toe, toe])
+    fy = np.array([-half_w, half_w, -half_w, half_w])
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.stack((x + c * fx - s * fy, y + s * fx + c * fy), axis=2)
+
+
+_PAIRS = np.array([(i, j) for i in range(8) for j in range(i + 1, 8)])
+
+
+def _hull_margins(pts: np.ndarray, p: np.ndarray, eps: float = 1e-12) -> np.ndarray:
+    """Vectorised :func:`_hull_margin` for N point sets of 8 points: a pair of points spans a
+    hull edge when all points lie on one side of its line; the margin is the smallest
+    inside-signed distance of p to those lines. pts: (N, 8, 2); p: (N, 2)."""
+    a, b = pts[:, _PAIRS[:, 0]], pts[:, _PAIRS[:, 1]]  # (N, 28, 2)
+    e = b - a
+    length = np.hypot(e[..., 0], e[..., 1])
+    good = length > 1e-9
+    n = np.stack((e[..., 1], -e[..., 0]), axis=-1) / np.where(good, length, 1.0)[..., None]
+    side = np.einsum("nek,nmk->nem", n, pts) - np.einsum("nek,nek->ne", n, a)[..., None]
+    outer_neg = side.max(axis=2) <= eps  # all points on the negative side: inside is −n
+    outer_pos = side.min(axis=2) >= -eps
+    dp = np.einsum("nek,nk->ne", n, p) - np.einsum("nek,nek->ne", n, a)
+    dist = np.where(outer_neg, -dp, np.where(outer_pos, dp, np.inf))
+    dist = np.where(good, dist, np.inf)
+    return dist.min(axis=1)

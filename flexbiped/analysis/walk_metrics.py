@@ -1,7 +1,8 @@
 """Metrics of a walk (Figs. 13–14), computed from its log.
 
 * vibration: Δx_g (true, and the laser estimate) band-passed around the ankle resonance —
-  4th-order zero-phase Butterworth band-pass ``BAND_HZ`` = 0.6–1.6 Hz around ω_a/2π = 1.0 Hz
+  zero-phase 4th-order Butterworth band-pass (:func:`band_pass`), ``BAND_HZ`` = 0.6–1.6 Hz
+  around ω_a/2π = 1.0 Hz
   (the step rate, 0.83 Hz, lies in it too: what is measured is the motion at the gait's
   fundamental and the resonance together) — its RMS over the walk, and per step cycle (from
   one single-support start to the next), with the growth = mean RMS of the last two cycles /
@@ -21,17 +22,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexbiped.analysis.zmp_estimate import estimate_zmp
+from flexbiped.analysis.zmp_estimate import estimate_zmp, zero_phase
 
 BAND_HZ = (0.6, 1.6)
 
 
 def band_pass(t: np.ndarray, x: np.ndarray, band=BAND_HZ) -> np.ndarray:
-    from scipy.signal import butter, sosfiltfilt
+    """Zero-phase band-pass: the squared magnitude of a 4th-order Butterworth band-pass
+    (analog prototype: 1/(1 + ((f² − f₀²)/(f B))⁸), f₀ = √(f₁f₂), B = f₂ − f₁), applied in
+    the frequency domain (``zmp_estimate.zero_phase``) — what a forward-backward pass gives."""
+    if len(x) <= 100:
+        return np.zeros_like(x)
+    f1, f2 = band
+    f0sq, B = f1 * f2, f2 - f1
 
-    fs = 1.0 / float(t[1] - t[0])
-    sos = butter(4, band, btype="bandpass", fs=fs, output="sos")
-    return sosfiltfilt(sos, x) if len(x) > 100 else np.zeros_like(x)
+    def gain(f):
+        with np.errstate(divide="ignore"):
+            u = np.where(f > 0, (f * f - f0sq) / (np.maximum(f, 1e-12) * B), np.inf)
+        return 1.0 / (1.0 + u**8)
+
+    return zero_phase(np.asarray(x, dtype=float), float(t[1] - t[0]), gain)
 
 
 def _rms(x: np.ndarray) -> float:

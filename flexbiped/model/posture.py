@@ -9,11 +9,42 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
-from scipy.optimize import least_squares
 
 from flexbiped.errors import FlexbipedError
 from flexbiped.model.names import LEG_JOINTS, PELVIS, other
 from flexbiped.params import RobotParams
+
+
+def _solve(resid, x0: np.ndarray, lo: float = -np.inf, hi: float = np.inf,
+           tol: float = 1e-12, iters: int = 100) -> tuple[np.ndarray, np.ndarray]:
+    """Levenberg–Marquardt on ``resid(x)`` with a central-difference Jacobian, x kept in
+    [lo, hi]. Small, smooth problems only (≤ a dozen unknowns); numpy instead of
+    scipy.optimize keeps the import of the model light. Returns (x, resid(x))."""
+    x = np.clip(np.asarray(x0, dtype=float), lo, hi)
+    r = np.asarray(resid(x))
+    lam = 1e-3
+    h = 1e-7
+    for _ in range(iters):
+        J = np.empty((len(r), len(x)))
+        for j in range(len(x)):
+            e = np.zeros_like(x)
+            e[j] = h
+            J[:, j] = (np.asarray(resid(x + e)) - np.asarray(resid(x - e))) / (2 * h)
+        A = J.T @ J
+        g = J.T @ r
+        while True:
+            step = np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-12), -g)
+            xn = np.clip(x + step, lo, hi)
+            rn = np.asarray(resid(xn))
+            if rn @ rn < r @ r:
+                x, r, lam = xn, rn, max(lam / 10, 1e-12)
+                break
+            lam *= 10
+            if lam > 1e12:
+                return x, r
+        if np.max(np.abs(r)) < tol:
+            break
+    return x, r
 
 
 def _addr(model: mujoco.MjModel, name: str) -> int:
@@ -62,11 +93,10 @@ def double_stance_qpos(model: mujoco.MjModel, robot: RobotParams, z_g: float) ->
         c = _com(model, data) - mid
         return [c[0], c[2] - z_g]
 
-    sol = least_squares(resid, [0.6, 0.6], bounds=([0.0, 0.0], [1.5, 1.5]), xtol=1e-12,
-                        ftol=1e-12, gtol=1e-12)
-    if np.max(np.abs(sol.fun)) > 1e-7:
+    x, r = _solve(resid, np.array([0.6, 0.6]), 0.0, 1.5)
+    if np.max(np.abs(r)) > 1e-7:
         raise FlexbipedError(f"no nominal posture with COG height z_g = {z_g} m for this robot")
-    q = pose(sol.x)
+    q = pose(x)
     _fk(model, data, q)
     mid = 0.5 * (_site(model, data, "right_sole") + _site(model, data, "left_sole"))
     q[0:3] -= mid
@@ -108,12 +138,12 @@ def single_stance_qpos(model: mujoco.MjModel, support: str, z_g: float, swing_li
     x0 = []
     for _s in (support, sw):
         x0 += [0.0, -0.7, 1.4, -0.7, 0.0]
-    sol = least_squares(resid, np.array(x0), xtol=1e-13, ftol=1e-13, gtol=1e-13)
-    if np.max(np.abs(sol.fun)) > 1e-7:
+    x, r = _solve(resid, np.array(x0), tol=1e-13)
+    if np.max(np.abs(r)) > 1e-7:
         raise FlexbipedError(
             f"no single-stance posture with z_g = {z_g} m and swing lift {swing_lift} m"
         )
-    q = pose(sol.x)
+    q = pose(x)
     _fk(model, data, q)
     q[0:3] += np.asarray(support_sole_world) - _site(model, data, f"{support}_sole")
     return q
