@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.deflection import DeflectionEstimator, LaserGate, predicted_beams
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
@@ -159,7 +159,8 @@ class Controller:
         c = self.cfg.controller
         t = m.t
         ok_l, ok_r = m.laser_valid.tolist()
-        valid = ok_l and ok_r and self.gate.accept(t, m.laser)
+        valid = ok_l and ok_r and self.gate.accept(
+            t, m.laser, predicted_beams(self.kin.laser_pos, self.kin.laser_dir))
         rate = self.dt / c.laser_blend_time
         if valid:
             diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,

@@ -116,27 +116,49 @@ class DeflectionEstimator:
 class LaserGate:
     """Plausibility check of each beam before it reaches eqs. (1)–(4).
 
-    The hip plate moves slowly (its height changes by ≲ 0.2 mm per millisecond), while a beam
-    that meets a foot, a spike or a glitch jumps by centimetres. A reading is accepted when it
-    lies within ``gate`` + ``v_max`` · (time since the last accepted reading) of the last
-    accepted reading of the same beam; after an outage the allowance grows, so the gate
-    re-opens even if the robot moved meanwhile.
+    * Jumps: the hip plate moves slowly (its height changes by ≲ 0.2 mm per millisecond),
+      while a beam that meets a foot, a spike or a glitch jumps by centimetres. A reading is
+      accepted when it lies within ``gate`` + ``v_max`` · (time since the last accepted
+      reading) of the last accepted reading of the same beam; after an outage the allowance
+      grows, so the gate re-opens even if the robot moved meanwhile.
+    * Stuck sensors: a reading that has not changed for ``stuck_time`` while the rigid
+      prediction of that beam moved by more than ``stuck_motion`` is refused until it changes.
+      (Standing still, a healthy 50 µm sensor may repeat itself — its prediction does not
+      move then either.)
 
     Args:
         gate: allowed jump [m]. v_max: largest plausible beam rate [m/s].
+        stuck_time: [s]. stuck_motion: [m].
     """
 
-    def __init__(self, gate: float, v_max: float = 0.2):
+    def __init__(self, gate: float, v_max: float = 0.2, stuck_time: float = 0.15,
+                 stuck_motion: float = 1e-3):
         self.gate = gate
         self.v_max = v_max
+        self.stuck_time = stuck_time
+        self.stuck_motion = stuck_motion
         self._last = [math.nan, math.nan]
         self._t = [-math.inf, -math.inf]
+        self._same = [math.nan, math.nan]  # the repeated reading and when/where it began
+        self._same_t = [0.0, 0.0]
+        self._same_pred = [0.0, 0.0]
+        self._stuck = [False, False]  # latched until the reading changes
 
-    def accept(self, t: float, laser: np.ndarray) -> bool:
-        """True when both beams are plausible; remembers the accepted ones."""
+    def accept(self, t: float, laser: np.ndarray, predicted=None) -> bool:
+        """True when both beams are plausible; remembers the accepted ones. ``predicted``:
+        the rigid model's (d_l, d_r) [m], for the stuck-sensor check."""
         ok = True
         last, tl = self._last, self._t
         for i, d in enumerate(laser.tolist()):
+            if d != self._same[i]:
+                self._same[i], self._same_t[i], self._stuck[i] = d, t, False
+                self._same_pred[i] = predicted[i] if predicted is not None else 0.0
+            elif self._stuck[i] or (
+                    predicted is not None and t - self._same_t[i] >= self.stuck_time
+                    and abs(predicted[i] - self._same_pred[i]) > self.stuck_motion):
+                self._stuck[i] = True  # frozen while the robot moved
+                ok = False
+                continue
             if last[i] == last[i] and abs(d - last[i]) > self.gate + self.v_max * (t - tl[i]):
                 ok = False  # (last[i] == last[i]: not NaN, i.e. a reading was accepted)
             else:

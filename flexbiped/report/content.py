@@ -20,7 +20,8 @@ def build_report(s: dict[str, Any]) -> Report:
     sections = [intro(s), comparison(s)]
     for build in (sections_paper.fig3, sections_paper.design, sections_paper.fig8,
                   sections_paper.fig9, sections_paper.fig12, sections_paper.fig13,
-                  sections_paper.fig14, sections_extra.beyond, sections_extra.rerun):
+                  sections_paper.fig14, sections_extra.beyond, sections_extra.robustness,
+                  sections_extra.rerun):
         try:
             sections.append(build(s))
         except (KeyError, TypeError) as err:  # a stage's result is missing: say so, go on

@@ -146,6 +146,29 @@ def run_tasks(tasks: list[Task], cfg: Config, folder: Path, workers: int,
     return results
 
 
+def _robustness(cfg: Config, folder: Path, quick: bool, workers: int,
+                on_progress: Callable[[str, float], None],
+                on_done: Callable[[str, float, str | None], None]) -> dict[str, Any]:
+    """The robustness map (issue 9): push force × ankle-stiffness scale, robust vs proposed,
+    run after the stages on its own process pool (a tiny grid with ``--quick``)."""
+    from flexbiped.sweep.robustness import robustness_map
+
+    t = time.perf_counter()
+    grid = ({"push_forces": (-15.0,), "stiffness_scales": (1.0,),
+             "run_length": {"push.settle_time": 0.8, "push.duration": 1.5}} if quick else {})
+    try:
+        res = robustness_map(cfg, workers=workers, out=folder,
+                             progress=lambda f: on_progress("robustness", f), **grid)
+    except Exception as err:  # the report says what failed; the rest stands
+        on_done("robustness", time.perf_counter() - t, str(err))
+        return {"error": f"{type(err).__name__}: {err}"}
+    on_done("robustness", time.perf_counter() - t, None)
+    keep = ("metric", "controllers", "push_forces", "stiffness_scales", "runs", "failed",
+            "fell", "wall_s", "fell_by_controller", "residual_rms_m_by_controller")
+    return {k: res[k] for k in keep if k in res} | {"figure": "robustness.png",
+                                                     "csv": "robustness.csv"}
+
+
 def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | None = None,
               command: str = "flexbiped reproduce",
               on_progress: Callable[[str, float], None] = lambda k, f: None,
@@ -199,6 +222,7 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
             if s is not None:
                 runs[scenario][c] = (cols, s)
     summary["figures"] = overlay_figures(runs["push"], runs["walk"], folder)
+    summary["robustness"] = _robustness(cfg, folder, quick, workers, on_progress, on_done)
     summary["elapsed_s"] = round(time.perf_counter() - t0, 1)
     report = build_report(summary)
     html.write(report, folder / "report.html")

@@ -61,6 +61,39 @@ def beyond(s: dict[str, Any]) -> Section:
     return sec
 
 
+def robustness(s: dict[str, Any]) -> Section:
+    """The robustness map: fell / residual vibration over push force × ankle stiffness."""
+    r = s["robustness"]
+    sec = Section("robustness", "Robustness map: push force × ankle stiffness (beyond the "
+                                "paper)")
+    if r.get("error"):
+        sec.blocks.append(Paragraph(f"The robustness map failed: {r['error']}.", note=True))
+        return sec
+    sec.blocks.append(Paragraph(
+        "Each cell is a push experiment (single stance, push held 0.5 s, shortened to 5 s "
+        "after the release) with the simulated ankle's k_θ scaled; the controller keeps "
+        "eq. (5)'s model. Colour: RMS of the true COG about its final value from 1 s after the "
+        "release; ×: the robot fell."))
+    sec.blocks.append(Figure(r["figure"], "Residual vibration after a push vs push force and "
+                             "ankle-stiffness scale, robust vs proposed gains."))
+    header = ["push [N]", "k_θ scale"] + [f"{c}: residual RMS" for c in r["controllers"]]
+    rows = []
+    for f in r["push_forces"]:
+        for k in r["stiffness_scales"]:
+            key = f"{f!r},{k!r}"
+            row = [f"{f:g}", f"{k:g}"]
+            for c in r["controllers"]:
+                if r["fell_by_controller"][c].get(key):
+                    row.append("FELL")
+                else:
+                    v = r["residual_rms_m_by_controller"][c].get(key)
+                    row.append(mm(v) if v is not None else "—")
+            rows.append(row)
+    sec.blocks.append(Table(header, rows, f"{r['runs']} runs, {r['failed']} failed, "
+                                          f"{r['wall_s']:.0f} s; data in {r['csv']}."))
+    return sec
+
+
 def _static_gain(ga: dict[str, Any], feedforward: Any) -> str:
     """What the proposed gains' DC gain on the pendulum plant means for a held command."""
     dc = ga["dc_gain_pendulum"]

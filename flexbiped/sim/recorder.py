@@ -26,7 +26,8 @@ COLUMNS = (
     "z_com_true", "dq_ankle_est", "flex_true", "x_cop_true", "y_cop_true", "pelvis_z",
     "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing",
     "right_x", "right_y", "right_yaw", "left_x", "left_y", "left_yaw",
-    "right_fz", "left_fz", "laser_valid_f", "support_left", "double",
+    "right_fz", "left_fz", "gain_blend", "dy_g_comp", "laser_valid_f", "support_left",
+    "double",
 )
 
 
@@ -60,7 +61,7 @@ class Recorder:
             push, c.tau_max_abs, ref.swing_pos[0], ref.swing_pos[2],
             c.p_f[0] + o[0], c.p_f[2] + o[2],
             *truth.sole_pose(d, "right"), *truth.sole_pose(d, "left"),
-            ff[0, 0], ff[1, 0], float(c.laser_ok), 0.0 if right else 1.0,
+            ff[0, 0], ff[1, 0], c.beta, c.dy_g, float(c.laser_ok), 0.0 if right else 1.0,
             1.0 if ref.phase == "double" else 0.0,
         )
         self.beam_hit_other[self.k] = not beam_ok
