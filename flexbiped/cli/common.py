@@ -24,6 +24,24 @@ PrintConfigOption = typer.Option(
 )
 
 
+#: Sensor-fault and model-mismatch options shared by push, walk, identify and reproduce.
+SeedOption = typer.Option(None, "--seed", help="Seed of the sensor noise streams.")
+LaserNoiseOption = typer.Option(None, "--laser-noise", help="Laser noise σ [m].")
+LaserDropoutOption = typer.Option(None, "--laser-dropout",
+                                  help="Probability a laser reading is lost.")
+StiffnessScaleOption = typer.Option(None, "--ankle-stiffness-scale",
+                                    help="Scale of the simulated ankle k_θ only.")
+
+
+def fault_overrides(seed: int | None, laser_noise: float | None,
+                    laser_dropout: float | None,
+                    ankle_stiffness_scale: float | None = None) -> dict[str, Any]:
+    """The overrides of those options (``None``: not given)."""
+    return {"seed": seed, "sensors.laser.noise": laser_noise,
+            "sensors.laser.dropout": laser_dropout,
+            "ankle_stiffness_scale": ankle_stiffness_scale}
+
+
 def load(config: Path | None, overrides: dict[str, Any] | None = None) -> Config:
     """The defaults, the TOML file, then the CLI overrides (``None`` values are skipped)."""
     cfg = load_config(config)

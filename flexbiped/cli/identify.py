@@ -10,9 +10,13 @@ import typer
 from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
+    LaserDropoutOption,
+    LaserNoiseOption,
     OutOption,
     PrintConfigOption,
+    SeedOption,
     emit,
+    fault_overrides,
     load,
     out_dir,
     print_config_and_exit,
@@ -26,19 +30,17 @@ def register(app: typer.Typer) -> None:
                                       help="Fit a logged free response instead of simulating."),
         column: str = typer.Option("dx_g_est", "--column", help="Column of --from-csv."),
         mass: float = typer.Option(None, "--mass", help="M_g [kg] of the fit (default 30)."),
-        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
-        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
-        laser_dropout: float = typer.Option(None, "--laser-dropout",
-                                            help="Probability a laser reading is lost."),
+        seed: int = SeedOption,
+        laser_noise: float = LaserNoiseOption,
+        laser_dropout: float = LaserDropoutOption,
         config: Path = ConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
         print_config: bool = PrintConfigOption,
     ) -> None:
         """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
-        cfg = load(config, {"cog_model.mass": mass, "seed": seed,
-                            "sensors.laser.noise": laser_noise,
-                            "sensors.laser.dropout": laser_dropout})
+        cfg = load(config, {"cog_model.mass": mass,
+                            **fault_overrides(seed, laser_noise, laser_dropout)})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:

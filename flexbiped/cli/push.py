@@ -9,10 +9,15 @@ import typer
 from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
+    LaserDropoutOption,
+    LaserNoiseOption,
     OutOption,
     PrintConfigOption,
+    SeedOption,
+    StiffnessScaleOption,
     check_choice,
     emit,
+    fault_overrides,
     load,
     out_dir,
     print_config_and_exit,
@@ -29,12 +34,10 @@ def register(app: typer.Typer) -> None:
                                          help="Signed x force on the pelvis, world frame [N]."),
         push_duration: float = typer.Option(None, "--push-duration", help="Push length [s]."),
         duration: float = typer.Option(None, "--duration", help="Time logged after release [s]."),
-        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
-        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
-        laser_dropout: float = typer.Option(None, "--laser-dropout",
-                                            help="Probability a laser reading is lost."),
-        ankle_stiffness_scale: float = typer.Option(
-            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
+        seed: int = SeedOption,
+        laser_noise: float = LaserNoiseOption,
+        laser_dropout: float = LaserDropoutOption,
+        ankle_stiffness_scale: float = StiffnessScaleOption,
         config: Path = ConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
@@ -44,9 +47,7 @@ def register(app: typer.Typer) -> None:
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {
             "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
-            "seed": seed, "sensors.laser.noise": laser_noise,
-            "sensors.laser.dropout": laser_dropout,
-            "ankle_stiffness_scale": ankle_stiffness_scale,
+            **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
         })
         if print_config:
             print_config_and_exit(cfg)

@@ -11,8 +11,13 @@ import typer
 from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
+    LaserDropoutOption,
+    LaserNoiseOption,
     PrintConfigOption,
+    SeedOption,
+    StiffnessScaleOption,
     emit,
+    fault_overrides,
     load,
     out_dir,
     print_config_and_exit,
@@ -65,21 +70,18 @@ def register(app: typer.Typer) -> None:
                                    help="Short runs (for tests): not the reproduction."),
         workers: int = typer.Option(None, "--workers", min=1,
                                     help="Worker processes (default: one per core)."),
-        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
-        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
-        laser_dropout: float = typer.Option(None, "--laser-dropout",
-                                            help="Probability a laser reading is lost."),
-        ankle_stiffness_scale: float = typer.Option(
-            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
+        seed: int = SeedOption,
+        laser_noise: float = LaserNoiseOption,
+        laser_dropout: float = LaserDropoutOption,
+        ankle_stiffness_scale: float = StiffnessScaleOption,
         config: Path = ConfigOption,
         print_config: bool = PrintConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
         """Run every stage (design, linear, pattern, model, identify, push ×3, walk ×3, clips)
         in parallel; write report.html, report.md and summary.json."""
-        cfg = load(config, {"seed": seed, "sensors.laser.noise": laser_noise,
-                            "sensors.laser.dropout": laser_dropout,
-                            "ankle_stiffness_scale": ankle_stiffness_scale})
+        cfg = load(config, fault_overrides(seed, laser_noise, laser_dropout,
+                                           ankle_stiffness_scale))
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

@@ -9,10 +9,15 @@ import typer
 from flexbiped.cli.common import (
     ConfigOption,
     JsonOption,
+    LaserDropoutOption,
+    LaserNoiseOption,
     OutOption,
     PrintConfigOption,
+    SeedOption,
+    StiffnessScaleOption,
     check_choice,
     emit,
+    fault_overrides,
     load,
     out_dir,
     print_config_and_exit,
@@ -34,14 +39,12 @@ def register(app: typer.Typer) -> None:
         controller: str = typer.Option("proposed", "--controller",
                                        help="Gain set: robust, paper or proposed."),
         steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
-        seed: int = typer.Option(None, "--seed", help="Seed of the sensor noise streams."),
+        seed: int = SeedOption,
         push_at: float = typer.Option(None, "--push-at", help="Time of a push [s]."),
         push_force: float = typer.Option(None, "--push-force", help="Its x force [N]."),
-        laser_noise: float = typer.Option(None, "--laser-noise", help="Laser noise σ [m]."),
-        laser_dropout: float = typer.Option(None, "--laser-dropout",
-                                            help="Probability a laser reading is lost."),
-        ankle_stiffness_scale: float = typer.Option(
-            None, "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only."),
+        laser_noise: float = LaserNoiseOption,
+        laser_dropout: float = LaserDropoutOption,
+        ankle_stiffness_scale: float = StiffnessScaleOption,
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
             help="Pendulum-inverse feed-forward of the proposed/paper sets (default on)."),
@@ -53,10 +56,9 @@ def register(app: typer.Typer) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {
-            "gait.steps": steps, "seed": seed, "push_at": push_at,
-            "walk_push_force": push_force, "sensors.laser.noise": laser_noise,
-            "sensors.laser.dropout": laser_dropout, "ankle_stiffness_scale": ankle_stiffness_scale,
+            "gait.steps": steps, "push_at": push_at, "walk_push_force": push_force,
             "pattern_feedforward": feedforward,
+            **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
         })
         if print_config:
             print_config_and_exit(cfg)
