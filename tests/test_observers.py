@@ -214,3 +214,30 @@ def test_pseudo_differentiator_ramp_gives_the_slope(g):
     print(f"\npseudo-differentiator g={g}: ramp reads {v[-1]:.4f}")
     late = t > 10.0 / g
     np.testing.assert_allclose(v[late], 1.0 - np.exp(-g * t[late]), rtol=0.01)
+
+
+def test_joint_dob_does_not_wind_up_under_torque_saturation():
+    """Fed the torque really applied (after the limit, as the controller does), the DOB's
+    estimate stays the true load while the motor saturates, so once the demand is back in
+    range the joint follows its reference at once (no windup to unwind)."""
+    limit = 1.5 * LOAD
+    dob = JointDisturbanceObserver(np.array([J_N]), G_JOINT, DT)
+    dob.reset(np.zeros(1), 0.0)
+    v, tau_prev = 0.0, np.zeros(1)
+    est, acc, sat = [], [], []
+    for k in range(1500):
+        qdd_ref = 400.0 if 300 <= k < 800 else 0.0  # asks far more torque than the limit
+        dob.update(tau_prev, np.array([v]))
+        tau = np.clip(dob.torque(np.array([qdd_ref])), -limit, limit)
+        sat.append(abs(tau[0]) >= limit)
+        a = (tau[0] - LOAD) / J_N
+        v += a * DT
+        tau_prev = tau
+        est.append(dob.tau_dis[0])
+        acc.append(a)
+    est, acc, sat = np.array(est), np.array(acc), np.array(sat)
+    assert sat[300:800].all()  # the motor really saturated throughout
+    np.testing.assert_allclose(est[320:800], LOAD, rtol=1e-3)  # no windup while saturated
+    # released at k = 800 with q̈_ref = 0: back to zero acceleration within 10/g
+    after = np.arange(len(acc)) > 800 + int(10 / (G_JOINT * DT))
+    assert np.max(np.abs(acc[after])) < 1e-3

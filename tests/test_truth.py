@@ -205,3 +205,23 @@ def test_cog_deviation_equals_the_imposed_lean(robot, theta):
     assert got == pytest.approx(ell * math.tan(phi), rel=0.08)
     # sign (DESIGN.md): a forward lean (θ < 0) puts the true COG ahead: Δx_g > 0
     assert np.sign(got) == -np.sign(theta)
+
+
+def test_joint_limit_hits_are_detected():
+    """``at_joint_limit`` is false in the nominal posture and true with the right knee
+    driven to the end of its range (MuJoCo's own jnt_range)."""
+    import mujoco
+
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+    from flexbiped.sim.truth import GroundTruth
+
+    cfg = Config()
+    _, model = build_model(cfg.robot, cfg.sensors.laser)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    truth = GroundTruth(model)
+    assert not truth.at_joint_limit(data)
+    knee = model.joint("right_knee")
+    data.qpos[knee.qposadr[0]] = knee.range[1]
+    assert truth.at_joint_limit(data)

@@ -14,7 +14,14 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from flexbiped.model.names import FLEX_JOINTS, FLOOR, LASER_SITES, PELVIS, SOLE_SITES
+from flexbiped.model.names import (
+    ACTUATED_JOINTS,
+    FLEX_JOINTS,
+    FLOOR,
+    LASER_SITES,
+    PELVIS,
+    SOLE_SITES,
+)
 
 
 def _id(m, obj, name):
@@ -36,6 +43,10 @@ class GroundTruth:
         self._flex = np.array([m.jnt_qposadr[_id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]
                                for n in FLEX_JOINTS])
         self._floor = _id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR)
+        jids = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ACTUATED_JOINTS]
+        self._act_q = np.array([m.jnt_qposadr[j] for j in jids])
+        self._lo = m.jnt_range[jids, 0] + 1e-3
+        self._hi = m.jnt_range[jids, 1] - 1e-3
         # geom id -> 0 (right bush), 1 (left bush), -1 (anything else)
         self._foot_of = np.full(m.ngeom, -1, dtype=int)
         for g in range(m.ngeom):
@@ -107,6 +118,11 @@ class GroundTruth:
             if reading < d.site_xpos[s][2] / -dz - tol:
                 return False
         return True
+
+    def at_joint_limit(self, d: mujoco.MjData) -> bool:
+        """Any actuated joint within 1 mrad of its range limit."""
+        q = d.qpos[self._act_q]
+        return bool(np.any(q < self._lo) or np.any(q > self._hi))
 
     def pelvis_height(self, d: mujoco.MjData) -> float:
         return float(d.xpos[self._pelvis][2])

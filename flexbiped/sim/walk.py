@@ -44,6 +44,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     rec = Recorder(n, cfg.robot)
+    limit_hits = 0
     w = cfg.walk
     fell, fall_time, reason = False, None, None
     for k in range(n):
@@ -52,6 +53,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             w.walk_push_duration else 0.0
         rig.loop.set_push(push)
         rig.loop.step()
+        limit_hits += rig.truth.at_joint_limit(rig.data)
         if not finite_state(rig.data):
             fell, fall_time, reason = True, t, "simulation state not finite"
             break
@@ -82,6 +84,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "steps_completed": _steps_completed(pattern, (fall_time or t_end) - SETTLE),
         "pattern_feedforward": rig.controller.feedforward,
         "saturated_periods": rig.controller.saturated,
+        "joint_limit_periods": limit_hits,
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
     }
