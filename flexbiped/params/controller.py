@@ -57,8 +57,9 @@ class ControllerParams(StrictModel):
             Δy_g = −z_g tan(roll), limited to ±``lateral_tilt_limit``, is added to the y
             command. Without it the stiff y law keeps pulling the encoder COG back, which
             demands a lateral ZMP beyond the foot edge and feeds the tipping: with it the
-            proposed walk survives ankle stiffness scales 0.8–2.0 instead of 0.8–1.2
-            (measured; see the note). Set false for the paper's controller exactly.
+            proposed walk survived ankle stiffness scales 0.8–2.0 (0.6–0.7 fell), without it
+            0.8–1.2 and 2.0 (1.4 and 1.7 fell tipping sideways) — measured, empirical, not
+            derived. Set false for the paper's controller exactly.
         lateral_tilt_limit: bound of that y-command shift [m].
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
