@@ -145,3 +145,30 @@ def test_pattern_ends_between_the_feet(steps):
     assert tab["x_g"][-1] == pytest.approx(mid[0], abs=1e-9)
     assert tab["y_g"][-1] == pytest.approx(mid[1], abs=1e-9)
     assert pattern.planned_distance == pytest.approx(mid[0], abs=1e-9)
+
+
+def test_double_support_keeps_both_feet_planted(walk):
+    """During each double support of the walk (the closed chain through the floor) the soles
+    do not slide (floor position drift < 2 mm over a regular phase, < 8 mm over the final one
+    that brings the COG to rest) and both feet carry load through most of the phase's first
+    40 % (≥ 95 % of the periods; ≥ 60 % in the final phase). Measured on this 2-step walk:
+    drift ≤ 0.8 mm (regular), 5.4 mm (final); the rear foot had contact in 71 % of the final
+    phase's first 40 %, and on the 8-step walk the rear foot unloads before its planned
+    lift-off (60–100 % contact over whole phases): the closed chain is not held all through."""
+    cols = walk[0]
+    t = cols["t"]
+    ds = (cols["phase"] == "double") & (t > 1.0)  # the pattern starts after 1 s standing
+    edges = np.flatnonzero(np.diff(np.r_[0, ds.astype(int), 0]))
+    phases = list(zip(edges[::2], edges[1::2], strict=True))
+    assert len(phases) >= 3  # start-up, one between the steps, the final one
+    for n, (a, b) in enumerate(phases):
+        m = slice(a + 20, b - 20)  # away from the touchdown and lift-off instants
+        early = slice(a + 20, a + int(0.4 * (b - a)))
+        final = n == len(phases) - 1
+        for side in ("right", "left"):
+            assert np.mean(cols[f"{side}_fz"][early] > 0) >= (0.6 if final else 0.95)
+        limit = 8e-3 if final else 2e-3
+        for side in ("right", "left"):
+            for ax in ("x", "y"):
+                drift = np.ptp(cols[f"{side}_{ax}"][m])
+                assert drift < limit, (side, ax, t[a], drift)

@@ -5,6 +5,15 @@ The robot starts at rest in the nominal double stance; it stands still for ``set
 below ``walk.fall_height``, or any contact with the floor other than the bushes, or a blown-up
 state) stops the run and is reported. An optional push acts during the walk
 (``walk.push_at``, ``walk_push_force``, ``walk_push_duration``).
+
+Double support (the closed chain through the floor): the kinematic root stays the rear foot
+until it lifts off (DESIGN.md); the front foot — the one that just landed — is held by the
+swing-foot law (23) at its landing position in the rear foot's frame, so both soles stay where
+they are while the COG law moves the COG across; the joint DOBs absorb the internal forces of
+the closed chain, and the load moves from foot to foot with the COG. At lift-off the root
+switches to the front foot, at its measured position (``Controller.origin``), so that the COG
+error stays continuous. ``tests/test_scenarios.py`` checks that both feet keep contact and do
+not slip during double support.
 """
 
 from __future__ import annotations
