@@ -159,12 +159,12 @@ class Controller:
         c = self.cfg.controller
         t = m.t
         ok_l, ok_r = m.laser_valid.tolist()
-        valid = ok_l and ok_r and self.gate.accept(
-            t, m.laser, predicted_beams(self.kin.laser_pos, self.kin.laser_dir))
+        kin = self.kin
+        pred = predicted_beams(kin.laser_pos, kin.laser_dir)
+        valid = ok_l and ok_r and self.gate.accept(t, m.laser, pred)
         rate = self.dt / c.laser_blend_time
         if valid:
-            diff = self.deflection.raw_difference(m.laser, self.kin.laser_pos,
-                                                  self.kin.laser_dir)
+            diff = self.deflection.raw_difference(m.laser, kin.laser_pos, kin.laser_dir, pred)
             if self.calibrate[0] <= t < self.calibrate[1]:
                 self.deflection.add_calibration_sample(diff)
             dq, dx = self.deflection.estimate(diff)
@@ -286,11 +286,12 @@ class Controller:
             # weighted by β like the reaction force, so a laser fault fades it out.
             ff = b * self.k_theta * self.dq_ankle
             tau[perm[ANKLE_PITCH]] += ff
-        peak = float(np.max(np.abs(tau) - self.tau_max))
-        if peak > 0.0 or math.isnan(peak):  # saturated, or a NaN somewhere
+        mag = np.abs(tau)
+        if not (mag <= self.tau_max).all():  # saturated, or a NaN somewhere
             tau = np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max)
+            mag = np.abs(tau)
             self.saturated += 1
-        self.tau_max_abs = float(np.max(np.abs(tau)))
+        self.tau_max_abs = float(mag.max())
         self.tau = tau
         # The DOB will see the torque really applied over this period, minus the known part.
         tau_in = tau.copy()

@@ -76,9 +76,12 @@ class DeflectionEstimator:
         self.d_mid_des = float("nan")
 
     def raw_difference(self, laser: np.ndarray, laser_pos: np.ndarray,
-                       laser_dir: np.ndarray) -> float:
-        """d_mid^des − d_mid [m] before calibration; also sets lever, d_mid, d_mid_des."""
-        dl_des, dr_des = predicted_beams(laser_pos, laser_dir)
+                       laser_dir: np.ndarray, predicted: tuple[float, float] | None = None
+                       ) -> float:
+        """d_mid^des − d_mid [m] before calibration; also sets lever, d_mid, d_mid_des.
+        ``predicted``: :func:`predicted_beams` of the same geometry, if already computed."""
+        dl_des, dr_des = predicted if predicted is not None else \
+            predicted_beams(laser_pos, laser_dir)
         dl, dr = laser.tolist()
         L = self.L
         th_des, th = math.atan((dl_des - dr_des) / L), math.atan((dl - dr) / L)  # eq. (1)

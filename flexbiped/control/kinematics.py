@@ -68,6 +68,9 @@ class SupportKinematics:
         self.support = ""
         self._qpos0[self._qadr] = 0.0
         self.data.qpos[:] = self._qpos0
+        mujoco.mj_kinematics(model, self.data)  # the laser sites ride on the (fixed) pelvis
+        self._laser_p = self.data.site_xpos[self._laser].copy()
+        self._laser_z = self.data.site_xmat[self._laser][:, 2::3].copy()
         self.p_g = np.zeros(3)
         self.p_f = np.zeros(3)
         self.J_g = np.zeros((3, 12))
@@ -121,6 +124,7 @@ class SupportKinematics:
         self.p_f = self.p6[0:3]
         self.p_g = self.p6[3:6]
         self.R_swing_shank = Rt @ d.xmat[self._swing_shank].reshape(3, 3)
-        # Beam sources and directions (the sites' +z) of both lasers at once.
-        self.laser_pos = (d.site_xpos[self._laser] - p_s) @ Rt.T
-        self.laser_dir = d.site_xmat[self._laser][:, 2::3] @ Rt.T
+        # Beam sources and directions (the sites' +z) of both lasers: with the pelvis at the
+        # identity they are constant in the root frame (precomputed), only re-expressed.
+        self.laser_pos = (self._laser_p - p_s) @ Rt.T
+        self.laser_dir = self._laser_z @ Rt.T
