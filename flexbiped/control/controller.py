@@ -107,6 +107,8 @@ class Controller:
         self.spring_ff = c.ankle_spring_feedforward
         self.lateral_tilt = c.lateral_tilt_compensation
         self.lateral_tilt_limit = c.lateral_tilt_limit
+        self.reaction_in_ds = c.reaction_in_double_support
+        self._ds_filter = ScalarLowPass(1.0 / 0.03, self.dt, 1.0)
         self._qdd_act = np.zeros(12)
         self._acc_hist = [0.0, 0.0, 0.0]  # pattern ẍ at t, t − dt, t − 2 dt
         self._last_good_t = -math.inf
@@ -181,6 +183,14 @@ class Controller:
         elif not calibrated or t - self._last_good_t > c.laser_hold_time:
             self.beta = max(0.0, self.beta - rate)
         return self._dx_held if calibrated else 0.0
+
+    def _ds_weight(self, ref) -> float:
+        """Weight of the reaction-force term: 1, or with ``reaction_in_double_support`` off a
+        low-passed 0 in double support (there Δx_g relative to the rear foot is no pendulum
+        deflection: the front foot carries the body)."""
+        if self.reaction_in_ds:
+            return 1.0
+        return self._ds_filter(1.0 if ref.phase == "single" else 0.0)
 
     def _cog_command(self, ref, t: float):
         """COG command in the support frame: the pattern, or with the feed-forward through
@@ -271,7 +281,7 @@ class Controller:
         # Eqs. (23) and (22); the reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as
         # −K_r F_reac (relative to the deflection the feed-forward expects).
         a6 = acc6 + Kp6 * (pos6 - kin.p6) + Kv6 * (vel6 - v6)
-        a6[3] += K_r * self.K_g * (dx - dx_expected)
+        a6[3] += K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
         a6 += d6
         self._a6 = a6
 

@@ -61,6 +61,14 @@ class ControllerParams(StrictModel):
             0.8–1.2 and 2.0 (1.4 and 1.7 fell tipping sideways) — measured, empirical, not
             derived. Set false for the paper's controller exactly.
         lateral_tilt_limit: bound of that y-command shift [m].
+        reaction_in_double_support: apply the reaction-force feedback (22) in double support
+            too, as the paper does (true). The default, false, fades it out there (30 ms
+            low-pass): with both feet down, the laser deflection relative to the rear (root)
+            foot is no pendulum deflection — it jumps by ~+20 mm at every touchdown as the
+            front foot takes the load — and feeding it back drove the COG ahead. Measured on
+            the proposed walk over ankle-stiffness scales: with the fade 0.6–2.0 walk (0.5
+            falls); without it 0.5 and 0.8–2.0 walk, 0.6 and 0.7 fall; nominal Δx_g band RMS
+            3.9 mm with the fade, 2.8 mm without.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
     """
@@ -90,6 +98,7 @@ class ControllerParams(StrictModel):
     pattern_feedforward: bool = True
     lateral_tilt_compensation: bool = True
     lateral_tilt_limit: NonNegative = 0.02
+    reaction_in_double_support: bool = False
     laser_gate: Positive = 0.005
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv")(_three)
