@@ -72,6 +72,7 @@ def run_push(cfg: Config, controller: str,
                   "K_r": rig.controller.gains.K_r},
         "saturated_periods": rig.controller.saturated,
         "joint_limit_periods": limit_hits,
+        "laser_valid_fraction": float(np.mean(cols["laser_valid"])) if len(cols["t"]) else None,
     }
     t = cols["t"]
     if not fell:
