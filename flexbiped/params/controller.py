@@ -58,8 +58,9 @@ class ControllerParams(StrictModel):
             command. Without it the stiff y law keeps pulling the encoder COG back, which
             demands a lateral ZMP beyond the foot edge and feeds the tipping: with it the
             proposed walk survived ankle stiffness scales 0.8–2.0 (0.6–0.7 fell), without it
-            0.8–1.2 and 2.0 (1.4 and 1.7 fell tipping sideways) — measured, empirical, not
-            derived. Set false for the paper's controller exactly.
+            0.8–1.2 and 2.0 (1.4 and 1.7 fell tipping sideways) — measured with the reaction
+            force still applied in double support; empirical, not derived. Set false for the
+            paper's COG law.
         lateral_tilt_limit: bound of that y-command shift [m].
         reaction_in_double_support: apply the reaction-force feedback (22) in double support
             too, as the paper does (true). The default, false, fades it out there (30 ms
