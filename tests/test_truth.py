@@ -225,3 +225,28 @@ def test_joint_limit_hits_are_detected():
     knee = model.joint("right_knee")
     data.qpos[knee.qposadr[0]] = knee.range[1]
     assert truth.at_joint_limit(data)
+
+
+def test_contact_forces_from_efc_equal_mujocos_contact_force():
+    """The per-foot normal-force sums read from ``efc_force`` (pyramidal cones) equal the
+    same sums built with MuJoCo's own ``mj_contactForce``, contact by contact."""
+    import mujoco
+
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+    from flexbiped.sim.truth import GroundTruth
+
+    cfg = Config()
+    _, model = build_model(cfg.robot, cfg.sensors.laser)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    for _ in range(300):  # unactuated: the robot sags onto its bushes
+        mujoco.mj_step(model, data)
+    truth = GroundTruth(model)
+    assert truth._pyramidal and data.ncon >= 4
+    truth.update_contacts(data)
+    fast = truth.foot_force.copy()
+    truth._pyramidal = False  # the contact-by-contact path
+    truth.update_contacts(data)
+    np.testing.assert_allclose(fast, truth.foot_force, rtol=1e-12, atol=1e-9)
+    assert fast[:, 0].sum() > 0

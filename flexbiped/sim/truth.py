@@ -59,6 +59,7 @@ class GroundTruth:
         self._laser_adr = [int(m.sensor_adr[_id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
                            for n in LASER_SITES]
         self.foot_force = np.zeros((2, 3))  # per foot: Σ f_n, Σ f_n x, Σ f_n y
+        self._pyramidal = m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
         self.other_contact = False
 
     def com(self, d: mujoco.MjData) -> np.ndarray:
@@ -78,26 +79,35 @@ class GroundTruth:
         return float(R[0] * r[0] + R[3] * r[1] + R[6] * r[2] - x_g_rigid)
 
     def update_contacts(self, d: mujoco.MjData) -> None:
-        """Sum the bush normal forces per foot; flag contacts of other geoms with the floor."""
+        """Sum the bush normal forces per foot; flag contacts of other geoms with the floor.
+
+        With MuJoCo's pyramidal friction cones a contact's normal force is the sum of its
+        2 (condim − 1) pyramid-edge forces in ``efc_force`` — what ``mj_contactForce``
+        computes (tests/test_truth.py compares the two); elliptic cones ask MuJoCo."""
         ff = self.foot_force
         ff[:] = 0.0
-        other = False
-        floor, foot_of, f6, m = self._floor, self._foot_of, self._f6, self.model
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = c.geom1, c.geom2
-            g = g2 if g1 == floor else g1
-            foot = foot_of[g]
+        n = d.ncon
+        self.other_contact = False
+        if n == 0:
+            return
+        con = d.contact
+        floor, foot_of, efc = self._floor, self._foot_of, d.efc_force
+        for i, ((g1, g2), (px, py, _), adr, dim) in enumerate(zip(
+                con.geom[:n].tolist(), con.pos[:n].tolist(), con.efc_address[:n].tolist(),
+                con.dim[:n].tolist(), strict=True)):
+            foot = foot_of[g2 if g1 == floor else g1]
             if foot < 0:
-                other = other or floor in (g1, g2)
+                self.other_contact = self.other_contact or floor in (g1, g2)
                 continue
-            mujoco.mj_contactForce(m, d, i, f6)
-            fn = f6[0]
-            p = c.pos
-            ff[foot, 0] += fn
-            ff[foot, 1] += fn * p[0]
-            ff[foot, 2] += fn * p[1]
-        self.other_contact = other
+            if self._pyramidal and dim > 1:
+                fn = float(efc[adr:adr + 2 * (dim - 1)].sum())
+            else:
+                mujoco.mj_contactForce(self.model, d, i, self._f6)
+                fn = float(self._f6[0])
+            row = ff[foot]
+            row[0] += fn
+            row[1] += fn * px
+            row[2] += fn * py
 
     def cop(self) -> tuple[float, float]:
         """True centre of pressure of all bush forces (x, y) [m]; NaN without contact."""
