@@ -50,10 +50,11 @@ def controller_step(cfg: Config, measurements: list, controller: str = "proposed
     from flexbiped.control.gain_sets import gain_set
     from flexbiped.model.biped import build_model
     from flexbiped.pattern.walking_pattern import WalkingPattern
-    from flexbiped.sim.walk import SETTLE, DelayedReference
+    from flexbiped.sim.walk import SETTLE, walk_reference
 
     _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
-    ref = DelayedReference(WalkingPattern(cfg.gait, cfg.cog_model.gravity), SETTLE)
+    ref = walk_reference(WalkingPattern(cfg.gait, cfg.cog_model.gravity),
+                         cfg.sim.control_period, len(measurements))
     ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1))
     times = []

@@ -9,6 +9,12 @@ One period:
 6. joint DOBs → torques τ = J_n q̈ + τ̂_dis (+ the ankle-spring feed-forward), saturated.
 
 The controller sees only :class:`Measurement`s and its own rigid copy of the robot model.
+
+Speed (issue 7): the step runs on preallocated buffers. The 12 joint DOBs (acceleration
+units, u = τ/J_n) and the 6 workspace-observer channels are one 18-channel observer; the
+task reference, its gains and the measured task state are stacked 18-/12-vectors, so that
+eq. (22)–(23) is a handful of array operations; scalar logic (lasers, gains, feed-forward)
+runs on Python floats.
 """
 
 from __future__ import annotations
@@ -19,16 +25,16 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.deflection import DeflectionEstimator, LaserGate, predicted_beams
+from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.nominal_inertia import effective_joint_inertia
-from flexbiped.control.observers import JointDisturbanceObserver, WorkspaceObserver
-from flexbiped.control.posture_constraints import null_space_acceleration
-from flexbiped.control.whole_body import joint_accelerations
+from flexbiped.control.observers import VelocityDisturbanceObserver
+from flexbiped.control.posture_constraints import PostureLaw
+from flexbiped.control.whole_body import TaskSpaceSolver
 from flexbiped.model.names import LEG_JOINTS
 from flexbiped.params import Config
 
@@ -55,6 +61,9 @@ class Controller:
         model: the controller's own rigid copy of the robot (built from cfg if None).
         calibrate: (t0, t1) window [s] in which the laser zero reference is taken
             (robot standing still); the reaction-force feedback starts at t1.
+
+    Telemetry attributes (support-foot frame, read by loggers) are views of the step's
+    buffers: copy what must outlive the next step.
     """
 
     def __init__(self, cfg: Config, gains, reference, model: mujoco.MjModel | None = None,
@@ -81,55 +90,75 @@ class Controller:
         self._ff_weight = ScalarLowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
         self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
+        self.posture = PostureLaw(self.null_Kp, self.null_Kv)
         self.w_inv = 1.0 / np.array(c.weights)
         self.damping = c.singularity_damping
+        self.solver = TaskSpaceSolver(self.w_inv, self.damping)
         r = cfg.robot
         per_leg = np.array([getattr(r, f"torque_limit_{j}") for j in LEG_JOINTS])
         self.tau_max = np.concatenate((per_leg, per_leg))  # actuator order
+        self._tau_lim = self.tau_max.tolist()
         self.k_theta = r.ankle_stiffness  # the design value: the controller's belief
         self.K_g = cfg.cog_model.stiffness
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
         self.dx_filter = ScalarLowPass(c.deflection_filter_cutoff, self.dt)
-        self.wob = WorkspaceObserver(c.workspace_observer_cutoff, self.dt, 6)
-        self.dob: JointDisturbanceObserver | None = None
+        # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
+        # of the swing foot and the COG (12-17), one vectorised observer.
+        self.observer = VelocityDisturbanceObserver(
+            np.r_[np.full(12, c.joint_dob_cutoff), np.full(6, c.workspace_observer_cutoff)],
+            self.dt, 18)
+        self._u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
+        self._v18 = np.zeros(18)  # velocities now [q̇; J q̇]
+        self._J_n: np.ndarray | None = None
+        self._inv_J_n = np.ones(12)
         self._inertia: dict[str, np.ndarray] = {}
         self.support: str | None = None
         #: World position of the root sole as the controller believes it [m]: the pattern's
         #: first footprint, then advanced at each re-rooting by the measured swing sole.
         self.origin = np.zeros(3)
+        self._origin18 = np.zeros(18)  # the origin under both task positions
         self.tau = np.zeros(12)
-        self._tau_dob_in = np.zeros(12)  # torque applied last period, minus the known part
-        self._a6 = np.zeros(6)  # task accelerations applied last period [a_f; a_g]
-        self._pos6, self._vel6, self._acc6 = np.zeros(6), np.zeros(6), np.zeros(6)
-        self._Kp6 = np.concatenate((self.K_fp, np.zeros(3)))
-        self._Kv6 = np.concatenate((self.K_fv, np.zeros(3)))
+        self._tau_in = np.zeros(12)  # torque applied last period, minus the known part
+        self._task = np.zeros(18)  # [pos6; vel6; acc6] commanded, support frame
+        self._err = np.zeros(12)  # [K_p (pos6 − p6); K_v (vel6 − v6)]
+        self._K12 = np.zeros(12)  # [K_fp, K_gp, K_fv, K_gv]
+        self._K12[0:3], self._K12[6:9] = self.K_fp, self.K_fv
         self._perm = SUPPORT_FIRST["right"]
+        self._ankle = int(self._perm[ANKLE_PITCH])  # actuator index of the support ankle
+        self._qdd_act = np.zeros(12)
         self.spring_ff = c.ankle_spring_feedforward
         self.lateral_tilt = c.lateral_tilt_compensation
         self.lateral_tilt_limit = c.lateral_tilt_limit
         self.reaction_in_ds = c.reaction_in_double_support
         self._ds_filter = ScalarLowPass(1.0 / 0.03, self.dt, 1.0)
-        self._qdd_act = np.zeros(12)
         self._acc_hist = [0.0, 0.0, 0.0]  # pattern ẍ at t, t − dt, t − 2 dt
         self._last_good_t = -math.inf
         self._dx_held = 0.0
         self._dy_held = 0.0
+        self._blend_rate = self.dt / c.laser_blend_time
+        self._hold_time = c.laser_hold_time
+        self._z_g = cfg.cog_model.z_g
         self.dy_g = 0.0
         #: Laser-trust weight: 0 = fallback gains (robust x, K_r = 0), 1 = the chosen set.
         self.beta = 0.0
         self._K_gp_fallback = np.array(c.K_gp_robust)
         self._K_gv_fallback = np.array(c.K_gv_robust)
+        self._K_set: tuple[float, float] | None = None  # (β, K_r) the gains hold
         # Telemetry (read by loggers; support-foot frame).
-        self.p_g = np.zeros(3)
-        self.v_g = np.zeros(3)
-        self.p_f = np.zeros(3)
-        self.p_g_cmd = np.zeros(3)
+        self.p_g = self.kin.p_g
+        self.p_f = self.kin.p_f
+        self.v_g = self._v18[15:18]
+        self.p_g_cmd = self._task[3:6]
         self.dx_g = 0.0
         self.dq_ankle = 0.0
         self.laser_ok = False
         self.saturated = 0
-        self.tau_max_abs = 0.0
         self.ref = None
+
+    @property
+    def tau_max_abs(self) -> float:
+        """Largest |τ| of the last command [N m]."""
+        return float(np.abs(self.tau).max())
 
     # -- helpers -----------------------------------------------------------------------
     def _nominal_inertia(self, q: np.ndarray, support: str) -> np.ndarray:
@@ -137,52 +166,75 @@ class Controller:
             self._inertia[support] = effective_joint_inertia(self.model, q, support)
         return self._inertia[support]
 
-    def _switch_support(self, support: str, q: np.ndarray, qd: np.ndarray) -> None:
-        J_n = self._nominal_inertia(q, support)
-        if self.dob is None:
-            c = self.cfg.controller
-            self.dob = JointDisturbanceObserver(J_n, c.joint_dob_cutoff, self.dt)
-            self.dob.reset(qd, 0.0)
+    def _switch_support(self, ref, q_act: np.ndarray, qd_act: np.ndarray) -> None:
+        """Re-root at the measured position of the new root (the foot that landed), not
+        the planned footprint: the COG error then stays continuous (no bump)."""
+        if self.support is None:
+            self.origin = np.array(ref.support_pos, dtype=float)
+        else:
+            self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
+        self._origin18[0:3] = self._origin18[3:6] = self.origin
+        support = ref.support
+        J_n = self._nominal_inertia(q_act, support)
+        obs = self.observer
+        if self._J_n is None:
+            obs.reset_channels(slice(0, 12), qd_act, 0.0)
         else:  # keep the torque estimate continuous across the new nominal inertias
-            tau_dis = self.dob.tau_dis.copy()
-            self.dob.J_n = J_n.copy()
-            self.dob.reset(qd, tau_dis)
+            tau_dis = self._J_n * obs.estimate[0:12]
+            obs.reset_channels(slice(0, 12), qd_act, tau_dis / J_n)
+        self._J_n = J_n.copy()
+        self._inv_J_n = 1.0 / J_n
+        # The swing-foot task changes feet: its workspace channels restart from rest.
+        obs.reset_channels(slice(12, 15), np.zeros(3))
         self.support = support
+        self._perm = SUPPORT_FIRST[support]
+        self._ankle = int(self._perm[ANKLE_PITCH])
 
-    def _deflection(self, m: Measurement) -> float:
+    def _deflection(self, t: float, laser: list[float], valid_l: bool, valid_r: bool,
+                    geometry: list[list[float]]) -> float:
         """Δx_g [m] from the lasers (eqs. 1–4), and the laser-trust weight β.
 
-        β ∈ [0, 1] blends the COG gains from the fallback set (robust x gains, no reaction
-        force) at 0 to the chosen set at 1. It rises while calibrated, plausible laser data
-        arrive, and falls once the data have been invalid for longer than the hold time —
-        both over ``laser_blend_time`` — so neither a fault nor its recovery puts a step into
-        the COG reference. While held, the last good estimate is used.
+        ``geometry``: the rows of :attr:`SupportKinematics.vectors` (beam sources in rows 2–3,
+        directions in rows 4–5). β ∈ [0, 1] blends the COG gains from the fallback set
+        (robust x gains, no reaction force) at 0 to the chosen set at 1. It rises while
+        calibrated, plausible laser data arrive, and falls once the data have been invalid
+        for longer than the hold time — both over ``laser_blend_time`` — so neither a fault
+        nor its recovery puts a step into the COG reference. While held, the last good
+        estimate is used.
         """
-        c = self.cfg.controller
-        t = m.t
-        ok_l, ok_r = m.laser_valid.tolist()
-        kin = self.kin
-        pred = predicted_beams(kin.laser_pos, kin.laser_dir)
-        valid = ok_l and ok_r and self.gate.accept(t, m.laser, pred)
-        rate = self.dt / c.laser_blend_time
+        (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = geometry[2:6]
+        pred = (-zl / ul, -zr / ur)  # the rigid model's beams to the floor z = 0
+        valid = valid_l and valid_r and self.gate.accept(t, laser, pred)
         if valid:
-            diff = self.deflection.raw_difference(m.laser, kin.laser_pos, kin.laser_dir, pred)
+            est = self.deflection
+            diff = est.difference(laser[0], laser[1], pred[0], pred[1], 0.5 * (xl + xr))
             if self.calibrate[0] <= t < self.calibrate[1]:
-                self.deflection.add_calibration_sample(diff)
-            dq, dx = self.deflection.estimate(diff)
+                est.add_calibration_sample(diff)
+            dq, dx = est.estimate(diff)
             valid = math.isfinite(dx)
             if valid:
                 self.dq_ankle = dq
                 self._dx_held = self.dx_filter(dx)
-                self._dy_held = self.deflection.lateral_deviation(self.cfg.cog_model.z_g)
+                self._dy_held = est.lateral_deviation(self._z_g)
                 self._last_good_t = t
         self.laser_ok = valid
         calibrated = t >= self.calibrate[1]
         if valid and calibrated:
-            self.beta = min(1.0, self.beta + rate)
-        elif not calibrated or t - self._last_good_t > c.laser_hold_time:
-            self.beta = max(0.0, self.beta - rate)
+            self.beta = min(1.0, self.beta + self._blend_rate)
+        elif not calibrated or t - self._last_good_t > self._hold_time:
+            self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
+
+    def _cog_gains(self) -> float:
+        """Blend the COG gains by β into the stacked gain vector; returns K_r."""
+        b, g = self.beta, self.gains
+        K_r = g.K_r if b >= 1.0 else b * g.K_r
+        if self._K_set != (b, K_r):  # only while β moves
+            K = self._K12
+            K[3:6] = b * np.asarray(g.K_gp) + (1.0 - b) * self._K_gp_fallback
+            K[9:12] = b * np.asarray(g.K_gv) + (1.0 - b) * self._K_gv_fallback
+            self._K_set = (b, K_r)
+        return K_r
 
     def _ds_weight(self, ref) -> float:
         """Weight of the reaction-force term: 1, or with ``reaction_in_double_support`` off a
@@ -192,30 +244,26 @@ class Controller:
             return 1.0
         return self._ds_filter(1.0 if ref.phase == "single" else 0.0)
 
-    def _cog_command(self, ref, t: float):
-        """COG command in the support frame: the pattern, or with the feed-forward through
-        the flexible ankle (single support, K_r > 0) its motor-side equivalent.
-
-        Returns (p (3,), v (3,), a (3,), expected Δx_g [m])."""
-        p = ref.com_pos - self.origin
-        v, a = ref.com_vel, ref.com_acc
+    def _cog_feedforward(self, ref, task: np.ndarray) -> float:
+        """With the feed-forward through the flexible ankle (single support, K_r > 0), replace
+        the x entries of the COG command in ``task`` (support frame, [pos6; vel6; acc6]) by
+        their motor-side equivalent; returns the expected Δx_g [m]."""
+        x, v, a = task[3].item(), task[9].item(), task[15].item()
         hist = self._acc_hist
-        hist[2], hist[1], hist[0] = hist[1], hist[0], float(a[0])
+        hist[2], hist[1], hist[0] = hist[1], hist[0], a
         w = self._ff_weight(1.0 if ref.phase == "single" else 0.0) * self.beta
         if not self.feedforward or w < 1e-6:
-            return p, v, a, 0.0
+            return 0.0
         # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra
         # pattern evaluations in the 1 kHz step; the one-period lag is 1 ms.
-        hist, dt = self._acc_hist, self.dt
+        dt = self.dt
         jerk = (hist[0] - hist[1]) / dt
         snap = (hist[0] - 2 * hist[1] + hist[2]) / (dt * dt)
-        xm, vm, am = self.inverse.motor_side(p[0], v[0], a[0], jerk, snap)
-        p, v, a = p.copy(), v.copy(), a.copy()
-        dx_expected = w * (p[0] - xm)
-        p[0] += w * (xm - p[0])
-        v[0] += w * (vm - v[0])
-        a[0] += w * (am - a[0])
-        return p, v, a, dx_expected
+        xm, vm, am = self.inverse.motor_side(x, v, a, jerk, snap)
+        task[3] = x + w * (xm - x)
+        task[9] = v + w * (vm - v)
+        task[15] = a + w * (am - a)
+        return w * (x - xm)
 
     # -- the 1 kHz step ----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
@@ -223,88 +271,85 @@ class Controller:
 
         The two tasks run stacked, swing foot first (rows 0–2) and COG second (rows 3–5), as
         the Jacobian of eq. (18)."""
-        ref = self.reference.sample(m.t)
+        t = m.t
+        ref = self.reference.sample(t)
         self.ref = ref
         q_act = m.q
+        u18, v18 = self._u18, self._v18
         if self.support is None:
             self.velocity.reset(q_act)
-            qd_act = np.zeros(12)
+            v18[0:12] = 0.0
         else:
-            qd_act = self.velocity(q_act)
+            v18[0:12] = self.velocity(q_act)
+        qd_act = v18[0:12]
         if ref.support != self.support:
-            # Re-root at the measured position of the new root (the foot that landed), not
-            # the planned footprint: the COG error then stays continuous (no bump).
-            if self.support is None:
-                self.origin = np.array(ref.support_pos, dtype=float)
-            else:
-                self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
-            self._switch_support(ref.support, q_act, qd_act)
-            self._perm = SUPPORT_FIRST[self.support]
-            self.wob.reset_channels(slice(0, 3), np.zeros(3))
+            self._switch_support(ref, q_act, qd_act)
         perm = self._perm
         q, qd = q_act[perm], qd_act[perm]
-        self.dob.update(self._tau_dob_in, qd_act)
 
         kin = self.kin
         kin.update(q_act, self.support)
-        v6 = kin.J @ qd
-        self.p_g, self.p_f, self.v_g = kin.p_g, kin.p_f, v6[3:6]
-        # Workspace observers: the previous period's applied task accelerations.
-        d6 = self.wob.update(self._a6, v6)
+        J = kin.J
+        np.dot(J, qd, out=v18[12:18])  # v6 = [ṗ_f; ṗ_g]
+        # Joint DOBs and workspace observers: the previous period's inputs, velocities now.
+        np.multiply(self._tau_in, self._inv_J_n, out=u18[0:12])
+        est = self.observer.update(u18, v18)
 
-        dx = self._deflection(m)
+        geometry = kin.vectors.tolist()
+        ok_l, ok_r = m.laser_valid.tolist()
+        dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
         self.dx_g = dx
-        g = self.gains
-        b = self.beta
-        Kp6, Kv6 = self._Kp6, self._Kv6
-        if b >= 1.0:
-            Kp6[3:6], Kv6[3:6], K_r = g.K_gp, g.K_gv, g.K_r
-        else:
-            Kp6[3:6] = b * g.K_gp + (1.0 - b) * self._K_gp_fallback
-            Kv6[3:6] = b * g.K_gv + (1.0 - b) * self._K_gv_fallback
-            K_r = b * g.K_r
-        p_cmd, v_cmd, a_cmd, dx_expected = self._cog_command(ref, m.t)
-        pos6, vel6, acc6 = self._pos6, self._vel6, self._acc6
-        pos6[0:3] = ref.swing_pos
-        pos6[0:3] -= self.origin
-        pos6[3:6] = p_cmd
-        vel6[0:3], vel6[3:6] = ref.swing_vel, v_cmd
-        acc6[0:3], acc6[3:6] = ref.swing_acc, a_cmd
-        if self.lateral_tilt and m.t >= self.calibrate[1]:
+        K_r = self._cog_gains()
+        task = self._task
+        np.subtract(ref.task, self._origin18, out=task)
+        dx_expected = self._cog_feedforward(ref, task)
+        if self.lateral_tilt and t >= self.calibrate[1]:
             # Beyond the paper: the whole robot rolling on a foot edge moves the true COG by
             # Δy_g, unseen by the encoders; the y command follows it (bounded, β-weighted)
             # instead of pulling the encoder COG back against the tipping.
             lim = self.lateral_tilt_limit
-            self.dy_g = b * max(-lim, min(lim, self._dy_held))
-            pos6[4] += self.dy_g
-        self.p_g_cmd = pos6[3:6]
+            self.dy_g = self.beta * max(-lim, min(lim, self._dy_held))
+            task[4] += self.dy_g
         # Eqs. (23) and (22); the reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as
         # −K_r F_reac (relative to the deflection the feed-forward expects).
-        a6 = acc6 + Kp6 * (pos6 - kin.p6) + Kv6 * (vel6 - v6)
+        err = self._err
+        np.subtract(task[0:6], kin.p6, out=err[0:6])
+        np.subtract(task[6:12], v18[12:18], out=err[6:12])
+        err *= self._K12
+        a6 = u18[12:18]  # the WOB input of the next period
+        np.add(task[12:18], err[0:6], out=a6)
+        a6 += err[6:12]
         a6[3] += K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
-        a6 += d6
-        self._a6 = a6
+        a6 += est[12:18]
 
-        phi = null_space_acceleration(q, qd, kin.R_swing_shank, self.null_Kp, self.null_Kv)
-        qdd = joint_accelerations(kin.J, a6, phi, self.w_inv, self.damping)
+        # swing_foot_level_angles on floats: row 2 of R_swing_shank (rows 6-8 of the
+        # geometry are its columns)
+        M20, M21, M22 = geometry[6][2], geometry[7][2], geometry[8][2]
+        q_pitch = math.atan2(M20, M22)
+        q_roll = -math.asin(max(-1.0, min(1.0, M21)))
+        phi = self.posture(q, qd, q_pitch, q_roll)
+        qdd = self.solver(J, a6, phi)
         qdd_act = self._qdd_act
         qdd_act[perm] = qdd
-        tau = self.dob.torque(qdd_act)
+        tau = self.tau
+        np.add(qdd_act, est[0:12], out=tau)
+        tau *= self._J_n  # τ = J_n (q̈_ref + d̂) = J_n q̈_ref + τ̂_dis
+        b = self.beta
         ff = 0.0
         if self.spring_ff and b > 0.0:
             # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
             # weighted by β like the reaction force, so a laser fault fades it out.
             ff = b * self.k_theta * self.dq_ankle
-            tau[perm[ANKLE_PITCH]] += ff
-        mag = np.abs(tau)
-        if not (mag <= self.tau_max).all():  # saturated, or a NaN somewhere
-            tau = np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max)
-            mag = np.abs(tau)
+            tau[self._ankle] += ff
+        if not all(map(_within, tau.tolist(), self._tau_lim)):  # saturated, or a NaN
+            np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max, out=tau)
             self.saturated += 1
-        self.tau_max_abs = float(mag.max())
-        self.tau = tau
         # The DOB will see the torque really applied over this period, minus the known part.
-        tau_in = tau.copy()
-        tau_in[perm[ANKLE_PITCH]] -= ff
-        self._tau_dob_in = tau_in
+        tau_in = self._tau_in
+        tau_in[:] = tau
+        tau_in[self._ankle] -= ff
         return Command(tau=tau.copy())
+
+
+def _within(x: float, limit: float) -> bool:
+    return -limit <= x <= limit  # False for NaN

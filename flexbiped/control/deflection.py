@@ -83,11 +83,18 @@ class DeflectionEstimator:
         dl_des, dr_des = predicted if predicted is not None else \
             predicted_beams(laser_pos, laser_dir)
         dl, dr = laser.tolist()
+        return self.difference(dl, dr, dl_des, dr_des,
+                               0.5 * float(laser_pos[0, 0] + laser_pos[1, 0]))
+
+    def difference(self, dl: float, dr: float, dl_des: float, dr_des: float, lever: float
+                   ) -> float:
+        """:meth:`raw_difference` on floats: measured beams (dl, dr), the rigid prediction
+        (dl_des, dr_des) [m] and the lever l [m] (mean x of the beam sources)."""
         L = self.L
         th_des, th = math.atan((dl_des - dr_des) / L), math.atan((dl - dr) / L)  # eq. (1)
         self.d_mid_des = 0.5 * (dl_des + dr_des) * math.cos(th_des)  # eq. (2)
         self.d_mid = 0.5 * (dl + dr) * math.cos(th)
-        self.lever = 0.5 * float(laser_pos[0, 0] + laser_pos[1, 0])
+        self.lever = lever
         # Eq. (1) on the measurement and on the rigid prediction: their difference is the
         # whole body's roll about the floor, which the encoders cannot see.
         self.roll = th - th_des
@@ -148,11 +155,12 @@ class LaserGate:
         self._stuck = [False, False]  # latched until the reading changes
 
     def accept(self, t: float, laser: np.ndarray, predicted=None) -> bool:
-        """True when both beams are plausible; remembers the accepted ones. ``predicted``:
-        the rigid model's (d_l, d_r) [m], for the stuck-sensor check."""
+        """True when both beams are plausible; remembers the accepted ones. ``laser``: the
+        (d_l, d_r) readings [m] (array or sequence); ``predicted``: the rigid model's
+        (d_l, d_r) [m], for the stuck-sensor check."""
         ok = True
         last, tl = self._last, self._t
-        for i, d in enumerate(laser.tolist()):
+        for i, d in enumerate(laser.tolist() if isinstance(laser, np.ndarray) else laser):
             if d != self._same[i]:
                 self._same[i], self._same_t[i], self._stuck[i] = d, t, False
                 self._same_pred[i] = predicted[i] if predicted is not None else 0.0

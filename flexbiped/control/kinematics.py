@@ -21,8 +21,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from flexbiped.control.joint_order import SUPPORT_FIRST
-from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES, other
+from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES
 
 
 class SupportKinematics:
@@ -37,94 +36,91 @@ class SupportKinematics:
         J: (6, 12) the stacked [J_f; J_g] of eq. (18).
         R_swing_shank: (3, 3) orientation of the swing shank (for eq. 20's foot angles).
         laser_pos: (2, 3) beam sources [left, right]; laser_dir: (2, 3) unit beam directions.
+        vectors: (9, 3) the buffer behind p_f, p_g, laser_pos, laser_dir and R_swing_shankᵀ
+            (rows 0–1, 2–3, 4–5, 6–8), for readers that want them all as floats at once.
+
+    The attributes are views of buffers that :meth:`update` overwrites in place: copy what
+    must outlive the next update.
     """
 
     def __init__(self, model: mujoco.MjModel):
         self.model = model
-        self.data = mujoco.MjData(model)
+        self.data = d = mujoco.MjData(model)
         m = model
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ACTUATED_JOINTS]
         self._qadr = np.array([m.jnt_qposadr[j] for j in jid])
-        self._dadr = np.array([m.jnt_dofadr[j] for j in jid])
-        self._sole = {s.split("_")[0]: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
-                      for s in SOLE_SITES}
-        self._laser = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
-                                for s in LASER_SITES])
-        self._pelvis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
-        self._shank = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_shank")
-                       for s in ("right", "left")}
+        dadr = [int(m.jnt_dofadr[j]) for j in jid]
+        assert dadr[0:6] == list(range(dadr[0], dadr[0] + 6)) and \
+            dadr[6:12] == list(range(dadr[6], dadr[6] + 6))  # each leg's dofs contiguous
+        legs = {"right": slice(dadr[0], dadr[0] + 6), "left": slice(dadr[6], dadr[6] + 6)}
+        sole = {s.split("_")[0]: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
+                for s in SOLE_SITES}
+        laser = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for s in LASER_SITES]
+        self._pelvis = pelvis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
         # Each leg's six actuated joints are contiguous in qpos (the model builds them so).
         assert np.all(np.diff(self._qadr[:6]) == 1) and np.all(np.diff(self._qadr[6:]) == 1)
         self._qr = slice(int(self._qadr[0]), int(self._qadr[0]) + 6)
         self._ql = slice(int(self._qadr[6]), int(self._qadr[6]) + 6)
-        self._qpos0 = np.zeros(m.nq)
-        self._qpos0[3] = 1.0
-        self._jbuf = np.zeros((12, m.nv))
-        self._r = np.zeros((2, 3))
-        self._skew = np.zeros((6, 3))
-        self._Rt2 = np.zeros((6, 6))
+        d.qpos[:] = 0.0
+        d.qpos[3] = 1.0  # base at the identity, passive hinges at zero
+        mujoco.mj_kinematics(m, d)
+        # Persistent views into MjData (its buffers never move): per support side, the views
+        # the update reads, so the 1 kHz path does no attribute lookups or allocation.
+        com = d.subtree_com[pelvis]
+        self._side = {}
+        for s, f in (("right", "left"), ("left", "right")):
+            shank = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{f}_shank")
+            self._side[s] = (
+                sole[s], sole[f], int(m.site_bodyid[sole[s]]), d.site_xpos[sole[s]],
+                d.site_xmat[sole[s]].reshape(3, 3), d.site_xpos[sole[f]],
+                d.xmat[shank].reshape(3, 3), legs[s], legs[f])
+        self._com = com
+        nv = m.nv
+        self._jac = np.zeros((6, nv))  # rows: swing sole, COG (world, root-frame Jacobians)
+        self._jac_s = np.zeros((6, nv))  # the same two points rigidly attached to the support
+        self._jac12 = np.zeros((6, 12))  # their difference, support-first columns
+        # World-frame vectors, rotated into the support frame by one product per update:
+        # rows 0-1 swing sole and COG, 2-3 beam sources (relative to the support sole after
+        # the subtraction), 4-5 beam directions, 6-8 the swing shank's axes (Mᵀ).
+        self._points = np.zeros((4, 3))
+        # with the pelvis at the identity the laser sites are fixed in the root frame
+        self._points[2:4] = d.site_xpos[laser]
+        self._world = np.zeros((9, 3))
+        self._world[4:6] = d.site_xmat[laser][:, 2::3]
+        #: (9, 3) the rows of ``_world`` in the support frame; the attributes are views of it.
+        self.vectors = np.zeros((9, 3))
+        v = self.vectors
+        self.p6 = v[0:2].reshape(6)  # [p_f; p_g], matching the rows of J
+        self.p_f, self.p_g = self.p6[0:3], self.p6[3:6]
+        self.laser_pos, self.laser_dir = v[2:4], v[4:6]
+        self.R_swing_shank = v[6:9].T
         self.J = np.zeros((6, 12))
-        self.p6 = np.zeros(6)
+        self._J3 = self.J.reshape(2, 3, 12)  # [J_f; J_g] as two 3×12 blocks (a view)
+        self.J_f, self.J_g = self.J[0:3], self.J[3:6]
         self.support = ""
-        self._qpos0[self._qadr] = 0.0
-        self.data.qpos[:] = self._qpos0
-        mujoco.mj_kinematics(model, self.data)  # the laser sites ride on the (fixed) pelvis
-        self._laser_p = self.data.site_xpos[self._laser].copy()
-        self._laser_z = self.data.site_xmat[self._laser][:, 2::3].copy()
-        self.p_g = np.zeros(3)
-        self.p_f = np.zeros(3)
-        self.J_g = np.zeros((3, 12))
-        self.J_f = np.zeros((3, 12))
-        self.R_swing_shank = np.eye(3)
-        self.laser_pos = np.zeros((2, 3))
-        self.laser_dir = np.zeros((2, 3))
 
     def update(self, q: np.ndarray, support: str) -> None:
         """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
         m, d = self.model, self.data
-        # Base stays at the identity, passive hinges at zero; one slice per leg.
         d.qpos[self._qr] = q[0:6]
         d.qpos[self._ql] = q[6:12]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
-        if support != self.support:
-            self.support = support
-            self._cols = self._dadr[SUPPORT_FIRST[support]]
-            self._s = self._sole[support]
-            self._f = self._sole[other(support)]
-            self._swing_shank = self._shank[other(support)]
-        s, f, jb = self._s, self._f, self._jbuf
-        # Rows: 0-2 swing sole, 3-5 COG, 6-8 support sole (linear), 9-11 support (angular).
-        mujoco.mj_jacSite(m, d, jb[0:3], None, f)
-        mujoco.mj_jacSubtreeCom(m, d, jb[3:6], self._pelvis)
-        mujoco.mj_jacSite(m, d, jb[6:9], jb[9:12], s)
-        Jc = jb[:, self._cols]
-        p_s = d.site_xpos[s]
-        Rt = d.site_xmat[s].reshape(3, 3).T
-        r = self._r
-        r[0] = d.site_xpos[f] - p_s
-        r[1] = d.subtree_com[self._pelvis] - p_s
-        # ṗ = R_sᵀ (J_p − J_s + [r]× J_ω,s) q̇ for both points at once.
-        sk = self._skew
-        sk[0, 1], sk[0, 2], sk[1, 2] = -r[0, 2], r[0, 1], -r[0, 0]
-        sk[1, 0], sk[2, 0], sk[2, 1] = r[0, 2], -r[0, 1], r[0, 0]
-        sk[3, 1], sk[3, 2], sk[4, 2] = -r[1, 2], r[1, 1], -r[1, 0]
-        sk[4, 0], sk[5, 0], sk[5, 1] = r[1, 2], -r[1, 1], r[1, 0]
-        self._Rt2[0:3, 0:3] = Rt
-        self._Rt2[3:6, 3:6] = Rt
-        J6 = sk @ Jc[9:12]
-        J6 += Jc[0:6]
-        J6[0:3] -= Jc[6:9]
-        J6[3:6] -= Jc[6:9]
-        self.J = self._Rt2 @ J6
-        self.J_f = self.J[0:3]
-        self.J_g = self.J[3:6]
-        pr = r @ Rt.T
-        self.p6 = pr.ravel()  # [p_f; p_g], matching the rows of J
-        self.p_f = self.p6[0:3]
-        self.p_g = self.p6[3:6]
-        self.R_swing_shank = Rt @ d.xmat[self._swing_shank].reshape(3, 3)
-        # Beam sources and directions (the sites' +z) of both lasers: with the pelvis at the
-        # identity they are constant in the root frame (precomputed), only re-expressed.
-        self.laser_pos = (self._laser_p - p_s) @ Rt.T
-        self.laser_dir = self._laser_z @ Rt.T
+        self.support = support
+        s, f, s_body, p_s, R_s, p_f, M, sup, swg = self._side[support]
+        jac, jac_s, com = self._jac, self._jac_s, self._com
+        mujoco.mj_jacSite(m, d, jac[0:3], None, f)
+        mujoco.mj_jacSubtreeCom(m, d, jac[3:6], self._pelvis)
+        # J_s + [ω_s]×(p − p_s) is the Jacobian of p as if p were fixed to the support foot.
+        mujoco.mj_jac(m, d, jac_s[0:3], None, p_f, s_body)
+        mujoco.mj_jac(m, d, jac_s[3:6], None, com, s_body)
+        j12 = self._jac12
+        np.subtract(jac[:, sup], jac_s[:, sup], out=j12[:, 0:6])
+        np.subtract(jac[:, swg], jac_s[:, swg], out=j12[:, 6:12])
+        np.matmul(R_s.T, j12.reshape(2, 3, 12), out=self._J3)
+        pts, w = self._points, self._world
+        pts[0] = p_f
+        pts[1] = com
+        np.subtract(pts, p_s, out=w[0:4])
+        w[6:9] = M.T
+        np.matmul(w, R_s, out=self.vectors)

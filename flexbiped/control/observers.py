@@ -28,29 +28,49 @@ from flexbiped.control.filters import LowPass
 class VelocityDisturbanceObserver:
     """d̂ of a = u − d from (u, v) samples, vectorised over channels.
 
+    The channels may have different cutoffs: the controller runs its 12 joint DOBs (in
+    acceleration units, u = τ/J_n) and the 6 workspace channels as one 18-channel observer.
+
     Args:
-        cutoff: g [rad/s]. dt: control period [s]. n: number of channels.
+        cutoff: g [rad/s], one for all channels or an (n,) array. dt: control period [s].
+        n: number of channels.
+
+    Attributes:
+        estimate: (n,) d̂, one buffer that each :meth:`update` overwrites.
     """
 
-    def __init__(self, cutoff: float, dt: float, n: int):
-        self.g = cutoff
-        self.c = math.expm1(cutoff * dt) / dt  # g, corrected for the ramping velocity
+    def __init__(self, cutoff: float | np.ndarray, dt: float, n: int):
+        g = np.asarray(cutoff, dtype=float)
+        self.g = float(g) if g.ndim == 0 else g
+        # g, corrected for the ramping velocity
+        self.c = np.expm1(g * dt) / dt if g.ndim else math.expm1(float(g) * dt) / dt
         self._lp = LowPass(cutoff, dt, n)
         self.estimate = np.zeros(n)
+        self._cv = np.zeros(n)
+        self._w = np.zeros(n)
 
     def reset(self, v: np.ndarray, d0: np.ndarray | float = 0.0) -> None:
         """Start from velocity ``v`` with disturbance estimate ``d0``."""
         self._lp.reset(d0 + self.c * v)
-        self.estimate = d0 + np.zeros_like(v)
+        self.estimate[...] = d0
 
-    def reset_channels(self, channels: slice, v: np.ndarray) -> None:
-        """Restart some channels from velocity ``v`` (their slice) with a zero estimate."""
-        self._lp.y[channels] = self.c * v
-        self.estimate[channels] = 0.0
+    def reset_channels(self, channels: slice, v: np.ndarray,
+                       d0: np.ndarray | float = 0.0) -> None:
+        """Restart some channels from velocity ``v`` (their slice) with estimate ``d0``."""
+        c = self.c if np.ndim(self.c) == 0 else self.c[channels]
+        self._lp.y[channels] = d0 + c * v
+        self.estimate[channels] = d0
 
     def update(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Feed the input applied over the last period and the velocity now."""
-        self.estimate = self._lp(u + self.c * v) - self.c * v
+        """Feed the input applied over the last period and the velocity now; returns
+        :attr:`estimate` (in place, no allocation)."""
+        cv, w, y = self._cv, self._w, self._lp.y
+        np.multiply(self.c, v, out=cv)
+        np.add(u, cv, out=w)
+        w -= y  # the low-pass of u + c v, as LowPass.__call__
+        w *= self._lp.alpha
+        y += w
+        np.subtract(y, cv, out=self.estimate)
         return self.estimate
 
 

@@ -46,3 +46,40 @@ def null_space_acceleration(q: np.ndarray, qd: np.ndarray, R_swing_shank: np.nda
                             Kp: np.ndarray, Kv: np.ndarray) -> np.ndarray:
     """φ̈ = K_p^null (q_cmd − q) − K_v^null q̇ [rad/s²] (eq. 19)."""
     return Kp * (posture_command(q, R_swing_shank) - q) - Kv * qd
+
+
+class PostureLaw:
+    """Eq. (19) with eq. (20) as one fixed linear map, for the 1 kHz step.
+
+    q_cmd − q of eq. (20) is linear in q except for the two swing-ankle angles, so
+    φ̈ = G q + K_p,10 q_pitch e₁₀ + K_p,11 q_roll e₁₁ − K_v q̇ with G = diag(K_p) P and P the
+    fixed matrix of eq. (20) minus the identity on the constrained rows (zero elsewhere).
+    Equal to :func:`null_space_acceleration` (tests check it).
+
+    Args:
+        Kp, Kv: (12,) null-space gains K_p^null [1/s²], K_v^null [1/s], support-first.
+    """
+
+    def __init__(self, Kp: np.ndarray, Kv: np.ndarray):
+        P = np.zeros((12, 12))
+        for row, terms in {0: {0: -1}, 1: {5: -1, 1: -1}, 2: {3: -1, 4: -1, 2: -1},
+                           6: {6: -1}, 7: {11: -1, 7: -1}, 10: {10: -1}, 11: {11: -1}}.items():
+            for col, v in terms.items():
+                P[row, col] += v
+        self.G = np.asarray(Kp, dtype=float)[:, None] * P
+        self.Kv = np.asarray(Kv, dtype=float).copy()
+        self._kp_pitch, self._kp_roll = float(Kp[10]), float(Kp[11])
+        self.phi = np.zeros(12)
+        self._damp = np.zeros(12)
+
+    def __call__(self, q: np.ndarray, qd: np.ndarray, q_pitch: float, q_roll: float
+                 ) -> np.ndarray:
+        """φ̈ (12,) [rad/s²] for support-first q, q̇ and the swing-ankle angles of
+        :func:`swing_foot_level_angles`; returns its own buffer (overwritten next call)."""
+        phi = self.phi
+        np.dot(self.G, q, out=phi)
+        np.multiply(self.Kv, qd, out=self._damp)
+        phi -= self._damp
+        phi[10] += self._kp_pitch * q_pitch
+        phi[11] += self._kp_roll * q_roll
+        return phi

@@ -1,7 +1,8 @@
 """What the controller tracks: a time-indexed task reference (the walking pattern or a stance).
 
 Any object with ``sample(t) -> sample`` works, where the sample has the attributes of
-:class:`ReferenceSample` (``flexbiped.pattern.WalkingPattern`` provides them). Positions are in
+:class:`ReferenceSample`, ``task`` included (``flexbiped.pattern.WalkingPattern`` provides
+them). Positions are in
 the world frame; the controller moves them into the support-foot frame with the support
 footprint ``support_pos`` (feet do not yaw in these gaits).
 """
@@ -26,6 +27,8 @@ class ReferenceSample:
         com_pos, com_vel, com_acc: (3,) commanded COG (x_cmd …) [m, m/s, m/s²].
         swing_pos, swing_vel, swing_acc: (3,) commanded sole point of the non-root foot.
         support_pos: (3,) sole point of the root foot (its footprint).
+        task: (18,) the stacked task reference [swing_pos, com_pos, swing_vel, com_vel,
+            swing_acc, com_acc] (eq. 18's row order), derived from the fields.
     """
 
     t: float
@@ -38,6 +41,12 @@ class ReferenceSample:
     swing_vel: np.ndarray = field(default_factory=_z3)
     swing_acc: np.ndarray = field(default_factory=_z3)
     support_pos: np.ndarray = field(default_factory=_z3)
+    task: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "task", np.concatenate(
+            [np.asarray(v, dtype=float) for v in (self.swing_pos, self.com_pos, self.swing_vel,
+                                                  self.com_vel, self.swing_acc, self.com_acc)]))
 
 
 class StanceReference:
@@ -56,3 +65,55 @@ class StanceReference:
 
     def sample(self, t: float) -> ReferenceSample:
         return self._s
+
+
+class GridSample:
+    """One row of a :class:`GridReference`: the attributes of :class:`ReferenceSample` as
+    views of the row (``task`` (18,) then ``support_pos`` (3,)); cheap to make at 1 kHz."""
+
+    __slots__ = ("t", "phase", "support", "task", "support_pos")
+
+    def __init__(self, t: float, phase: str, support: str, row: np.ndarray):
+        self.t, self.phase, self.support = t, phase, support
+        self.task, self.support_pos = row[0:18], row[18:21]
+
+    swing_pos = property(lambda self: self.task[0:3])
+    com_pos = property(lambda self: self.task[3:6])
+    swing_vel = property(lambda self: self.task[6:9])
+    com_vel = property(lambda self: self.task[9:12])
+    swing_acc = property(lambda self: self.task[12:15])
+    com_acc = property(lambda self: self.task[15:18])
+
+
+class GridReference:
+    """A task reference tabulated on the control grid t_k = t0 + k dt, k = 0 … n − 1.
+
+    A controller running at the period dt samples only grid times; the table replaces a
+    per-period evaluation of the pattern. Before t0 and after the last row the first/last
+    row holds (a pattern at rest there).
+
+    Args:
+        t0: time of row 0 [s]. dt: grid period [s].
+        rows: (n, 21) per row ``task`` (18,) then ``support_pos`` (3,) [m, m/s, m/s²].
+        phases: (phase, support) per row.
+    """
+
+    def __init__(self, t0: float, dt: float, rows: np.ndarray,
+                 phases: list[tuple[str, str]]):
+        rows = np.ascontiguousarray(rows, dtype=float)
+        if rows.ndim != 2 or rows.shape[1] != 21 or len(phases) != len(rows) or not len(rows):
+            raise ValueError(f"rows must be (n, 21) with n phases, got {rows.shape} and "
+                             f"{len(phases)}")
+        self.t0, self.dt, self.rows, self.phases = t0, dt, rows, phases
+        self._last = len(rows) - 1
+
+    def sample(self, t: float) -> GridSample:
+        """The row at time t [s]; t must lie on the grid (within 1e-6 dt)."""
+        x = (t - self.t0) / self.dt
+        k = round(x)
+        if abs(x - k) > 1e-6:
+            raise ValueError(f"t = {t!r} s is not on the reference grid "
+                             f"(t0 = {self.t0}, dt = {self.dt})")
+        k = 0 if k < 0 else (self._last if k > self._last else k)
+        phase, support = self.phases[k]
+        return GridSample(t, phase, support, self.rows[k])

@@ -55,3 +55,35 @@ def joint_accelerations(J: np.ndarray, a: np.ndarray, phi: np.ndarray, w_inv: np
     if info != 0:  # singular without damping: least squares
         y = np.linalg.lstsq(A, b, rcond=None)[0]
     return phi + JWi.T @ y
+
+
+class TaskSpaceSolver:
+    """:func:`joint_accelerations` on preallocated buffers, for the 1 kHz step.
+
+    Args:
+        w_inv: (12,) 1/weights of W. damping: λ² ≥ 0.
+    """
+
+    def __init__(self, w_inv: np.ndarray, damping: float = 0.0):
+        self.w_inv = np.asarray(w_inv, dtype=float).copy()
+        self.damping = damping
+        self._JWi = np.zeros((6, 12))
+        self._A = np.zeros((6, 6))
+        self._diag = self._A.reshape(36)[::7]  # a view of A's diagonal
+        self._b = np.zeros(6)
+        self.qdd = np.zeros(12)
+
+    def __call__(self, J: np.ndarray, a: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        """q̈ (12,) [rad/s²] of eq. (18); returns its own buffer (overwritten next call)."""
+        JWi, A, b, qdd = self._JWi, self._A, self._b, self.qdd
+        np.multiply(J, self.w_inv, out=JWi)
+        np.dot(JWi, J.T, out=A)
+        np.add(self._diag, self.damping, out=self._diag)
+        np.dot(J, phi, out=b)
+        np.subtract(a, b, out=b)
+        _, y, info = lapack.dposv(A, b)
+        if info != 0:  # singular without damping: least squares
+            y = np.linalg.lstsq(A, b, rcond=None)[0]
+        np.dot(y, JWi, out=qdd)
+        qdd += phi
+        return qdd

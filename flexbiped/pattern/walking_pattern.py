@@ -54,6 +54,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from flexbiped.control.reference import GridReference
 from flexbiped.params import GaitParams
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
@@ -74,6 +75,8 @@ class PatternSample(NamedTuple):
         swing_pos, swing_vel, swing_acc: sole point of the non-root foot, shape (3,).
         support_pos: sole point of the root foot (below its ankle), shape (3,).
         zmp: reference ZMP (x, y) [m], eq. (30) on the COG, shape (2,).
+        task: (18,) the stacked task reference of eq. (18)'s rows, [swing_pos, com_pos,
+            swing_vel, com_vel, swing_acc, com_acc] (the buffer the other arrays view).
     """
 
     t: float
@@ -87,6 +90,7 @@ class PatternSample(NamedTuple):
     swing_acc: np.ndarray
     support_pos: np.ndarray
     zmp: np.ndarray
+    task: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -112,6 +116,16 @@ class Phase:
     support_xy: tuple[float, float]
     swing_from: tuple[float, float]
     swing_to: tuple[float, float]
+
+
+def _poly3(c: tuple[float, ...], tau: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`poly_eval` on an array of τ."""
+    p, v, a = np.zeros_like(tau), np.zeros_like(tau), np.zeros_like(tau)
+    for coef in reversed(c):
+        a = a * tau + 2.0 * v
+        v = v * tau + p
+        p = p * tau + coef
+    return p, v, a
 
 
 def _side_y(gait: GaitParams, side: str) -> float:
@@ -287,11 +301,57 @@ class WalkingPattern:
             fy = (ph.swing_to[1], 0.0, 0.0)
             fz = (0.0, 0.0, 0.0)
         k = self.gait.z_g / self.gravity
-        b = np.array((x, y, self.gait.z_g, vx, vy, 0.0, accx, accy, 0.0,
-                      fx[0], fy[0], fz[0], fx[1], fy[1], fz[1], fx[2], fy[2], fz[2],
+        b = np.array((fx[0], fy[0], fz[0], x, y, self.gait.z_g, fx[1], fy[1], fz[1],
+                      vx, vy, 0.0, fx[2], fy[2], fz[2], accx, accy, 0.0,
                       ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx, y - k * accy))
-        return PatternSample(t, ph.kind, ph.support, b[0:3], b[3:6], b[6:9], b[9:12],
-                             b[12:15], b[15:18], b[18:21], b[21:23])
+        return PatternSample(t, ph.kind, ph.support, b[3:6], b[9:12], b[15:18], b[0:3],
+                             b[6:9], b[12:15], b[18:21], b[21:23], b[0:18])
+
+    def sample_many(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`sample` at many times at once (vectorised per phase).
+
+        Args:
+            t: (n,) times [s] (clamped to [0, duration] like :meth:`sample`).
+        Returns:
+            (rows (n, 23), phase index (n,)): each row is a sample's buffer — ``task`` (18,)
+            then ``support_pos`` (3,) and ``zmp`` (2,) — and the index into :attr:`phases`.
+        """
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        idx = np.searchsorted(self._starts, t, side="right") - 1
+        rows = np.zeros((len(t), 23))
+        w, k = self.omega, self.gait.z_g / self.gravity
+        for i, (single, ph, t_ref, ax, ay, swing) in enumerate(self._compiled):
+            sel = idx == i
+            if not sel.any():
+                continue
+            tau = t[sel] - t_ref
+            r = np.zeros((len(tau), 23))
+            if single:
+                ch, sh = np.cosh(w * tau), np.sinh(w * tau)
+                for col, (p0, c, d) in ((3, ax), (4, ay)):
+                    r[:, col] = p0 + c * ch + d / w * sh
+                    r[:, col + 6] = c * w * sh + d * ch
+                    r[:, col + 12] = w * (c * w * ch + d * sh)
+                for col, coef in enumerate(swing):
+                    r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, t[sel] - ph.t0)
+            else:
+                for col, coef in ((3, ax), (4, ay)):
+                    r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, tau)
+                r[:, 0], r[:, 1] = ph.swing_to
+            r[:, 5] = self.gait.z_g
+            r[:, 18], r[:, 19] = ph.support_xy
+            r[:, 21] = r[:, 3] - k * r[:, 15]
+            r[:, 22] = r[:, 4] - k * r[:, 16]
+            rows[sel] = r
+        return rows, idx
+
+    def grid_reference(self, dt: float, n: int, delay: float = 0.0) -> GridReference:
+        """The pattern tabulated for a controller sampling it at t_k = k dt, k = 0 … n − 1,
+        started ``delay`` seconds late (the robot stands in the initial state until then).
+        One vectorised evaluation instead of a :meth:`sample` per control period."""
+        rows, idx = self.sample_many(np.arange(n) * dt - delay)
+        phases = [(ph.kind, ph.support) for ph in self.phases]
+        return GridReference(0.0, dt, rows[:, 0:21], [phases[i] for i in idx.tolist()])
 
     def table(self, dt: float = 0.001) -> dict[str, np.ndarray]:
         """The pattern sampled every ``dt`` [s] from 0 to the end (both included).

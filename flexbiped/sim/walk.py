@@ -30,15 +30,10 @@ from flexbiped.sim.setup import build_rig
 SETTLE = 1.0  # standing still before the pattern starts [s]
 
 
-class DelayedReference:
-    """The pattern started ``delay`` seconds late (the robot stands still until then)."""
-
-    def __init__(self, pattern, delay: float):
-        self.pattern = pattern
-        self.delay = delay
-
-    def sample(self, t: float):
-        return self.pattern.sample(t - self.delay)
+def walk_reference(pattern: WalkingPattern, dt: float, n: int):
+    """The controller's reference for a walk of ``n`` periods: the pattern started ``SETTLE``
+    seconds late (the robot stands still until then), tabulated on the control grid."""
+    return pattern.grid_reference(dt, n, SETTLE)
 
 
 def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | None = None,
@@ -48,10 +43,10 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     the walk adds ``x_zmp_est``, ``y_zmp_est`` (Sec. V-B estimate) and ``beam_hit_other``.
     ``observer(rig, k)`` is called after every period (e.g. to render frames)."""
     pattern = WalkingPattern(cfg.gait, cfg.cog_model.gravity)
-    ref = DelayedReference(pattern, SETTLE)
-    rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
+    ref = walk_reference(pattern, dt, n)
+    rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
     rec = Recorder(n, cfg.robot)
     limit_hits = 0
     w = cfg.walk
