@@ -159,12 +159,6 @@ def test_task_space_solver_singular_equal_rows_finite_and_consistent():
         assert_close(fast, ref, rtol=1e-10)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Bug in joint_accelerations and TaskSpaceSolver alike: the least-squares fallback runs "
-    "only when LAPACK dposv reports info != 0, but an exactly singular JW⁻¹Jᵀ (two equal "
-    "rows of J) often passes Cholesky with a rounding-level pivot (~1e-16, ~30% of random "
-    "cases); the solve then returns y ~ 1e16 along the null vector, whose cancellation in "
-    "W⁻¹Jᵀy leaves O(0.01–3) rad/s² errors versus the least-squares q̈"))
 def test_task_space_solver_singular_equal_rows_is_least_squares():
     rng = np.random.default_rng(43)
     solver = TaskSpaceSolver(W_INV, 0.0)
@@ -278,10 +272,6 @@ def test_pseudo_differentiator_vector_matches_scalar_per_channel():
         assert_close(out, [float(d(float(s))) for d, s in zip(scalars, xk, strict=True)])
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason=(
-    "Bug in the scalar path of PseudoDifferentiator: __call__ rebinds self.v to a numpy "
-    "float64 (self._gain * (x - y)), so a later reset() fails at `self.v[...] = 0.0` with "
-    "TypeError: 'numpy.float64' object does not support item assignment"))
 def test_pseudo_differentiator_vector_matches_scalar_across_reset():
     rng = np.random.default_rng(82)
     vec = PseudoDifferentiator(500.0, DT, 3)

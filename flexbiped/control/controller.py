@@ -107,8 +107,13 @@ class Controller:
         self.observer = VelocityDisturbanceObserver(
             np.r_[np.full(12, c.joint_dob_cutoff), np.full(6, c.workspace_observer_cutoff)],
             self.dt, 18)
-        self._u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
-        self._v18 = np.zeros(18)  # velocities now [q̇; J q̇]
+        self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
+        self._v18 = v18 = np.zeros(18)  # velocities now [q̇; J q̇]
+        est = self.observer.estimate  # updated in place: its views stay valid
+        # Views of the stacked buffers, made once (a slice costs as much as an operation).
+        self._u12, self._a6 = u18[0:12], u18[12:18]
+        self._qd_act, self._v6 = v18[0:12], v18[12:18]
+        self._d12, self._d6 = est[0:12], est[12:18]
         self._J_n: np.ndarray | None = None
         self._inv_J_n = np.ones(12)
         self._inertia: dict[str, np.ndarray] = {}
@@ -119,8 +124,10 @@ class Controller:
         self._origin18 = np.zeros(18)  # the origin under both task positions
         self.tau = np.zeros(12)
         self._tau_in = np.zeros(12)  # torque applied last period, minus the known part
-        self._task = np.zeros(18)  # [pos6; vel6; acc6] commanded, support frame
-        self._err = np.zeros(12)  # [K_p (pos6 − p6); K_v (vel6 − v6)]
+        self._task = task = np.zeros(18)  # [pos6; vel6; acc6] commanded, support frame
+        self._err = err = np.zeros(12)  # [K_p (pos6 − p6); K_v (vel6 − v6)]
+        self._pos6, self._vel6, self._acc6 = task[0:6], task[6:12], task[12:18]
+        self._err_p, self._err_v = err[0:6], err[6:12]
         self._K12 = np.zeros(12)  # [K_fp, K_gp, K_fv, K_gv]
         self._K12[0:3], self._K12[6:9] = self.K_fp, self.K_fv
         self._perm = SUPPORT_FIRST["right"]
@@ -147,7 +154,7 @@ class Controller:
         # Telemetry (read by loggers; support-foot frame).
         self.p_g = self.kin.p_g
         self.p_f = self.kin.p_f
-        self.v_g = self._v18[15:18]
+        self.v_g = v18[15:18]
         self.p_g_cmd = self._task[3:6]
         self.dx_g = 0.0
         self.dq_ankle = 0.0
@@ -180,7 +187,7 @@ class Controller:
         if self._J_n is None:
             obs.reset_channels(slice(0, 12), qd_act, 0.0)
         else:  # keep the torque estimate continuous across the new nominal inertias
-            tau_dis = self._J_n * obs.estimate[0:12]
+            tau_dis = self._J_n * self._d12
             obs.reset_channels(slice(0, 12), qd_act, tau_dis / J_n)
         self._J_n = J_n.copy()
         self._inv_J_n = 1.0 / J_n
@@ -248,12 +255,13 @@ class Controller:
         """With the feed-forward through the flexible ankle (single support, K_r > 0), replace
         the x entries of the COG command in ``task`` (support frame, [pos6; vel6; acc6]) by
         their motor-side equivalent; returns the expected Δx_g [m]."""
-        x, v, a = task[3].item(), task[9].item(), task[15].item()
+        a = ref.task[15].item()
         hist = self._acc_hist
         hist[2], hist[1], hist[0] = hist[1], hist[0], a
         w = self._ff_weight(1.0 if ref.phase == "single" else 0.0) * self.beta
         if not self.feedforward or w < 1e-6:
             return 0.0
+        x, v = task[3].item(), task[9].item()
         # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra
         # pattern evaluations in the 1 kHz step; the one-period lag is 1 ms.
         dt = self.dt
@@ -275,13 +283,12 @@ class Controller:
         ref = self.reference.sample(t)
         self.ref = ref
         q_act = m.q
-        u18, v18 = self._u18, self._v18
+        qd_act = self._qd_act
         if self.support is None:
             self.velocity.reset(q_act)
-            v18[0:12] = 0.0
+            qd_act[:] = 0.0
         else:
-            v18[0:12] = self.velocity(q_act)
-        qd_act = v18[0:12]
+            qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             self._switch_support(ref, q_act, qd_act)
         perm = self._perm
@@ -289,11 +296,11 @@ class Controller:
 
         kin = self.kin
         kin.update(q_act, self.support)
-        J = kin.J
-        np.dot(J, qd, out=v18[12:18])  # v6 = [ṗ_f; ṗ_g]
+        J, v6 = kin.J, self._v6
+        np.dot(J, qd, out=v6)  # [ṗ_f; ṗ_g]
         # Joint DOBs and workspace observers: the previous period's inputs, velocities now.
-        np.multiply(self._tau_in, self._inv_J_n, out=u18[0:12])
-        est = self.observer.update(u18, v18)
+        np.multiply(self._tau_in, self._inv_J_n, out=self._u12)
+        self.observer.update(self._u18, self._v18)
 
         geometry = kin.vectors.tolist()
         ok_l, ok_r = m.laser_valid.tolist()
@@ -312,15 +319,14 @@ class Controller:
             task[4] += self.dy_g
         # Eqs. (23) and (22); the reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as
         # −K_r F_reac (relative to the deflection the feed-forward expects).
-        err = self._err
-        np.subtract(task[0:6], kin.p6, out=err[0:6])
-        np.subtract(task[6:12], v18[12:18], out=err[6:12])
+        err, a6 = self._err, self._a6  # a6: also the WOB input of the next period
+        np.subtract(self._pos6, kin.p6, out=self._err_p)
+        np.subtract(self._vel6, v6, out=self._err_v)
         err *= self._K12
-        a6 = u18[12:18]  # the WOB input of the next period
-        np.add(task[12:18], err[0:6], out=a6)
-        a6 += err[6:12]
+        np.add(self._acc6, self._err_p, out=a6)
+        a6 += self._err_v
+        a6 += self._d6
         a6[3] += K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
-        a6 += est[12:18]
 
         # swing_foot_level_angles on floats: row 2 of R_swing_shank (rows 6-8 of the
         # geometry are its columns)
@@ -328,11 +334,10 @@ class Controller:
         q_pitch = math.atan2(M20, M22)
         q_roll = -math.asin(max(-1.0, min(1.0, M21)))
         phi = self.posture(q, qd, q_pitch, q_roll)
-        qdd = self.solver(J, a6, phi)
         qdd_act = self._qdd_act
-        qdd_act[perm] = qdd
+        qdd_act[perm] = self.solver(J, a6, phi)
         tau = self.tau
-        np.add(qdd_act, est[0:12], out=tau)
+        np.add(qdd_act, self._d12, out=tau)
         tau *= self._J_n  # τ = J_n (q̈_ref + d̂) = J_n q̈_ref + τ̂_dis
         b = self.beta
         ff = 0.0

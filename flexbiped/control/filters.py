@@ -61,12 +61,15 @@ class PseudoDifferentiator:
 
     def reset(self, x) -> None:
         self._lp.reset(x)
-        self.v[...] = 0.0
+        if np.ndim(self.v) == 0:
+            self.v = 0.0
+        else:
+            self.v[...] = 0.0
 
     def __call__(self, x):
         # Output before the state update: the filtered derivative of the held signal.
         y, v = self._lp.y, self.v
-        if v.ndim == 0:
+        if np.ndim(v) == 0:
             self.v = self._gain * (x - y)
             self._lp(x)
             return self.v

@@ -64,21 +64,25 @@ class SupportKinematics:
         d.qpos[:] = 0.0
         d.qpos[3] = 1.0  # base at the identity, passive hinges at zero
         mujoco.mj_kinematics(m, d)
-        # Persistent views into MjData (its buffers never move): per support side, the views
-        # the update reads, so the 1 kHz path does no attribute lookups or allocation.
-        com = d.subtree_com[pelvis]
+        nv = m.nv
+        self._jac = jac = np.zeros((6, nv))  # rows: swing sole, COG (world frame)
+        self._jac_s = jac_s = np.zeros((6, nv))  # the two points fixed to the support foot
+        self._jac12 = j12 = np.zeros((6, 12))  # their difference, support-first columns
+        self._j12_3 = j12.reshape(2, 3, 12)
+        # Persistent views into MjData (its buffers never move) and the buffers: per support
+        # side, everything the update reads, so the 1 kHz path does no lookups or allocation.
+        self._com = d.subtree_com[pelvis]
+        self._qpos_r, self._qpos_l = d.qpos[self._qr], d.qpos[self._ql]
         self._side = {}
         for s, f in (("right", "left"), ("left", "right")):
             shank = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{f}_shank")
+            R_s = d.site_xmat[sole[s]].reshape(3, 3)
+            sub = tuple((jac[:, cols], jac_s[:, cols], j12[:, k:k + 6])
+                        for cols, k in ((legs[s], 0), (legs[f], 6)))
             self._side[s] = (
-                sole[s], sole[f], int(m.site_bodyid[sole[s]]), d.site_xpos[sole[s]],
-                d.site_xmat[sole[s]].reshape(3, 3), d.site_xpos[sole[f]],
-                d.xmat[shank].reshape(3, 3), legs[s], legs[f])
-        self._com = com
-        nv = m.nv
-        self._jac = np.zeros((6, nv))  # rows: swing sole, COG (world, root-frame Jacobians)
-        self._jac_s = np.zeros((6, nv))  # the same two points rigidly attached to the support
-        self._jac12 = np.zeros((6, 12))  # their difference, support-first columns
+                sole[f], int(m.site_bodyid[sole[s]]), d.site_xpos[sole[s]], R_s, R_s.T,
+                d.site_xpos[sole[f]], d.xmat[shank].reshape(3, 3).T,
+                jac[0:3], jac[3:6], jac_s[0:3], jac_s[3:6], sub)
         # World-frame vectors, rotated into the support frame by one product per update:
         # rows 0-1 swing sole and COG, 2-3 beam sources (relative to the support sole after
         # the subtraction), 4-5 beam directions, 6-8 the swing shank's axes (Mᵀ).
@@ -87,6 +91,7 @@ class SupportKinematics:
         self._points[2:4] = d.site_xpos[laser]
         self._world = np.zeros((9, 3))
         self._world[4:6] = d.site_xmat[laser][:, 2::3]
+        self._world4, self._world_shank = self._world[0:4], self._world[6:9]
         #: (9, 3) the rows of ``_world`` in the support frame; the attributes are views of it.
         self.vectors = np.zeros((9, 3))
         v = self.vectors
@@ -102,25 +107,25 @@ class SupportKinematics:
     def update(self, q: np.ndarray, support: str) -> None:
         """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
         m, d = self.model, self.data
-        d.qpos[self._qr] = q[0:6]
-        d.qpos[self._ql] = q[6:12]
+        self._qpos_r[:] = q[0:6]
+        self._qpos_l[:] = q[6:12]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         self.support = support
-        s, f, s_body, p_s, R_s, p_f, M, sup, swg = self._side[support]
-        jac, jac_s, com = self._jac, self._jac_s, self._com
-        mujoco.mj_jacSite(m, d, jac[0:3], None, f)
-        mujoco.mj_jacSubtreeCom(m, d, jac[3:6], self._pelvis)
+        (f, s_body, p_s, R_s, R_sT, p_f, MT, jac_f, jac_g, jac_sf, jac_sg,
+         sub) = self._side[support]
+        com = self._com
+        mujoco.mj_jacSite(m, d, jac_f, None, f)
+        mujoco.mj_jacSubtreeCom(m, d, jac_g, self._pelvis)
         # J_s + [ω_s]×(p − p_s) is the Jacobian of p as if p were fixed to the support foot.
-        mujoco.mj_jac(m, d, jac_s[0:3], None, p_f, s_body)
-        mujoco.mj_jac(m, d, jac_s[3:6], None, com, s_body)
-        j12 = self._jac12
-        np.subtract(jac[:, sup], jac_s[:, sup], out=j12[:, 0:6])
-        np.subtract(jac[:, swg], jac_s[:, swg], out=j12[:, 6:12])
-        np.matmul(R_s.T, j12.reshape(2, 3, 12), out=self._J3)
-        pts, w = self._points, self._world
+        mujoco.mj_jac(m, d, jac_sf, None, p_f, s_body)
+        mujoco.mj_jac(m, d, jac_sg, None, com, s_body)
+        for a, b, out in sub:  # the 12 actuated columns, support leg first
+            np.subtract(a, b, out=out)
+        np.matmul(R_sT, self._j12_3, out=self._J3)
+        pts = self._points
         pts[0] = p_f
         pts[1] = com
-        np.subtract(pts, p_s, out=w[0:4])
-        w[6:9] = M.T
-        np.matmul(w, R_s, out=self.vectors)
+        np.subtract(pts, p_s, out=self._world4)
+        self._world_shank[:] = MT
+        np.matmul(self._world, R_s, out=self.vectors)

@@ -51,10 +51,20 @@ def joint_accelerations(J: np.ndarray, a: np.ndarray, phi: np.ndarray, w_inv: np
     if damping > 0.0:
         A.flat[::7] += damping
     b = a - J @ phi
-    _, y, info = lapack.dposv(A, b)  # JW⁻¹Jᵀ is symmetric positive definite: Cholesky
-    if info != 0:  # singular without damping: least squares
-        y = np.linalg.lstsq(A, b, rcond=None)[0]
-    return phi + JWi.T @ y
+    return phi + JWi.T @ _spd_solve(A, b)
+
+
+def _spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """y = A⁻¹ b for the symmetric positive semi-definite A = JW⁻¹Jᵀ (+ λ²I): Cholesky, or
+    least squares where A is singular — Cholesky failed, or it passed on a rounding-level
+    pivot (an exactly rank-deficient J often does), which would blow y up along A's null
+    space. The factor's diagonal holds the square roots of the pivots."""
+    c, y, info = lapack.dposv(A, b)
+    if info == 0:
+        pivots = c.diagonal().tolist()
+        if min(pivots) > 1e-6 * max(pivots):  # pivot ratio above 1e-12
+            return y
+    return np.linalg.lstsq(A, b, rcond=None)[0]
 
 
 class TaskSpaceSolver:
@@ -81,9 +91,6 @@ class TaskSpaceSolver:
         np.add(self._diag, self.damping, out=self._diag)
         np.dot(J, phi, out=b)
         np.subtract(a, b, out=b)
-        _, y, info = lapack.dposv(A, b)
-        if info != 0:  # singular without damping: least squares
-            y = np.linalg.lstsq(A, b, rcond=None)[0]
-        np.dot(y, JWi, out=qdd)
+        np.dot(_spd_solve(A, b), JWi, out=qdd)
         qdd += phi
         return qdd

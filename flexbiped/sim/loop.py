@@ -7,10 +7,10 @@ control_period > timestep) hold the torques. External forces (pushes) act on the
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import mujoco
-import numpy as np
 
 from flexbiped.model.names import PELVIS
 from flexbiped.sim.sensors import SensorSuite
@@ -62,5 +62,6 @@ class ClosedLoop:
 
 
 def finite_state(data: mujoco.MjData) -> bool:
-    """False once the physics has blown up (NaN/inf state)."""
-    return bool(np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel)))
+    """False once the physics has blown up (NaN/inf state, or one so large that its sum
+    overflows): a NaN or ±inf anywhere makes the sum non-finite."""
+    return math.isfinite(data.qpos.sum()) and math.isfinite(data.qvel.sum())

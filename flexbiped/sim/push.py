@@ -38,15 +38,13 @@ def run_push(cfg: Config, controller: str,
     dt = cfg.sim.control_period
     t_on, t_off = settle, settle + p.push_duration
     n = int(round((t_off + p.duration) / dt))
-    rec = Recorder(n, cfg.robot)
-    limit_hits = 0
+    rec = Recorder(n, rig)
     fell, fall_time = False, None
     for k in range(n):
         t = k * dt
         force = p.push_force if t_on <= t < t_off else 0.0
         rig.loop.set_push(force)
         rig.loop.step()
-        limit_hits += rig.truth.at_joint_limit(rig.data)
         if not finite_state(rig.data):
             fell, fall_time = True, t
             break
@@ -71,7 +69,7 @@ def run_push(cfg: Config, controller: str,
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
         "saturated_periods": rig.controller.saturated,
-        "joint_limit_periods": limit_hits,
+        "joint_limit_periods": rec.joint_limit_periods(),
         "laser_valid_fraction": float(np.mean(cols["laser_valid"])) if len(cols["t"]) else None,
     }
     t = cols["t"]

@@ -11,8 +11,12 @@ the bush forces; ``cop_margin`` its distance inside the support polygon; ``pelvi
 command and position (``x_swing_cmd``, ``z_swing_cmd``, ``x_swing``, ``z_swing``); the soles'
 true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``).
 
-Rows are filled into one preallocated array (cheap at 1 kHz); derived columns (COP margin)
-are computed once at the end.
+Per period the recorder only copies: the controller's telemetry (one row of floats) and
+the raw simulation state it needs (``qpos``, the site poses, the true COG, the rangefinder
+readings, the per-foot contact forces) into preallocated arrays. Everything derived — the
+true support-frame deviation, sole poses, centre of pressure and its margin, beam and
+joint-limit checks — is computed once, vectorised, by :meth:`Recorder.columns` with the
+:class:`~flexbiped.sim.truth.GroundTruth` functions that also answer for a single state.
 """
 
 from __future__ import annotations
@@ -21,67 +25,104 @@ import numpy as np
 
 from flexbiped.analysis.support_polygon import cop_margin
 
+#: Controller telemetry, one float each per period (support-foot frame plus origin = world).
+TELEMETRY = (
+    "t", "x_cmd", "y_cmd", "x_g", "y_g", "p_g_x", "dx_g_est", "dq_ankle_est", "push_force",
+    "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing", "gain_blend", "dy_g_comp",
+    "laser_valid_f", "support_left", "double",
+)
 COLUMNS = (
     "t", "x_cmd", "y_cmd", "x_g", "y_g", "dx_g_est", "dx_g_true", "x_com_true", "y_com_true",
     "z_com_true", "dq_ankle_est", "flex_true", "x_cop_true", "y_cop_true", "pelvis_z",
     "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing",
     "right_x", "right_y", "right_yaw", "left_x", "left_y", "left_yaw",
-    "right_fz", "left_fz", "gain_blend", "dy_g_comp", "laser_valid_f", "support_left",
-    "double",
+    "right_fz", "left_fz", "gain_blend", "dy_g_comp",
 )
 
 
 class Recorder:
-    """Preallocated log for ``n`` periods; :meth:`record` fills row k."""
+    """Preallocated log for ``n`` periods of one rig; :meth:`record` fills row k."""
 
-    def __init__(self, n: int, robot):
+    def __init__(self, n: int, rig):
+        m, robot = rig.model, rig.cfg.robot
         self.n = n
         self.k = 0
-        self.buf = np.full((n, len(COLUMNS)), np.nan)
-        self.beam_hit_other = np.zeros(n, dtype=bool)
+        self.truth = rig.truth
+        self.dt = rig.cfg.sim.control_period
+        self.tel = np.full((n, len(TELEMETRY)), np.nan)
+        self.tau = np.full((n, 12), np.nan)
+        self.qpos = np.full((n, m.nq), np.nan)
+        self.site_xpos = np.full((n, m.nsite, 3), np.nan)
+        self.site_xmat = np.full((n, m.nsite, 9), np.nan)
+        self.com = np.full((n, 3), np.nan)
+        self.pelvis = np.full((n, 3), np.nan)  # its origin, from the position stage like COM
+        self.sensordata = np.full((n, m.nsensordata), np.nan)
+        self.foot_force = np.full((n, 2, 3), np.nan)
         self.heel, self.toe = -robot.heel_length, robot.foot_length - robot.heel_length
         self.half_width = robot.foot_width / 2
 
-    def record(self, rig, push: float, beam_ok: bool = True) -> None:
-        """Log the period just run (call after ``rig.loop.step()``)."""
-        c, d, truth = rig.controller, rig.data, rig.truth
-        ref = c.ref
-        o = c.origin
+    def record(self, rig, push: float) -> None:
+        """Log the period just run (call after ``rig.loop.step()``); also updates the ground
+        truth's contact sums (``rig.truth.other_contact`` then tells of a fall)."""
+        c, d, truth, k = rig.controller, rig.data, rig.truth, self.k
         truth.update_contacts(d)
-        com = truth.com(d)
-        flex = truth.flex_angles(d)
-        right = c.support == "right"
-        cop = truth.cop()
-        ff = truth.foot_force
-        self.buf[self.k] = (
-            d.time - rig.cfg.sim.control_period, ref.com_pos[0], ref.com_pos[1],
-            c.p_g[0] + o[0], c.p_g[1] + o[1], c.dx_g,
-            truth.cog_deviation(d, c.support, c.p_g[0]), com[0], com[1], com[2],
-            c.dq_ankle, -flex[0 if right else 1], cop[0], cop[1], truth.pelvis_height(d),
-            push, c.tau_max_abs, ref.swing_pos[0], ref.swing_pos[2],
-            c.p_f[0] + o[0], c.p_f[2] + o[2],
-            *truth.sole_pose(d, "right"), *truth.sole_pose(d, "left"),
-            ff[0, 0], ff[1, 0], c.beta, c.dy_g, float(c.laser_ok), 0.0 if right else 1.0,
-            1.0 if ref.phase == "double" else 0.0,
+        task = c.ref.task.tolist()
+        (pfx, _, pfz), (pgx, pgy, _) = c.p_f.tolist(), c.p_g.tolist()
+        ox, oy, oz = c.origin.tolist()
+        self.tel[k] = (
+            d.time - self.dt, task[3], task[4], pgx + ox, pgy + oy, pgx, c.dx_g, c.dq_ankle,
+            push, task[0], task[2], pfx + ox, pfz + oz, c.beta, c.dy_g, float(c.laser_ok),
+            0.0 if c.support == "right" else 1.0, 1.0 if c.ref.phase == "double" else 0.0,
         )
-        self.beam_hit_other[self.k] = not beam_ok
-        self.k += 1
+        self.tau[k] = c.tau
+        self.qpos[k] = d.qpos
+        self.site_xpos[k] = d.site_xpos
+        self.site_xmat[k] = d.site_xmat
+        self.com[k] = truth.com(d)
+        self.pelvis[k] = truth.pelvis_position(d)
+        self.sensordata[k] = d.sensordata
+        self.foot_force[k] = truth.foot_force
+        self.k = k + 1
+
+    def joint_limit_periods(self) -> int:
+        """Periods logged with an actuated joint within 1 mrad of its range limit."""
+        return int(np.sum(self.truth.at_joint_limit_many(self.qpos[: self.k])))
 
     def columns(self) -> dict[str, np.ndarray]:
         """The log so far, CSV-ready, with the derived columns."""
-        b = self.buf[: self.k]
-        raw = {name: b[:, i] for i, name in enumerate(COLUMNS)}
+        k, truth = self.k, self.truth
+        raw = {name: self.tel[:k, i] for i, name in enumerate(TELEMETRY)}
+        left = raw["support_left"] > 0.5
+        xpos, xmat, qpos, com = self.site_xpos[:k], self.site_xmat[:k], self.qpos[:k], \
+            self.com[:k]
+        ff = self.foot_force[:k]
+        fz = ff[:, :, 0].sum(axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cop = np.where((fz > 1e-9)[:, None], ff[:, :, 1:3].sum(axis=1) / fz[:, None],
+                           np.nan)
+        flex = truth.flex_angles_many(qpos)
+        derived = {
+            "dx_g_true": truth.cog_deviations(com, xpos, xmat, left, raw["p_g_x"]),
+            "x_com_true": com[:, 0], "y_com_true": com[:, 1], "z_com_true": com[:, 2],
+            "flex_true": -np.where(left, flex[:, 1], flex[:, 0]),
+            "x_cop_true": cop[:, 0], "y_cop_true": cop[:, 1],
+            "pelvis_z": self.pelvis[:k, 2],
+            "tau_max": np.abs(self.tau[:k]).max(axis=1) if k else np.zeros(0),
+            "right_fz": ff[:, 0, 0], "left_fz": ff[:, 1, 0],
+        }
+        for side in ("right", "left"):
+            derived[f"{side}_x"], derived[f"{side}_y"], derived[f"{side}_yaw"] = \
+                truth.sole_poses(xpos, xmat, side)
         out = {"t": raw["t"],
-               "support": np.where(raw["support_left"] > 0.5, "left", "right"),
+               "support": np.where(left, "left", "right"),
                "phase": np.where(raw["double"] > 0.5, "double", "single")}
         for name in COLUMNS[1:]:
-            if name not in ("laser_valid_f", "support_left", "double"):
-                out[name] = raw[name]
-        feet = np.stack([np.stack([raw["right_x"], raw["right_y"], raw["right_yaw"]], 1),
-                         np.stack([raw["left_x"], raw["left_y"], raw["left_yaw"]], 1)], 1)
-        contact = np.stack([raw["right_fz"] > 1e-6, raw["left_fz"] > 1e-6], 1)
-        out["cop_margin"] = cop_margin(np.stack([raw["x_cop_true"], raw["y_cop_true"]], 1),
-                                       feet, contact, self.heel, self.toe, self.half_width)
+            out[name] = raw[name] if name in raw else derived[name]
+        feet = np.stack([np.stack([out["right_x"], out["right_y"], out["right_yaw"]], 1),
+                         np.stack([out["left_x"], out["left_y"], out["left_yaw"]], 1)], 1)
+        contact = np.stack([out["right_fz"] > 1e-6, out["left_fz"] > 1e-6], 1)
+        out["cop_margin"] = cop_margin(cop, feet, contact, self.heel, self.toe,
+                                       self.half_width)
         out["laser_valid"] = raw["laser_valid_f"] > 0.5
-        out["beam_hit_other"] = self.beam_hit_other[: self.k].copy()
+        out["beam_hit_other"] = ~truth.beams_on_floor_many(self.sensordata[:k], xpos, xmat)
         return out

@@ -62,8 +62,8 @@ class LaserModel:
         self.params = laser
         self.rng = rng
         self.faults: list[str | None] = [None, None]
-        self._last = np.full(2, np.nan)
-        self._last_valid = np.zeros(2, dtype=bool)
+        self._last = [math.nan, math.nan]
+        self._last_valid = [False, False]
 
     def set_fault(self, index: int, fault: str | None) -> None:
         """Inject a fault in sensor ``index`` (0 = left, 1 = right); ``None`` heals it."""
@@ -77,23 +77,30 @@ class LaserModel:
         Returns:
             (values (2,) [m] with NaN where invalid, valid (2,) bool).
         """
+        # Two beams: Python floats are cheaper than array operations here. The random stream
+        # is drawn exactly as an array version would (normal pair, then the dropout pair).
         p = self.params
-        raw = data.sensordata[self._adr]
-        hit = raw >= 0.0  # MuJoCo reports "no intersection" as −1
-        d = raw + p.noise * self.rng.standard_normal(2) if p.noise > 0 else raw.copy()
-        d = quantize(d, p.resolution)
-        valid = hit & (d >= p.range_min) & (d <= p.range_max)
-        if p.dropout > 0:
-            valid &= self.rng.random(2) >= p.dropout
-        if self.faults != [None, None]:
-            for i, f in enumerate(self.faults):
-                if f == "out_of_range":
-                    valid[i] = False
-                elif f == "stuck":  # the sensor repeats its last output, flags and all
-                    d[i], valid[i] = self._last[i], self._last_valid[i]
-        d[~valid] = np.nan
+        raw = data.sensordata[self._adr].tolist()
+        noise = self.rng.standard_normal(2).tolist() if p.noise > 0 else (0.0, 0.0)
+        lost = self.rng.random(2).tolist() if p.dropout > 0 else (1.0, 1.0)
+        step, lo, hi = p.resolution, p.range_min, p.range_max
+        d, valid = [0.0, 0.0], [False, False]
+        for i in (0, 1):
+            x = raw[i] + p.noise * noise[i] if p.noise > 0 else raw[i]
+            x = round(x / step) * step if step > 0 else x  # half to even, as np.round
+            d[i] = x
+            # MuJoCo reports "no intersection" as −1
+            valid[i] = raw[i] >= 0.0 and lo <= x <= hi and lost[i] >= p.dropout
+        for i, f in enumerate(self.faults):
+            if f == "out_of_range":
+                valid[i] = False
+            elif f == "stuck":  # the sensor repeats its last output, flags and all
+                d[i], valid[i] = self._last[i], self._last_valid[i]
+        for i in (0, 1):
+            if not valid[i]:
+                d[i] = math.nan
         self._last, self._last_valid = d, valid
-        return d.copy(), valid.copy()
+        return np.array(d), np.array(valid)
 
 
 def beam_hits(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[int, int]:
@@ -134,8 +141,12 @@ class EncoderModel:
         self.step = 2.0 * math.pi / encoder.counts_per_rev
 
     def read(self, data: mujoco.MjData) -> np.ndarray:
-        """(12,) quantized joint angles [rad] (error ≤ half a count)."""
-        return quantize(data.qpos[self._qadr], self.step)
+        """(12,) quantized joint angles [rad] (error ≤ half a count); a new array."""
+        q = data.qpos[self._qadr]
+        np.divide(q, self.step, out=q)  # quantize(), in place on the fresh copy
+        np.rint(q, out=q)
+        q *= self.step
+        return q
 
 
 class SensorSuite:

@@ -68,15 +68,31 @@ class GroundTruth:
 
     def flex_angles(self, d: mujoco.MjData) -> np.ndarray:
         """True passive hinge angles [right, left] [rad] (model sign: + is a backward lean)."""
-        return d.qpos[self._flex]
+        return self.flex_angles_many(d.qpos)
+
+    def flex_angles_many(self, qpos: np.ndarray) -> np.ndarray:
+        """:meth:`flex_angles` over logged ``qpos`` (..., nq): (..., 2)."""
+        return qpos[..., self._flex]
 
     def cog_deviation(self, d: mujoco.MjData, support: str, x_g_rigid: float) -> float:
         """dx_g_true [m]: the true COG relative to the true support sole, along the sole's x,
         minus ``x_g_rigid`` (the rigid-model COG in the support frame, from the encoders)."""
-        s = self.sole[support]
-        R = d.site_xmat[s]
-        r = d.subtree_com[self._pelvis] - d.site_xpos[s]
-        return float(R[0] * r[0] + R[3] * r[1] + R[6] * r[2] - x_g_rigid)
+        return float(self.cog_deviations(d.subtree_com[self._pelvis], d.site_xpos,
+                                         d.site_xmat, np.array(support == "left"), x_g_rigid))
+
+    def cog_deviations(self, com: np.ndarray, site_xpos: np.ndarray, site_xmat: np.ndarray,
+                       support_left: np.ndarray, x_g_rigid: np.ndarray) -> np.ndarray:
+        """:meth:`cog_deviation` over logged states: ``com`` (..., 3), ``site_xpos``
+        (..., nsite, 3), ``site_xmat`` (..., nsite, 9), ``support_left`` (...) bool,
+        ``x_g_rigid`` (...) [m]."""
+        out = np.empty(np.shape(support_left))
+        for side, mask in (("left", support_left), ("right", ~support_left)):
+            s = self.sole[side]
+            r = com - site_xpos[..., s, :]
+            x_axis = site_xmat[..., s, 0::3]  # the sole's x axis in the world: R[:, 0]
+            dev = np.sum(x_axis * r, axis=-1) - x_g_rigid
+            out = np.where(mask, dev, out)
+        return out
 
     def update_contacts(self, d: mujoco.MjData) -> None:
         """Sum the bush normal forces per foot; flag contacts of other geoms with the floor.
@@ -120,26 +136,45 @@ class GroundTruth:
         """True when both rangefinders read the distance to the floor plane along their beam
         (within ``tol`` [m]): a shorter reading means the beam met the robot. Uses the
         rangefinder values and site poses of the same position stage."""
+        return bool(self.beams_on_floor_many(d.sensordata, d.site_xpos, d.site_xmat, tol))
+
+    def beams_on_floor_many(self, sensordata: np.ndarray, site_xpos: np.ndarray,
+                            site_xmat: np.ndarray, tol: float = 1e-3) -> np.ndarray:
+        """:meth:`beams_on_floor` over logged states: ``sensordata`` (..., nsensordata),
+        ``site_xpos`` (..., nsite, 3), ``site_xmat`` (..., nsite, 9)."""
+        ok = np.ones(np.shape(sensordata)[:-1], dtype=bool)
         for s, a in zip(self._laser_site, self._laser_adr, strict=True):
-            dz = d.site_xmat[s][8]  # the beam direction's world z
-            reading = d.sensordata[a]
-            if dz >= 0.0 or reading < 0.0:
-                return False
-            if reading < d.site_xpos[s][2] / -dz - tol:
-                return False
-        return True
+            dz = site_xmat[..., s, 8]  # the beam direction's world z
+            reading = sensordata[..., a]
+            down = dz < 0.0
+            floor = site_xpos[..., s, 2] / np.where(down, -dz, 1.0)  # beam length to z = 0
+            ok &= down & (reading >= 0.0) & (reading >= floor - tol)
+        return ok
 
     def at_joint_limit(self, d: mujoco.MjData) -> bool:
         """Any actuated joint within 1 mrad of its range limit."""
-        q = d.qpos[self._act_q]
-        return bool(np.any(q < self._lo) or np.any(q > self._hi))
+        return bool(self.at_joint_limit_many(d.qpos))
+
+    def at_joint_limit_many(self, qpos: np.ndarray) -> np.ndarray:
+        """:meth:`at_joint_limit` over logged ``qpos`` (..., nq)."""
+        q = qpos[..., self._act_q]
+        return np.any((q < self._lo) | (q > self._hi), axis=-1)
 
     def pelvis_height(self, d: mujoco.MjData) -> float:
         return float(d.xpos[self._pelvis][2])
 
     def sole_pose(self, d: mujoco.MjData, side: str) -> tuple[float, float, float]:
         """(x, y, yaw) of a sole point, world frame [m, m, rad]."""
+        return tuple(float(v) for v in self.sole_poses(d.site_xpos, d.site_xmat, side))
+
+    def sole_poses(self, site_xpos: np.ndarray, site_xmat: np.ndarray, side: str
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`sole_pose` over logged ``site_xpos`` (..., nsite, 3), ``site_xmat``
+        (..., nsite, 9): arrays x, y, yaw."""
         s = self.sole[side]
-        R = d.site_xmat[s]
-        p = d.site_xpos[s]
-        return float(p[0]), float(p[1]), float(np.arctan2(R[3], R[0]))
+        R, p = site_xmat[..., s, :], site_xpos[..., s, :]
+        return p[..., 0], p[..., 1], np.arctan2(R[..., 3], R[..., 0])
+
+    def pelvis_position(self, d: mujoco.MjData) -> np.ndarray:
+        """The pelvis origin, world frame [m] (a view; valid after the position stage)."""
+        return d.xpos[self._pelvis]

@@ -47,8 +47,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     ref = walk_reference(pattern, dt, n)
     rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
-    rec = Recorder(n, cfg.robot)
-    limit_hits = 0
+    rec = Recorder(n, rig)
     w = cfg.walk
     fell, fall_time, reason = False, None, None
     for k in range(n):
@@ -57,11 +56,10 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             w.walk_push_duration else 0.0
         rig.loop.set_push(push)
         rig.loop.step()
-        limit_hits += rig.truth.at_joint_limit(rig.data)
         if not finite_state(rig.data):
             fell, fall_time, reason = True, t, "simulation state not finite"
             break
-        rec.record(rig, push, beam_ok=rig.truth.beams_on_floor(rig.data))
+        rec.record(rig, push)
         if rig.truth.pelvis_height(rig.data) < w.fall_height:
             fell, fall_time, reason = True, t, "pelvis below fall height"
             break
@@ -88,7 +86,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "steps_completed": _steps_completed(pattern, (fall_time or t_end) - SETTLE),
         "pattern_feedforward": rig.controller.feedforward,
         "saturated_periods": rig.controller.saturated,
-        "joint_limit_periods": limit_hits,
+        "joint_limit_periods": rec.joint_limit_periods(),
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
     }
