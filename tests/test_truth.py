@@ -250,3 +250,34 @@ def test_contact_forces_from_efc_equal_mujocos_contact_force():
     truth.update_contacts(data)
     np.testing.assert_allclose(fast, truth.foot_force, rtol=1e-12, atol=1e-9)
     assert fast[:, 0].sum() > 0
+
+
+def test_finite_state_catches_a_blow_up_that_mujoco_resets(robot):
+    """MuJoCo answers a NaN velocity by resetting the state (finite again) and warning: the
+    loop's blow-up check must still report it."""
+    from flexbiped.sim.loop import finite_state
+
+    _, model = robot
+    d = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, d, 0)
+    mujoco.mj_step(model, d)
+    assert finite_state(d)
+    d.qvel[7] = np.nan
+    mujoco.mj_step(model, d)
+    assert np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))  # reset by MuJoCo
+    assert not finite_state(d)
+
+
+def test_closed_loop_blown_up_reads_the_live_warning_counters(robot):
+    from flexbiped.sim.loop import ClosedLoop
+
+    _, model = robot
+    d = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, d, 0)
+    loop = ClosedLoop(model, d, controller=None, sensors=None)  # only its blow-up check
+    mujoco.mj_step(model, d)
+    assert not loop.blown_up()
+    d.qacc_warmstart[:] = 0.0
+    d.qvel[8] = np.inf
+    mujoco.mj_step(model, d)
+    assert loop.blown_up()

@@ -3,7 +3,6 @@ factor — all on the robot and gait of the given Config, in microseconds unless
 
 from __future__ import annotations
 
-import copy
 import time
 
 import mujoco
@@ -27,7 +26,7 @@ def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
 
     def observer(rig, k):
         stamps.append(time.perf_counter())
-        measurements.append(copy.copy(rig.loop.measurement))
+        measurements.append(rig.loop.measurement)  # a new object every period: no copy
 
     t0 = time.perf_counter()
     cols, summary, pattern = run_walk(cfg, controller, observer=observer)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from flexbiped.control.compiled_step import SATURATED, WORK_SIZE, dense_step
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
@@ -61,13 +62,15 @@ class Controller:
         model: the controller's own rigid copy of the robot (built from cfg if None).
         calibrate: (t0, t1) window [s] in which the laser zero reference is taken
             (robot standing still); the reaction-force feedback starts at t1.
+        compiled: run the dense part of the step compiled (``compiled_step``, default) or
+            with the NumPy classes (the reference it is tested against; ~2× slower).
 
     Telemetry attributes (support-foot frame, read by loggers) are views of the step's
     buffers: copy what must outlive the next step.
     """
 
     def __init__(self, cfg: Config, gains, reference, model: mujoco.MjModel | None = None,
-                 calibrate: tuple[float, float] = (0.3, 1.0)):
+                 calibrate: tuple[float, float] = (0.3, 1.0), compiled: bool = True):
         from flexbiped.model.biped import build_model
 
         c = cfg.controller
@@ -110,6 +113,10 @@ class Controller:
         self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
         self._v18 = v18 = np.zeros(18)  # velocities now [q̇; J q̇]
         est = self.observer.estimate  # updated in place: its views stay valid
+        self.compiled = compiled
+        self._work = np.zeros(WORK_SIZE)
+        self._obs_y = self.observer._lp.y
+        self._obs_alpha, self._obs_c = self.observer._lp.alpha, self.observer.c
         # Views of the stacked buffers, made once (a slice costs as much as an operation).
         self._u12, self._a6 = u18[0:12], u18[12:18]
         self._qd_act, self._v6 = v18[0:12], v18[12:18]
@@ -278,7 +285,8 @@ class Controller:
         """One control period: encoders and lasers in, motor torques out.
 
         The two tasks run stacked, swing foot first (rows 0–2) and COG second (rows 3–5), as
-        the Jacobian of eq. (18)."""
+        the Jacobian of eq. (18). The scalar logic (reference, lasers, gains, feed-forward)
+        runs here; the dense part in :meth:`_dense_numpy` or its compiled twin."""
         t = m.t
         ref = self.reference.sample(t)
         self.ref = ref
@@ -291,16 +299,8 @@ class Controller:
             qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             self._switch_support(ref, q_act, qd_act)
-        perm = self._perm
-        q, qd = q_act[perm], qd_act[perm]
-
         kin = self.kin
         kin.update(q_act, self.support)
-        J, v6 = kin.J, self._v6
-        np.dot(J, qd, out=v6)  # [ṗ_f; ṗ_g]
-        # Joint DOBs and workspace observers: the previous period's inputs, velocities now.
-        np.multiply(self._tau_in, self._inv_J_n, out=self._u12)
-        self.observer.update(self._u18, self._v18)
 
         geometry = kin.vectors.tolist()
         ok_l, ok_r = m.laser_valid.tolist()
@@ -317,8 +317,44 @@ class Controller:
             lim = self.lateral_tilt_limit
             self.dy_g = self.beta * max(-lim, min(lim, self._dy_held))
             task[4] += self.dy_g
-        # Eqs. (23) and (22); the reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as
-        # −K_r F_reac (relative to the deflection the feed-forward expects).
+        # The reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as −K_r F_reac
+        # (relative to the deflection the feed-forward expects).
+        reaction = K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
+        # swing_foot_level_angles on floats: row 2 of R_swing_shank (rows 6-8 of the
+        # geometry are its columns)
+        M20, M21, M22 = geometry[6][2], geometry[7][2], geometry[8][2]
+        q_pitch = math.atan2(M20, M22)
+        q_roll = -math.asin(max(-1.0, min(1.0, M21)))
+        b = self.beta
+        # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
+        # weighted by β like the reaction force, so a laser fault fades it out.
+        ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
+        if self.compiled:
+            post = self.posture
+            status = dense_step(
+                kin.J, kin.p6, q_act, qd_act, self._perm, task, self._K12, reaction,
+                self._obs_y, self._obs_alpha, self._obs_c, self._u18, self._v18,
+                self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,
+                q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._ankle, ff,
+                self.tau_max, self._tau_in, self.tau, self._work)
+            self.saturated += status & SATURATED
+        else:
+            self._dense_numpy(q_act, reaction, q_pitch, q_roll, ff)
+        return Command(tau=self.tau.copy())
+
+    def _dense_numpy(self, q_act: np.ndarray, reaction: float, q_pitch: float, q_roll: float,
+                     ff: float) -> None:
+        """The dense part of the step with the NumPy classes (the reference for
+        ``compiled_step.dense_step``): observers, eqs. (23), (22), (19)–(20), (18), the DOB
+        torque and the clip. Writes ``self.tau``."""
+        kin, perm = self.kin, self._perm
+        qd_act = self._qd_act
+        q, qd = q_act[perm], qd_act[perm]
+        J, v6 = kin.J, self._v6
+        np.dot(J, qd, out=v6)  # [ṗ_f; ṗ_g]
+        # Joint DOBs and workspace observers: the previous period's inputs, velocities now.
+        np.multiply(self._tau_in, self._inv_J_n, out=self._u12)
+        self.observer.update(self._u18, self._v18)
         err, a6 = self._err, self._a6  # a6: also the WOB input of the next period
         np.subtract(self._pos6, kin.p6, out=self._err_p)
         np.subtract(self._vel6, v6, out=self._err_v)
@@ -326,26 +362,14 @@ class Controller:
         np.add(self._acc6, self._err_p, out=a6)
         a6 += self._err_v
         a6 += self._d6
-        a6[3] += K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
-
-        # swing_foot_level_angles on floats: row 2 of R_swing_shank (rows 6-8 of the
-        # geometry are its columns)
-        M20, M21, M22 = geometry[6][2], geometry[7][2], geometry[8][2]
-        q_pitch = math.atan2(M20, M22)
-        q_roll = -math.asin(max(-1.0, min(1.0, M21)))
+        a6[3] += reaction
         phi = self.posture(q, qd, q_pitch, q_roll)
         qdd_act = self._qdd_act
         qdd_act[perm] = self.solver(J, a6, phi)
         tau = self.tau
         np.add(qdd_act, self._d12, out=tau)
         tau *= self._J_n  # τ = J_n (q̈_ref + d̂) = J_n q̈_ref + τ̂_dis
-        b = self.beta
-        ff = 0.0
-        if self.spring_ff and b > 0.0:
-            # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
-            # weighted by β like the reaction force, so a laser fault fades it out.
-            ff = b * self.k_theta * self.dq_ankle
-            tau[self._ankle] += ff
+        tau[self._ankle] += ff
         if not all(map(_within, tau.tolist(), self._tau_lim)):  # saturated, or a NaN
             np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max, out=tau)
             self.saturated += 1
@@ -353,7 +377,6 @@ class Controller:
         tau_in = self._tau_in
         tau_in[:] = tau
         tau_in[self._ankle] -= ff
-        return Command(tau=tau.copy())
 
 
 def _within(x: float, limit: float) -> bool:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+from numba import njit
 
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES
 
@@ -67,8 +68,6 @@ class SupportKinematics:
         nv = m.nv
         self._jac = jac = np.zeros((6, nv))  # rows: swing sole, COG (world frame)
         self._jac_s = jac_s = np.zeros((6, nv))  # the two points fixed to the support foot
-        self._jac12 = j12 = np.zeros((6, 12))  # their difference, support-first columns
-        self._j12_3 = j12.reshape(2, 3, 12)
         # Persistent views into MjData (its buffers never move) and the buffers: per support
         # side, everything the update reads, so the 1 kHz path does no lookups or allocation.
         self._com = d.subtree_com[pelvis]
@@ -76,22 +75,18 @@ class SupportKinematics:
         self._side = {}
         for s, f in (("right", "left"), ("left", "right")):
             shank = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{f}_shank")
-            R_s = d.site_xmat[sole[s]].reshape(3, 3)
-            sub = tuple((jac[:, cols], jac_s[:, cols], j12[:, k:k + 6])
-                        for cols, k in ((legs[s], 0), (legs[f], 6)))
             self._side[s] = (
-                sole[f], int(m.site_bodyid[sole[s]]), d.site_xpos[sole[s]], R_s, R_s.T,
-                d.site_xpos[sole[f]], d.xmat[shank].reshape(3, 3).T,
-                jac[0:3], jac[3:6], jac_s[0:3], jac_s[3:6], sub)
+                sole[f], int(m.site_bodyid[sole[s]]), d.site_xpos[sole[s]],
+                d.site_xmat[sole[s]].reshape(3, 3), d.site_xpos[sole[f]],
+                d.xmat[shank].reshape(3, 3).T, jac[0:3], jac[3:6], jac_s[0:3], jac_s[3:6],
+                legs[s].start, legs[f].start)
         # World-frame vectors, rotated into the support frame by one product per update:
         # rows 0-1 swing sole and COG, 2-3 beam sources (relative to the support sole after
         # the subtraction), 4-5 beam directions, 6-8 the swing shank's axes (Mᵀ).
-        self._points = np.zeros((4, 3))
         # with the pelvis at the identity the laser sites are fixed in the root frame
-        self._points[2:4] = d.site_xpos[laser]
+        self._beams = d.site_xpos[laser].copy()
         self._world = np.zeros((9, 3))
         self._world[4:6] = d.site_xmat[laser][:, 2::3]
-        self._world4, self._world_shank = self._world[0:4], self._world[6:9]
         #: (9, 3) the rows of ``_world`` in the support frame; the attributes are views of it.
         self.vectors = np.zeros((9, 3))
         v = self.vectors
@@ -100,7 +95,6 @@ class SupportKinematics:
         self.laser_pos, self.laser_dir = v[2:4], v[4:6]
         self.R_swing_shank = v[6:9].T
         self.J = np.zeros((6, 12))
-        self._J3 = self.J.reshape(2, 3, 12)  # [J_f; J_g] as two 3×12 blocks (a view)
         self.J_f, self.J_g = self.J[0:3], self.J[3:6]
         self.support = ""
 
@@ -112,20 +106,50 @@ class SupportKinematics:
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         self.support = support
-        (f, s_body, p_s, R_s, R_sT, p_f, MT, jac_f, jac_g, jac_sf, jac_sg,
-         sub) = self._side[support]
+        (f, s_body, p_s, R_s, p_f, MT, jac_f, jac_g, jac_sf, jac_sg, sup,
+         swg) = self._side[support]
         com = self._com
         mujoco.mj_jacSite(m, d, jac_f, None, f)
         mujoco.mj_jacSubtreeCom(m, d, jac_g, self._pelvis)
         # J_s + [ω_s]×(p − p_s) is the Jacobian of p as if p were fixed to the support foot.
         mujoco.mj_jac(m, d, jac_sf, None, p_f, s_body)
         mujoco.mj_jac(m, d, jac_sg, None, com, s_body)
-        for a, b, out in sub:  # the 12 actuated columns, support leg first
-            np.subtract(a, b, out=out)
-        np.matmul(R_sT, self._j12_3, out=self._J3)
-        pts = self._points
-        pts[0] = p_f
-        pts[1] = com
-        np.subtract(pts, p_s, out=self._world4)
-        self._world_shank[:] = MT
-        np.matmul(self._world, R_s, out=self.vectors)
+        _rotate_into_support_frame(self._jac, self._jac_s, sup, swg, R_s, p_s, p_f, com, MT,
+                                   self._beams, self._world, self.J, self.vectors)
+
+
+@njit(cache=True)
+def _rotate_into_support_frame(jac, jac_s, sup, swg, R_s, p_s, p_f, com, MT, beams, world,
+                               J, vectors):  # pragma: no cover - compiled
+    """J = blockdiag(R_sᵀ, R_sᵀ) (jac − jac_s)[:, legs] and the rows of ``world`` (the
+    points relative to p_s, the beam directions, the shank axes) rotated into the support
+    frame — eight small array operations as one compiled loop.
+
+    Args:
+        jac, jac_s (6, nv): [swing sole; COG] Jacobians and the same points fixed to the
+            support foot (world frame). sup, swg: first dof of the support / swing leg.
+        R_s (3, 3): support sole orientation; p_s, p_f, com (3,): support sole, swing sole,
+            COG (world). MT (3, 3): the swing shank's orientation, transposed.
+        beams (2, 3): the beam sources (fixed in the root frame).
+        world (9, 3): rows 4-5 hold the fixed beam directions; the others are written.
+        J (6, 12), vectors (9, 3): written.
+    """
+    for r in range(3):  # points relative to the support sole, then the shank axes
+        world[0, r] = p_f[r] - p_s[r]
+        world[1, r] = com[r] - p_s[r]
+        world[2, r] = beams[0, r] - p_s[r]
+        world[3, r] = beams[1, r] - p_s[r]
+        for c in range(3):
+            world[6 + c, r] = MT[c, r]
+    for i in range(9):  # v_S = R_sᵀ v, i.e. the row v R_s
+        for c in range(3):
+            vectors[i, c] = world[i, 0] * R_s[0, c] + world[i, 1] * R_s[1, c] \
+                + world[i, 2] * R_s[2, c]
+    for k in range(12):
+        col = sup + k if k < 6 else swg + k - 6
+        for blk in range(2):
+            for c in range(3):
+                s = 0.0
+                for r in range(3):
+                    s += R_s[r, c] * (jac[3 * blk + r, col] - jac_s[3 * blk + r, col])
+                J[3 * blk + c, k] = s

@@ -7,13 +7,16 @@ control_period > timestep) hold the torques. External forces (pushes) act on the
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import mujoco
 
 from flexbiped.model.names import PELVIS
 from flexbiped.sim.sensors import SensorSuite
+
+_BLOW_UP = tuple(int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS,
+                                   mujoco.mjtWarning.mjWARN_BADQVEL,
+                                   mujoco.mjtWarning.mjWARN_BADQACC))
 
 
 class ClosedLoop:
@@ -33,6 +36,8 @@ class ClosedLoop:
         self.substeps = substeps
         self._pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
         self.measurement = None
+        # Live views of MuJoCo's blow-up warning counters (see finite_state).
+        self._blow_up = [data.warning[i] for i in _BLOW_UP]
 
     def set_push(self, force_x: float) -> None:
         """Horizontal force on the pelvis (applied at its COM), world x [N]."""
@@ -49,6 +54,10 @@ class ClosedLoop:
         for _ in range(self.substeps - 1):
             mujoco.mj_step(m, d)
 
+    def blown_up(self) -> bool:
+        """True once the physics has blown up (:func:`finite_state`, on cached views)."""
+        return any(w.number for w in self._blow_up)
+
     def run(self, n_periods: int, on_period: Callable[[int], bool] | None = None) -> int:
         """Run ``n_periods``; ``on_period(k)`` after each may return True to stop early.
 
@@ -62,6 +71,8 @@ class ClosedLoop:
 
 
 def finite_state(data: mujoco.MjData) -> bool:
-    """False once the physics has blown up (NaN/inf state, or one so large that its sum
-    overflows): a NaN or ±inf anywhere makes the sum non-finite."""
-    return math.isfinite(data.qpos.sum()) and math.isfinite(data.qvel.sum())
+    """False once the physics has blown up. MuJoCo then does not leave NaNs behind: it warns
+    (bad qpos, qvel or qacc) and resets the state to the model's reference pose itself, so a
+    finite-state test would see a teleported robot; its warning counters tell instead."""
+    w = data.warning
+    return not any(w[i].number for i in _BLOW_UP)

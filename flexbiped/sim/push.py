@@ -14,7 +14,6 @@ import numpy as np
 
 from flexbiped.analysis.oscillation import push_metrics
 from flexbiped.params import Config
-from flexbiped.sim.loop import finite_state
 from flexbiped.sim.recorder import Recorder
 from flexbiped.sim.setup import build_rig
 from flexbiped.sim.stance import single_stance
@@ -45,7 +44,7 @@ def run_push(cfg: Config, controller: str,
         force = p.push_force if t_on <= t < t_off else 0.0
         rig.loop.set_push(force)
         rig.loop.step()
-        if not finite_state(rig.data):
+        if rig.loop.blown_up():
             fell, fall_time = True, t
             break
         rec.record(rig, force)

@@ -80,25 +80,29 @@ class LaserModel:
         # Two beams: Python floats are cheaper than array operations here. The random stream
         # is drawn exactly as an array version would (normal pair, then the dropout pair).
         p = self.params
-        raw = data.sensordata[self._adr].tolist()
-        noise = self.rng.standard_normal(2).tolist() if p.noise > 0 else (0.0, 0.0)
-        lost = self.rng.random(2).tolist() if p.dropout > 0 else (1.0, 1.0)
-        step, lo, hi = p.resolution, p.range_min, p.range_max
-        d, valid = [0.0, 0.0], [False, False]
-        for i in (0, 1):
-            x = raw[i] + p.noise * noise[i] if p.noise > 0 else raw[i]
-            x = round(x / step) * step if step > 0 else x  # half to even, as np.round
-            d[i] = x
-            # MuJoCo reports "no intersection" as −1
-            valid[i] = raw[i] >= 0.0 and lo <= x <= hi and lost[i] >= p.dropout
-        for i, f in enumerate(self.faults):
-            if f == "out_of_range":
-                valid[i] = False
-            elif f == "stuck":  # the sensor repeats its last output, flags and all
-                d[i], valid[i] = self._last[i], self._last_valid[i]
-        for i in (0, 1):
-            if not valid[i]:
-                d[i] = math.nan
+        r0, r1 = data.sensordata[self._adr].tolist()
+        x0, x1 = r0, r1
+        if p.noise > 0:
+            n0, n1 = self.rng.standard_normal(2).tolist()
+            x0, x1 = r0 + p.noise * n0, r1 + p.noise * n1
+        res = p.resolution
+        if res > 0:  # round half to even, as np.round
+            x0, x1 = round(x0 / res) * res, round(x1 / res) * res
+        lo, hi = p.range_min, p.range_max
+        v0 = r0 >= 0.0 and lo <= x0 <= hi  # MuJoCo reports "no intersection" as −1
+        v1 = r1 >= 0.0 and lo <= x1 <= hi
+        if p.dropout > 0:
+            l0, l1 = self.rng.random(2).tolist()
+            v0, v1 = v0 and l0 >= p.dropout, v1 and l1 >= p.dropout
+        d, valid = [x0, x1], [v0, v1]
+        if self.faults[0] is not None or self.faults[1] is not None:
+            for i, f in enumerate(self.faults):
+                if f == "out_of_range":
+                    valid[i] = False
+                elif f == "stuck":  # the sensor repeats its last output, flags and all
+                    d[i], valid[i] = self._last[i], self._last_valid[i]
+        if not (valid[0] and valid[1]):
+            d = [x if ok else math.nan for x, ok in zip(d, valid, strict=True)]
         self._last, self._last_valid = d, valid
         return np.array(d), np.array(valid)
 

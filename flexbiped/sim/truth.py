@@ -22,6 +22,7 @@ from flexbiped.model.names import (
     PELVIS,
     SOLE_SITES,
 )
+from flexbiped.sim.contact_sums import pyramidal_foot_sums
 
 
 def _id(m, obj, name):
@@ -100,30 +101,29 @@ class GroundTruth:
         With MuJoCo's pyramidal friction cones a contact's normal force is the sum of its
         2 (condim − 1) pyramid-edge forces in ``efc_force`` — what ``mj_contactForce``
         computes (tests/test_truth.py compares the two); elliptic cones ask MuJoCo."""
-        ff = self.foot_force
-        ff[:] = 0.0
         n = d.ncon
-        self.other_contact = False
         if n == 0:
+            self.foot_force[:] = 0.0
+            self.other_contact = False
             return
         con = d.contact
-        floor, foot_of, efc = self._floor, self._foot_of, d.efc_force
-        for i, ((g1, g2), (px, py, _), adr, dim) in enumerate(zip(
-                con.geom[:n].tolist(), con.pos[:n].tolist(), con.efc_address[:n].tolist(),
-                con.dim[:n].tolist(), strict=True)):
-            foot = foot_of[g2 if g1 == floor else g1]
+        if self._pyramidal:
+            self.other_contact = pyramidal_foot_sums(
+                con.geom, con.pos, con.efc_address, con.dim, d.efc_force, self._foot_of,
+                self._floor, self.foot_force)
+            return
+        ff = self.foot_force
+        ff[:] = 0.0
+        self.other_contact = False
+        for i, ((g1, g2), (px, py, _)) in enumerate(zip(con.geom.tolist(), con.pos.tolist(),
+                                                        strict=True)):
+            foot = self._foot_of[g2 if g1 == self._floor else g1]
             if foot < 0:
-                self.other_contact = self.other_contact or floor in (g1, g2)
+                self.other_contact = self.other_contact or self._floor in (g1, g2)
                 continue
-            if self._pyramidal and dim > 1:
-                fn = float(efc[adr:adr + 2 * (dim - 1)].sum())
-            else:
-                mujoco.mj_contactForce(self.model, d, i, self._f6)
-                fn = float(self._f6[0])
-            row = ff[foot]
-            row[0] += fn
-            row[1] += fn * px
-            row[2] += fn * py
+            mujoco.mj_contactForce(self.model, d, i, self._f6)
+            fn = float(self._f6[0])
+            ff[foot] += (fn, fn * px, fn * py)
 
     def cop(self) -> tuple[float, float]:
         """True centre of pressure of all bush forces (x, y) [m]; NaN without contact."""

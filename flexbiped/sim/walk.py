@@ -23,7 +23,6 @@ from collections.abc import Callable
 from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
-from flexbiped.sim.loop import finite_state
 from flexbiped.sim.recorder import Recorder
 from flexbiped.sim.setup import build_rig
 
@@ -56,7 +55,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             w.walk_push_duration else 0.0
         rig.loop.set_push(push)
         rig.loop.step()
-        if not finite_state(rig.data):
+        if rig.loop.blown_up():
             fell, fall_time, reason = True, t, "simulation state not finite"
             break
         rec.record(rig, push)
