@@ -6,9 +6,9 @@ It computes exactly what the NumPy classes compute, in the same order
 (``VelocityDisturbanceObserver.update``, the task law of ``Controller``, ``PostureLaw``,
 ``TaskSpaceSolver``, the DOB torque and the clip); ``tests/test_compiled_step.py`` runs both on
 a recorded walk and compares the torques. The Cholesky solve of eq. (18) is written out for the
-6×6 system, with the same singular fallback (least squares when a pivot falls below 1e-12 of
-the largest). Nothing is allocated: every intermediate lives in the caller's ``work`` buffer
-(:data:`WORK_SIZE` floats).
+6×6 system, with the same singular fallback (least squares, by NumPy, when a pivot falls
+below 1e-12 of the largest). Nothing is allocated: every intermediate lives in the caller's
+``work`` buffer (:data:`WORK_SIZE` floats).
 
 The first call in a process loads the machine code from numba's cache (``cache=True``; about
 0.1 s), or compiles it once (about 2 s) where no cache exists yet.
@@ -20,8 +20,8 @@ import numpy as np
 from numba import njit
 
 #: Floats of scratch space :func:`dense_step` needs: a6 6, φ̈ 12, q 12, q̇ 12, JW⁻¹ 72,
-#: A 36, b 6, L 36, z 6, y 6, q̈ 12.
-WORK_SIZE = 216
+#: A 36, b 6, L 36, z 6, y 6, q̈ 12, the joint channels of d̂ 12.
+WORK_SIZE = 228
 SATURATED, SINGULAR = 1, 2  # bits of dense_step's status
 
 
@@ -84,8 +84,9 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
         tau_max (12,): torque limits. tau_in (12,): written, the torque the DOB will see.
         tau (12,): written. work (WORK_SIZE,): scratch.
     Returns:
-        status bits: SATURATED (the torque was clipped, or not finite), SINGULAR (eq. 18 took
-        least squares).
+        status bits: SATURATED (the torque was clipped, or not finite); or SINGULAR alone:
+        JW⁻¹Jᵀ + λ²I is singular, ``tau`` is not written yet — solve
+        :func:`singular_system` by least squares and pass y to :func:`finish_step`.
     """
     a6 = work[0:6]
     phi = work[6:18]
@@ -97,8 +98,6 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
     L = work[156:192].reshape((6, 6))
     z = work[192:198]
     yv = work[198:204]
-    qdd = work[204:216]
-    status = 0
     for j in range(12):
         q[j] = q_act[perm[j]]
         qd[j] = qd_act[perm[j]]
@@ -116,6 +115,7 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
         w *= obs_alpha[i]
         obs_y[i] += w
         est[i] = obs_y[i] - cv
+    work[216:228] = est[0:12]  # the joint channels, for finish_step
     for i in range(6):  # eqs. (23), (22) with the workspace observers
         ep = (task[i] - p6[i]) * K12[i]
         ev = (task[6 + i] - v18[12 + i]) * K12[6 + i]
@@ -144,12 +144,28 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
             A[k, i] = s
         A[i, i] += damping
     if not _cholesky_solve(A, b, L, z, yv):
-        yv[:] = np.linalg.lstsq(A, b, rcond=6 * 2.220446049250313e-16)[0]
-        status |= SINGULAR
+        return SINGULAR  # the caller solves by least squares, then calls finish_step
+    return finish_step(yv, perm, J_n, ankle, ff, tau_max, tau_in, tau, work)
+
+
+@njit(cache=True)
+def finish_step(y, perm, J_n, ankle, ff, tau_max, tau_in, tau, work):  # pragma: no cover
+    """The rest of :func:`dense_step` from eq. (18)'s y = (JW⁻¹Jᵀ + λ²I)⁻¹ (a − J φ̈): q̈, the
+    torques and the clip. For the singular case the caller computes y by least squares from
+    :func:`singular_system`'s A and b (NumPy; no SciPy needed in the compiled code).
+
+    Returns:
+        status bits (SATURATED).
+    """
+    phi = work[6:18]
+    JW = work[42:114].reshape((6, 12))
+    est = work[216:228]
+    qdd = work[204:216]
+    status = 0
     for j in range(12):  # q̈ = φ̈ + W⁻¹Jᵀ y, back to actuator order
         s = phi[j]
         for i in range(6):
-            s += JW[i, j] * yv[i]
+            s += JW[i, j] * y[i]
         qdd[perm[j]] = s
     for j in range(12):  # τ = J_n (q̈ + d̂) (+ the spring feed-forward), clipped
         t = (qdd[j] + est[j]) * J_n[j]
@@ -162,3 +178,8 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
         tau[j] = t
         tau_in[j] = t - ff if j == ankle else t
     return status
+
+
+def singular_system(work):
+    """(A (6, 6), b (6,)) of the last :func:`dense_step` that returned SINGULAR (views)."""
+    return work[114:150].reshape((6, 6)), work[150:156]

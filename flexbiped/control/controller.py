@@ -25,7 +25,14 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.compiled_step import SATURATED, WORK_SIZE, dense_step
+from flexbiped.control.compiled_step import (
+    SATURATED,
+    SINGULAR,
+    WORK_SIZE,
+    dense_step,
+    finish_step,
+    singular_system,
+)
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
@@ -337,6 +344,11 @@ class Controller:
                 self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,
                 q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._ankle, ff,
                 self.tau_max, self._tau_in, self.tau, self._work)
+            if status == SINGULAR:  # eq. (18) by least squares, as TaskSpaceSolver
+                A, rhs = singular_system(self._work)
+                y = np.linalg.lstsq(A, rhs, rcond=None)[0]
+                status = finish_step(y, self._perm, self._J_n, self._ankle, ff, self.tau_max,
+                                     self._tau_in, self.tau, self._work)
             self.saturated += status & SATURATED
         else:
             self._dense_numpy(q_act, reaction, q_pitch, q_roll, ff)

@@ -13,7 +13,6 @@ so the solution stays bounded.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import lapack
 
 
 def weighted_pseudo_inverse(J: np.ndarray, w: np.ndarray, damping: float = 0.0) -> np.ndarray:
@@ -59,6 +58,8 @@ def _spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
     least squares where A is singular — Cholesky failed, or it passed on a rounding-level
     pivot (an exactly rank-deficient J often does), which would blow y up along A's null
     space. The factor's diagonal holds the square roots of the pivots."""
+    from scipy.linalg import lapack  # lazily: the compiled step does not need SciPy
+
     c, y, info = lapack.dposv(A, b)
     if info == 0:
         pivots = c.diagonal().tolist()
