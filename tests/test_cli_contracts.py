@@ -51,7 +51,8 @@ def runs(tmp_path_factory):
         out[name] = (run_cli(*args, "--json", "--out", str(folder)), folder)
     out["from_csv"] = (run_cli("identify", "--from-csv", str(tmp / "identify" / "identify.csv"),
                                "--json"), None)
-    out["bench"] = (run_cli("bench", "--steps", "1", "--no-process", "--json"), None)
+    out["bench"] = (run_cli("bench", "--steps", "1", "--no-process", "--repeat", "1", "--json"),
+                    None)
     return out
 
 
@@ -170,3 +171,5 @@ def test_bench_json(runs):
     for k in ("mj_step_us", "closed_loop_step_us", "controller_step_us", "realtime_factor"):
         assert k in d and math.isfinite(d[k]) and d[k] > 0, k
     assert "walk_process_wall_s" not in d  # --no-process
+    assert d["repeat"] == 1 and len(d["closed_loop_us_runs"]) == 1
+    assert d["controller_step_numpy_us"] > 0 and d["machine"]["cpu_count"] >= 1

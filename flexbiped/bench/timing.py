@@ -1,8 +1,15 @@
 """The timings of ``flexbiped bench``: controller step, bare mj_step, closed loop, real-time
-factor — all on the robot and gait of the given Config, in microseconds unless named."""
+factor — all on the robot and gait of the given Config, in microseconds unless named.
+
+Each timing runs ``repeat`` times; medians and p99s are over the pooled samples of all runs,
+the real-time factor is the median of the runs, and ``*_runs`` list the per-run medians so
+that the machine's run-to-run noise is visible (on the 2-core CI machine it is ±20 %).
+"""
 
 from __future__ import annotations
 
+import os
+import platform
 import time
 
 import mujoco
@@ -17,8 +24,9 @@ def _stats(samples_s: list[float]) -> tuple[float, float]:
 
 
 def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
-    """Run a walk, timing every control period (sensors, controller, physics, log) between
-    two observer calls; also keep the walk's measurements for :func:`controller_step`."""
+    """Run a walk, timing every control period (sensors, controller, physics, log, the walk's
+    checks) between two observer calls; also keep the walk's measurements for
+    :func:`controller_step`. Returns per-period seconds in ``_periods``."""
     from flexbiped.sim.walk import run_walk
 
     stamps: list[float] = []
@@ -31,20 +39,19 @@ def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
     t0 = time.perf_counter()
     cols, summary, pattern = run_walk(cfg, controller, observer=observer)
     wall = time.perf_counter() - t0
-    per = np.diff(stamps)
-    med, p99 = _stats(list(per))
     sim_time = float(cols["t"][-1] + cfg.sim.control_period)
     loop_wall = float(stamps[-1] - stamps[0]) * len(stamps) / max(len(stamps) - 1, 1)
     return {
-        "closed_loop_step_us": med, "closed_loop_step_p99_us": p99,
         "realtime_factor": sim_time / loop_wall,
         "walk_wall_s": wall, "walk_sim_s": sim_time, "walk_fell": summary["fell"],
-        "_measurements": measurements,
+        "_periods": list(np.diff(stamps)), "_measurements": measurements,
     }
 
 
-def controller_step(cfg: Config, measurements: list, controller: str = "proposed") -> dict:
-    """Replay recorded measurements through a fresh controller, timing each ``step``."""
+def controller_step(cfg: Config, measurements: list, controller: str = "proposed",
+                    compiled: bool = True) -> list[float]:
+    """Replay recorded measurements through a fresh controller; seconds per ``step``
+    (the first 100 periods, start-up, left out)."""
     from flexbiped.control.controller import Controller
     from flexbiped.control.gain_sets import gain_set
     from flexbiped.model.biped import build_model
@@ -55,20 +62,19 @@ def controller_step(cfg: Config, measurements: list, controller: str = "proposed
     ref = walk_reference(WalkingPattern(cfg.gait, cfg.cog_model.gravity),
                          cfg.sim.control_period, len(measurements))
     ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
-                      calibrate=(0.3, SETTLE - 0.1))
+                      calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
     times = []
     pc = time.perf_counter
     for m in measurements:
         t0 = pc()
         ctrl.step(m)
         times.append(pc() - t0)
-    med, p99 = _stats(times[100:])
-    return {"controller_step_us": med, "controller_step_p99_us": p99,
-            "controller_steps_timed": len(times) - 100}
+    return times[100:]
 
 
-def bare_mj_step(cfg: Config, n: int = 20000) -> dict:
-    """MuJoCo's own ``mj_step`` on the same model from the nominal keyframe, zero torques."""
+def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
+    """MuJoCo's own ``mj_step`` on the same model from the nominal keyframe, zero torques;
+    seconds per step."""
     from flexbiped.model.biped import build_model
 
     _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
@@ -82,17 +88,47 @@ def bare_mj_step(cfg: Config, n: int = 20000) -> dict:
         times.append(pc() - t0)
         if data.time > 0.5:  # stay near the standing posture
             mujoco.mj_resetDataKeyframe(model, data, 0)
-    med, p99 = _stats(times)
-    return {"mj_step_us": med, "mj_step_p99_us": p99}
+    return times
 
 
-def run_all(cfg: Config, controller: str = "proposed") -> dict:
-    """Every timing of ``flexbiped bench`` in one run."""
-    out: dict = {"controller": controller, "steps": cfg.gait.steps}
-    out.update(bare_mj_step(cfg))
-    loop = closed_loop(cfg, controller)
-    meas = loop.pop("_measurements")
-    out.update(loop)
-    out.update(controller_step(cfg, meas, controller))
+def machine() -> dict:
+    """What the numbers were measured on."""
+    import numba
+
+    return {"cpu_count": os.cpu_count(), "python": platform.python_version(),
+            "mujoco": mujoco.__version__, "numpy": np.__version__, "numba": numba.__version__}
+
+
+def run_all(cfg: Config, controller: str = "proposed", repeat: int = 3) -> dict:
+    """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
+    out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
+    mj, loop, ctrl, numpy_ctrl, rtf, runs = [], [], [], [], [], []
+    per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": []}
+    for _ in range(repeat):
+        s = bare_mj_step(cfg)
+        mj += s
+        per_run["mj_step"].append(_stats(s)[0])
+        r = closed_loop(cfg, controller)
+        loop += r["_periods"]
+        per_run["closed_loop"].append(_stats(r["_periods"])[0])
+        rtf.append(r["realtime_factor"])
+        runs.append(r)
+        c = controller_step(cfg, r["_measurements"], controller)
+        ctrl += c
+        per_run["controller"].append(_stats(c)[0])
+    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)
+    out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
+    out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)
+    out["realtime_factor"] = float(np.median(rtf))
+    out["controller_step_us"], out["controller_step_p99_us"] = _stats(ctrl)
+    out["controller_steps_timed"] = len(ctrl)
+    out["controller_step_numpy_us"] = _stats(numpy_ctrl)[0]
     out["closed_loop_over_mj_step"] = out["closed_loop_step_us"] / out["mj_step_us"]
+    out["walk_wall_s"] = float(np.median([r["walk_wall_s"] for r in runs]))
+    out["walk_sim_s"] = runs[0]["walk_sim_s"]
+    out["walk_fell"] = runs[0]["walk_fell"]
+    for name, values in per_run.items():
+        out[f"{name}_us_runs"] = [round(v, 2) for v in values]
+    out["realtime_factor_runs"] = [round(v, 2) for v in rtf]
+    out["machine"] = machine()
     return out

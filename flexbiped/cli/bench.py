@@ -26,31 +26,39 @@ def register(app: typer.Typer) -> None:
         steps: int = typer.Option(None, "--steps", help="Steps of the timed walk (default 8)."),
         process: bool = typer.Option(True, "--process/--no-process",
                                      help="Also time `flexbiped walk` from process start."),
+        repeat: int = typer.Option(3, "--repeat", help="Runs of each timing (pooled)."),
         config: Path = ConfigOption,
         print_config: bool = PrintConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
         """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
         from flexbiped.cli.common import check_choice
+        from flexbiped.errors import ConfigError
         from flexbiped.params import GAIN_SETS
 
         check_choice("--controller", controller, GAIN_SETS)
+        if repeat < 1:
+            raise ConfigError(f"--repeat must be ≥ 1, got {repeat}")
         cfg = load(config, {"gait.steps": steps})
         if print_config:
             print_config_and_exit(cfg)
         from flexbiped.bench.timing import run_all
 
-        result = run_all(cfg, controller)
+        result = run_all(cfg, controller, repeat)
         if process:
             args = [sys.executable, "-m", "flexbiped", "walk", "--controller", controller,
                     "--steps", str(cfg.gait.steps)]
             if config is not None:
                 args += ["--config", str(config)]
-            t0 = time.perf_counter()
-            subprocess.run(args, check=True, capture_output=True)
-            wall = time.perf_counter() - t0
+            walls = []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                subprocess.run(args, check=True, capture_output=True)
+                walls.append(time.perf_counter() - t0)
+            wall = sorted(walls)[len(walls) // 2]
             result["walk_process_wall_s"] = wall
             result["walk_process_realtime_factor"] = result["walk_sim_s"] / wall
+            result["walk_process_wall_s_runs"] = [round(w, 3) for w in walls]
         human = "\n".join(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}"
                           for k, v in result.items())
         emit(result, as_json, human)
