@@ -175,6 +175,18 @@ class Controller:
         self.laser_ok = False
         self.saturated = 0
         self.ref = None
+        if compiled:
+            self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load (or compile) the compiled step now, not in the first 1 kHz period — on a
+        robot the first period must not take a tenth of a second. Runs it once on copies."""
+        z12, z18 = np.zeros(12), np.zeros(18)
+        dense_step(np.zeros((6, 12)), np.zeros(6), z12, z12, self._perm, z18, self._K12, 0.0,
+                   z18.copy(), self._obs_alpha, self._obs_c, z18.copy(), z18.copy(),
+                   z18.copy(), self.posture.G, self.posture.Kv, 0.0, 0.0, 0.0, 0.0,
+                   self.w_inv, 1.0, np.ones(12), self._ankle, 0.0, self.tau_max, z12.copy(),
+                   z12.copy(), np.zeros(WORK_SIZE))
 
     @property
     def tau_max_abs(self) -> float:

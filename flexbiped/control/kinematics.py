@@ -96,6 +96,7 @@ class SupportKinematics:
         self.R_swing_shank = v[6:9].T
         self.J = np.zeros((6, 12))
         self.J_f, self.J_g = self.J[0:3], self.J[3:6]
+        self.update(np.zeros(12), "right")  # loads the compiled part now, not at 1 kHz
         self.support = ""
 
     def update(self, q: np.ndarray, support: str) -> None:

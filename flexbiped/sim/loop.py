@@ -56,7 +56,8 @@ class ClosedLoop:
 
     def blown_up(self) -> bool:
         """True once the physics has blown up (:func:`finite_state`, on cached views)."""
-        return any(w.number for w in self._blow_up)
+        a, b, c = self._blow_up
+        return bool(a.number or b.number or c.number)
 
     def run(self, n_periods: int, on_period: Callable[[int], bool] | None = None) -> int:
         """Run ``n_periods``; ``on_period(k)`` after each may return True to stop early.
