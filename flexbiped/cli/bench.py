@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import resource
 import subprocess
 import sys
 import time
@@ -59,6 +60,9 @@ def register(app: typer.Typer) -> None:
             result["walk_process_wall_s"] = wall
             result["walk_process_realtime_factor"] = result["walk_sim_s"] / wall
             result["walk_process_wall_s_runs"] = [round(w, 3) for w in walls]
+            # peak resident memory of the largest child so far (Linux: kB)
+            rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+            result["walk_process_max_rss_mb"] = rss / 1024
         human = "\n".join(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}"
                           for k, v in result.items())
         emit(result, as_json, human)
