@@ -76,32 +76,61 @@ def _random_args(rng, J, tau_max=100.0):
         work=np.zeros(WORK_SIZE))
 
 
+def _expected_torques(args, solve):
+    """The torques of one dense step, written out from the inputs with NumPy (eqs. 18-23 and
+    the observer's closed form), q̈ from ``solve(J, a6, φ̈)``."""
+    a = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in args.items()}
+    perm, J = a["perm"], a["J"]
+    q, qd = a["q_act"][perm], a["qd_act"][perm]
+    v6 = J @ qd
+    v18 = np.r_[a["qd_act"], v6]
+    u18 = np.r_[a["tau_in"] / a["J_n"], a["u18"][12:]]
+    cv = a["obs_c"] * v18
+    est = a["obs_y"] + a["obs_alpha"] * (u18 + cv - a["obs_y"]) - cv
+    task, K = a["task"], a["K12"]
+    a6 = task[12:] + K[:6] * (task[:6] - a["p6"]) + K[6:] * (task[6:12] - v6) + est[12:]
+    a6[3] += a["reaction"]
+    phi = a["G"] @ q - a["Kv"] * qd
+    phi[10] += a["kp_pitch"] * a["q_pitch"]
+    phi[11] += a["kp_roll"] * a["q_roll"]
+    qdd = np.empty(12)
+    qdd[perm] = solve(J, a6, phi)
+    tau = (qdd + est[:12]) * a["J_n"]
+    tau[a["ankle"]] += a["ff"]
+    return tau
+
+
+def test_dense_step_equals_the_equations_written_out():
+    from flexbiped.control.whole_body import joint_accelerations
+
+    rng = np.random.default_rng(4)
+    args = _random_args(rng, rng.normal(size=(6, 12)), tau_max=1e9)
+    args["damping"] = 1e-4
+    expected = _expected_torques(
+        args, lambda J, a6, phi: joint_accelerations(J, a6, phi, args["w_inv"], 1e-4))
+    assert dense_step(**args) == 0
+    np.testing.assert_allclose(args["tau"], expected, rtol=1e-9, atol=1e-9)
+
+
 def test_singular_branch_hands_over_to_least_squares():
     """Two equal task rows make JW⁻¹Jᵀ exactly singular: dense_step must stop with SINGULAR
-    and leave A, b for a least-squares y that finish_step turns into the torques of the
-    NumPy reference (joint_accelerations' least-squares branch)."""
-    from flexbiped.control.whole_body import joint_accelerations
+    and leave A, b for a least-squares y that finish_step turns into the torques written out
+    independently (joint_accelerations' least-squares branch)."""
+    from flexbiped.control.whole_body import joint_accelerations, least_squares_or_nan
 
     rng = np.random.default_rng(5)
     J = rng.normal(size=(6, 12))
     J[4] = J[1]
     args = _random_args(rng, J, tau_max=1e9)
+    expected = _expected_torques(
+        args, lambda J, a6, phi: joint_accelerations(J, a6, phi, args["w_inv"], 0.0))
     status = dense_step(**args)
     assert status == SINGULAR
-    A, b = singular_system(args["work"])
-    y = np.linalg.lstsq(A, b, rcond=None)[0]
+    y = least_squares_or_nan(*singular_system(args["work"]))
     status = finish_step(y, args["perm"], args["J_n"], args["ankle"], args["ff"],
                          args["tau_max"], args["tau_in"], args["tau"], args["work"])
     assert status == 0
-    # the same q̈ from the NumPy reference, then the same torque law
-    w = args["work"]
-    a6, phi = w[0:6].copy(), w[6:18].copy()
-    qdd_ctrl = joint_accelerations(J, a6, phi, args["w_inv"], 0.0)
-    qdd = np.empty(12)
-    qdd[args["perm"]] = qdd_ctrl
-    tau = (qdd + args["est"][:12]) * args["J_n"]
-    tau[args["ankle"]] += args["ff"]
-    np.testing.assert_allclose(args["tau"], tau, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(args["tau"], expected, rtol=1e-9, atol=1e-9)
 
 
 def test_saturation_clips_and_flags_and_a_nan_becomes_zero():
@@ -113,3 +142,69 @@ def test_saturation_clips_and_flags_and_a_nan_becomes_zero():
     args["reaction"] = np.nan  # a NaN reaches every joint through eq. (18)
     assert dense_step(**args) & SATURATED
     assert np.all(args["tau"] == 0.0)
+
+
+def test_controller_singular_handoff_reproduces_the_regular_solve(walk_measurements,
+                                                                 monkeypatch):
+    """Through the Controller: pretend every period is singular. The least-squares y of the
+    (regular) system equals Cholesky's, so the torques must not change — this exercises the
+    Controller's SINGULAR → least squares → finish_step plumbing."""
+    import flexbiped.control.controller as controller_module
+
+    cfg, meas = walk_measurements
+    meas = meas[:1500]
+    regular = _controller(cfg, len(meas), True)
+    expected = [regular.step(m).tau for m in meas]
+    real = controller_module.dense_step
+
+    def always_singular(*args):
+        real(*args)
+        return SINGULAR
+
+    monkeypatch.setattr(controller_module, "dense_step", always_singular)
+    handed = _controller(cfg, len(meas), True)
+    worst = max(float(np.max(np.abs(handed.step(m).tau - e))) for m, e in zip(meas, expected,
+                                                                             strict=True))
+    assert worst < 1e-8
+
+
+def test_saturation_is_counted_alike_in_both_paths(walk_measurements):
+    """Low torque limits: the compiled and NumPy paths clip and count the same periods."""
+    cfg, meas = walk_measurements
+    robot = cfg.robot.model_copy(update={f"torque_limit_{j}": 8.0 for j in (
+        "hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")})
+    cfg = cfg.model_copy(update={"robot": robot})
+    meas = meas[:2000]
+    fast, ref = _controller(cfg, len(meas), True), _controller(cfg, len(meas), False)
+    worst = max(float(np.max(np.abs(fast.step(m).tau - ref.step(m).tau))) for m in meas)
+    assert fast.saturated == ref.saturated > 100
+    assert worst < 1e-8
+    assert np.all(np.abs(fast.tau) <= 8.0)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_a_nan_encoder_angle_gives_zero_torque_not_a_crash(walk_measurements, compiled):
+    from flexbiped.control.measurement import Measurement
+
+    cfg, meas = walk_measurements
+    ctrl = _controller(cfg, len(meas), compiled)
+    for m in meas[:50]:
+        ctrl.step(m)
+    bad = meas[50]
+    q = bad.q.copy()
+    q[3] = np.nan
+    tau = ctrl.step(Measurement(t=bad.t, q=q, laser=bad.laser, laser_valid=bad.laser_valid)).tau
+    assert np.all(tau == 0.0) and ctrl.saturated == 1
+
+
+def test_a_non_contiguous_encoder_array_is_accepted(walk_measurements):
+    """A strided q (a column of a log, say) gives the same torques as a contiguous one."""
+    from flexbiped.control.measurement import Measurement
+
+    cfg, meas = walk_measurements
+    a, b = _controller(cfg, len(meas), True), _controller(cfg, len(meas), True)
+    log = np.zeros((12, 2))
+    for m in meas[:200]:
+        log[:, 1] = m.q
+        strided = Measurement(t=m.t, q=log[:, 1], laser=m.laser, laser_valid=m.laser_valid)
+        np.testing.assert_array_equal(a.step(m).tau, b.step(strided).tau)

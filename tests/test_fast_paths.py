@@ -145,20 +145,6 @@ def test_task_space_solver_singular_zero_row_falls_back_to_least_squares():
         assert_close(ref, least_squares_qdd(J, a, phi, W_INV), rtol=1e-9)
 
 
-def test_task_space_solver_singular_equal_rows_finite_and_consistent():
-    """Two equal task rows (inconsistent targets): both finite and equal to each other."""
-    rng = np.random.default_rng(43)
-    solver = TaskSpaceSolver(W_INV, 0.0)
-    for _ in range(50):
-        J, a, phi = rng.normal(size=(6, 12)), rng.normal(size=6), rng.normal(size=12)
-        i, j = rng.choice(6, 2, replace=False)
-        J[j] = J[i]
-        ref = joint_accelerations(J, a, phi, W_INV, 0.0)
-        fast = solver(J, a, phi)
-        assert np.all(np.isfinite(ref)) and np.all(np.isfinite(fast))
-        assert_close(fast, ref, rtol=1e-10)
-
-
 def test_task_space_solver_singular_equal_rows_is_least_squares():
     rng = np.random.default_rng(43)
     solver = TaskSpaceSolver(W_INV, 0.0)
@@ -196,32 +182,42 @@ def test_stacked_observer_reproduces_joint_and_workspace_observers():
     joint = JointDisturbanceObserver(J_n, 600.0, DT)
     ws = WorkspaceObserver(100.0, DT, 6)
 
+    # The closed form, independent of the classes: y += α (u + c v − y), d̂ = y − c v.
+    alpha, c = -np.expm1(-G18 * DT), np.expm1(G18 * DT) / DT
+
     qd0, v0 = rng.normal(size=12), rng.normal(size=6)
     tau0, d0 = rng.normal(size=12), rng.normal(size=6)
     obs.reset(np.r_[qd0, v0], np.r_[tau0 / J_n, d0])
     joint.reset(qd0, tau0)
     ws.reset(v0, d0)
+    y = np.r_[tau0 / J_n, d0] + c * np.r_[qd0, v0]
 
     for k in range(400):
         if k == 100:  # restart the workspace channels only
             v, d = rng.normal(size=6), rng.normal(size=6)
             obs.reset_channels(slice(12, 18), v, d)
             ws.reset(v, d)
+            y[12:] = d + c[12:] * v
         elif k == 200:  # restart the joint channels only
             qd, tau = rng.normal(size=12), rng.normal(size=12)
             obs.reset_channels(slice(0, 12), qd, tau / J_n)
             joint.reset(qd, tau)
+            y[:12] = tau / J_n + c[:12] * qd
         elif k == 300:  # restart everything, scalar estimate
             qd, v = rng.normal(size=12), rng.normal(size=6)
             obs.reset(np.r_[qd, v], 0.0)
             joint.reset(qd, 0.0)
             ws.reset(v, 0.0)
+            y = c * np.r_[qd, v]
         tau, qd = rng.normal(size=12) * 20, rng.normal(size=12) * 3
         a6, v6 = rng.normal(size=6) * 5, rng.normal(size=6)
-        est = obs.update(np.r_[tau / J_n, a6], np.r_[qd, v6])
+        u, v = np.r_[tau / J_n, a6], np.r_[qd, v6]
+        est = obs.update(u, v)
         tau_dis = joint.update(tau, qd)
         ws_est = ws.update(a6, v6)
-        assert_close(est[:12], tau_dis / J_n, rtol=1e-11)
+        y = y + alpha * (u + c * v - y)
+        assert_close(est, y - c * v, rtol=1e-9)  # the closed form
+        assert_close(est[:12], tau_dis / J_n, rtol=1e-11)  # the single-purpose classes
         assert_close(est[12:], ws_est, rtol=1e-11)
 
 
@@ -333,6 +329,17 @@ def test_grid_reference_refuses_off_grid_times(grid):
             grid.sample(t)
 
 
+def test_grid_reference_takes_the_nominal_row_of_a_drifted_clock(grid):
+    """MuJoCo's accumulated time (2.1999999999998687 s for 2.2 s) and a jittered clock
+    (within 0.1 dt) get the row of their nominal time; the rows are read-only."""
+    for t, k in ((2.1999999999998687, 2200), (0.00105, 1), (0.00296, 3)):
+        s = grid.sample(t)
+        np.testing.assert_array_equal(s.task, grid.rows[k, 0:18])
+        assert (s.phase, s.support) == grid.phases[k] and s.t == t
+    with pytest.raises(ValueError):
+        grid.rows[0, 0] = 1.0
+
+
 def test_grid_reference_clamps_outside_its_rows(pattern, grid):
     last = len(grid.rows) - 1
     for t in (-DT, -0.5, -100 * DT):
@@ -438,8 +445,14 @@ def test_kinematics_vectors_layout(model, support):
         np.testing.assert_array_equal(v[6:9], kin.R_swing_shank.T)
         np.testing.assert_array_equal(kin.J[0:3], kin.J_f)
         np.testing.assert_array_equal(kin.J[3:6], kin.J_g)
-        # R_swing_shank is a rotation: a wrong row/column layout would break this
-        assert_close(kin.R_swing_shank @ kin.R_swing_shank.T, np.eye(3), rtol=1e-9)
+        # R_swing_shank against MuJoCo's own frames: R_sᵀ M (support sole, swing shank)
+        d, other = kin.data, "left" if support == "right" else "right"
+        R_s = d.site_xmat[model.site(f"{support}_sole").id].reshape(3, 3)
+        M = d.xmat[model.body(f"{other}_shank").id].reshape(3, 3)
+        assert_close(kin.R_swing_shank, R_s.T @ M, rtol=1e-12)
+        # the Controller reads R_swing_shank's row 2 as column 2 of rows 6-8 of vectors
+        g = kin.vectors.tolist()
+        assert (g[6][2], g[7][2], g[8][2]) == tuple(kin.R_swing_shank[2].tolist())
         assert_close(np.linalg.norm(kin.laser_dir, axis=1), np.ones(2), rtol=1e-9)
 
 

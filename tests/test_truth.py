@@ -252,25 +252,27 @@ def test_contact_forces_from_efc_equal_mujocos_contact_force():
     assert fast[:, 0].sum() > 0
 
 
-def test_finite_state_catches_a_blow_up_that_mujoco_resets(robot):
+def test_blown_up_catches_a_blow_up_that_mujoco_resets(robot, tmp_path, monkeypatch):
     """MuJoCo answers a NaN velocity by resetting the state (finite again) and warning: the
     loop's blow-up check must still report it."""
-    from flexbiped.sim.loop import finite_state
+    from flexbiped.sim.loop import blown_up
 
+    monkeypatch.chdir(tmp_path)  # MuJoCo appends its warning to ./MUJOCO_LOG.TXT
     _, model = robot
     d = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, d, 0)
     mujoco.mj_step(model, d)
-    assert finite_state(d)
+    assert not blown_up(d)
     d.qvel[7] = np.nan
     mujoco.mj_step(model, d)
     assert np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))  # reset by MuJoCo
-    assert not finite_state(d)
+    assert blown_up(d)
 
 
-def test_closed_loop_blown_up_reads_the_live_warning_counters(robot):
+def test_closed_loop_blown_up_reads_the_live_warning_counters(robot, tmp_path, monkeypatch):
     from flexbiped.sim.loop import ClosedLoop
 
+    monkeypatch.chdir(tmp_path)  # MuJoCo appends its warning to ./MUJOCO_LOG.TXT
     _, model = robot
     d = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, d, 0)

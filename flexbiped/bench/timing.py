@@ -3,7 +3,9 @@ factor — all on the robot and gait of the given Config, in microseconds unless
 
 Each timing runs ``repeat`` times; medians and p99s are over the pooled samples of all runs,
 the real-time factor is the median of the runs, and ``*_runs`` list the per-run medians so
-that the machine's run-to-run noise is visible (on the 2-core CI machine it is ±20 %).
+that the machine's run-to-run noise is visible (on the 2-core CI machine it is ±20 %). The
+NumPy reference path of the controller (``controller_step_numpy_us``) is timed on the first
+run's measurements only.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import time
 import mujoco
 import numpy as np
 
+from flexbiped.errors import FlexbipedError
 from flexbiped.params import Config
 
 
@@ -39,6 +42,9 @@ def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
     t0 = time.perf_counter()
     cols, summary, pattern = run_walk(cfg, controller, observer=observer)
     wall = time.perf_counter() - t0
+    if len(stamps) < 100:
+        raise FlexbipedError(f"the timed walk ended after {len(stamps)} periods "
+                             f"({summary['fall_reason']}): nothing to time")
     sim_time = float(cols["t"][-1] + cfg.sim.control_period)
     loop_wall = float(stamps[-1] - stamps[0]) * len(stamps) / max(len(stamps) - 1, 1)
     return {
@@ -116,6 +122,7 @@ def run_all(cfg: Config, controller: str = "proposed", repeat: int = 3) -> dict:
         c = controller_step(cfg, r["_measurements"], controller)
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
+    # the NumPy reference path, for comparison: one run only
     numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
     out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)

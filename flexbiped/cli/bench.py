@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -56,7 +57,7 @@ def register(app: typer.Typer) -> None:
                 t0 = time.perf_counter()
                 subprocess.run(args, check=True, capture_output=True)
                 walls.append(time.perf_counter() - t0)
-            wall = sorted(walls)[len(walls) // 2]
+            wall = statistics.median(walls)
             result["walk_process_wall_s"] = wall
             result["walk_process_realtime_factor"] = result["walk_sim_s"] / wall
             result["walk_process_wall_s_runs"] = [round(w, 3) for w in walls]

@@ -2,10 +2,11 @@
 reaction force, eq. (19)–(20), eq. (18), torques and saturation — one call instead of ~40
 small NumPy operations.
 
-It computes exactly what the NumPy classes compute, in the same order
-(``VelocityDisturbanceObserver.update``, the task law of ``Controller``, ``PostureLaw``,
-``TaskSpaceSolver``, the DOB torque and the clip); ``tests/test_compiled_step.py`` runs both on
-a recorded walk and compares the torques. The Cholesky solve of eq. (18) is written out for the
+It computes what the NumPy classes compute, step for step, to rounding — its sums run in
+another order than BLAS's (``VelocityDisturbanceObserver.update``, the task law of
+``Controller``, ``PostureLaw``, ``TaskSpaceSolver``, the DOB torque and the clip);
+``tests/test_compiled_step.py`` runs both on a recorded walk (|Δτ| ~ 1e-10 N m) and against
+the equations written out. The Cholesky solve of eq. (18) is written out for the
 6×6 system, with the same singular fallback (least squares, by NumPy, when a pivot falls
 below 1e-12 of the largest). Nothing is allocated: every intermediate lives in the caller's
 ``work`` buffer (:data:`WORK_SIZE` floats).
@@ -19,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+Array = np.ndarray
+
 #: Floats of scratch space :func:`dense_step` needs: a6 6, φ̈ 12, q 12, q̇ 12, JW⁻¹ 72,
 #: A 36, b 6, L 36, z 6, y 6, q̈ 12, the joint channels of d̂ 12.
 WORK_SIZE = 228
@@ -26,7 +29,8 @@ SATURATED, SINGULAR = 1, 2  # bits of dense_step's status
 
 
 @njit(cache=True)
-def _cholesky_solve(A, b, L, z, y) -> bool:  # pragma: no cover - compiled
+def _cholesky_solve(A: Array, b: Array, L: Array, z: Array, y: Array
+                    ) -> bool:  # pragma: no cover - compiled
     """y = A⁻¹ b by Cholesky for the 6×6 SPD ``A``; False if a pivot is not positive or
     below 1e-12 of the largest (then the caller takes least squares)."""
     n = 6
@@ -61,9 +65,12 @@ def _cholesky_solve(A, b, L, z, y) -> bool:  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha, obs_c,
-               u18, v18, est, G, Kv, kp_pitch, kp_roll, q_pitch, q_roll, w_inv, damping,
-               J_n, ankle, ff, tau_max, tau_in, tau, work):  # pragma: no cover - compiled
+def dense_step(J: Array, p6: Array, q_act: Array, qd_act: Array, perm: Array, task: Array,
+               K12: Array, reaction: float, obs_y: Array, obs_alpha: Array, obs_c: Array,
+               u18: Array, v18: Array, est: Array, G: Array, Kv: Array, kp_pitch: float,
+               kp_roll: float, q_pitch: float, q_roll: float, w_inv: Array, damping: float,
+               J_n: Array, ankle: int, ff: float, tau_max: Array, tau_in: Array, tau: Array,
+               work: Array) -> int:  # pragma: no cover - compiled
     """One period's dense computation; writes ``tau`` (12,) [N m] and the states in place.
 
     Args (controller order = support leg first; actuator order = the robot's):
@@ -149,7 +156,8 @@ def dense_step(J, p6, q_act, qd_act, perm, task, K12, reaction, obs_y, obs_alpha
 
 
 @njit(cache=True)
-def finish_step(y, perm, J_n, ankle, ff, tau_max, tau_in, tau, work):  # pragma: no cover
+def finish_step(y: Array, perm: Array, J_n: Array, ankle: int, ff: float, tau_max: Array,
+                tau_in: Array, tau: Array, work: Array) -> int:  # pragma: no cover
     """The rest of :func:`dense_step` from eq. (18)'s y = (JW⁻¹Jᵀ + λ²I)⁻¹ (a − J φ̈): q̈, the
     torques and the clip. For the singular case the caller computes y by least squares from
     :func:`singular_system`'s A and b (NumPy; no SciPy needed in the compiled code).
@@ -180,6 +188,6 @@ def finish_step(y, perm, J_n, ankle, ff, tau_max, tau_in, tau, work):  # pragma:
     return status
 
 
-def singular_system(work):
+def singular_system(work: Array) -> tuple[Array, Array]:
     """(A (6, 6), b (6,)) of the last :func:`dense_step` that returned SINGULAR (views)."""
     return work[114:150].reshape((6, 6)), work[150:156]

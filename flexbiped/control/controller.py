@@ -42,7 +42,7 @@ from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.nominal_inertia import effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
 from flexbiped.control.posture_constraints import PostureLaw
-from flexbiped.control.whole_body import TaskSpaceSolver
+from flexbiped.control.whole_body import TaskSpaceSolver, least_squares_or_nan
 from flexbiped.model.names import LEG_JOINTS
 from flexbiped.params import Config
 
@@ -309,7 +309,9 @@ class Controller:
         t = m.t
         ref = self.reference.sample(t)
         self.ref = ref
-        q_act = m.q
+        # float64 and C-contiguous, as the compiled step was loaded for (else numba would
+        # compile a new version inside this period)
+        q_act = np.ascontiguousarray(m.q, dtype=np.float64)
         qd_act = self._qd_act
         if self.support is None:
             self.velocity.reset(q_act)
@@ -357,8 +359,7 @@ class Controller:
                 q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._ankle, ff,
                 self.tau_max, self._tau_in, self.tau, self._work)
             if status == SINGULAR:  # eq. (18) by least squares, as TaskSpaceSolver
-                A, rhs = singular_system(self._work)
-                y = np.linalg.lstsq(A, rhs, rcond=None)[0]
+                y = least_squares_or_nan(*singular_system(self._work))
                 status = finish_step(y, self._perm, self._J_n, self._ankle, ff, self.tau_max,
                                      self._tau_in, self.tau, self._work)
             self.saturated += status & SATURATED

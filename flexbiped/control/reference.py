@@ -1,8 +1,9 @@
 """What the controller tracks: a time-indexed task reference (the walking pattern or a stance).
 
 Any object with ``sample(t) -> sample`` works, where the sample has the attributes of
-:class:`ReferenceSample`, ``task`` included (``flexbiped.pattern.WalkingPattern`` provides
-them). Positions are in
+:class:`ReferenceSample` — ``task`` included, the stacked (18,) vector the controller reads
+(``flexbiped.pattern.WalkingPattern`` and :class:`GridReference` provide them; a reference
+written for the session-1 contract without ``task`` must add it). Positions are in
 the world frame; the controller moves them into the support-foot frame with the support
 footprint ``support_pos`` (feet do not yaw in these gaits).
 """
@@ -89,31 +90,40 @@ class GridReference:
     """A task reference tabulated on the control grid t_k = t0 + k dt, k = 0 … n − 1.
 
     A controller running at the period dt samples only grid times; the table replaces a
-    per-period evaluation of the pattern. Before t0 and after the last row the first/last
+    per-period evaluation of the pattern. ``sample(t)`` returns the row nearest to t and
+    accepts t within 0.1 dt of it: a simulator's clock accumulates rounding
+    (MuJoCo's ``time`` reads 2.1999999999998687 s for 2.2 s) and a robot's clock jitters.
+    So every period gets the row of its nominal time, and phase changes happen exactly on
+    their planned periods (the pattern's own ``sample`` at 2.1999… s would still answer with
+    the phase before a boundary at 2.2 s). Before t0 and after the last row the first/last
     row holds (a pattern at rest there).
 
     Args:
         t0: time of row 0 [s]. dt: grid period [s].
-        rows: (n, 21) per row ``task`` (18,) then ``support_pos`` (3,) [m, m/s, m/s²].
+        rows: (n, 21) per row ``task`` (18,) then ``support_pos`` (3,) [m, m/s, m/s²];
+            kept read-only (the samples are views of it).
         phases: (phase, support) per row.
     """
 
+    TOLERANCE = 0.1  # of dt
+
     def __init__(self, t0: float, dt: float, rows: np.ndarray,
                  phases: list[tuple[str, str]]):
-        rows = np.ascontiguousarray(rows, dtype=float)
+        rows = np.array(rows, dtype=float, order="C")
         if rows.ndim != 2 or rows.shape[1] != 21 or len(phases) != len(rows) or not len(rows):
             raise ValueError(f"rows must be (n, 21) with n phases, got {rows.shape} and "
                              f"{len(phases)}")
+        rows.setflags(write=False)
         self.t0, self.dt, self.rows, self.phases = t0, dt, rows, phases
         self._last = len(rows) - 1
 
     def sample(self, t: float) -> GridSample:
-        """The row at time t [s]; t must lie on the grid (within 1e-6 dt)."""
+        """The row nearest to time t [s]; t must lie within 0.1 dt of a grid time."""
         x = (t - self.t0) / self.dt
         k = round(x)
-        if abs(x - k) > 1e-6:
+        if abs(x - k) > self.TOLERANCE:
             raise ValueError(f"t = {t!r} s is not on the reference grid "
-                             f"(t0 = {self.t0}, dt = {self.dt})")
+                             f"(t0 = {self.t0}, dt = {self.dt}, tolerance 0.1 dt)")
         k = 0 if k < 0 else (self._last if k > self._last else k)
         phase, support = self.phases[k]
         return GridSample(t, phase, support, self.rows[k])

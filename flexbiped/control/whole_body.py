@@ -65,6 +65,15 @@ def _spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
         pivots = c.diagonal().tolist()
         if min(pivots) > 1e-6 * max(pivots):  # pivot ratio above 1e-12
             return y
+    return least_squares_or_nan(A, b)
+
+
+def least_squares_or_nan(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Minimum-norm least-squares y of A y = b, or NaNs where A or b is not finite (a NaN
+    encoder angle, say): the torque law then turns them into zero torque, flagged as
+    saturated, instead of an SVD that does not converge."""
+    if not (np.isfinite(A).all() and np.isfinite(b).all()):
+        return np.full(len(b), np.nan)
     return np.linalg.lstsq(A, b, rcond=None)[0]
 
 
@@ -85,7 +94,9 @@ class TaskSpaceSolver:
         self.qdd = np.zeros(12)
 
     def __call__(self, J: np.ndarray, a: np.ndarray, phi: np.ndarray) -> np.ndarray:
-        """q̈ (12,) [rad/s²] of eq. (18); returns its own buffer (overwritten next call)."""
+        """q̈ (12,) [rad/s²] of eq. (18) for the stacked Jacobian J (6, 12), the task
+        accelerations a (6,) [m/s²] and the posture accelerations φ̈ (12,) [rad/s²], as
+        :func:`joint_accelerations`; returns its own buffer (overwritten next call)."""
         JWi, A, b, qdd = self._JWi, self._A, self._b, self.qdd
         np.multiply(J, self.w_inv, out=JWi)
         np.dot(JWi, J.T, out=A)

@@ -152,7 +152,7 @@ def fig12(s: dict[str, Any]) -> Section:
         rows.append([name, push_outcome(r), str(m.get("crossings", DASH)),
                      seconds(m.get("settling_time_s")), mm(m.get("residual_rms_m"), 2),
                      num(m.get("damping_ratio"), 3), mm(r.get("peak_x_com_true_m")),
-                     " … ".join(mm(x) for x in r.get("cop_range_m", [])) or DASH])
+                     " … ".join(mm(x) for x in r.get("cop_range_m") or []) or DASH])
     sec.blocks += [
         Figure("push.png", "x_g + Δx_g from the lasers (as the paper plots it) and the true COG "
                "for each controller; below, the deflection Δx_g true and by eq. (4). Push "

@@ -8,12 +8,14 @@ With MuJoCo's pyramidal friction cones a contact's normal force is the sum of it
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 
 @njit(cache=True)
-def pyramidal_foot_sums(geom, pos, efc_address, dim, efc_force, foot_of, floor,
-                        out) -> bool:  # pragma: no cover - compiled
+def pyramidal_foot_sums(geom: np.ndarray, pos: np.ndarray, efc_address: np.ndarray,
+                        dim: np.ndarray, efc_force: np.ndarray, foot_of: np.ndarray,
+                        floor: int, out: np.ndarray) -> bool:  # pragma: no cover - compiled
     """Fill ``out`` (2, 3) with, per foot, Σ f_n, Σ f_n x, Σ f_n y over its contacts.
 
     Args:

@@ -36,7 +36,7 @@ class ClosedLoop:
         self.substeps = substeps
         self._pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
         self.measurement = None
-        # Live views of MuJoCo's blow-up warning counters (see finite_state).
+        # Live views of MuJoCo's blow-up warning counters (see blown_up).
         self._blow_up = [data.warning[i] for i in _BLOW_UP]
 
     def set_push(self, force_x: float) -> None:
@@ -55,7 +55,7 @@ class ClosedLoop:
             mujoco.mj_step(m, d)
 
     def blown_up(self) -> bool:
-        """True once the physics has blown up (:func:`finite_state`, on cached views)."""
+        """True once the physics has blown up (:func:`blown_up`, on cached views)."""
         a, b, c = self._blow_up
         return bool(a.number or b.number or c.number)
 
@@ -71,9 +71,9 @@ class ClosedLoop:
         return n_periods
 
 
-def finite_state(data: mujoco.MjData) -> bool:
-    """False once the physics has blown up. MuJoCo then does not leave NaNs behind: it warns
-    (bad qpos, qvel or qacc) and resets the state to the model's reference pose itself, so a
-    finite-state test would see a teleported robot; its warning counters tell instead."""
+def blown_up(data: mujoco.MjData) -> bool:
+    """True once the physics has blown up. MuJoCo then leaves no NaNs behind: it warns (bad
+    qpos, qvel or qacc) and resets the state to the model's reference pose itself, so a test
+    for a finite state would see a teleported robot; its warning counters tell instead."""
     w = data.warning
-    return not any(w[i].number for i in _BLOW_UP)
+    return any(w[i].number for i in _BLOW_UP)

@@ -79,6 +79,7 @@ def run_push(cfg: Config, controller: str,
         summary["peak_x_com_true_m"] = float(np.max(np.abs(cols["x_com_true"])))
         summary["estimator_error_rms_m"] = float(
             np.sqrt(np.mean((cols["dx_g_est"][after] - cols["dx_g_true"][after]) ** 2)))
-    summary["cop_range_m"] = [float(np.nanmin(cols["x_cop_true"])),
-                              float(np.nanmax(cols["x_cop_true"]))]
+    cop = cols["x_cop_true"]
+    summary["cop_range_m"] = ([float(np.nanmin(cop)), float(np.nanmax(cop))]
+                              if np.any(np.isfinite(cop)) else None)
     return cols, summary

@@ -11,9 +11,10 @@ the bush forces; ``cop_margin`` its distance inside the support polygon; ``pelvi
 command and position (``x_swing_cmd``, ``z_swing_cmd``, ``x_swing``, ``z_swing``); the soles'
 true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``).
 
-Per period the recorder only copies: the controller's telemetry (one row of floats) and
-the raw simulation state it needs (``qpos``, the site poses, the true COG, the rangefinder
-readings, the per-foot contact forces) into preallocated arrays. Everything derived — the
+Per period the recorder copies the controller's telemetry (one row of floats) and the raw
+simulation state it needs (``qpos``, the site poses, the true COG, the rangefinder readings)
+into preallocated arrays, and sums the contact forces per foot (compiled; the fall check
+needs them every period). Everything derived — the
 true support-frame deviation, sole poses, centre of pressure and its margin, beam and
 joint-limit checks — is computed once, vectorised, by :meth:`Recorder.columns` with the
 :class:`~flexbiped.sim.truth.GroundTruth` functions that also answer for a single state.
@@ -21,9 +22,14 @@ joint-limit checks — is computed once, vectorised, by :meth:`Recorder.columns`
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from flexbiped.analysis.support_polygon import cop_margin
+
+if TYPE_CHECKING:
+    from flexbiped.sim.setup import Rig
 
 #: Controller telemetry, one float each per period (support-foot frame plus origin = world).
 TELEMETRY = (
@@ -43,7 +49,7 @@ COLUMNS = (
 class Recorder:
     """Preallocated log for ``n`` periods of one rig; :meth:`record` fills row k."""
 
-    def __init__(self, n: int, rig):
+    def __init__(self, n: int, rig: Rig):
         m, robot = rig.model, rig.cfg.robot
         self.n = n
         self.k = 0
@@ -61,7 +67,7 @@ class Recorder:
         self.heel, self.toe = -robot.heel_length, robot.foot_length - robot.heel_length
         self.half_width = robot.foot_width / 2
 
-    def record(self, rig, push: float) -> None:
+    def record(self, rig: Rig, push: float) -> None:
         """Log the period just run (call after ``rig.loop.step()``); also updates the ground
         truth's contact sums (``rig.truth.other_contact`` then tells of a fall)."""
         c, d, truth, k = rig.controller, rig.data, rig.truth, self.k

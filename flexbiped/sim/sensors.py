@@ -86,8 +86,9 @@ class LaserModel:
             n0, n1 = self.rng.standard_normal(2).tolist()
             x0, x1 = r0 + p.noise * n0, r1 + p.noise * n1
         res = p.resolution
-        if res > 0:  # round half to even, as np.round
-            x0, x1 = round(x0 / res) * res, round(x1 / res) * res
+        if res > 0:  # round half to even, as np.round; a non-finite value stays (invalid)
+            x0 = round(x0 / res) * res if math.isfinite(x0) else x0
+            x1 = round(x1 / res) * res if math.isfinite(x1) else x1
         lo, hi = p.range_min, p.range_max
         v0 = r0 >= 0.0 and lo <= x0 <= hi  # MuJoCo reports "no intersection" as −1
         v1 = r1 >= 0.0 and lo <= x1 <= hi

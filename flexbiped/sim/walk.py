@@ -21,6 +21,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from flexbiped.analysis.walk_metrics import walk_metrics
+from flexbiped.control.reference import GridReference
 from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.recorder import Recorder
@@ -29,7 +30,7 @@ from flexbiped.sim.setup import build_rig
 SETTLE = 1.0  # standing still before the pattern starts [s]
 
 
-def walk_reference(pattern: WalkingPattern, dt: float, n: int):
+def walk_reference(pattern: WalkingPattern, dt: float, n: int) -> GridReference:
     """The controller's reference for a walk of ``n`` periods: the pattern started ``SETTLE``
     seconds late (the robot stands still until then), tabulated on the control grid."""
     return pattern.grid_reference(dt, n, SETTLE)
@@ -56,7 +57,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         rig.loop.set_push(push)
         rig.loop.step()
         if rig.loop.blown_up():
-            fell, fall_time, reason = True, t, "simulation state not finite"
+            fell, fall_time, reason = True, t, "the physics blew up (MuJoCo reset the state)"
             break
         rec.record(rig, push)
         if rig.truth.pelvis_height(rig.data) < w.fall_height:
@@ -72,6 +73,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     cols = rec.columns()
     t_end = SETTLE + pattern.duration
     g = cfg.gait
+    x = cols["x_com_true"]  # empty if the physics blew up in the first period
     summary = {
         "controller": controller,
         "fell": fell,
@@ -80,9 +82,10 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "settle_time": SETTLE,
         "pattern_duration": pattern.duration,
         "planned_distance": pattern.planned_distance,
-        "travelled_distance": float(cols["x_com_true"][-1] - cols["x_com_true"][0]),
+        "travelled_distance": float(x[-1] - x[0]) if len(x) else 0.0,
         "steps": g.steps,
-        "steps_completed": _steps_completed(pattern, (fall_time or t_end) - SETTLE),
+        "steps_completed": _steps_completed(
+            pattern, (t_end if fall_time is None else fall_time) - SETTLE),
         "pattern_feedforward": rig.controller.feedforward,
         "saturated_periods": rig.controller.saturated,
         "joint_limit_periods": rec.joint_limit_periods(),
@@ -90,7 +93,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
                   "K_r": rig.controller.gains.K_r},
     }
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
-                                      cfg.cog_model.gravity)
+                                      cfg.cog_model.gravity) if len(x) else {}
     return cols, summary, pattern
 
 
