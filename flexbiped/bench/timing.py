@@ -108,7 +108,7 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "proposed", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, numpy_ctrl, rtf, runs = [], [], [], [], [], []
+    mj, loop, ctrl, rtf, runs = [], [], [], [], []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": []}
     for _ in range(repeat):
         s = bare_mj_step(cfg)

@@ -41,7 +41,7 @@ from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.nominal_inertia import effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
-from flexbiped.control.posture_constraints import PostureLaw
+from flexbiped.control.posture_constraints import PostureLaw, level_angles_from_row
 from flexbiped.control.whole_body import TaskSpaceSolver, least_squares_or_nan
 from flexbiped.model.names import LEG_JOINTS
 from flexbiped.params import Config
@@ -187,11 +187,6 @@ class Controller:
                    z18.copy(), self.posture.G, self.posture.Kv, 0.0, 0.0, 0.0, 0.0,
                    self.w_inv, 1.0, np.ones(12), self._ankle, 0.0, self.tau_max, z12.copy(),
                    z12.copy(), np.zeros(WORK_SIZE))
-
-    @property
-    def tau_max_abs(self) -> float:
-        """Largest |τ| of the last command [N m]."""
-        return float(np.abs(self.tau).max())
 
     # -- helpers -----------------------------------------------------------------------
     def _nominal_inertia(self, q: np.ndarray, support: str) -> np.ndarray:
@@ -341,11 +336,9 @@ class Controller:
         # The reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as −K_r F_reac
         # (relative to the deflection the feed-forward expects).
         reaction = K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
-        # swing_foot_level_angles on floats: row 2 of R_swing_shank (rows 6-8 of the
-        # geometry are its columns)
-        M20, M21, M22 = geometry[6][2], geometry[7][2], geometry[8][2]
-        q_pitch = math.atan2(M20, M22)
-        q_roll = -math.asin(max(-1.0, min(1.0, M21)))
+        # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
+        q_pitch, q_roll = level_angles_from_row(geometry[6][2], geometry[7][2],
+                                                geometry[8][2])
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.

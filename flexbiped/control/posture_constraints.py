@@ -25,7 +25,12 @@ def swing_foot_level_angles(R_swing_shank: np.ndarray) -> tuple[float, float]:
     Ry(p) Rx(r) e_z = (cos r sin p, −sin r, cos r cos p) = Mᵀ e_z, which holds whatever the
     shank's yaw: p = atan2(M₂₀, M₂₂), r = −asin(M₂₁)."""
     M = R_swing_shank
-    return math.atan2(M[2, 0], M[2, 2]), -math.asin(max(-1.0, min(1.0, M[2, 1])))
+    return level_angles_from_row(float(M[2, 0]), float(M[2, 1]), float(M[2, 2]))
+
+
+def level_angles_from_row(M20: float, M21: float, M22: float) -> tuple[float, float]:
+    """:func:`swing_foot_level_angles` from row 2 of M alone, on floats (the 1 kHz step)."""
+    return math.atan2(M20, M22), -math.asin(max(-1.0, min(1.0, M21)))
 
 
 def posture_command(q: np.ndarray, R_swing_shank: np.ndarray) -> np.ndarray:

@@ -28,9 +28,18 @@ from flexbiped.params import EncoderParams, LaserParams, SensorParams
 LASER_FAULTS: tuple[str | None, ...] = (None, "stuck", "out_of_range")
 
 
-def quantize(x: np.ndarray, step: float) -> np.ndarray:
-    """Round to the nearest multiple of ``step`` (``step`` = 0: unchanged)."""
-    return x if step <= 0 else np.round(x / step) * step
+def quantize(x: np.ndarray, step: float, out: np.ndarray | None = None) -> np.ndarray:
+    """Round to the nearest multiple of ``step`` (``step`` = 0: unchanged), half to even;
+    into ``out`` if given (``out`` may be ``x``)."""
+    if step <= 0:
+        if out is None:
+            return x
+        out[...] = x
+        return out
+    out = np.divide(x, step, out=out)
+    np.rint(out, out=out)
+    out *= step
+    return out
 
 
 def _id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str) -> int:
@@ -147,11 +156,8 @@ class EncoderModel:
 
     def read(self, data: mujoco.MjData) -> np.ndarray:
         """(12,) quantized joint angles [rad] (error ≤ half a count); a new array."""
-        q = data.qpos[self._qadr]
-        np.divide(q, self.step, out=q)  # quantize(), in place on the fresh copy
-        np.rint(q, out=q)
-        q *= self.step
-        return q
+        q = data.qpos[self._qadr]  # a fresh copy: quantized in place
+        return quantize(q, self.step, out=q)
 
 
 class SensorSuite:

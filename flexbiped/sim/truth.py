@@ -161,7 +161,8 @@ class GroundTruth:
         return np.any((q < self._lo) | (q > self._hi), axis=-1)
 
     def pelvis_height(self, d: mujoco.MjData) -> float:
-        return float(d.xpos[self._pelvis][2])
+        """The pelvis origin's height [m] (valid after the position stage)."""
+        return float(self.pelvis_position(d)[2])
 
     def sole_pose(self, d: mujoco.MjData, side: str) -> tuple[float, float, float]:
         """(x, y, yaw) of a sole point, world frame [m, m, rad]."""
