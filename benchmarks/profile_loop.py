@@ -21,7 +21,7 @@ if __name__ == "__main__":
     dt = cfg.sim.control_period
     pattern = WalkingPattern(cfg.gait, cfg.cog_model.gravity)
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
-    rig = build_rig(cfg, "proposed", walk_reference(pattern, dt, n), None,
+    rig = build_rig(cfg, "gravity-aware", walk_reference(pattern, dt, n), None,
                     calibrate=(0.3, SETTLE - 0.1))
     rec = Recorder(n, rig)
     m, d, loop, truth = rig.model, rig.data, rig.loop, rig.truth

@@ -8,6 +8,6 @@ from flexbiped.sim.walk import run_walk
 if __name__ == "__main__":
     prof = Profiler()
     prof.start()
-    run_walk(Config(), "proposed")
+    run_walk(Config(), "gravity-aware")
     prof.stop()
     print(prof.output_text(unicode=True, color=False))

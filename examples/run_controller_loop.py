@@ -7,7 +7,7 @@ the returned torques to the motors. Here MuJoCo stands in for the robot: the "dr
 ``sensordata``) and writes ``Command.tau`` to ``data.ctrl``.
 
 The robot stands on its right foot in the identification posture (Fig. 2(a)) under the
-``proposed`` gains. Usage::
+``gravity-aware`` gains. Usage::
 
     python examples/run_controller_loop.py [--duration SECONDS]
 """
@@ -45,10 +45,10 @@ def main() -> None:
     data.qpos[:] = single_stance_qpos(model, "right", z_g, lift, sole, w)
     mujoco.mj_forward(model, data)
 
-    # The controller: its own rigid model copy (built from cfg), the proposed gains, and a
+    # The controller: its own rigid model copy (built from cfg), the gravity-aware gains, and a
     # reference that holds the COG over the right sole and the left sole beside it.
     reference = StanceReference("right", sole, [0.0, -w / 2, z_g], [0.0, w / 2, lift])
-    controller = Controller(cfg, gain_set("proposed", cfg), reference)
+    controller = Controller(cfg, gain_set("gravity-aware", cfg), reference)
 
     # What the driver reads: encoder joints and rangefinder addresses.
     qadr = np.array([model.joint(n).qposadr[0] for n in ACTUATED_JOINTS])

@@ -16,7 +16,7 @@ def blows_up_at_once(monkeypatch):
 
 
 def test_walk_that_blows_up_in_its_first_period_is_a_fall(blows_up_at_once):
-    cols, summary, _ = run_walk(Config(), "proposed")
+    cols, summary, _ = run_walk(Config(), "gravity-aware")
     assert len(cols["t"]) == 0
     assert summary["fell"] and summary["fall_time"] == 0.0
     assert summary["fall_reason"] == "the physics blew up (MuJoCo reset the state)"
@@ -25,7 +25,7 @@ def test_walk_that_blows_up_in_its_first_period_is_a_fall(blows_up_at_once):
 
 
 def test_push_that_blows_up_in_its_first_period_is_a_fall(blows_up_at_once):
-    cols, summary = run_push(Config(), "proposed")
+    cols, summary = run_push(Config(), "gravity-aware")
     assert len(cols["t"]) == 0
     assert summary["fell"] and summary["fall_time"] == 0.0
     assert summary["cop_range_m"] is None and summary["laser_valid_fraction"] is None

@@ -41,7 +41,7 @@ def runs(tmp_path_factory):
     paper = _toml(tmp / "paper.toml", 3.5)  # eq. (29) falls ≈ 2.3 s after the release
     out = {}
     for name, args in {
-        "push": ("push", "--controller", "proposed", "--config", short),
+        "push": ("push", "--controller", "gravity-aware", "--config", short),
         "push_paper": ("push", "--controller", "paper", "--config", paper),
         "walk": ("walk", "--steps", "1"),
         "identify": ("identify", "--config", ident),
@@ -89,14 +89,14 @@ def test_push_json_and_files(runs):
     for k in ("settling_time_s", "crossings", "residual_rms_m", "damping_ratio", "band_m"):
         assert k in d["metrics_x_com_true"], k
     assert sorted(p.name for p in folder.iterdir()) == [
-        "push_proposed.csv", "push_proposed.json", "push_proposed.png"]
-    tab = _csv(folder / "push_proposed.csv", PUSH_COLUMNS)
+        "push_gravity-aware.csv", "push_gravity-aware.json", "push_gravity-aware.png"]
+    tab = _csv(folder / "push_gravity-aware.csv", PUSH_COLUMNS)
     assert len(tab["t"]) == round((1.5 + 2.0) / 0.001)
     # full precision: the JSON's numbers are reproduced exactly from the CSV
     assert d["peak_x_com_true_m"] == float(np.max(np.abs(tab["x_com_true"])))
     np.testing.assert_allclose(tab["dx_g_true"], tab["x_com_true"] - tab["x_g"], atol=0.05)
-    assert json.loads((folder / "push_proposed.json").read_text()) == d
-    assert (folder / "push_proposed.png").stat().st_size > 10_000
+    assert json.loads((folder / "push_gravity-aware.json").read_text()) == d
+    assert (folder / "push_gravity-aware.png").stat().st_size > 10_000
 
 
 def test_fall_is_a_result_with_exit_zero(runs):
@@ -119,9 +119,10 @@ def test_walk_json_and_files(runs):
               "zmp_est_vs_cop_rms_m", "min_cop_margin_m", "band_hz"):
         assert k in m, k
     assert d["planned_distance"] == pytest.approx(0.0625)  # half the 0.125 m first step
-    assert {"walk_proposed.csv", "walk_cog_proposed.png", "walk_zmp_proposed.png"} <= {
+    assert {"walk_gravity-aware.csv", "walk_cog_gravity-aware.png",
+            "walk_zmp_gravity-aware.png"} <= {
         p.name for p in folder.iterdir()}
-    tab = _csv(folder / "walk_proposed.csv", WALK_COLUMNS)
+    tab = _csv(folder / "walk_gravity-aware.csv", WALK_COLUMNS)
     assert set(np.unique(tab["laser_valid"])) <= {0.0, 1.0}  # booleans as 1/0
     assert d["travelled_distance"] == float(tab["x_com_true"][-1] - tab["x_com_true"][0])
     assert d["metrics"]["laser_valid_fraction"] == pytest.approx(np.mean(tab["laser_valid"]))

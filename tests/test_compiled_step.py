@@ -28,11 +28,11 @@ from flexbiped.sim.walk import SETTLE, run_walk, walk_reference
 
 @pytest.fixture(scope="module")
 def walk_measurements():
-    """The measurements of a 2-step walk of the proposed controller (the compiled one)."""
+    """The measurements of a 2-step walk of the gravity-aware controller (the compiled one)."""
     cfg = Config()
     cfg = cfg.model_copy(update={"gait": cfg.gait.model_copy(update={"steps": 2})})
     got = []
-    run_walk(cfg, "proposed", observer=lambda rig, k: got.append(rig.loop.measurement))
+    run_walk(cfg, "gravity-aware", observer=lambda rig, k: got.append(rig.loop.measurement))
     return cfg, got
 
 
@@ -40,7 +40,7 @@ def _controller(cfg, n, compiled):
     _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
     ref = walk_reference(WalkingPattern(cfg.gait, cfg.cog_model.gravity),
                          cfg.sim.control_period, n)
-    return Controller(cfg, gain_set("proposed", cfg), ref, model=model,
+    return Controller(cfg, gain_set("gravity-aware", cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
 
 

@@ -106,7 +106,7 @@ def test_step_takes_only_a_measurement_and_returns_a_command():
 
 @pytest.fixture(scope="module")
 def hand_loop():
-    """0.5 s of a hand-written driver loop: the robot on its right foot, proposed gains."""
+    """0.5 s of a hand-written driver loop: the robot on its right foot, gravity-aware gains."""
     cfg = Config()
     z_g, w, lift = cfg.cog_model.z_g, cfg.robot.hip_width, cfg.push.swing_lift
     _, model = build_model(cfg.robot, cfg.sensors.laser, z_g, cfg.sim.timestep)
@@ -115,7 +115,7 @@ def hand_loop():
     data.qpos[:] = single_stance_qpos(model, "right", z_g, lift, sole, w)
     mujoco.mj_forward(model, data)
     ref = StanceReference("right", sole, [0.0, -w / 2, z_g], [0.0, w / 2, lift])
-    ctrl = Controller(cfg, gain_set("proposed", cfg), ref)
+    ctrl = Controller(cfg, gain_set("gravity-aware", cfg), ref)
     qadr = np.array([model.joint(n).qposadr[0] for n in ACTUATED_JOINTS])
     ladr = np.array([model.sensor_adr[model.sensor(n).id] for n in LASER_SITES])
     step = 2 * math.pi / cfg.sensors.encoder.counts_per_rev

@@ -157,7 +157,7 @@ def test_bad_option_values(work, case):
 
 @settings(max_examples=40, **SETTINGS)
 @given(cmd=st.sampled_from(["push", "walk", "linear"]),
-       value=st.text(max_size=15).filter(lambda s: s not in ("robust", "paper", "proposed")))
+       value=st.text(max_size=15).filter(lambda s: s not in ("robust", "paper", "gravity-aware")))
 def test_bad_controller(work, cmd, value):
     folder = work / f"out{next(_counter)}"
     line = assert_refused([cmd, f"--controller={value}", "--out", str(folder)],

@@ -1,4 +1,4 @@
-"""Gain sets of Table I: robust, paper (eq. 29 exactly), proposed (gravity-aware)."""
+"""Gain sets of Table I: robust, paper (eq. 29 exactly), gravity-aware (flexbiped)."""
 
 import math
 
@@ -26,15 +26,15 @@ def test_paper_is_eq29_exactly():
     assert g.K_r == pytest.approx(4 / 30, rel=1e-12)
 
 
-def test_proposed_is_gravity_aware():
+def test_gravity_aware_is_gravity_aware():
     cfg = with_overrides(Config(), {"pendulum_length": 0.4})
-    g = gain_set("proposed", cfg)
+    g = gain_set("gravity-aware", cfg)
     wa2, gl = 40.0, 9.81 / 0.4
     KrKg = 4 * wa2**2 / (wa2 + gl)
     np.testing.assert_allclose(g.K_gp, [5 * wa2 - KrKg, 2500, 2500], rtol=1e-12)
     np.testing.assert_allclose(g.K_gv, [4 * math.sqrt(wa2), 100, 100], rtol=1e-12)
     assert g.K_r == pytest.approx(KrKg / 1200, rel=1e-12)
-    assert gain_set("proposed", Config()).K_gp[0] == pytest.approx(92.65, abs=0.01)
+    assert gain_set("gravity-aware", Config()).K_gp[0] == pytest.approx(92.65, abs=0.01)
 
 
 def test_params_flow_through():
@@ -48,14 +48,14 @@ def test_params_flow_through():
     assert p.K_r == pytest.approx(0.2)
 
 
-@pytest.mark.parametrize("name", ["robust", "paper", "proposed"])
+@pytest.mark.parametrize("name", ["robust", "paper", "gravity-aware"])
 def test_K_r_override(name):
     cfg = with_overrides(Config(), {"K_r": 0.05})
     assert gain_set(name, cfg).K_r == 0.05
 
 
 def test_unknown_name():
-    with pytest.raises(ConfigError, match="'stiff'.*robust, paper, proposed"):
+    with pytest.raises(ConfigError, match="'stiff'.*robust, paper, gravity-aware"):
         gain_set("stiff", Config())
 
 

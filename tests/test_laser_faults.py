@@ -23,7 +23,7 @@ def faulted():
         laser.set_fault(0, "stuck" if STUCK[0] <= t < STUCK[1] else None)
         laser.set_fault(1, "out_of_range" if OUT[0] <= t < OUT[1] else None)
 
-    cols, summary = run_push(cfg, "proposed", observer=inject)
+    cols, summary = run_push(cfg, "gravity-aware", observer=inject)
     return cols, summary
 
 
@@ -42,7 +42,7 @@ def test_a_stuck_sensor_is_detected_while_the_robot_moves(faulted):
     cols, _ = faulted
     stuck = _window(cols, STUCK[0] + 0.2, STUCK[1])  # after the stuck-time delay
     assert np.mean(~cols["laser_valid"][stuck]) > 0.5
-    # the gains left the proposed set (β < 1) but moved smoothly: |Δβ| per period ≤ dt/T
+    # the gains left the gravity-aware set (β < 1) but moved smoothly: |Δβ| per period ≤ dt/T
     beta = cols["gain_blend"]
     assert beta[stuck].min() < 0.5
     step = Config().sim.control_period / Config().controller.laser_blend_time

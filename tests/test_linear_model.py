@@ -33,14 +33,14 @@ def walk():
 def runs(walk):
     wp, (t, x, v, a) = walk
     out = {}
-    for name in ("robust", "paper", "proposed"):
+    for name in ("robust", "paper", "gravity-aware"):
         r = simulate(gain_set(name, CFG).x_gains, M, K, D, ZG, t, x, v, a,
                      command_end=wp.duration)
         out[name] = (r, metrics(r))
     return out
 
 
-@pytest.mark.parametrize("name", ["robust", "paper", "proposed"])
+@pytest.mark.parametrize("name", ["robust", "paper", "gravity-aware"])
 @pytest.mark.parametrize("damping", [0.0, D])
 def test_x_com_equals_python_control_response(walk, name, damping):
     """The exact-discretised loop against python-control's response of x_com/x_cmd (the TF)."""
@@ -77,7 +77,7 @@ def test_x_com_equals_continuous_integration(walk, name):
     np.testing.assert_allclose(r.x_zmp[:n], sol.y[2] - ZG / 9.81 * acc, atol=1e-6)
 
 
-@pytest.mark.parametrize("name", ["robust", "paper", "proposed"])
+@pytest.mark.parametrize("name", ["robust", "paper", "gravity-aware"])
 @pytest.mark.parametrize("pendulum", [None, 0.5])
 def test_state_matrix_poles_are_python_controls(name, pendulum):
     g = gain_set(name, CFG).x_gains

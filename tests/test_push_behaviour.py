@@ -6,7 +6,7 @@ ringing are also fitted here independently (a damped sinusoid, scipy) and compar
 ω_a = √(K_g/M_g) = 6.32 rad/s, ζ = D_g / (2√(K_g M_g)) ≈ 0.079.
 
 Measured at the time of writing: robust ζ ≈ 0.078, ω_d ≈ 6.28 rad/s, 8 crossings, residual
-RMS ≈ 5.0 mm; proposed 0 overshoots, settled (±1 mm) 1.55 s after the release, residual RMS
+RMS ≈ 5.0 mm; gravity-aware 0 overshoots, settled (±1 mm) 1.55 s after the release, residual RMS
 ≈ 0.82 mm (6.2× smaller); paper drifts backward without return (growth ≈ 0.57 1/s; the
 pendulum analysis predicts a real pole at +1.16 rad/s) and falls ≈ 2.7 s after the release.
 The laser estimate tracks the true deflection (r = 0.99998) with a +0.56 mm zero-reference
@@ -30,7 +30,7 @@ OMEGA_A = math.sqrt(CFG.cog_model.stiffness / CFG.cog_model.mass)  # eq. (25): 6
 
 @pytest.fixture(scope="module")
 def runs():
-    return {name: run_push(CFG, name) for name in ("robust", "proposed", "paper")}
+    return {name: run_push(CFG, name) for name in ("robust", "gravity-aware", "paper")}
 
 
 def _after(cols, summary):
@@ -95,15 +95,15 @@ def test_robust_laser_estimate_follows_the_true_deflection(runs):
     assert dyn < 0.05 * signal
 
 
-def test_proposed_returns_without_oscillation(runs):
-    cols, s = runs["proposed"]
+def test_gravity_aware_returns_without_oscillation(runs):
+    cols, s = runs["gravity-aware"]
     assert not s["fell"]
     m = s["metrics_x_com_true"]
     robust = runs["robust"][1]["metrics_x_com_true"]
     ratio = robust["residual_rms_m"] / m["residual_rms_m"]
-    print(f"\nproposed: overshoots {m['overshoots']}, settling (±1 mm) "
+    print(f"\ngravity-aware: overshoots {m['overshoots']}, settling (±1 mm) "
           f"{m['settling_time_s']:.2f} s, residual RMS {m['residual_rms_m'] * 1e3:.2f} mm "
-          f"(robust/proposed = {ratio:.1f}), peak {m['peak_excursion_m'] * 1e3:.1f} mm")
+          f"(robust/gravity-aware = {ratio:.1f}), peak {m['peak_excursion_m'] * 1e3:.1f} mm")
     assert m["overshoots"] <= 1
     assert m["settling_time_s"] <= 3.0
     assert ratio >= 4.0

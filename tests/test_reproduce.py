@@ -14,7 +14,7 @@ from tests.conftest import run_cli
 SECTIONS = ("compare", "fig3", "design", "fig8", "fig9", "fig12", "fig13", "fig14", "beyond",
             "rerun")
 STAGES = ("design", "linear", "pattern", "identify", "push", "walk")
-CONTROLLERS = ("robust", "paper", "proposed")
+CONTROLLERS = ("robust", "paper", "gravity-aware")
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Short real closed-loop runs (each run once per module): a 2-step walk under the proposed
+"""Short real closed-loop runs (each run once per module): a 2-step walk under the gravity-aware
 gains (issue 5), the same with 20 % laser dropout (issue 8), the Fig. 3 identification of
 eq. (5) (issue 4/3), and bit-exact reruns (issue 8).
 
@@ -31,22 +31,22 @@ def _walk_cfg(dropout=0.0):
 
 @pytest.fixture(scope="module")
 def walk():
-    return run_walk(_walk_cfg(), "proposed")
+    return run_walk(_walk_cfg(), "gravity-aware")
 
 
 @pytest.fixture(scope="module")
 def walk_dropout():
-    return run_walk(_walk_cfg(0.2), "proposed")
+    return run_walk(_walk_cfg(0.2), "gravity-aware")
 
 
-def test_two_step_walk_proposed(walk):
+def test_two_step_walk_gravity_aware(walk):
     cols, s, pattern = walk
     m = s["metrics"]
     err = cols["dx_g_est"] - cols["dx_g_true"]
     walking = (cols["t"] >= s["settle_time"]) & (cols["t"] <= s["settle_time"]
                                                   + s["pattern_duration"])
     rms = float(np.sqrt(np.mean(err[walking] ** 2)))
-    print(f"\nwalk 2 steps proposed: travelled {s['travelled_distance']:.4f} of "
+    print(f"\nwalk 2 steps gravity-aware: travelled {s['travelled_distance']:.4f} of "
           f"{s['planned_distance']:.4f} m; estimator RMS error {rms * 1e3:.3f} mm; "
           f"band RMS {m['dx_g_true_band_rms_m'] * 1e3:.2f} mm; min COP margin "
           f"{m['min_cop_margin_m'] * 1e3:.1f} mm")
@@ -108,7 +108,7 @@ def _push_cfg(seed=0, noise=0.0, dropout=0.0):
 
 
 def _push_bytes(tmp_path, name, cfg):
-    cols, _ = run_push(cfg, "proposed")
+    cols, _ = run_push(cfg, "gravity-aware")
     path = write_csv(tmp_path / f"{name}.csv", cols)
     return path.read_bytes()
 

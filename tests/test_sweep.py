@@ -155,7 +155,7 @@ def test_local_and_ray_give_identical_csvs(cli, tmp_path):
     except ImportError:
         pytest.skip("ray is not installed (pip install 'flexbiped[ray]')")
     (tmp_path / "short.toml").write_text(SHORT_PUSH)
-    args = ["sweep", "--scenario", "push", "--controller", "proposed",
+    args = ["sweep", "--scenario", "push", "--controller", "gravity-aware",
             "--param", "push_force=-10:-20:2", "--param", "ankle_stiffness_scale=0.9:0.9:1",
             "--config", str(tmp_path / "short.toml"), "--workers", "2", "--json"]
     import json
@@ -171,7 +171,7 @@ def test_local_and_ray_give_identical_csvs(cli, tmp_path):
     c = read_csv(tmp_path / "local" / "sweep.csv")
     assert list(c["push_force"]) == [-10.0, -20.0]
     assert len(set(c["seed"])) == 2
-    assert list(c["seed"]) == [float(task_seed(Task(Config(), "push", "proposed", {
+    assert list(c["seed"]) == [float(task_seed(Task(Config(), "push", "gravity-aware", {
         "push_force": f, "ankle_stiffness_scale": 0.9}))) for f in (-10.0, -20.0)]
     # the harder push moves the true COG further: the rows are real, distinct runs
     assert c["peak_x_com_true_m"][1] > c["peak_x_com_true_m"][0] > 0
@@ -221,13 +221,13 @@ def test_unreachable_ray_address_is_refused_quickly(capsys):
 def test_robustness_map_rows_and_figure(tmp_path):
     from flexbiped.sweep.robustness import robustness_map
 
-    r = robustness_map(controllers=("robust", "proposed"), push_forces=(-12.0,),
+    r = robustness_map(controllers=("robust", "gravity-aware"), push_forces=(-12.0,),
                        stiffness_scales=(0.9, 1.1), workers=2, out=tmp_path,
                        run_length={"push.settle_time": 0.6, "push.duration": 1.5})
     assert (r["runs"], r["failed"]) == (4, 0)
     assert [(x["controller"], x["ankle_stiffness_scale"]) for x in r["rows"]] == [
-        ("robust", 0.9), ("robust", 1.1), ("proposed", 0.9), ("proposed", 1.1)]
-    assert set(r["fell_by_controller"]) == {"robust", "proposed"}
+        ("robust", 0.9), ("robust", 1.1), ("gravity-aware", 0.9), ("gravity-aware", 1.1)]
+    assert set(r["fell_by_controller"]) == {"robust", "gravity-aware"}
     assert set(r["residual_rms_m_by_controller"]["robust"]) == {"-12.0,0.9", "-12.0,1.1"}
     # same point, same seed for both gain sets (common noise), different results
     seeds = {(x["push_force"], x["ankle_stiffness_scale"]): set() for x in r["rows"]}
@@ -237,4 +237,4 @@ def test_robustness_map_rows_and_figure(tmp_path):
     assert r["rows"][0]["peak_x_com_true_m"] != r["rows"][2]["peak_x_com_true_m"]
     assert (tmp_path / "robustness.png").stat().st_size > 20_000
     assert read_csv(tmp_path / "robustness.csv")["controller"].tolist() == [
-        "robust", "robust", "proposed", "proposed"]
+        "robust", "robust", "gravity-aware", "gravity-aware"]

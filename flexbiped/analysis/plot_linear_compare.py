@@ -7,7 +7,7 @@ from pathlib import Path
 
 from flexbiped.analysis.linear_model import LinearResponse
 
-COLORS = {"robust": "tab:blue", "paper": "tab:red", "proposed": "tab:green"}
+COLORS = {"robust": "tab:blue", "paper": "tab:red", "gravity-aware": "tab:green"}
 
 
 def plot_linear_compare(path: str | Path, responses: Mapping[str, LinearResponse],

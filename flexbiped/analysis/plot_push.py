@@ -21,7 +21,7 @@ def plot_push(runs: Mapping[str, tuple[dict, dict]], path: str | Path,
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True,
                                  gridspec_kw={"height_ratios": [3, 2]})
-    colors = {"robust": "tab:blue", "paper": "tab:red", "proposed": "tab:green"}
+    colors = {"robust": "tab:blue", "paper": "tab:red", "gravity-aware": "tab:green"}
     for name, (cols, summ) in runs.items():
         t = cols["t"]
         c = colors.get(name)

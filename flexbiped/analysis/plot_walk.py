@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-COLORS = {"robust": "tab:blue", "paper": "tab:red", "proposed": "tab:green"}
+COLORS = {"robust": "tab:blue", "paper": "tab:red", "gravity-aware": "tab:green"}
 
 
 def _shade_double(ax, cols) -> None:

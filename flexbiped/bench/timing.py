@@ -26,7 +26,7 @@ def _stats(samples_s: list[float]) -> tuple[float, float]:
     return float(np.median(a)), float(np.percentile(a, 99))
 
 
-def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
+def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
     """Run a walk, timing every control period (sensors, controller, physics, log, the walk's
     checks) between two observer calls; also keep the walk's measurements for
     :func:`controller_step`. Returns per-period seconds in ``_periods``."""
@@ -54,7 +54,7 @@ def closed_loop(cfg: Config, controller: str = "proposed") -> dict:
     }
 
 
-def controller_step(cfg: Config, measurements: list, controller: str = "proposed",
+def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
                     compiled: bool = True) -> list[float]:
     """Replay recorded measurements through a fresh controller; seconds per ``step``
     (the first 100 periods, start-up, left out)."""
@@ -105,7 +105,7 @@ def machine() -> dict:
             "mujoco": mujoco.__version__, "numpy": np.__version__, "numba": numba.__version__}
 
 
-def run_all(cfg: Config, controller: str = "proposed", repeat: int = 3) -> dict:
+def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
     mj, loop, ctrl, rtf, runs = [], [], [], [], []

@@ -24,7 +24,7 @@ from flexbiped.cli.common import (
 def register(app: typer.Typer) -> None:
     @app.command()
     def bench(
-        controller: str = typer.Option("proposed", "--controller", help="Gain set."),
+        controller: str = typer.Option("gravity-aware", "--controller", help="Gain set."),
         steps: int = typer.Option(None, "--steps", help="Steps of the timed walk (default 8)."),
         process: bool = typer.Option(True, "--process/--no-process",
                                      help="Also time `flexbiped walk` from process start."),

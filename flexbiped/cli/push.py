@@ -28,8 +28,8 @@ from flexbiped.params import GAIN_SETS
 def register(app: typer.Typer) -> None:
     @app.command()
     def push(
-        controller: str = typer.Option("proposed", "--controller",
-                                       help="Gain set: robust, paper or proposed."),
+        controller: str = typer.Option("gravity-aware", "--controller",
+                                       help="Gain set: robust, paper or gravity-aware."),
         push_force: float = typer.Option(None, "--push-force",
                                          help="Signed x force on the pelvis, world frame [N]."),
         push_duration: float = typer.Option(None, "--push-duration", help="Push length [s]."),

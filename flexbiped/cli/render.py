@@ -28,7 +28,7 @@ def register(app: typer.Typer) -> None:
     @app.command("render")
     def render(
         scenario: str = typer.Argument(..., help="push or walk."),
-        controller: str = typer.Option("proposed", "--controller",
+        controller: str = typer.Option("gravity-aware", "--controller",
                                        help=f"Gain set: {', '.join(GAIN_SETS)}."),
         seconds: float = typer.Option(None, "--seconds",
                                       help="Record only the first SECONDS of the run [s]."),

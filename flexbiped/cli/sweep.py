@@ -26,8 +26,8 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def sweep(
         scenario: str = typer.Option("push", "--scenario", help="push or walk."),
-        controller: str = typer.Option("proposed", "--controller",
-                                       help="Gain set: robust, paper or proposed."),
+        controller: str = typer.Option("gravity-aware", "--controller",
+                                       help="Gain set: robust, paper or gravity-aware."),
         param: list[str] = typer.Option(
             None, "--param", help="NAME=START:STOP:N: N evenly spaced values, inclusive "
             "(N = 1: START); repeat for a Cartesian grid. NAME: any config name, e.g. "

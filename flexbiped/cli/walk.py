@@ -36,8 +36,8 @@ WALK_COLUMNS = (
 def register(app: typer.Typer) -> None:
     @app.command()
     def walk(
-        controller: str = typer.Option("proposed", "--controller",
-                                       help="Gain set: robust, paper or proposed."),
+        controller: str = typer.Option("gravity-aware", "--controller",
+                                       help="Gain set: robust, paper or gravity-aware."),
         steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
         seed: int = SeedOption,
         push_at: float = typer.Option(None, "--push-at", help="Time of a push [s]."),
@@ -47,7 +47,7 @@ def register(app: typer.Typer) -> None:
         ankle_stiffness_scale: float = StiffnessScaleOption,
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
-            help="Pendulum-inverse feed-forward of the proposed/paper sets (default on)."),
+            help="Pendulum-inverse feed-forward of the gravity-aware/paper sets (default on)."),
         config: Path = ConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,

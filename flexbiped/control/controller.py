@@ -64,7 +64,7 @@ class Controller:
 
     Args:
         cfg: parameters (robot model, sensors, controller, COG model).
-        gains: COG gains (x: robust/paper/proposed; y, z robust).
+        gains: COG gains (x: robust/paper/gravity-aware; y, z robust).
         reference: task reference with ``sample(t)`` (see ``control.reference``).
         model: the controller's own rigid copy of the robot (built from cfg if None).
         calibrate: (t0, t1) window [s] in which the laser zero reference is taken

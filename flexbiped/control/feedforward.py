@@ -14,7 +14,7 @@ expected deflection Δx_d = x_d − x_m. The COG law (22) is then fed x_m, ẋ_m
 reaction-force term acts on the deviation of the measured deflection from Δx_d, so that the
 closed loop has zero error when the model holds. The LIPM pattern of single support has its
 ZMP on the ankle, so Δx_d is only ~3.5 % of x_d there; the feed-forward matters because the
-soft proposed gains have a closed-loop DC gain of ≈ 3.4 from x_cmd to the true COG on the
+soft gravity-aware gains have a closed-loop DC gain of ≈ 3.4 from x_cmd to the true COG on the
 pendulum plant (k_gp / (k_gp − K_r M g/ℓ) · (1 + M g/(ℓ K_g))).
 """
 

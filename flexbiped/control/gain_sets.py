@@ -1,4 +1,4 @@
-"""The COG gain sets of Table I: ``robust``, ``paper`` (eq. 29 exactly) and ``proposed``.
+"""The COG gain sets of Table I: ``robust``, ``paper`` (eq. 29 exactly) and ``gravity-aware``.
 
 Only the x axis carries the reaction-force feedback (21); y and z keep the robust PD gains in
 every set (Table I).
@@ -20,7 +20,7 @@ class GainSet:
     """COG gains of eq. (22).
 
     Attributes:
-        name: ``robust``, ``paper`` or ``proposed``.
+        name: ``robust``, ``paper`` or ``gravity-aware``.
         K_gp: diagonal of K_gp [1/s²], shape (3,), x, y, z.
         K_gv: diagonal of K_gv [1/s], shape (3,).
         K_r: reaction-force gain [1/kg] (x axis only).
@@ -41,7 +41,7 @@ def _x_gains(name: str, cfg: Config) -> CogGains | None:
     cog = cfg.cog_model
     if name == "paper":
         return paper_design(cog.mass, cog.stiffness).gains
-    if name == "proposed":
+    if name == "gravity-aware":
         return gravity_aware_design(cog.mass, cog.stiffness, cog.pendulum_length, cog.gravity)
     return None
 
@@ -51,7 +51,7 @@ def gain_set(name: str, cfg: Config) -> GainSet:
 
     ``robust``: Table I, K_r = 0, K_gp/K_gv from ``cfg.controller.K_gp_robust/K_gv_robust``.
     ``paper``: x from eq. (29) for cfg.cog_model's M_g, K_g; y, z robust.
-    ``proposed``: x from the gravity-aware design (pendulum length ℓ =
+    ``gravity-aware``: x from the gravity-aware design (pendulum length ℓ =
     ``cfg.cog_model.pendulum_length``); y, z robust.
     ``cfg.controller.K_r``, when not None, overrides the set's K_r.
 

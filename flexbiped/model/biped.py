@@ -17,7 +17,7 @@ Geometry (default parameters; world frame x forward, y left, z up):
   the ankle 0.25 m ahead of the support ankle) reaches ~0.38 m ahead of the support ankle
   while the hips are only ~0.0–0.07 m ahead of it: with the beams 0.35 m ahead of the hips
   (DESIGN.md's first guess) the walk log showed them meeting the swing foot in 397 periods of
-  a robust walk; at 0.45 m still in some periods of a proposed walk (whose COG lags); at
+  a robust walk; at 0.45 m still in some periods of a gravity-aware walk (whose COG lags); at
   0.50 m in none (``beam_hit_other`` in the walk log). Laterally the beams (|y| = 0.205 m
   from the pelvis centre, minus ≤ 0.07 m of sway) pass the feet's outer edges (0.14 m) by
   millimetres only, so the forward clearance is what keeps them on the floor. The lever l of

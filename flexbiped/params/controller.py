@@ -6,8 +6,8 @@ from pydantic import Field, field_validator
 
 from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
 
-GainSetName = Literal["robust", "paper", "proposed"]
-GAIN_SETS: tuple[str, ...] = ("robust", "paper", "proposed")
+GainSetName = Literal["robust", "paper", "gravity-aware"]
+GAIN_SETS: tuple[str, ...] = ("robust", "paper", "gravity-aware")
 
 
 def _three(v: list[float]) -> list[float]:
@@ -57,7 +57,7 @@ class ControllerParams(StrictModel):
             Δy_g = −z_g tan(roll), limited to ±``lateral_tilt_limit``, is added to the y
             command. Without it the stiff y law keeps pulling the encoder COG back, which
             demands a lateral ZMP beyond the foot edge and feeds the tipping: with it the
-            proposed walk survived ankle stiffness scales 0.8–2.0 (0.6–0.7 fell), without it
+            gravity-aware walk survived ankle stiffness scales 0.8–2.0 (0.6–0.7 fell), without it
             0.8–1.2 and 2.0 (1.4 and 1.7 fell tipping sideways) — measured with the reaction
             force still applied in double support; empirical, not derived. Set false for the
             paper's COG law.
@@ -67,7 +67,7 @@ class ControllerParams(StrictModel):
             low-pass): with both feet down, the laser deflection relative to the rear (root)
             foot is no pendulum deflection — it jumps by ~+20 mm at every touchdown as the
             front foot takes the load — and feeding it back drove the COG ahead. Measured on
-            the proposed walk over ankle-stiffness scales: with the fade 0.6–2.0 walk (0.5
+            the gravity-aware walk over ankle-stiffness scales: with the fade 0.6–2.0 walk (0.5
             falls); without it 0.5 and 0.8–2.0 walk, 0.6 and 0.7 fall; nominal Δx_g band RMS
             3.9 mm with the fade, 2.8 mm without.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one

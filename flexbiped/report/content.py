@@ -63,7 +63,7 @@ def intro(s: dict[str, Any]) -> Section:
     top = get(s, "design", "paper_pendulum_max_real_pole")
     if top is not None:
         items.append(f"The eq. (29) gains put a pole at {top:+.3f} rad/s on the pendulum plant "
-                     "(the two-mass model without gravity hides it); the `proposed` set is "
+                     "(the two-mass model without gravity hides it); the `gravity-aware` set is "
                      "the gravity-aware redesign — see “Beyond the paper”.")
     sec.blocks += [Paragraph("This run at a glance:"), Bullets(items)]
     return sec
@@ -94,16 +94,16 @@ def comparison(s: dict[str, Any]) -> Section:
     row("ω_a [rad/s]", f"{paper.OMEGA_A:.3f} (derived, eq. 25)", num(d.get("omega_a"), 5),
         "from the design inputs M_g, K_g")
     row("resonance ratio K", f"{paper.RESONANCE_RATIO:.3f} (√5, eq. 27)",
-        f"paper set {num(d.get('resonance_ratio'), 4)}; proposed "
+        f"paper set {num(d.get('resonance_ratio'), 4)}; gravity-aware "
         f"{num(ga.get('resonance_ratio'), 4)}", "K = √(1 + K_r M_g)")
     row("k_gp [1/s²]", f"≈ {paper.K_GP:g} (eq. 29)",
-        f"paper set {num(d.get('k_gp'), 5)}; proposed {num(ga.get('k_gp'), 5)}",
+        f"paper set {num(d.get('k_gp'), 5)}; gravity-aware {num(ga.get('k_gp'), 5)}",
         "robust: 2500 (Table I)")
     row("k_gv [1/s]", f"≈ {paper.K_GV:g} (eq. 29)",
-        f"paper set {num(d.get('k_gv'), 5)}; proposed {num(ga.get('k_gv'), 5)}",
+        f"paper set {num(d.get('k_gv'), 5)}; gravity-aware {num(ga.get('k_gv'), 5)}",
         "robust: 100 (Table I)")
     row("K_r [1/kg]", f"≈ {paper.K_R:g} (eq. 29)",
-        f"paper set {num(d.get('K_r'), 4)}; proposed {num(ga.get('K_r'), 4)}", "robust: 0")
+        f"paper set {num(d.get('K_r'), 4)}; gravity-aware {num(ga.get('K_r'), 4)}", "robust: 0")
     for n in GAIN_SETS:
         r = s["push"][n]
         m = r.get("metrics_x_com_true") or {}
@@ -111,7 +111,7 @@ def comparison(s: dict[str, Any]) -> Section:
             f"{m['crossings']} crossings, settles {m['settling_time_s']:.2f} s, residual "
             f"{mm(m['residual_rms_m'], 2)}, ζ {num(m.get('damping_ratio'), 3)}")
         p = {"robust": "oscillates (Fig. 12)", "paper": "vibration suppressed (Fig. 12)",
-             "proposed": "— (not in the paper)"}[n]
+             "gravity-aware": "— (not in the paper)"}[n]
         row(f"push, {n}", p, ours, "true COG after the release, band ±1 mm")
     for n in GAIN_SETS:
         r = s["walk"][n]
@@ -122,14 +122,14 @@ def comparison(s: dict[str, Any]) -> Section:
                 f"{mm(m.get('dx_g_true_band_rms_m'))}"
                 + (f", growth ×{growth:.2f}" if finite(growth) else ""))
         p = {"robust": "oscillation gradually raised (Fig. 13)",
-             "paper": "keeps stable (Fig. 13)", "proposed": "— (not in the paper)"}[n]
+             "paper": "keeps stable (Fig. 13)", "gravity-aware": "— (not in the paper)"}[n]
         row(f"walk, {n}", p, ours if not r.get("error") else walk_outcome(r))
     for n in GAIN_SETS:
         rms = get(s, "walk", n, "metrics", "zmp_est_vs_cop_rms_m")
         p = {"robust": "vibrated (Fig. 14a)", "paper": "smaller vibration, large "
-             "unreliable fluctuations (Fig. 14b)", "proposed": DASH}[n]
+             "unreliable fluctuations (Fig. 14b)", "gravity-aware": DASH}[n]
         row(f"ZMP estimate − true COP RMS, {n}", p, mm(rms), "x; the paper had no true COP")
     return Section("compare", "Paper vs flexbiped", [Table(
         ["quantity", "paper", "flexbiped (this run)", "note"], rows,
         "The paper's “proposed control” is our `paper` gain set (eq. 29 exactly); our "
-        "`proposed` set is the gravity-aware redesign. Paper values as printed.")])
+        "`gravity-aware` set is the gravity-aware redesign. Paper values as printed.")])

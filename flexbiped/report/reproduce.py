@@ -149,7 +149,7 @@ def run_tasks(tasks: list[Task], cfg: Config, folder: Path, workers: int,
 def _robustness(cfg: Config, folder: Path, quick: bool, workers: int,
                 on_progress: Callable[[str, float], None],
                 on_done: Callable[[str, float, str | None], None]) -> dict[str, Any]:
-    """The robustness map (issue 9): push force × ankle-stiffness scale, robust vs proposed,
+    """The robustness map (issue 9): push force × ankle-stiffness scale, robust vs gravity-aware,
     run after the stages on its own process pool (a tiny grid with ``--quick``)."""
     from flexbiped.sweep.robustness import robustness_map
 

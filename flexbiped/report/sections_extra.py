@@ -40,15 +40,15 @@ def beyond(s: dict[str, Any]) -> Section:
             f"; walk: {walk_outcome(s['walk']['paper'])}.",
         ]),
         Paragraph(
-            "The gravity-aware design (the `proposed` gain set) keeps the paper's structure and "
-            "its target — all four poles at −ω_a — but matches the pendulum plant's "
+            "The gravity-aware design (the `gravity-aware` gain set) keeps the paper's "
+            "structure and its target — all four poles at −ω_a — but matches the pendulum plant's "
             f"polynomial: k_gp = {ga['k_gp']:.3f} 1/s², k_gv = {ga['k_gv']:.3f} 1/s, "
             f"K_r = {ga['K_r']:.5f} 1/kg (resonance ratio {ga['resonance_ratio']:.3f})."),
         Bullets([
             f"Poles on the pendulum plant, D_g = 0: {poles(ga['poles'])} rad/s; with "
             f"D_g = {d['damping']:g} N s/m: {poles(ga['poles_damped'])} rad/s.",
             f"The same gains on the two-mass plant: {poles(ga['poles_two_mass'])} rad/s.",
-            _static_gain(ga, get(s, "walk", "proposed", "pattern_feedforward")),
+            _static_gain(ga, get(s, "walk", "gravity-aware", "pattern_feedforward")),
         ]),
         Figure("design.png", "Pole map and step responses: the eq. (29) gains on the pendulum "
                "plant have a right-half-plane pole; the gravity-aware gains put all four poles "
@@ -75,7 +75,7 @@ def robustness(s: dict[str, Any]) -> Section:
         "eq. (5)'s model. Colour: RMS of the true COG about its final value from 1 s after the "
         "release; ×: the robot fell."))
     sec.blocks.append(Figure(r["figure"], "Residual vibration after a push vs push force and "
-                             "ankle-stiffness scale, robust vs proposed gains."))
+                             "ankle-stiffness scale, robust vs gravity-aware gains."))
     header = ["push [N]", "k_θ scale"] + [f"{c}: residual RMS" for c in r["controllers"]]
     rows = []
     for f in r["push_forces"]:
@@ -95,7 +95,7 @@ def robustness(s: dict[str, Any]) -> Section:
 
 
 def _static_gain(ga: dict[str, Any], feedforward: Any) -> str:
-    """What the proposed gains' DC gain on the pendulum plant means for a held command."""
+    """What the gravity-aware gains' DC gain on the pendulum plant means for a held command."""
     dc = ga["dc_gain_pendulum"]
     side = "beyond" if dc > 1 else "short of"
     return (f"Static gain x_com/x_cmd of these gains on the pendulum plant: {dc:.3f} (on the "

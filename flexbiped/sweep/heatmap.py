@@ -66,7 +66,7 @@ def plot_heatmaps(panels: Mapping[str, Sequence[Row]], x: str, y: str, metric: s
     """Draw one heat-map panel per ``{panel title: rows}`` and save a PNG.
 
     Args:
-        panels: rows of each panel (e.g. ``{"robust": rows_r, "proposed": rows_p}``).
+        panels: rows of each panel (e.g. ``{"robust": rows_r, "gravity-aware": rows_p}``).
         x, y: the two swept parameter names (columns of the rows).
         metric: the metric column coloured (SI; lengths drawn in mm).
         path: the PNG to write.

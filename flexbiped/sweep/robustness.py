@@ -1,5 +1,5 @@
 """The robustness map of the report: fell / residual vibration over push force × ankle
-stiffness, robust vs proposed gains side by side.
+stiffness, robust vs gravity-aware gains side by side.
 
 Each point is the push experiment (single stance, a pelvis push along x, release) with the
 simulated ankle's k_θ scaled by ``ankle_stiffness_scale`` — a model mismatch the controller
@@ -48,7 +48,7 @@ def _value(row: Mapping[str, Any], col: str) -> Any:
 
 
 def robustness_map(cfg: Config | None = None,
-                   controllers: Sequence[str] = ("robust", "proposed"),
+                   controllers: Sequence[str] = ("robust", "gravity-aware"),
                    push_forces: Sequence[float] = PUSH_FORCES,
                    stiffness_scales: Sequence[float] = STIFFNESS_SCALES,
                    executor: str = "local", workers: int | None = None,

@@ -32,7 +32,7 @@ class Task:
     Attributes:
         cfg: the base configuration (the sweep's ``--config``).
         scenario: ``"push"`` or ``"walk"``.
-        controller: gain set name (``robust``, ``paper``, ``proposed``).
+        controller: gain set name (``robust``, ``paper``, ``gravity-aware``).
         point: ``{parameter name: value}`` of this grid point, in grid-spec order.
         index: position in the grid (rows are written in this order).
     """
