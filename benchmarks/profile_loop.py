@@ -19,7 +19,7 @@ PIECES = ("mj_step1", "sensors", "controller", "mj_step2", "blow-up check", "con
 if __name__ == "__main__":
     cfg = Config()
     dt = cfg.sim.control_period
-    pattern = WalkingPattern(cfg.gait, cfg.cog_model.gravity)
+    pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     rig = build_rig(cfg, "gravity-aware", walk_reference(pattern, dt, n), None,
                     calibrate=(0.3, SETTLE - 0.1))

@@ -36,7 +36,7 @@ def main() -> None:
     args = parser.parse_args()
 
     cfg = Config()
-    z_g, w, lift = cfg.cog_model.z_g, cfg.robot.hip_width, cfg.push.swing_lift
+    z_g, w, lift = cfg.belief.z_g, cfg.robot.hip_width, cfg.push.swing_lift
 
     # The "robot": MuJoCo's flexible model, standing on the right foot.
     _, model = build_model(cfg.robot, cfg.sensors.laser, z_g, cfg.sim.timestep)

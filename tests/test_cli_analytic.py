@@ -98,8 +98,8 @@ def test_bad_arguments_exit_2_one_line(cli, args, needle):
 
 
 @pytest.mark.parametrize("text, needle", [
-    ("[cog_model]\nmass = -2.0\n", "mass"),
-    ("[cog_model]\nmas = 2.0\n", "mas"),
+    ("[belief]\nmass = -2.0\n", "mass"),
+    ("[belief]\nmas = 2.0\n", "mas"),
     ("[gait\nsteps = 3\n", "malformed"),
 ])
 @pytest.mark.parametrize("command", ["design", "linear", "pattern"])
@@ -114,7 +114,7 @@ def test_bad_toml_exit_2_one_line(cli, tmp_path, text, needle, command):
 
 def test_toml_is_used_and_flags_override(cli, tmp_path):
     f = tmp_path / "c.toml"
-    f.write_text("[cog_model]\nmass = 20.0\nstiffness = 2000.0\n")
+    f.write_text("[belief]\nmass = 20.0\nstiffness = 2000.0\n")
     d = ok_json(cli("design", "--config", str(f), "--stiffness", "500", "--json"))
     assert (d["mass"], d["stiffness"]) == (20.0, 500.0)
     assert d["K_r"] == pytest.approx(4 / 20)

@@ -37,8 +37,8 @@ def walk_measurements():
 
 
 def _controller(cfg, n, compiled):
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
-    ref = walk_reference(WalkingPattern(cfg.gait, cfg.cog_model.gravity),
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
                          cfg.sim.control_period, n)
     return Controller(cfg, gain_set("gravity-aware", cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1), compiled=compiled)

@@ -108,7 +108,7 @@ def test_step_takes_only_a_measurement_and_returns_a_command():
 def hand_loop():
     """0.5 s of a hand-written driver loop: the robot on its right foot, gravity-aware gains."""
     cfg = Config()
-    z_g, w, lift = cfg.cog_model.z_g, cfg.robot.hip_width, cfg.push.swing_lift
+    z_g, w, lift = cfg.belief.z_g, cfg.robot.hip_width, cfg.push.swing_lift
     _, model = build_model(cfg.robot, cfg.sensors.laser, z_g, cfg.sim.timestep)
     data = mujoco.MjData(model)
     sole = np.array([0.0, -w / 2, 0.0])

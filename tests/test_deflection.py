@@ -30,7 +30,7 @@ from flexbiped.params import Config
 
 CFG = Config()
 L = CFG.sensors.laser.spacing
-ELL = CFG.cog_model.pendulum_length
+ELL = CFG.belief.pendulum_length
 SOLE = np.array([0.0, -CFG.robot.hip_width / 2, 0.0])
 
 
@@ -38,10 +38,10 @@ class Robot:
     """The flexible robot standing on its right foot in the identification posture."""
 
     def __init__(self):
-        _, self.model = build_model(CFG.robot, CFG.sensors.laser, CFG.cog_model.z_g)
+        _, self.model = build_model(CFG.robot, CFG.sensors.laser, CFG.belief.z_g)
         m = self.model
         self.data = mujoco.MjData(m)
-        self.qpos0 = single_stance_qpos(m, "right", CFG.cog_model.z_g, CFG.push.swing_lift,
+        self.qpos0 = single_stance_qpos(m, "right", CFG.belief.z_g, CFG.push.swing_lift,
                                         SOLE, CFG.robot.hip_width)
         self.qadr = np.array([m.joint(n).qposadr[0] for n in ACTUATED_JOINTS])
         self.flex = m.joint("right_ankle_flex").qposadr[0]

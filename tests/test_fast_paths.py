@@ -290,7 +290,7 @@ DELAY = 1.0
 @pytest.fixture(scope="module")
 def pattern():
     cfg = Config()
-    return WalkingPattern(cfg.gait, cfg.cog_model.gravity)
+    return WalkingPattern(cfg.gait, cfg.belief.gravity)
 
 
 @pytest.fixture(scope="module")
@@ -403,7 +403,7 @@ KIN_ATTRS = ("p_f", "p_g", "laser_pos", "laser_dir", "R_swing_shank", "J_f", "J_
 @pytest.fixture(scope="module")
 def model():
     cfg = Config()
-    return build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)[1]
+    return build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)[1]
 
 
 def near_stance(rng) -> np.ndarray:

@@ -344,7 +344,7 @@ def _malformed(s):
 @given(text=st.one_of(
     st.text(max_size=40),
     st.sampled_from(["[robot", "mass = ", "[a]\nx = 1\n[a]\nx = 2", "x = [1, 2", "= 3",
-                     "[cog_model]\nmass = 30 kg", 'x = "unterminated']),
+                     "[belief]\nmass = 30 kg", 'x = "unterminated']),
 ).filter(_malformed), cmd=_CMDS)
 def test_malformed_toml(work, text, cmd):
     n = next(_counter)
@@ -384,7 +384,7 @@ def test_print_config_round_trips(work, force, seed, steps):
 # ------------------------------------------------- bugs these tests found (since fixed)
 
 @pytest.mark.parametrize("entry,names", [
-    ('[cog_model]\nmass = "30"\n', ("cog_model.mass",)),
+    ('[belief]\nmass = "30"\n', ("belief.mass",)),
     ("[gait]\nsteps = true\n", ("gait.steps",)),
     ("[sim]\nseed = false\n", ("sim.seed",)),
 ])

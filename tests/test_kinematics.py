@@ -20,7 +20,7 @@ SUPPORTS = ("right", "left")
 @pytest.fixture(scope="module")
 def model():
     cfg = Config()
-    _, m = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, m = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     return m
 
 
@@ -33,7 +33,7 @@ def _stance_q(model, support):
     cfg = Config()
     w = cfg.robot.hip_width
     sole = np.array([0.0, (-w if support == "right" else w) / 2, 0.0])
-    qpos = single_stance_qpos(model, support, cfg.cog_model.z_g, 0.05, sole, w)
+    qpos = single_stance_qpos(model, support, cfg.belief.z_g, 0.05, sole, w)
     return qpos[_qadr(model)].copy()
 
 
@@ -103,7 +103,7 @@ def test_cog_equals_mass_weighted_body_positions_in_sole_frame(model, support):
         np.testing.assert_allclose(kin.p_f, R_s.T @ (p_f_world - p_s), atol=1e-12)
     # In the stance posture the COG is over the support sole point, z_g high (eq. 4's z_g).
     kin.update(_stance_q(model, support), support)
-    np.testing.assert_allclose(kin.p_g, [0.0, 0.0, Config().cog_model.z_g], atol=1e-7)
+    np.testing.assert_allclose(kin.p_g, [0.0, 0.0, Config().belief.z_g], atol=1e-7)
 
 
 # ---------------------------------------------------------------- column formulas (10), (12)

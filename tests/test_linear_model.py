@@ -19,8 +19,8 @@ from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 CFG = Config()
-M, K, D, ZG = (CFG.cog_model.mass, CFG.cog_model.stiffness, CFG.cog_model.damping,
-               CFG.cog_model.z_g)
+M, K, D, ZG = (CFG.belief.mass, CFG.belief.stiffness, CFG.belief.damping,
+               CFG.belief.z_g)
 
 
 @pytest.fixture(scope="module")

@@ -86,7 +86,7 @@ def test_masses_heights_sensors(exported):
 
 def test_actuators_and_passive_hinges():
     cfg = with_overrides(Config(), {"ankle_stiffness_scale": 1.5})
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     assert model.nu == 12
     assert [model.actuator(i).name for i in range(12)] == list(ACTUATED_JOINTS)
     driven = [model.joint(j).name for j in model.actuator_trnid[:, 0]]
@@ -119,7 +119,7 @@ def test_body_rocks_on_the_ankle_springs():
     inverted pendulum on two torsion springs, I θ̈ + 2c θ̇ + (2k − M g ℓ) θ = 0. A short push
     must ring at that frequency with that decay, I, M, ℓ taken from the model's bodies."""
     cfg = Config()
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     data = _nominal(model)
     act = [model.joint(n).id for n in ACTUATED_JOINTS]
     model.qpos_spring[:] = data.qpos
@@ -177,7 +177,7 @@ def test_rangefinder_is_the_ray_floor_distance():
     distance along the site's +z axis v from its position p to the plane z = 0; the sites
     sit where the docstring says on the pelvis, pointing down."""
     cfg = Config()
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     data = _nominal(model)
     q0 = data.qpos.copy()
     pelvis = model.body(PELVIS).id
@@ -210,7 +210,7 @@ def test_rangefinder_is_the_ray_floor_distance():
 
 def test_beam_that_misses_returns_minus_one():
     cfg = Config()
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     data = _nominal(model)
     data.qpos[3:7] = [0.0, 1.0, 0.0, 0.0]  # upside down: the beams point at the sky
     mujoco.mj_forward(model, data)

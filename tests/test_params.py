@@ -17,8 +17,8 @@ from flexbiped.params import (
 
 def test_defaults_are_the_papers():
     c = Config()
-    assert (c.cog_model.mass, c.cog_model.damping, c.cog_model.stiffness) == (30, 30, 1200)
-    assert c.cog_model.z_g == 0.56
+    assert (c.belief.mass, c.belief.damping, c.belief.stiffness) == (30, 30, 1200)
+    assert c.belief.z_g == 0.56
     assert c.gait.single_support == 0.8 and c.gait.double_support == 0.4
     assert c.gait.step_length == 0.25 and c.gait.first_step_length == 0.125
     assert c.controller.weights[-1] == 1.0 and len(c.controller.weights) == 12
@@ -39,9 +39,9 @@ def test_toml_round_trip(tmp_path):
 @pytest.mark.parametrize(
     "data, needle",
     [
-        ({"cog_model": {"mass": 0}}, "cog_model.mass"),
-        ({"cog_model": {"stiffness": -5}}, "cog_model.stiffness"),
-        ({"cog_model": {"damping": float("nan")}}, "cog_model.damping"),
+        ({"belief": {"mass": 0}}, "belief.mass"),
+        ({"belief": {"stiffness": -5}}, "belief.stiffness"),
+        ({"belief": {"damping": float("nan")}}, "belief.damping"),
         ({"robot": {"nonsense": 1}}, "robot.nonsense"),
         ({"gait": {"steps": "many"}}, "gait.steps"),
         ({"sim": {"timestep": 0.001, "control_period": 0.0015}}, "control_period"),

@@ -25,7 +25,7 @@ from flexbiped.sim.push import run_push
 CFG = Config()
 CFG = CFG.model_copy(update={"push": CFG.push.model_copy(update={"duration": 4.0,
                                                                   "settle_time": 1.2})})
-OMEGA_A = math.sqrt(CFG.cog_model.stiffness / CFG.cog_model.mass)  # eq. (25): 6.32 rad/s
+OMEGA_A = math.sqrt(CFG.belief.stiffness / CFG.belief.mass)  # eq. (25): 6.32 rad/s
 
 
 @pytest.fixture(scope="module")

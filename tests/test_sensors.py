@@ -16,7 +16,7 @@ from flexbiped.sim.sensors import EncoderModel, LaserModel, SensorSuite, beam_hi
 @pytest.fixture(scope="module")
 def robot():
     cfg = Config()
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g)
     return model
 
 

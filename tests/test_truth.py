@@ -33,7 +33,7 @@ G = 9.81
 
 @pytest.fixture(scope="module")
 def robot():
-    spec, model = build_model(CFG.robot, CFG.sensors.laser, CFG.cog_model.z_g,
+    spec, model = build_model(CFG.robot, CFG.sensors.laser, CFG.belief.z_g,
                               CFG.sim.timestep)
     return spec, model
 
@@ -126,7 +126,7 @@ def _laser_xy(model):
 
 @pytest.mark.parametrize("under", [None, *LASER_SITES])
 def test_beams_on_floor_false_with_a_box_under_a_beam(under):
-    spec, model = build_model(CFG.robot, CFG.sensors.laser, CFG.cog_model.z_g,
+    spec, model = build_model(CFG.robot, CFG.sensors.laser, CFG.belief.z_g,
                               CFG.sim.timestep)
     if under is not None:
         x, y = _laser_xy(model)[under]

@@ -28,7 +28,7 @@ CONSTRAINED = [0, 1, 2, 6, 7, 10, 11]
 
 @pytest.fixture(scope="module")
 def model():
-    _, m = build_model(CFG.robot, CFG.sensors.laser, CFG.cog_model.z_g)
+    _, m = build_model(CFG.robot, CFG.sensors.laser, CFG.belief.z_g)
     return m
 
 

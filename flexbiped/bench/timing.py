@@ -64,8 +64,8 @@ def controller_step(cfg: Config, measurements: list, controller: str = "gravity-
     from flexbiped.pattern.walking_pattern import WalkingPattern
     from flexbiped.sim.walk import SETTLE, walk_reference
 
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
-    ref = walk_reference(WalkingPattern(cfg.gait, cfg.cog_model.gravity),
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
                          cfg.sim.control_period, len(measurements))
     ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
@@ -83,7 +83,7 @@ def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
     seconds per step."""
     from flexbiped.model.biped import build_model
 
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
+    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)
     times = []

@@ -53,7 +53,7 @@ def register(app: typer.Typer) -> None:
             paper_design,
         )
 
-        cog = cfg.cog_model
+        cog = cfg.belief
         M, K, ell, g = cog.mass, cog.stiffness, cog.pendulum_length, cog.gravity
         D = 0.0 if damping is None else cog.damping
         paper = paper_design(M, K)

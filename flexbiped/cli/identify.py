@@ -39,14 +39,14 @@ def register(app: typer.Typer) -> None:
         print_config: bool = PrintConfigOption,
     ) -> None:
         """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
-        cfg = load(config, {"cog_model.mass": mass,
+        cfg = load(config, {"belief.mass": mass,
                             **fault_overrides(seed, laser_noise, laser_dropout)})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:
             from flexbiped.analysis.identification import fit_from_csv
 
-            fit = fit_from_csv(from_csv, column, cfg.cog_model.mass)
+            fit = fit_from_csv(from_csv, column, cfg.belief.mass)
             result = {"M_g": fit.mass, "K_g": fit.K_g, "D_g": fit.D_g,
                       "omega_n": fit.omega_n, "zeta": fit.zeta, "release_time": fit.t_start,
                       "source": str(from_csv), "column": column, "fit": asdict(fit)}
@@ -68,6 +68,14 @@ def register(app: typer.Typer) -> None:
             if fits:
                 plot_identify(cols, summary, fits, folder / "identify.png")
             write_json(folder / "identify.json", summary)
+            from flexbiped.params import belief_to_toml
+            from flexbiped.sim.identify import identified_belief
+
+            belief = identified_belief(cfg, summary)
+            if belief is not None:
+                (folder / "belief.toml").write_text(belief_to_toml(
+                    belief, "written by flexbiped identify; read with --belief FILE"),
+                    encoding="utf-8")
         human = ("the robot fell; no identification" if summary["fell"] else
                  f"K_g = {summary['K_g']:.1f} N/m, D_g = {summary['D_g']:.2f} N s/m "
                  f"(M_g = {summary['M_g']:.0f} kg, ω_n = {summary['omega_n']:.3f} rad/s, "

@@ -51,7 +51,7 @@ def register(app: typer.Typer) -> None:
         from flexbiped.control.gain_sets import gain_set
         from flexbiped.pattern.walking_pattern import WalkingPattern
 
-        cog = cfg.cog_model
+        cog = cfg.belief
         gains = gain_set(controller, cfg).x_gains
         pattern = WalkingPattern(cfg.gait, gravity=cog.gravity)
         t, x, v, a = pattern_command(pattern)

@@ -133,7 +133,7 @@ def register(app: typer.Typer) -> None:
         cfg = load(config)
         if print_config:
             print_config_and_exit(cfg)
-        spec, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g,
+        spec, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g,
                                   cfg.sim.timestep)
         folder = out_dir(out)
         xml = None

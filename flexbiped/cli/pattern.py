@@ -38,7 +38,7 @@ def register(app: typer.Typer) -> None:
 
         from flexbiped.pattern.walking_pattern import WalkingPattern
 
-        wp = WalkingPattern(cfg.gait, gravity=cfg.cog_model.gravity)
+        wp = WalkingPattern(cfg.gait, gravity=cfg.belief.gravity)
         table = wp.table()
         single = table["phase"] == "single"
         result = {

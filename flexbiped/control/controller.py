@@ -86,15 +86,15 @@ class Controller:
         self.gains = gains
         self.reference = reference
         if model is None:
-            _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g,
+            _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g,
                                    cfg.sim.timestep)
         self.model = model
         self.kin = SupportKinematics(model)
         self.deflection = DeflectionEstimator(cfg.sensors.laser.spacing,
-                                              cfg.cog_model.pendulum_length)
+                                              cfg.belief.pendulum_length)
         self.calibrate = calibrate
         self.gate = LaserGate(c.laser_gate)
-        cm = cfg.cog_model
+        cm = cfg.belief
         self.inverse = PendulumInverse(cm.mass, cm.stiffness, cm.pendulum_length, cm.gravity)
         self.feedforward = bool(c.pattern_feedforward and gains.K_r > 0)
         self._ff_weight = ScalarLowPass(1.0 / 0.02, self.dt)  # single support: 1, double: 0
@@ -108,8 +108,8 @@ class Controller:
         per_leg = np.array([getattr(r, f"torque_limit_{j}") for j in LEG_JOINTS])
         self.tau_max = np.concatenate((per_leg, per_leg))  # actuator order
         self._tau_lim = self.tau_max.tolist()
-        self.k_theta = r.ankle_stiffness  # the design value: the controller's belief
-        self.K_g = cfg.cog_model.stiffness
+        self.k_theta = cfg.belief.k_theta  # from K_g through the geometry (BeliefParams)
+        self.K_g = cfg.belief.stiffness
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
         self.dx_filter = ScalarLowPass(c.deflection_filter_cutoff, self.dt)
         # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
@@ -158,7 +158,7 @@ class Controller:
         self._dy_held = 0.0
         self._blend_rate = self.dt / c.laser_blend_time
         self._hold_time = c.laser_hold_time
-        self._z_g = cfg.cog_model.z_g
+        self._z_g = cfg.belief.z_g
         self.dy_g = 0.0
         #: Laser-trust weight: 0 = fallback gains (robust x, K_r = 0), 1 = the chosen set.
         self.beta = 0.0

@@ -38,7 +38,7 @@ class GainSet:
 
 
 def _x_gains(name: str, cfg: Config) -> CogGains | None:
-    cog = cfg.cog_model
+    cog = cfg.belief
     if name == "paper":
         return paper_design(cog.mass, cog.stiffness).gains
     if name == "gravity-aware":
@@ -50,9 +50,9 @@ def gain_set(name: str, cfg: Config) -> GainSet:
     """The gain set ``name`` for the parameters ``cfg``.
 
     ``robust``: Table I, K_r = 0, K_gp/K_gv from ``cfg.controller.K_gp_robust/K_gv_robust``.
-    ``paper``: x from eq. (29) for cfg.cog_model's M_g, K_g; y, z robust.
+    ``paper``: x from eq. (29) for cfg.belief's M_g, K_g; y, z robust.
     ``gravity-aware``: x from the gravity-aware design (pendulum length ℓ =
-    ``cfg.cog_model.pendulum_length``); y, z robust.
+    ``cfg.belief.pendulum_length``); y, z robust.
     ``cfg.controller.K_r``, when not None, overrides the set's K_r.
 
     Raises:

@@ -41,6 +41,7 @@ c_θ = 10.3 N m s/rad: K_g = 1191 N/m, D_g = 29.6 N s/m (eq. 5: 1200, 30).
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
 from flexbiped.model.inertia import box_inertia, rod_inertia
 from flexbiped.model.names import FLOOR, LASER_SITES, LEG_JOINTS, NOMINAL_KEY, PELVIS, SIDES
@@ -51,6 +52,9 @@ _X = [1.0, 0.0, 0.0]
 _Z = [0.0, 0.0, 1.0]
 #: contype/conaffinity: bushes (1) and robot bodies (2) both touch the floor, never each other.
 _BUSH, _BODY, _FLOOR_AFF = 1, 2, 3
+#: Half size of the floor plane in x and y [m]: 200 steps of at most 0.5 m (GaitParams) plus
+#: the beams' 0.5 m lead stay on it.
+FLOOR_HALF_SIZE = 105.0
 _RANGES = {
     "hip_yaw": (-0.6, 0.6), "hip_roll": (-0.6, 0.6), "hip_pitch": (-2.0, 0.9),
     "knee": (0.0, 2.6), "ankle_pitch": (-1.3, 1.0), "ankle_roll": (-0.6, 0.6),
@@ -136,7 +140,7 @@ def _add_leg(spec: mujoco.MjSpec, pelvis, side: str, r: RobotParams) -> None:
     flex = foot.add_joint(name=f"{side}_ankle_flex", type=mujoco.mjtJoint.mjJNT_HINGE)
     flex.axis = _Y
     flex.stiffness = [r.ankle_stiffness * r.ankle_stiffness_scale, 0.0, 0.0]
-    flex.damping = [r.ankle_damping, 0.0, 0.0]
+    flex.damping = [r.ankle_damping * r.ankle_damping_scale, 0.0, 0.0]
     flex.armature = 1e-3
     flex.range = [-0.35, 0.35]
     flex.limited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -170,7 +174,10 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
     wb = spec.worldbody
-    floor = wb.add_geom(name=FLOOR, type=mujoco.mjtGeom.mjGEOM_PLANE, size=[5, 5, 0.1],
+    # A rangefinder sees a plane only within its size: the floor reaches FLOOR_HALF_SIZE in
+    # every direction, past any walk the gait parameters allow (GaitParams caps the length).
+    floor = wb.add_geom(name=FLOOR, type=mujoco.mjtGeom.mjGEOM_PLANE,
+                        size=[FLOOR_HALF_SIZE, FLOOR_HALF_SIZE, 0.1],
                         rgba=[0.85, 0.85, 0.8, 1])
     floor.contype, floor.conaffinity = 1, _FLOOR_AFF
     floor.friction = [r.friction, 0.005, 0.0001]
@@ -186,9 +193,17 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
                size=[(fo - tx) / 2 + 0.02, laser.spacing / 2 + 0.02, 0.01],
                pos=[(fo + tx) / 2, 0, laser_z + 0.02], rgba=[0.5, 0.5, 0.5, 1])
     pelvis.add_site(name="pelvis_push", pos=[0, 0, 0], size=[0.01, 0, 0])
+    if r.payload_mass > 0:  # world-only mismatch: an unmodelled mass at the torso COM
+        _link(pelvis, "payload", (0, 0, r.torso_com_height), r.payload_mass,
+              box_inertia(r.payload_mass, 0.05, 0.05, 0.05))
+    # Rangefinders measure along the site's +z: turn it to point down (180° about x), then
+    # pitch it by the mount error (positive: beams tilted forward, a rotation of −ε about y).
+    beam_quat = np.zeros(4)
+    e = r.laser_mount_pitch_error
+    mujoco.mju_mulQuat(beam_quat, np.array([np.cos(-e / 2), 0.0, np.sin(-e / 2), 0.0]),
+                       np.array([0.0, 1.0, 0.0, 0.0]))
     for name, y in zip(LASER_SITES, (laser.spacing / 2, -laser.spacing / 2), strict=True):
-        # Rangefinders measure along the site's +z: turn it to point down.
-        pelvis.add_site(name=name, pos=[fo, y, laser_z], quat=[0, 1, 0, 0],
+        pelvis.add_site(name=name, pos=[fo, y, laser_z], quat=beam_quat.tolist(),
                         size=[0.012, 0, 0], rgba=[1, 0.1, 0.1, 1])
         sensor = spec.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_RANGEFINDER,
                                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=name)

@@ -1,6 +1,6 @@
 """Typed parameters with units (pydantic); one TOML file can override any of them."""
 
-from flexbiped.params.cog_model import CogModelParams
+from flexbiped.params.belief import BeliefParams, belief_to_toml, load_belief
 from flexbiped.params.config import (
     Config,
     build_config,
@@ -17,7 +17,7 @@ from flexbiped.params.sensors import EncoderParams, LaserParams, SensorParams
 
 __all__ = [
     "GAIN_SETS",
-    "CogModelParams",
+    "BeliefParams",
     "Config",
     "ControllerParams",
     "EncoderParams",
@@ -28,7 +28,9 @@ __all__ = [
     "SensorParams",
     "SimParams",
     "WalkParams",
+    "belief_to_toml",
     "build_config",
+    "load_belief",
     "load_config",
     "resolve_name",
     "to_toml",

@@ -11,7 +11,7 @@ from pydantic import Field, ValidationError
 
 from flexbiped.errors import ConfigError
 from flexbiped.params.base import StrictModel
-from flexbiped.params.cog_model import CogModelParams
+from flexbiped.params.belief import BeliefParams
 from flexbiped.params.controller import ControllerParams
 from flexbiped.params.gait import GaitParams
 from flexbiped.params.robot import RobotParams
@@ -22,7 +22,7 @@ from flexbiped.params.sensors import SensorParams
 class Config(StrictModel):
     """Every parameter of a flexbiped run; each section is one TOML table."""
 
-    cog_model: CogModelParams = Field(default_factory=CogModelParams)
+    belief: BeliefParams = Field(default_factory=BeliefParams)
     robot: RobotParams = Field(default_factory=RobotParams)
     sensors: SensorParams = Field(default_factory=SensorParams)
     controller: ControllerParams = Field(default_factory=ControllerParams)

@@ -31,7 +31,13 @@ class RobotParams(StrictModel):
         ankle_stiffness: k_θ of the passive hinge [N m/rad].
         ankle_damping: c_θ of the passive hinge [N m s/rad].
         ankle_stiffness_scale: multiplies k_θ in the simulated robot only (model mismatch;
-            the controller keeps eq. 5).
+            the controller keeps its belief).
+        ankle_damping_scale: multiplies c_θ in the simulated robot only (model mismatch).
+        payload_mass: extra mass fixed to the pelvis of the simulated robot only, at the
+            torso COM [kg] (model mismatch: the controller's rigid model does not have it).
+        laser_mount_pitch_error: pitch error of the laser bracket in the simulated robot only
+            [rad], positive tilting the beams forward (model mismatch: the controller
+            believes the designed mount).
         armature: reflected rotor inertia of each actuated joint [kg m²].
         joint_friction: Coulomb friction of each actuated joint [N m].
         joint_damping: viscous friction of each actuated joint [N m s/rad].
@@ -62,6 +68,9 @@ class RobotParams(StrictModel):
     ankle_stiffness: Positive = 650.0
     ankle_damping: NonNegative = 10.3
     ankle_stiffness_scale: Positive = Field(default=1.0, le=10.0)
+    ankle_damping_scale: NonNegative = Field(default=1.0, le=100.0)
+    payload_mass: NonNegative = Field(default=0.0, le=100.0)
+    laser_mount_pitch_error: Finite = Field(default=0.0, ge=-0.2, le=0.2)
     armature: NonNegative = 0.15
     joint_friction: NonNegative = 0.3
     joint_damping: NonNegative = 0.3
@@ -92,6 +101,12 @@ class RobotParams(StrictModel):
                 f"heel_length ({self.heel_length}) must lie in (0, foot_length)"
             )
         return self
+
+    def as_designed(self) -> "RobotParams":
+        """The robot as its design data say: every world-only mismatch at nominal. The
+        controller's rigid model is built from this, never from the mismatched world."""
+        return self.model_copy(update={"ankle_stiffness_scale": 1.0, "ankle_damping_scale": 1.0,
+                                       "payload_mass": 0.0, "laser_mount_pitch_error": 0.0})
 
     @property
     def total_mass(self) -> float:

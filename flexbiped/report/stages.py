@@ -55,7 +55,7 @@ def design(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
         paper_design,
     )
 
-    cog = cfg.cog_model
+    cog = cfg.belief
     M, K, D, ell, g = cog.mass, cog.stiffness, cog.damping, cog.pendulum_length, cog.gravity
     paper = paper_design(M, K)
     ga = gravity_aware_design(M, K, ell, g)
@@ -97,7 +97,7 @@ def linear(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
     from flexbiped.log import write_csv
     from flexbiped.pattern.walking_pattern import WalkingPattern
 
-    cog = cfg.cog_model
+    cog = cfg.belief
     pattern = WalkingPattern(cfg.gait, gravity=cog.gravity)
     t, x, v, a = pattern_command(pattern)
     result: dict[str, Any] = {"plant": "two-mass", "damping": cog.damping, "z_g": cog.z_g,
@@ -125,7 +125,7 @@ def pattern(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
     from flexbiped.log import write_csv
     from flexbiped.pattern.walking_pattern import WalkingPattern
 
-    wp = WalkingPattern(cfg.gait, gravity=cfg.cog_model.gravity)
+    wp = WalkingPattern(cfg.gait, gravity=cfg.belief.gravity)
     table = wp.table()
     tick(0.5)
     g = cfg.gait
@@ -149,7 +149,7 @@ def model(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
     from flexbiped.cli.model import model_summary
     from flexbiped.model.biped import build_model
 
-    spec, mj = build_model(cfg.robot, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
+    spec, mj = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
     (folder / "biped.xml").write_text(spec.to_xml(), encoding="utf-8")
     tick(0.5)
     return {**model_summary(mj), "files": ["biped.xml"]}

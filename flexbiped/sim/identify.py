@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import asdict
 
 from flexbiped.analysis.identification import FreeResponseFit, fit_free_response
-from flexbiped.params import Config
+from flexbiped.params import BeliefParams, Config
 from flexbiped.sim.push import run_push
 
 
@@ -32,7 +32,7 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
         return cols, {"fell": True, "fall_time": push["fall_time"],
                       "release_time": push["release_time"]}, {}
     t0 = push["release_time"]
-    M = cfg.cog_model.mass
+    M = cfg.belief.mass
     est = fit_free_response(cols["t"], cols["dx_g_est"], M, t_start=t0)
     true = fit_free_response(cols["t"], cols["dx_g_true"], M, t_start=t0)
     summary = {
@@ -46,3 +46,21 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
         "ankle_damping": cfg.robot.ankle_damping,
     }
     return cols, summary, {"estimate": est, "true": true}
+
+
+def identified_belief(cfg: Config, summary: dict) -> BeliefParams | None:
+    """The belief a user of the robot would write down after this experiment: K_g, D_g of
+    the laser-estimate fit (what a real robot measures, not the true deviation's fit), M_g
+    as assumed by the fit; z_g, ℓ and g are kept from ``cfg.belief`` (design geometry).
+    ``None`` if the robot fell (nothing was identified)."""
+    if summary.get("fell", True):
+        return None
+    r = cfg.robot
+    world = (f"k_θ scale {r.ankle_stiffness_scale:g}, c_θ scale {r.ankle_damping_scale:g}, "
+             f"payload {r.payload_mass:g} kg, laser mount error {r.laser_mount_pitch_error:g} rad"
+             f", laser noise {cfg.sensors.laser.noise:g} m, dropout "
+             f"{cfg.sensors.laser.dropout:g}, seed {cfg.sim.seed}")
+    source = (f"identify: laser free response (Fig. 3), M_g = {summary['M_g']:g} kg; "
+              f"world {world}")
+    return cfg.belief.model_copy(update={"stiffness": float(summary["K_g"]),
+                                         "damping": float(summary["D_g"]), "source": source})

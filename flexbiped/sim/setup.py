@@ -33,9 +33,8 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     """Simulated robot (flexible, ``ankle_stiffness_scale`` applied) + a controller with its
     own rigid copy built from the unscaled parameters (its belief model)."""
     r = cfg.robot
-    _, model = build_model(r, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
-    belief = r.model_copy(update={"ankle_stiffness_scale": 1.0})
-    _, ctrl_model = build_model(belief, cfg.sensors.laser, cfg.cog_model.z_g,
+    _, model = build_model(r, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    _, ctrl_model = build_model(r.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
                                 cfg.sim.timestep)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)

@@ -20,11 +20,11 @@ SUPPORT = "right"
 def single_stance(cfg: Config) -> tuple[np.ndarray, StanceReference]:
     """(initial qpos of the simulated robot, the reference that holds it)."""
     r = cfg.robot
-    _, model = build_model(r, cfg.sensors.laser, cfg.cog_model.z_g, cfg.sim.timestep)
+    _, model = build_model(r, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
     w = r.hip_width
     sole = np.array([0.0, -w / 2, 0.0])
     lift = cfg.push.swing_lift
-    q0 = single_stance_qpos(model, SUPPORT, cfg.cog_model.z_g, lift, sole, w)
-    ref = StanceReference(SUPPORT, sole, [0.0, -w / 2, cfg.cog_model.z_g],
+    q0 = single_stance_qpos(model, SUPPORT, cfg.belief.z_g, lift, sole, w)
+    ref = StanceReference(SUPPORT, sole, [0.0, -w / 2, cfg.belief.z_g],
                           [0.0, w / 2, lift], phase="single")
     return q0, ref

@@ -42,7 +42,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     """Run the walk; returns (columns, summary, pattern). See ``sim.recorder`` for columns;
     the walk adds ``x_zmp_est``, ``y_zmp_est`` (Sec. V-B estimate) and ``beam_hit_other``.
     ``observer(rig, k)`` is called after every period (e.g. to render frames)."""
-    pattern = WalkingPattern(cfg.gait, cfg.cog_model.gravity)
+    pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     ref = walk_reference(pattern, dt, n)
@@ -93,7 +93,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
                   "K_r": rig.controller.gains.K_r},
     }
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
-                                      cfg.cog_model.gravity) if len(x) else {}
+                                      cfg.belief.gravity) if len(x) else {}
     return cols, summary, pattern
 
 
