@@ -183,18 +183,38 @@ def test_saturation_is_counted_alike_in_both_paths(walk_measurements):
 
 
 @pytest.mark.parametrize("compiled", [True, False])
-def test_a_nan_encoder_angle_gives_zero_torque_not_a_crash(walk_measurements, compiled):
+def test_a_lost_encoder_is_held_then_its_joint_goes_limp(walk_measurements, compiled):
+    """A NaN encoder angle holds that joint's last good value (the step goes on with finite
+    torques on all 12 joints, counted); past ``encoder_hold_time`` only that joint's motor
+    goes limp; when the reading returns the joint is driven again."""
     from flexbiped.control.measurement import Measurement
 
     cfg, meas = walk_measurements
+    hold = cfg.controller.encoder_hold_time
     ctrl = _controller(cfg, len(meas), compiled)
+    twin = _controller(cfg, len(meas), compiled)  # sees the held value itself
     for m in meas[:50]:
         ctrl.step(m)
-    bad = meas[50]
-    q = bad.q.copy()
-    q[3] = np.nan
-    tau = ctrl.step(Measurement(t=bad.t, q=q, laser=bad.laser, laser_valid=bad.laser_valid)).tau
-    assert np.all(tau == 0.0) and ctrl.saturated == 1
+        twin.step(m)
+    held = meas[49].q[3]
+    dt = cfg.sim.control_period
+    n_hold = int(round(hold / dt))
+    for k in range(50, 50 + n_hold + 5):
+        m = meas[k]
+        q = m.q.copy()
+        q[3] = np.nan
+        tau = ctrl.step(Measurement(t=m.t, q=q, laser=m.laser, laser_valid=m.laser_valid)).tau
+        q[3] = held
+        tau_twin = twin.step(Measurement(t=m.t, q=q, laser=m.laser,
+                                         laser_valid=m.laser_valid)).tau
+        if k - 49 <= n_hold:  # within the hold time: exactly as if the value were still read
+            np.testing.assert_array_equal(tau, tau_twin)
+            assert np.all(np.isfinite(tau)) and np.count_nonzero(tau) == 12
+        else:
+            assert tau[3] == 0.0 and np.count_nonzero(tau) == 11
+    assert ctrl.encoder_holds == n_hold + 5 and ctrl.limp_joints == {3}
+    m = meas[50 + n_hold + 5]
+    assert ctrl.step(m).tau[3] != 0.0  # the reading is back: driven again
 
 
 def test_a_non_contiguous_encoder_array_is_accepted(walk_measurements):

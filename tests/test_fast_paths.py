@@ -323,10 +323,16 @@ def test_grid_sample_properties_equal_pattern_sample_fields(pattern, grid):
             assert_close(getattr(g, name), getattr(p, name))
 
 
-def test_grid_reference_refuses_off_grid_times(grid):
-    for t in (0.0005, 1.2345, -0.0003):
-        with pytest.raises(ValueError, match="not on the reference grid"):
-            grid.sample(t)
+def test_grid_reference_counts_off_grid_times_instead_of_raising(pattern):
+    """Inside the 1 kHz step the reference never raises: a time farther than 0.1 dt from the
+    grid (a jittering clock) or a NaN gets the nearest (first) row and is counted."""
+    grid = pattern.grid_reference(DT, 3000, DELAY)
+    for t, k in ((0.0005, 0), (1.2345, 1234), (-0.0003, 0), (float("nan"), 0)):
+        s = grid.sample(t)
+        np.testing.assert_array_equal(s.task, grid.rows[k, 0:18])
+    assert grid.jitter_count == 4
+    grid.sample(0.001)
+    assert grid.jitter_count == 4
 
 
 def test_grid_reference_takes_the_nominal_row_of_a_drifted_clock(grid):
@@ -367,7 +373,7 @@ def test_sample_many_equals_sample_including_clamping(pattern):
     t = np.r_[rng.uniform(-2.0, pattern.duration + 2.0, 2000), boundaries, -1e-9, -5.0,
               pattern.duration + 1e-9, pattern.duration + 5.0]
     rows, idx = pattern.sample_many(t)
-    assert rows.shape == (len(t), 23)
+    assert rows.shape == (len(t), 27)
     for tk, row, i in zip(t, rows, idx, strict=True):
         p = pattern.sample(float(tk))
         ph = pattern.phases[i]
@@ -375,6 +381,8 @@ def test_sample_many_equals_sample_including_clamping(pattern):
         assert_close(row[0:18], p.task)
         assert_close(row[18:21], p.support_pos)
         assert_close(row[21:23], p.zmp)
+        assert_close(row[23:25], p.com_jerk)
+        assert_close(row[25:27], p.com_snap)
 
 
 # ---------------------------------------------------------------- ReferenceSample

@@ -217,3 +217,25 @@ def test_sample_is_cheap(wp):
         wp.sample(k * 0.002)
     per_call = (time.perf_counter() - t0) / n
     assert per_call < 50e-6  # about 8 µs here; generous for loaded CI machines
+
+
+def test_jerk_and_snap_are_the_derivatives_of_the_acceleration():
+    """The closed-form jerk and snap (LIPM: ω² ẋ, ω² ẍ; quintic: its 3rd and 4th derivative)
+    against central differences of the pattern's own acceleration and jerk, inside every
+    phase (away from its ends, where the C² pattern's jerk jumps)."""
+    pat = WalkingPattern(GaitParams(steps=3))
+    h = 1e-5
+    checked = 0
+    for ph in pat.phases:
+        for u in np.linspace(0.05, 0.95, 7):
+            t = ph.t0 + u * (ph.t1 - ph.t0)
+            s = pat.sample(t)
+            a_p, a_m = pat.sample(t + h).com_acc[:2], pat.sample(t - h).com_acc[:2]
+            j_p, j_m = pat.sample(t + h).com_jerk, pat.sample(t - h).com_jerk
+            np.testing.assert_allclose(s.com_jerk, (a_p - a_m) / (2 * h), atol=1e-6, rtol=1e-6)
+            np.testing.assert_allclose(s.com_snap, (j_p - j_m) / (2 * h), atol=1e-5, rtol=1e-5)
+            checked += 1
+    assert checked == 7 * len(pat.phases)
+    assert max(abs(pat.sample(t).com_snap[0]) for t in np.linspace(0, pat.duration, 500)) > 0.1
+    # at rest outside the walk
+    assert not pat.sample(-1.0).com_jerk.any() and not pat.sample(pat.duration + 1).com_snap.any()

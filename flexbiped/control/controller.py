@@ -43,7 +43,7 @@ from flexbiped.control.nominal_inertia import effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
 from flexbiped.control.posture_constraints import PostureLaw, level_angles_from_row
 from flexbiped.control.whole_body import TaskSpaceSolver, least_squares_or_nan
-from flexbiped.model.names import LEG_JOINTS
+from flexbiped.model.names import ACTUATED_JOINTS, LEG_JOINTS
 from flexbiped.params import Config
 
 
@@ -130,7 +130,11 @@ class Controller:
         self._d12, self._d6 = est[0:12], est[12:18]
         self._J_n: np.ndarray | None = None
         self._inv_J_n = np.ones(12)
-        self._inertia: dict[str, np.ndarray] = {}
+        # Nominal inertias of both supports at construction (≈ 1 ms each: never inside a
+        # 1 kHz period), at the model's nominal keyframe posture (the design posture).
+        q_nominal = _nominal_encoder_angles(model)
+        self._inertia = {side: effective_joint_inertia(model, q_nominal, side)
+                         for side in ("right", "left")}
         self.support: str | None = None
         #: World position of the root sole as the controller believes it [m]: the pattern's
         #: first footprint, then advanced at each re-rooting by the measured swing sole.
@@ -144,15 +148,24 @@ class Controller:
         self._err_p, self._err_v = err[0:6], err[6:12]
         self._K12 = np.zeros(12)  # [K_fp, K_gp, K_fv, K_gv]
         self._K12[0:3], self._K12[6:9] = self.K_fp, self.K_fv
+        self.compliant_ds = c.compliant_double_support
+        self._K_fp_ds = np.array(c.K_fp_double_support)
+        self._K_fv_ds = np.array(c.K_fv_double_support)
+        self._foot_stiff = ScalarLowPass(1.0 / 0.02, self.dt, 1.0)  # 1: K_fp; 0: the DS gains
+        self._foot_w = 1.0  # the weight the gains hold
         self._perm = SUPPORT_FIRST["right"]
         self._ankle = int(self._perm[ANKLE_PITCH])  # actuator index of the support ankle
         self._qdd_act = np.zeros(12)
-        self.spring_ff = c.ankle_spring_feedforward
-        self.lateral_tilt = c.lateral_tilt_compensation
+        # The paper's robust baseline reads no laser: the laser-driven terms act only with
+        # reaction-force feedback (K_r > 0) or when switched on for K_r = 0 by name.
+        laser_terms = gains.K_r > 0 or c.laser_terms_for_robust
+        self.spring_ff = bool(c.ankle_spring_feedforward and laser_terms)
+        self.lateral_tilt = bool(c.lateral_tilt_compensation and laser_terms)
+        #: Whether any control term reads the lasers (False: they are telemetry only).
+        self.lasers_used = bool(gains.K_r > 0 or self.spring_ff or self.lateral_tilt)
         self.lateral_tilt_limit = c.lateral_tilt_limit
         self.reaction_in_ds = c.reaction_in_double_support
         self._ds_filter = ScalarLowPass(1.0 / 0.03, self.dt, 1.0)
-        self._acc_hist = [0.0, 0.0, 0.0]  # pattern ẍ at t, t − dt, t − 2 dt
         self._last_good_t = -math.inf
         self._dx_held = 0.0
         self._dy_held = 0.0
@@ -170,10 +183,20 @@ class Controller:
         self.p_f = self.kin.p_f
         self.v_g = v18[15:18]
         self.p_g_cmd = self._task[3:6]
+        #: The task accelerations handed to eq. (18) this period, [swing (3); COG (3)].
+        self.a6 = self._a6
         self.dx_g = 0.0
         self.dq_ankle = 0.0
         self.laser_ok = False
         self.saturated = 0
+        #: Periods with at least one encoder reading held (non-finite), and the joints
+        #: (actuator indices) ever left limp because their reading stayed lost.
+        self.encoder_holds = 0
+        self.limp_joints: set[int] = set()
+        self._limp: np.ndarray | None = None
+        self._q_good = _nominal_encoder_angles(model)
+        self._q_good_t = np.full(12, -math.inf)
+        self._encoder_hold_time = c.encoder_hold_time + 0.5 * self.dt  # clock rounding
         self.ref = None
         if compiled:
             self._warm_up()
@@ -188,10 +211,30 @@ class Controller:
                    self.w_inv, 1.0, np.ones(12), self._ankle, 0.0, self.tau_max, z12.copy(),
                    z12.copy(), np.zeros(WORK_SIZE))
 
+    def options(self) -> dict:
+        """The options in force for this controller, as every result must state them: the
+        gain set, its K_r, and each beyond-the-paper term as it actually acts (an option
+        switched on that its gain set does not use reads false)."""
+        K_r = float(self.gains.K_r)
+        return {
+            "gain_set": getattr(self.gains, "name", None),
+            "K_r": K_r,
+            "lasers_used": self.lasers_used,
+            "pattern_feedforward": self.feedforward,
+            "ankle_spring_feedforward": self.spring_ff,
+            "lateral_tilt_compensation": self.lateral_tilt,
+            "reaction_in_double_support": bool(K_r > 0 and self.reaction_in_ds),
+            "compliant_double_support": bool(self.compliant_ds),
+            "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
+        }
+
+    def belief(self) -> dict:
+        """The belief the controller runs on (``cfg.belief``) with the k_θ, c_θ it derives."""
+        b = self.cfg.belief
+        return {**b.model_dump(), "k_theta": b.k_theta, "c_theta": b.c_theta}
+
     # -- helpers -----------------------------------------------------------------------
-    def _nominal_inertia(self, q: np.ndarray, support: str) -> np.ndarray:
-        if support not in self._inertia:
-            self._inertia[support] = effective_joint_inertia(self.model, q, support)
+    def _nominal_inertia(self, support: str) -> np.ndarray:
         return self._inertia[support]
 
     def _switch_support(self, ref, q_act: np.ndarray, qd_act: np.ndarray) -> None:
@@ -203,7 +246,7 @@ class Controller:
             self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
         self._origin18[0:3] = self._origin18[3:6] = self.origin
         support = ref.support
-        J_n = self._nominal_inertia(q_act, support)
+        J_n = self._nominal_inertia(support)
         obs = self.observer
         if self._J_n is None:
             obs.reset_channels(slice(0, 12), qd_act, 0.0)
@@ -256,6 +299,8 @@ class Controller:
     def _cog_gains(self) -> float:
         """Blend the COG gains by β into the stacked gain vector; returns K_r."""
         b, g = self.beta, self.gains
+        if not self.lasers_used:  # the robust set: its own gains, whatever the lasers do
+            b = 1.0
         K_r = g.K_r if b >= 1.0 else b * g.K_r
         if self._K_set != (b, K_r):  # only while β moves
             K = self._K12
@@ -263,6 +308,16 @@ class Controller:
             K[9:12] = b * np.asarray(g.K_gv) + (1.0 - b) * self._K_gv_fallback
             self._K_set = (b, K_r)
         return K_r
+
+    def _foot_gains(self, ref) -> None:
+        """With ``compliant_double_support``: the non-root foot's gains blend (20 ms) to the
+        double-support gains while it stands on the floor, and back at lift-off."""
+        w = self._foot_stiff(1.0 if ref.phase == "single" else 0.0)
+        if abs(w - self._foot_w) > 1e-4:  # only while the blend moves
+            K = self._K12
+            K[0:3] = self._K_fp_ds + w * (self.K_fp - self._K_fp_ds)
+            K[6:9] = self._K_fv_ds + w * (self.K_fv - self._K_fv_ds)
+            self._foot_w = w
 
     def _ds_weight(self, ref) -> float:
         """Weight of the reaction-force term: 1, or with ``reaction_in_double_support`` off a
@@ -275,19 +330,18 @@ class Controller:
     def _cog_feedforward(self, ref, task: np.ndarray) -> float:
         """With the feed-forward through the flexible ankle (single support, K_r > 0), replace
         the x entries of the COG command in ``task`` (support frame, [pos6; vel6; acc6]) by
-        their motor-side equivalent; returns the expected Δx_g [m]."""
-        a = ref.task[15].item()
-        hist = self._acc_hist
-        hist[2], hist[1], hist[0] = hist[1], hist[0], a
+        their motor-side equivalent; returns the expected Δx_g [m].
+
+        Jerk and snap come from the pattern's closed form (``ref.com_jerk``, ``com_snap``;
+        a reference without them counts as zero), not from differences of ẍ: the C² pattern's
+        jerk jumps at every phase boundary, and a second difference of ẍ there spiked the
+        acceleration command to ≈ −141 m/s² for one period."""
         w = self._ff_weight(1.0 if ref.phase == "single" else 0.0) * self.beta
         if not self.feedforward or w < 1e-6:
             return 0.0
-        x, v = task[3].item(), task[9].item()
-        # Jerk and snap of the pattern by backward differences of its (analytic) ẍ: no extra
-        # pattern evaluations in the 1 kHz step; the one-period lag is 1 ms.
-        dt = self.dt
-        jerk = (hist[0] - hist[1]) / dt
-        snap = (hist[0] - 2 * hist[1] + hist[2]) / (dt * dt)
+        x, v, a = task[3].item(), task[9].item(), task[15].item()
+        jerk = getattr(ref, "com_jerk", _NO_DERIVATIVES)[0].item()
+        snap = getattr(ref, "com_snap", _NO_DERIVATIVES)[0].item()
         xm, vm, am = self.inverse.motor_side(x, v, a, jerk, snap)
         task[3] = x + w * (xm - x)
         task[9] = v + w * (vm - v)
@@ -307,6 +361,12 @@ class Controller:
         # float64 and C-contiguous, as the compiled step was loaded for (else numba would
         # compile a new version inside this period)
         q_act = np.ascontiguousarray(m.q, dtype=np.float64)
+        if math.isfinite(q_act.sum()):  # one reduction: the common case costs ~1 µs
+            self._q_good[:] = q_act
+            self._q_good_t[:] = t
+            self._limp = None
+        else:
+            q_act = self._hold_encoders(t, q_act)
         qd_act = self._qd_act
         if self.support is None:
             self.velocity.reset(q_act)
@@ -323,6 +383,8 @@ class Controller:
         dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
         self.dx_g = dx
         K_r = self._cog_gains()
+        if self.compliant_ds:
+            self._foot_gains(ref)
         task = self._task
         np.subtract(ref.task, self._origin18, out=task)
         dx_expected = self._cog_feedforward(ref, task)
@@ -358,7 +420,27 @@ class Controller:
             self.saturated += status & SATURATED
         else:
             self._dense_numpy(q_act, reaction, q_pitch, q_roll, ff)
+        if self._limp is not None:  # joints whose encoder is lost beyond the hold time
+            self.tau[self._limp] = 0.0
+            self._tau_in[self._limp] = 0.0
         return Command(tau=self.tau.copy())
+
+    def _hold_encoders(self, t: float, q: np.ndarray) -> np.ndarray:
+        """A non-finite encoder angle holds that joint's last good value for at most
+        ``encoder_hold_time`` (counted in :attr:`encoder_holds`); after it the joint's motor
+        goes limp (zero torque, :attr:`limp_joints`) while the other joints go on."""
+        bad = ~np.isfinite(q)
+        q = q.copy()
+        q[bad] = self._q_good[bad]
+        good = ~bad
+        self._q_good[good] = q[good]
+        self._q_good_t[good] = t
+        self.encoder_holds += 1
+        lost = bad & (t - self._q_good_t > self._encoder_hold_time)
+        self._limp = np.flatnonzero(lost) if lost.any() else None
+        if self._limp is not None:
+            self.limp_joints.update(self._limp.tolist())
+        return q  # a joint never seen good holds the nominal posture's angle
 
     def _dense_numpy(self, q_act: np.ndarray, reaction: float, q_pitch: float, q_roll: float,
                      ff: float) -> None:
@@ -395,6 +477,18 @@ class Controller:
         tau_in = self._tau_in
         tau_in[:] = tau
         tau_in[self._ankle] -= ff
+
+
+_NO_DERIVATIVES = np.zeros(2)
+
+
+def _nominal_encoder_angles(model: mujoco.MjModel) -> np.ndarray:
+    """(12,) actuated joint angles [rad] of the model's first keyframe (its nominal posture;
+    ``qpos0`` without one), actuator order."""
+    qpos = model.key_qpos[0] if model.nkey else model.qpos0
+    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+           for n in ACTUATED_JOINTS]
+    return np.array(qpos[adr], dtype=float)
 
 
 def _within(x: float, limit: float) -> bool:

@@ -11,7 +11,7 @@ Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 #: A finite float >= 0.
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 #: A probability in [0, 1).
-Probability = Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)]
+Probability = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
 
 
 class StrictModel(BaseModel):

@@ -70,6 +70,27 @@ class ControllerParams(StrictModel):
             the gravity-aware walk over ankle-stiffness scales: with the fade 0.6–2.0 walk (0.5
             falls); without it 0.5 and 0.8–2.0 walk, 0.6 and 0.7 fall; nominal Δx_g band RMS
             3.9 mm with the fade, 2.8 mm without.
+        compliant_double_support: beyond the paper — in double support the non-root foot
+            stands on the floor, and eq. (23) with K_fp, K_fv would servo its rigid-model sole
+            position, which moves with the unmodelled deflection of that foot's own flexible
+            hinge under load: measured on the gravity-aware walk's final stance, the sole
+            error stayed within ±1 mm while the load swung between the feet (0–300 N) at
+            ≈ 5.8 Hz and the true COP by 290 mm peak to peak. A foot on the floor is a
+            contact, not a trajectory: with this option (default true) its gains blend
+            (20 ms) to ``K_fp_double_support``, ``K_fv_double_support`` there and back at
+            lift-off. False keeps eq. (23) with K_fp, K_fv throughout, as the paper.
+        K_fp_double_support, K_fv_double_support: those gains [1/s², 1/s]: ω = √50 ≈ 7 rad/s,
+            critically damped (2ω ≈ 14.1), five times below the 36 rad/s of the chatter and
+            near the ankle resonance, so the foot's servo cannot close a loop through the
+            hinge spring. Measured, COP range over the final 1 s: K_fp = 2500: 290 mm;
+            250 (ω 16): 34 mm; 50: 10 mm.
+        laser_terms_for_robust: the terms above that read the lasers
+            (``ankle_spring_feedforward``, ``lateral_tilt_compensation``) act only for gain
+            sets with K_r > 0 (paper, gravity-aware) unless this is true. Default false: the
+            paper's robust controller has no laser feedback at all, and neither has ours.
+        encoder_hold_time: a non-finite encoder reading holds that joint's last good angle
+            for at most this long [s] (counted); after it the joint's motor is left limp
+            (zero torque) while the others go on. 20 ms: a few lost frames of a joint bus.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
     """
@@ -101,6 +122,12 @@ class ControllerParams(StrictModel):
     lateral_tilt_limit: NonNegative = 0.02
     reaction_in_double_support: bool = False
     laser_gate: Positive = 0.005
+    laser_terms_for_robust: bool = False
+    compliant_double_support: bool = True
+    K_fp_double_support: list[Finite] = Field(default_factory=lambda: [50.0, 50.0, 50.0])
+    K_fv_double_support: list[Finite] = Field(default_factory=lambda: [14.1, 14.1, 14.1])
+    encoder_hold_time: NonNegative = 0.02
 
-    _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv")(_three)
+    _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv", "K_fp_double_support",
+                          "K_fv_double_support")(_three)
     _v12 = field_validator("null_Kp", "null_Kv", "weights")(_twelve)

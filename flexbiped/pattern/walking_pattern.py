@@ -77,6 +77,9 @@ class PatternSample(NamedTuple):
         zmp: reference ZMP (x, y) [m], eq. (30) on the COG, shape (2,).
         task: (18,) the stacked task reference of eq. (18)'s rows, [swing_pos, com_pos,
             swing_vel, com_vel, swing_acc, com_acc] (the buffer the other arrays view).
+        com_jerk, com_snap: (2,) x, y third and fourth derivatives of the COG command
+            [m/s³, m/s⁴], from the closed form of the phase (one-sided at a phase boundary,
+            where the C² pattern's jerk jumps).
     """
 
     t: float
@@ -91,6 +94,8 @@ class PatternSample(NamedTuple):
     support_pos: np.ndarray
     zmp: np.ndarray
     task: np.ndarray
+    com_jerk: np.ndarray
+    com_snap: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -126,6 +131,12 @@ def _poly3(c: tuple[float, ...], tau: np.ndarray) -> tuple[np.ndarray, ...]:
         v = v * tau + p
         p = p * tau + coef
     return p, v, a
+
+
+def _jerk_snap(c: tuple[float, ...], tau: np.ndarray | float
+               ) -> tuple[np.ndarray | float, np.ndarray | float]:
+    """Third and fourth derivatives of the quintic with ascending coefficients ``c``."""
+    return (6 * c[3] + 24 * c[4] * tau + 60 * c[5] * tau * tau, 24 * c[4] + 120 * c[5] * tau)
 
 
 def _side_y(gait: GaitParams, side: str) -> float:
@@ -279,6 +290,7 @@ class WalkingPattern:
 
     def sample(self, t: float) -> PatternSample:
         """The pattern at time t [s]; before 0 the initial state, after the end the final one."""
+        outside = t < 0.0 or t > self.duration
         t = 0.0 if t < 0.0 else (self.duration if t > self.duration else float(t))
         i = bisect_right(self._starts, t) - 1
         single, ph, t_ref, ax, ay, swing = self._compiled[i]
@@ -294,18 +306,24 @@ class WalkingPattern:
             y, vy, accy = py + cy * ch + dy / w * sh, cy * w * sh + dy * ch, w * (cy * w * ch
                                                                                 + dy * sh)
             fx, fy, fz = (poly_eval(c, tau) for c in swing)
+            # LIPM: x⁽³⁾ = ω² ẋ, x⁽⁴⁾ = ω² ẍ
+            jx, jy, sx, sy = w * w * vx, w * w * vy, w * w * accx, w * w * accy
         else:
             x, vx, accx = poly_eval(ax, tau)
             y, vy, accy = poly_eval(ay, tau)
+            (jx, sx), (jy, sy) = _jerk_snap(ax, tau), _jerk_snap(ay, tau)
             fx = (ph.swing_to[0], 0.0, 0.0)
             fy = (ph.swing_to[1], 0.0, 0.0)
             fz = (0.0, 0.0, 0.0)
+        if outside:  # at rest before and after the walk
+            jx = jy = sx = sy = 0.0
         k = self.gait.z_g / self.gravity
         b = np.array((fx[0], fy[0], fz[0], x, y, self.gait.z_g, fx[1], fy[1], fz[1],
                       vx, vy, 0.0, fx[2], fy[2], fz[2], accx, accy, 0.0,
-                      ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx, y - k * accy))
+                      ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx, y - k * accy,
+                      jx, jy, sx, sy))
         return PatternSample(t, ph.kind, ph.support, b[3:6], b[9:12], b[15:18], b[0:3],
-                             b[6:9], b[12:15], b[18:21], b[21:23], b[0:18])
+                             b[6:9], b[12:15], b[18:21], b[21:23], b[0:18], b[23:25], b[25:27])
 
     def sample_many(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`sample` at many times at once (vectorised per phase).
@@ -313,36 +331,42 @@ class WalkingPattern:
         Args:
             t: (n,) times [s] (clamped to [0, duration] like :meth:`sample`).
         Returns:
-            (rows (n, 23), phase index (n,)): each row is a sample's buffer — ``task`` (18,)
-            then ``support_pos`` (3,) and ``zmp`` (2,) — and the index into :attr:`phases`.
+            (rows (n, 27), phase index (n,)): each row is a sample's buffer — ``task`` (18,)
+            then ``support_pos`` (3,), ``zmp`` (2,), ``com_jerk`` (2,), ``com_snap`` (2,) — and
+            the index into :attr:`phases`.
         """
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        t_raw = np.asarray(t, dtype=float)
+        t = np.clip(t_raw, 0.0, self.duration)
         idx = np.searchsorted(self._starts, t, side="right") - 1
-        rows = np.zeros((len(t), 23))
+        rows = np.zeros((len(t), 27))
         w, k = self.omega, self.gait.z_g / self.gravity
         for i, (single, ph, t_ref, ax, ay, swing) in enumerate(self._compiled):
             sel = idx == i
             if not sel.any():
                 continue
             tau = t[sel] - t_ref
-            r = np.zeros((len(tau), 23))
+            r = np.zeros((len(tau), 27))
             if single:
                 ch, sh = np.cosh(w * tau), np.sinh(w * tau)
                 for col, (p0, c, d) in ((3, ax), (4, ay)):
                     r[:, col] = p0 + c * ch + d / w * sh
                     r[:, col + 6] = c * w * sh + d * ch
                     r[:, col + 12] = w * (c * w * ch + d * sh)
+                    r[:, col + 20] = w * w * r[:, col + 6]  # jerk = ω² ẋ (cols 23, 24)
+                    r[:, col + 22] = w * w * r[:, col + 12]  # snap = ω² ẍ (cols 25, 26)
                 for col, coef in enumerate(swing):
                     r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, t[sel] - ph.t0)
             else:
                 for col, coef in ((3, ax), (4, ay)):
                     r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, tau)
+                    r[:, col + 20], r[:, col + 22] = _jerk_snap(coef, tau)
                 r[:, 0], r[:, 1] = ph.swing_to
             r[:, 5] = self.gait.z_g
             r[:, 18], r[:, 19] = ph.support_xy
             r[:, 21] = r[:, 3] - k * r[:, 15]
             r[:, 22] = r[:, 4] - k * r[:, 16]
             rows[sel] = r
+        rows[(t_raw < 0.0) | (t_raw > self.duration), 23:27] = 0.0  # at rest outside the walk
         return rows, idx
 
     def grid_reference(self, dt: float, n: int, delay: float = 0.0) -> GridReference:
@@ -351,7 +375,8 @@ class WalkingPattern:
         One vectorised evaluation instead of a :meth:`sample` per control period."""
         rows, idx = self.sample_many(np.arange(n) * dt - delay)
         phases = [(ph.kind, ph.support) for ph in self.phases]
-        return GridReference(0.0, dt, rows[:, 0:21], [phases[i] for i in idx.tolist()])
+        return GridReference(0.0, dt, np.hstack((rows[:, 0:21], rows[:, 23:27])),
+                             [phases[i] for i in idx.tolist()])
 
     def table(self, dt: float = 0.001) -> dict[str, np.ndarray]:
         """The pattern sampled every ``dt`` [s] from 0 to the end (both included).

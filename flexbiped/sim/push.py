@@ -15,7 +15,7 @@ import numpy as np
 from flexbiped.analysis.oscillation import push_metrics
 from flexbiped.params import Config
 from flexbiped.sim.recorder import Recorder
-from flexbiped.sim.setup import build_rig
+from flexbiped.sim.setup import build_rig, controller_report
 from flexbiped.sim.stance import single_stance
 
 
@@ -67,6 +67,7 @@ def run_push(cfg: Config, controller: str,
         "push_start": t_on,
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
+        **controller_report(rig),
         "saturated_periods": rig.controller.saturated,
         "joint_limit_periods": rec.joint_limit_periods(),
         "laser_valid_fraction": float(np.mean(cols["laser_valid"])) if len(cols["t"]) else None,

@@ -9,7 +9,10 @@ the support hinge as a forward lean [rad]; ``x_cop_true``, ``y_cop_true`` centre
 the bush forces; ``cop_margin`` its distance inside the support polygon; ``pelvis_z``;
 ``laser_valid`` 1/0; ``push_force`` [N]; ``tau_max`` largest |torque| [N m]; swing-sole
 command and position (``x_swing_cmd``, ``z_swing_cmd``, ``x_swing``, ``z_swing``); the soles'
-true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``).
+true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``);
+``ax_ref`` the x COG reference acceleration after the pendulum-inverse feed-forward and
+``ax_cmd`` the x COG acceleration command handed to eq. (18) (reference + PD feedback + the
+workspace observer's estimate + the reaction-force term) [m/s²].
 
 Per period the recorder copies the controller's telemetry (one row of floats) and the raw
 simulation state it needs (``qpos``, the site poses, the true COG, the rangefinder readings)
@@ -35,14 +38,14 @@ if TYPE_CHECKING:
 TELEMETRY = (
     "t", "x_cmd", "y_cmd", "x_g", "y_g", "p_g_x", "dx_g_est", "dq_ankle_est", "push_force",
     "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing", "gain_blend", "dy_g_comp",
-    "laser_valid_f", "support_left", "double",
+    "laser_valid_f", "support_left", "double", "ax_ref", "ax_cmd",
 )
 COLUMNS = (
     "t", "x_cmd", "y_cmd", "x_g", "y_g", "dx_g_est", "dx_g_true", "x_com_true", "y_com_true",
     "z_com_true", "dq_ankle_est", "flex_true", "x_cop_true", "y_cop_true", "pelvis_z",
     "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing",
     "right_x", "right_y", "right_yaw", "left_x", "left_y", "left_yaw",
-    "right_fz", "left_fz", "gain_blend", "dy_g_comp",
+    "right_fz", "left_fz", "gain_blend", "dy_g_comp", "ax_ref", "ax_cmd",
 )
 
 
@@ -79,6 +82,7 @@ class Recorder:
             d.time - self.dt, task[3], task[4], pgx + ox, pgy + oy, pgx, c.dx_g, c.dq_ankle,
             push, task[0], task[2], pfx + ox, pfz + oz, c.beta, c.dy_g, float(c.laser_ok),
             0.0 if c.support == "right" else 1.0, 1.0 if c.ref.phase == "double" else 0.0,
+            task[15], c.a6[3].item(),
         )
         self.tau[k] = c.tau
         self.qpos[k] = d.qpos

@@ -47,3 +47,18 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps)
     truth = GroundTruth(model)
     return Rig(cfg, model, data, controller, loop, truth)
+
+
+def controller_report(rig: Rig) -> dict:
+    """What every run's JSON summary states about its controller: the options in force, the
+    belief it ran on, and the robot-grade counters (encoder readings held, joints left limp,
+    reference samples off the clock grid)."""
+    c = rig.controller
+    ref = c.reference
+    return {
+        "options": c.options(),
+        "belief": c.belief(),
+        "encoder_hold_periods": c.encoder_holds,
+        "limp_joints": sorted(c.limp_joints),
+        "reference_jitter_count": getattr(ref, "jitter_count", 0),
+    }

@@ -25,7 +25,7 @@ from flexbiped.control.reference import GridReference
 from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.recorder import Recorder
-from flexbiped.sim.setup import build_rig
+from flexbiped.sim.setup import build_rig, controller_report
 
 SETTLE = 1.0  # standing still before the pattern starts [s]
 
@@ -91,6 +91,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "joint_limit_periods": rec.joint_limit_periods(),
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
+        **controller_report(rig),
     }
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
