@@ -73,7 +73,18 @@ def test_summary_json_schema(quick_run):
     for c in CONTROLLERS:
         assert isinstance(s["push"][c]["fell"], bool)
         assert isinstance(s["walk"][c]["fell"], bool)
-    assert s["design"]["k_gp"] == pytest.approx(40.0)
+    # Designed from the identified belief, as the paper did (eq. 29: k_gp = ω_a² = K_g/M_g
+    # with the identified K_g, no longer the paper's 1200 N/m exactly).
+    assert s["belief"]["origin"] == "identified"
+    assert s["belief"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+    assert s["design"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+    assert s["design"]["k_gp"] == pytest.approx(s["identify"]["K_g"] / 30.0)
+    assert s["design"]["k_gp"] == pytest.approx(40.0, rel=0.03)
+    for c in CONTROLLERS:
+        assert s["walk"][c]["belief"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+        assert s["walk"][c]["options"]["gain_set"] == c
+    params = (out / "params.toml").read_text(encoding="utf-8")
+    assert "[belief]" in params and "identify:" in params
     assert set(s["versions"]) >= {"python", "flexbiped", "mujoco", "numpy", "scipy",
                                   "control", "matplotlib"}
     # A fall is stated in the report, in words.

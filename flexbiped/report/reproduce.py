@@ -65,6 +65,30 @@ def plan(quick: bool, can_render: bool) -> list[Task]:
     return sorted(tasks, key=lambda t: -t.cost)
 
 
+#: Stages that do not depend on the belief: they run beside the identification.
+BELIEF_FREE = ("identify", "pattern", "model")
+
+
+def belief_for_design(cfg: Config, identify_summary: dict | None) -> tuple[Config, dict]:
+    """The Config the design-dependent stages run with, and what the summary says of it.
+
+    As the paper did, the gains are designed from the identified plant: a default belief
+    (``source`` = the paper's eq. 5) is replaced by what the identification measured. A
+    belief the user gave (``--belief``, any other source) is kept. If the identification
+    fell or failed, the default stays and the summary says so."""
+    from flexbiped.params.belief import PAPER_SOURCE
+    from flexbiped.sim.identify import identified_belief
+
+    if cfg.belief.source != PAPER_SOURCE:
+        return cfg, {"origin": "given", **cfg.belief.model_dump()}
+    ident = identified_belief(cfg, identify_summary) if identify_summary else None
+    if ident is None:
+        return cfg, {"origin": "paper eq. (5) (the identification gave nothing)",
+                     **cfg.belief.model_dump()}
+    return cfg.model_copy(update={"belief": ident}), {"origin": "identified",
+                                                      **ident.model_dump()}
+
+
 def _worker(task: Task, cfg: Config, folder: str, queue: Any) -> tuple[dict, dict | None, float]:
     """Run one task in a worker process: (summary, overlay columns or None, seconds)."""
     from flexbiped.report import stages
@@ -176,6 +200,10 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
               on_plan: Callable[[list[Task]], None] = lambda tasks: None) -> dict[str, Any]:
     """Run everything, write the figures, ``params.toml``, ``summary.json`` and the reports.
 
+    The identification runs first (with the belief-free stages); the design, the linear
+    model, the pushes, the walks and the robustness map then run on the identified belief
+    (:func:`belief_for_design`); ``params.toml`` holds that belief.
+
     Args:
         cfg: the parameters (``--quick`` shortenings are applied here).
         folder: output folder (exists).
@@ -201,8 +229,13 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     tasks = plan(quick, render["available"])
     workers = workers or os.cpu_count() or 1
     on_plan(tasks)
+    # Identify first (beside the belief-free stages), then design from what was identified.
+    first = [t for t in tasks if t.stage in BELIEF_FREE]
+    results = run_tasks(first, cfg, folder, workers, on_progress, on_done)
+    cfg, belief = belief_for_design(cfg, results["identify"][0])
     (folder / "params.toml").write_text(to_toml(cfg), encoding="utf-8")
-    results = run_tasks(tasks, cfg, folder, workers, on_progress, on_done)
+    results |= run_tasks([t for t in tasks if t.stage not in BELIEF_FREE], cfg, folder,
+                         workers, on_progress, on_done)
 
     summary: dict[str, Any] = {
         "schema_version": SCHEMA_VERSION, "quick": quick, "command": command,
@@ -210,6 +243,7 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
         "workers": workers, "render": render, "versions": _versions(),
         "stage_seconds": {k: round(r[2], 2) for k, r in results.items()},
         "errors": {k: r[3] for k, r in results.items() if r[3]},
+        "belief": belief,
     }
     runs: dict[str, dict[str, tuple[dict, dict]]] = {"push": {}, "walk": {}}
     for key in ("design", "linear", "pattern", "model", "identify"):
