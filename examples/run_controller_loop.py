@@ -2,20 +2,26 @@
 
 This is what a robot driver does: every millisecond it reads the 12 joint encoders and the two
 laser distance sensors, packs them into a ``Measurement``, calls ``Controller.step`` and sends
-the returned torques to the motors. Here MuJoCo stands in for the robot: the "driver" reads
-``MjData`` directly (encoder angles from ``qpos``, beam lengths from the rangefinders in
-``sensordata``) and writes ``Command.tau`` to ``data.ctrl``.
+the returned torques to the motors. Here plain MuJoCo on an MJCF file stands in for the robot
+(``flexbiped model --out D`` exports one as ``D/biped.xml``; without ``--mjcf`` the default
+robot is built): the "driver" reads ``MjData`` directly (encoder angles from ``qpos``, beam
+lengths from the rangefinders in ``sensordata``) and writes ``Command.tau`` to ``data.ctrl``,
+optionally ``--delay`` periods late. The controller knows only its belief (``--belief
+belief.toml`` from ``flexbiped identify --out D``, else the paper's eq. 5) and its own rigid
+copy of the robot built from the design parameters — never the MJCF it is driving.
 
-The robot stands on its right foot in the identification posture (Fig. 2(a)) under the
-``gravity-aware`` gains. Usage::
+Scenarios: ``stand`` on the right foot in the identification posture (Fig. 2(a)), or ``walk``
+the paper's 8-step pattern (1 s standing first, as ``flexbiped walk``). Usage::
 
-    python examples/run_controller_loop.py [--duration SECONDS]
+    python examples/run_controller_loop.py [--scenario walk] [--mjcf D/biped.xml]
+        [--belief D/belief.toml] [--controller gravity-aware] [--delay 1] [--duration S]
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import mujoco
 import numpy as np
@@ -27,28 +33,54 @@ from flexbiped.control.reference import StanceReference
 from flexbiped.model.biped import build_model
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS
 from flexbiped.model.posture import single_stance_qpos
-from flexbiped.params import Config
+from flexbiped.params import Config, load_belief
+from flexbiped.pattern.walking_pattern import WalkingPattern
+
+SETTLE = 1.0  # standing before the pattern starts [s] (the laser zero is taken then)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=3.0, help="seconds to run")
+    parser.add_argument("--scenario", choices=("stand", "walk"), default="stand")
+    parser.add_argument("--mjcf", help="the robot as MJCF (default: build the default robot)")
+    parser.add_argument("--belief", help="belief.toml (default: the paper's eq. 5)")
+    parser.add_argument("--controller", default="gravity-aware",
+                        choices=("robust", "paper", "gravity-aware"))
+    parser.add_argument("--delay", type=int, default=0,
+                        help="periods between a measurement and its torques reaching motors")
+    parser.add_argument("--duration", type=float, default=None, help="seconds to run")
     args = parser.parse_args()
 
     cfg = Config()
+    if args.belief:
+        cfg = cfg.model_copy(update={"belief": load_belief(args.belief)})
     z_g, w, lift = cfg.belief.z_g, cfg.robot.hip_width, cfg.push.swing_lift
+    dt = cfg.sim.control_period
 
-    # The "robot": MuJoCo's flexible model, standing on the right foot.
-    _, model = build_model(cfg.robot, cfg.sensors.laser, z_g, cfg.sim.timestep)
+    # The "robot": MuJoCo's flexible model, from the MJCF file or built.
+    if args.mjcf:
+        model = mujoco.MjModel.from_xml_path(args.mjcf)
+    else:
+        _, model = build_model(cfg.robot, cfg.sensors.laser, z_g, cfg.sim.timestep)
     data = mujoco.MjData(model)
-    sole = np.array([0.0, -w / 2, 0.0])
-    data.qpos[:] = single_stance_qpos(model, "right", z_g, lift, sole, w)
-    mujoco.mj_forward(model, data)
+    substeps = max(1, int(round(dt / model.opt.timestep)))
 
-    # The controller: its own rigid model copy (built from cfg), the gravity-aware gains, and a
-    # reference that holds the COG over the right sole and the left sole beside it.
-    reference = StanceReference("right", sole, [0.0, -w / 2, z_g], [0.0, w / 2, lift])
-    controller = Controller(cfg, gain_set("gravity-aware", cfg), reference)
+    if args.scenario == "stand":
+        sole = np.array([0.0, -w / 2, 0.0])
+        data.qpos[:] = single_stance_qpos(model, "right", z_g, lift, sole, w)
+        reference = StanceReference("right", sole, [0.0, -w / 2, z_g], [0.0, w / 2, lift])
+        duration = args.duration or 3.0
+        calibrate = (0.3, 1.0)
+    else:
+        mujoco.mj_resetDataKeyframe(model, data, 0)  # the nominal double stance
+        pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
+        duration = args.duration or SETTLE + pattern.duration + 1.0
+        reference = pattern.grid_reference(dt, int(round(duration / dt)) + 1, SETTLE)
+        calibrate = (0.3, SETTLE - 0.1)
+    mujoco.mj_forward(model, data)
+    # The controller: its own rigid model copy (from the design parameters), the gains
+    # designed from its belief.
+    controller = Controller(cfg, gain_set(args.controller, cfg), reference, calibrate=calibrate)
 
     # What the driver reads: encoder joints and rangefinder addresses.
     qadr = np.array([model.joint(n).qposadr[0] for n in ACTUATED_JOINTS])
@@ -56,11 +88,13 @@ def main() -> None:
     enc_step = 2 * math.pi / cfg.sensors.encoder.counts_per_rev
     las = cfg.sensors.laser
     pelvis = model.body(PELVIS).id
-    dt = cfg.sim.control_period
-    substeps = cfg.sim.substeps
+    pending = [np.zeros(model.nu)] * args.delay  # torques on their way to the motors
 
-    print("    t [s]   x_g [mm]   z_g [mm]  dx_g est [mm]  |tau|max [N m]  pelvis z [m]")
-    n = int(round(args.duration / dt))
+    print(f"{args.scenario}, {args.controller} gains, belief: {cfg.belief.source}, "
+          f"delay {args.delay} period(s)")
+    print("    t [s]   x_com [m]  dx_g est [mm]  |tau|max [N m]  pelvis z [m]")
+    n = int(round(duration / dt))
+    x0 = float(data.subtree_com[0][0])
     for k in range(n):
         mujoco.mj_step1(model, data)  # positions and rangefinders of this instant
         # --- the driver: encoders (quantized) and lasers (50 µm, range-checked) ---
@@ -68,20 +102,20 @@ def main() -> None:
         beams = np.round(data.sensordata[laser_adr] / las.resolution) * las.resolution
         valid = (beams >= las.range_min) & (beams <= las.range_max)
         m = Measurement(t=k * dt, q=q, laser=np.where(valid, beams, np.nan), laser_valid=valid)
-        cmd = controller.step(m)
-        data.ctrl[:] = cmd.tau  # --- to the motors ---
+        pending.append(controller.step(m).tau)
+        data.ctrl[:] = pending.pop(0)  # --- to the motors (late by --delay periods) ---
         mujoco.mj_step2(model, data)
         for _ in range(substeps - 1):
             mujoco.mj_step(model, data)
 
-        if k % 250 == 0 or k == n - 1:
-            p = controller.p_g
-            print(f"{m.t:9.3f} {p[0] * 1e3:10.3f} {p[2] * 1e3:10.2f} {controller.dx_g * 1e3:14.4f}"
-                  f" {np.max(np.abs(cmd.tau)):15.2f} {data.xpos[pelvis][2]:13.4f}")
+        if k % 500 == 0 or k == n - 1:
+            print(f"{m.t:9.3f} {data.subtree_com[0][0]:11.4f} {controller.dx_g * 1e3:14.4f}"
+                  f" {np.max(np.abs(data.ctrl)):15.2f} {data.xpos[pelvis][2]:13.4f}")
         if data.xpos[pelvis][2] < cfg.walk.fall_height:
             print(f"fell at t = {m.t:.3f} s")
-            raise SystemExit(1)
-    print("done: the robot is standing")
+            sys.exit(1)
+    travel = float(data.subtree_com[0][0]) - x0
+    print(f"done: standing at the end; the COG travelled {travel:.3f} m")
 
 
 if __name__ == "__main__":

@@ -172,6 +172,26 @@ def test_controller_holds_no_reference_to_the_robot_state(hand_loop):
     assert all(v is not model and v is not data for v in owned)
 
 
+def test_example_walks_on_the_exported_mjcf_with_an_identified_belief(tmp_path):
+    """The driver outside flexbiped.sim: plain MuJoCo on ``flexbiped model``'s MJCF, a
+    belief file, the paper's 8-step walk, torques one period late."""
+    from conftest import run_cli
+
+    from flexbiped.params import BeliefParams, belief_to_toml
+
+    assert run_cli("model", "--out", str(tmp_path)).returncode == 0
+    belief = tmp_path / "belief.toml"
+    belief.write_text(belief_to_toml(BeliefParams(stiffness=1190.0, damping=29.5,
+                                                  source="a test")), encoding="utf-8")
+    res = subprocess.run([sys.executable, str(EXAMPLE), "--scenario", "walk", "--mjcf",
+                          str(tmp_path / "biped.xml"), "--belief", str(belief), "--delay", "1"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout[-500:] + res.stderr
+    assert "belief: a test" in res.stdout
+    travel = float(res.stdout.strip().splitlines()[-1].split()[-2])
+    assert travel > 0.9 * 1.75
+
+
 def test_example_runs_without_sim():
     code = (
         "import runpy, sys\n"
@@ -183,7 +203,7 @@ def test_example_runs_without_sim():
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120)
     assert res.returncode == 0, res.stderr
-    assert "done: the robot is standing" in res.stdout
+    assert "done: standing at the end" in res.stdout
     assert len(res.stdout.splitlines()) >= 3
     res2 = subprocess.run([sys.executable, str(EXAMPLE), "--duration", "0.05"],
                           capture_output=True, text=True, timeout=120)

@@ -86,7 +86,7 @@ class Controller:
         self.gains = gains
         self.reference = reference
         if model is None:
-            _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g,
+            _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
                                    cfg.sim.timestep)
         self.model = model
         self.kin = SupportKinematics(model)
