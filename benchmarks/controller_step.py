@@ -10,6 +10,6 @@ if __name__ == "__main__":
     cfg = Config()
     meas = closed_loop(cfg)["_measurements"]
     for compiled in (True, False):
-        t = np.asarray(controller_step(cfg, meas, compiled=compiled)) * 1e6
+        t = np.asarray(controller_step(cfg, meas, compiled=compiled)[100:]) * 1e6
         print(f"{'compiled' if compiled else 'numpy   '}: median {np.median(t):.1f} us, "
               f"p99 {np.percentile(t, 99):.1f} us over {len(t)} steps")

@@ -20,6 +20,7 @@ the paper's 8-step pattern (1 s standing first, as ``flexbiped walk``). Usage::
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import sys
 
@@ -90,6 +91,10 @@ def main() -> None:
     pelvis = model.body(PELVIS).id
     pending = [np.zeros(model.nu)] * args.delay  # torques on their way to the motors
 
+    # Real-time hygiene: nothing allocated during set-up is ever traversed by the garbage
+    # collector inside a period (a full collection can take milliseconds).
+    gc.collect()
+    gc.freeze()
     print(f"{args.scenario}, {args.controller} gains, belief: {cfg.belief.source}, "
           f"delay {args.delay} period(s)")
     print("    t [s]   x_com [m]  dx_g est [mm]  |tau|max [N m]  pelvis z [m]")

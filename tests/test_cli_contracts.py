@@ -174,3 +174,6 @@ def test_bench_json(runs):
     assert "walk_process_wall_s" not in d  # --no-process
     assert d["repeat"] == 1 and len(d["closed_loop_us_runs"]) == 1
     assert d["controller_step_numpy_us"] > 0 and d["machine"]["cpu_count"] >= 1
+    # the longest step of the walk, its first period included (a measurement, not a limit
+    # asserted here: speed targets live in the bench)
+    assert d["controller_step_max_us"] >= d["controller_step_p99_us"] > 0

@@ -10,6 +10,7 @@ run's measurements only.
 
 from __future__ import annotations
 
+import gc
 import os
 import platform
 import time
@@ -56,26 +57,34 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
 
 def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
                     compiled: bool = True) -> list[float]:
-    """Replay recorded measurements through a fresh controller; seconds per ``step``
-    (the first 100 periods, start-up, left out)."""
+    """Replay recorded measurements through a fresh controller (built, its compiled kernels
+    loaded, before the first period); seconds per ``step``, every period of the walk."""
     from flexbiped.control.controller import Controller
     from flexbiped.control.gain_sets import gain_set
     from flexbiped.model.biped import build_model
     from flexbiped.pattern.walking_pattern import WalkingPattern
     from flexbiped.sim.walk import SETTLE, walk_reference
 
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
+                           cfg.sim.timestep)
     ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
                          cfg.sim.control_period, len(measurements))
     ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
     times = []
     pc = time.perf_counter
+    # As a real-time driver does after its set-up: move every object alive now out of the
+    # garbage collector's reach. Without it a full collection walks the recorded walk's
+    # ~14 000 measurements inside some period (measured: 8–12 ms steps); with it the
+    # collector only sees what the steps themselves allocate.
+    gc.collect()
+    gc.freeze()
     for m in measurements:
         t0 = pc()
         ctrl.step(m)
         times.append(pc() - t0)
-    return times[100:]
+    gc.unfreeze()
+    return times
 
 
 def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
@@ -108,7 +117,7 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, rtf, runs = [], [], [], [], []
+    mj, loop, ctrl, rtf, runs, longest = [], [], [], [], [], []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": []}
     for _ in range(repeat):
         s = bare_mj_step(cfg)
@@ -119,16 +128,22 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         per_run["closed_loop"].append(_stats(r["_periods"])[0])
         rtf.append(r["realtime_factor"])
         runs.append(r)
-        c = controller_step(cfg, r["_measurements"], controller)
+        c_all = controller_step(cfg, r["_measurements"], controller)
+        longest.append(max(c_all))
+        c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
     # the NumPy reference path, for comparison: one run only
-    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)
+    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)[100:]
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
     out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)
     out["realtime_factor"] = float(np.median(rtf))
     out["controller_step_us"], out["controller_step_p99_us"] = _stats(ctrl)
     out["controller_steps_timed"] = len(ctrl)
+    # The longest single step of each walk, its first period and every support switch
+    # included: a robot's period is 1 ms, so this must stay below 1000 µs.
+    out["controller_step_max_us"] = 1e6 * max(longest)
+    out["controller_step_max_us_runs"] = [round(1e6 * v, 1) for v in longest]
     out["controller_step_numpy_us"] = _stats(numpy_ctrl)[0]
     out["closed_loop_over_mj_step"] = out["closed_loop_step_us"] / out["mj_step_us"]
     out["walk_wall_s"] = float(np.median([r["walk_wall_s"] for r in runs]))

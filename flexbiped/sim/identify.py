@@ -30,7 +30,7 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
     cols, push = run_push(cfg, "robust", progress)
     if push["fell"]:
         return cols, {"fell": True, "fall_time": push["fall_time"],
-                      "release_time": push["release_time"]}, {}
+                      "release_time": push["release_time"], "options": push["options"]}, {}
     t0 = push["release_time"]
     M = cfg.belief.mass
     est = fit_free_response(cols["t"], cols["dx_g_est"], M, t_start=t0)
@@ -44,6 +44,7 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
         "estimate": _fit_dict(est), "true": _fit_dict(true),
         "ankle_stiffness": cfg.robot.ankle_stiffness * cfg.robot.ankle_stiffness_scale,
         "ankle_damping": cfg.robot.ankle_damping,
+        "options": push["options"],
     }
     return cols, summary, {"estimate": est, "true": true}
 

@@ -196,5 +196,8 @@ def run_one(task: Task) -> dict[str, Any]:
     row["fell"] = bool(summary["fell"])
     row["fall_time"] = _num(summary.get("fall_time"))
     row.update(metrics)
+    # the options in force and the belief, as every result states them (one text cell each)
+    row["options"] = ";".join(f"{k}={v}" for k, v in summary.get("options", {}).items())
+    row["belief_source"] = summary.get("belief", {}).get("source", "")
     row["error"] = ""
     return row
