@@ -104,14 +104,14 @@ def ga_walk():
 
 
 def test_feedforward_acceleration_has_no_spike(ga_walk):
-    """Jerk and snap from the pattern's closed form: the reference acceleration after the
-    pendulum-inverse feed-forward stays near the pattern's own 1.05 m/s² peak (it was
-    ≈ 141 m/s² at every single → double switch with second differences)."""
+    """Jerk and snap from the pattern's closed form: the commanded acceleration p̈_g^cmd after
+    the pendulum-inverse feed-forward stays near the pattern's own 1.05 m/s² peak (it was
+    ≈ −141 m/s² at every single → double switch with second differences of ẍ)."""
     cols, s = ga_walk
     assert not s["fell"]
-    peak = float(np.max(np.abs(cols["ax_ref"])))
-    print(f"\nmax |ax_ref| {peak:.3f} m/s², max |ax_cmd| "
-          f"{float(np.max(np.abs(cols['ax_cmd']))):.2f} m/s²")
+    peak = float(np.max(np.abs(cols["ax_cmd"])))
+    print(f"\nmax |ax_cmd| {peak:.3f} m/s², max |ax_ref| "
+          f"{float(np.max(np.abs(cols['ax_ref']))):.2f} m/s² (eq. 18's input, with the observer)")
     assert peak <= 5.0
     assert 0.5 < peak < 1.5
 

@@ -29,7 +29,7 @@ WALK_COLUMNS = (
     "x_zmp_est", "x_cop_true", "y_cop_true", "pelvis_z", "y_cmd", "y_g", "y_com_true",
     "y_zmp_est", "z_com_true", "dq_ankle_est", "flex_true", "cop_margin", "laser_valid",
     "beam_hit_other", "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing",
-    "z_swing",
+    "z_swing", "ax_cmd", "ax_ref",
 )
 
 

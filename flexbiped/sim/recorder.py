@@ -10,9 +10,10 @@ the bush forces; ``cop_margin`` its distance inside the support polygon; ``pelvi
 ``laser_valid`` 1/0; ``push_force`` [N]; ``tau_max`` largest |torque| [N m]; swing-sole
 command and position (``x_swing_cmd``, ``z_swing_cmd``, ``x_swing``, ``z_swing``); the soles'
 true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``);
-``ax_ref`` the x COG reference acceleration after the pendulum-inverse feed-forward and
-``ax_cmd`` the x COG acceleration command handed to eq. (18) (reference + PD feedback + the
-workspace observer's estimate + the reaction-force term) [m/s²].
+``ax_cmd`` the x COG acceleration command p̈_g^cmd of eq. (22) — the pattern's, after the
+pendulum-inverse feed-forward (``x_cmd`` is its position) — and ``ax_ref`` the acceleration
+p̈_g^ref that eq. (18) is handed: ``ax_cmd`` + the PD feedback + the reaction-force term of
+eq. (22) + the workspace observer's estimate [m/s²].
 
 Per period the recorder copies the controller's telemetry (one row of floats) and the raw
 simulation state it needs (``qpos``, the site poses, the true COG, the rangefinder readings)
@@ -38,14 +39,14 @@ if TYPE_CHECKING:
 TELEMETRY = (
     "t", "x_cmd", "y_cmd", "x_g", "y_g", "p_g_x", "dx_g_est", "dq_ankle_est", "push_force",
     "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing", "gain_blend", "dy_g_comp",
-    "laser_valid_f", "support_left", "double", "ax_ref", "ax_cmd",
+    "laser_valid_f", "support_left", "double", "ax_cmd", "ax_ref",
 )
 COLUMNS = (
     "t", "x_cmd", "y_cmd", "x_g", "y_g", "dx_g_est", "dx_g_true", "x_com_true", "y_com_true",
     "z_com_true", "dq_ankle_est", "flex_true", "x_cop_true", "y_cop_true", "pelvis_z",
     "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing", "z_swing",
     "right_x", "right_y", "right_yaw", "left_x", "left_y", "left_yaw",
-    "right_fz", "left_fz", "gain_blend", "dy_g_comp", "ax_ref", "ax_cmd",
+    "right_fz", "left_fz", "gain_blend", "dy_g_comp", "ax_cmd", "ax_ref",
 )
 
 
