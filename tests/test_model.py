@@ -74,7 +74,7 @@ def test_masses_heights_sensors(exported):
     pl, pr = (data.site_xpos[model.site(s).id] for s in LASER_SITES)
     assert pl[2] == pytest.approx(0.69, abs=XML_TOL) and pr[2] == pytest.approx(0.69, abs=XML_TOL)
     assert pl[1] - pr[1] == pytest.approx(0.41, abs=1e-12)  # left beam at +y
-    assert data.sensordata == pytest.approx([0.69, 0.69], abs=XML_TOL)
+    assert data.sensordata[:2] == pytest.approx([0.69, 0.69], abs=XML_TOL)  # then the IMU
     # the JSON summary reports what the MJCF holds
     assert js["total_mass"] == pytest.approx(35.0)
     assert js["mass_above_hinge"] == pytest.approx(35.0 - model.body(FOOT_BODIES[0]).mass[0])
@@ -214,5 +214,5 @@ def test_beam_that_misses_returns_minus_one():
     data = _nominal(model)
     data.qpos[3:7] = [0.0, 1.0, 0.0, 0.0]  # upside down: the beams point at the sky
     mujoco.mj_forward(model, data)
-    assert list(data.sensordata) == [-1.0, -1.0]
+    assert list(data.sensordata[:2]) == [-1.0, -1.0]  # the lasers (then the IMU)
     assert beam_hits(model, data) == (-1, -1)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from flexbiped.control.command_history import AppliedTorqueHistory
 from flexbiped.control.compiled_step import (
     SATURATED,
     SINGULAR,
@@ -138,6 +139,9 @@ class Controller:
         self._origin18 = np.zeros(18)  # the origin under both task positions
         self.tau = np.zeros(12)
         self._tau_in = np.zeros(12)  # torque applied last period, minus the known part
+        # the torque that reached the motors d periods after it was computed (sim.sensor_delay)
+        self._applied = AppliedTorqueHistory(cfg.sim.delay_periods)
+        self._applied_a6 = AppliedTorqueHistory(cfg.sim.delay_periods, 6)  # WOB inputs
         self._task = task = np.zeros(18)  # [pos6; vel6; acc6] commanded, support frame
         self._err = err = np.zeros(12)  # [K_p (pos6 − p6); K_v (vel6 − v6)]
         self._pos6, self._vel6, self._acc6 = task[0:6], task[6:12], task[12:18]
@@ -214,6 +218,7 @@ class Controller:
         self._inv_J_n = 1.0 / J_n
         # The swing-foot task changes feet: its workspace channels restart from rest.
         obs.reset_channels(slice(12, 15), np.zeros(3))
+        self._applied_a6.clear(slice(0, 3), self._a6)
         self.support = support
         self._perm = SUPPORT_FIRST[support]
         self._ankle = int(self._perm[ANKLE_PITCH])
@@ -343,6 +348,8 @@ class Controller:
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.
         ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
+        self._applied.exchange(self._tau_in)
+        self._applied_a6.exchange(self._a6)
         if self.compiled:
             post = self.posture
             status = dense_step(

@@ -1,9 +1,10 @@
 """The controller's contract with the robot: what it may see and what it returns.
 
-A real robot's driver fills a :class:`Measurement` every control period from its encoders and
-its two laser distance sensors, calls ``Controller.step`` and writes the :class:`Command`'s
-torques to the motor drivers. Nothing else reaches the controller: no IMU, no force sensor,
-no simulator state.
+A real robot's driver fills a :class:`Measurement` every control period from its encoders, its
+two laser distance sensors and (beyond the paper) its IMU, calls ``Controller.step`` and writes
+the :class:`Command`'s torques to the motor drivers. Nothing else reaches the controller: no
+force sensor, no simulator state. A driver without an IMU leaves ``gyro``/``accel`` at their
+defaults (NaN, invalid); old call sites ``Measurement(t, q, laser, laser_valid)`` still work.
 
 Joint order (both types): the 12 actuated joints in the model's actuator order,
 ``flexbiped.model.names.ACTUATED_JOINTS``: right hip yaw, hip roll, hip pitch, knee, ankle
@@ -29,12 +30,22 @@ class Measurement:
             reading is invalid.
         laser_valid: (2,) bool, False when the reading was lost, out of the 0.25–0.75 m range,
             or the sensor saw nothing. An invalid reading's value is never a number.
+        gyro: (3,) angular velocity of the pelvis IMU in its own frame (x forward, y left,
+            z up) [rad/s], with the sensor's noise and bias; NaN when invalid.
+        accel: (3,) specific force a − g in the IMU frame [m/s²] (+9.81 on z at rest
+            upright); NaN when invalid. On the simulated robot it is one period old
+            (``model.imu``).
+        gyro_valid, accel_valid: the readings arrived and are plausible.
     """
 
     t: float
     q: np.ndarray
     laser: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
     laser_valid: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=bool))
+    gyro: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    accel: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    gyro_valid: bool = False
+    accel_valid: bool = False
 
 
 @dataclass

@@ -43,6 +43,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from flexbiped.model.imu import add_imu
 from flexbiped.model.inertia import box_inertia, rod_inertia
 from flexbiped.model.names import FLOOR, LASER_SITES, LEG_JOINTS, NOMINAL_KEY, PELVIS, SIDES
 from flexbiped.params import LaserParams, RobotParams
@@ -208,6 +209,7 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
         sensor = spec.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_RANGEFINDER,
                                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=name)
         sensor.intprm[0] = 1  # one ray (what the MJCF parser sets by default)
+    add_imu(spec, pelvis)  # beyond the paper: gyro + accelerometer (model.imu)
     for side in SIDES:
         _add_leg(spec, pelvis, side, r)
     return spec

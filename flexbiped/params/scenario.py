@@ -12,11 +12,18 @@ class SimParams(StrictModel):
         timestep: MuJoCo physics step [s].
         control_period: controller period [s]; an integer multiple of ``timestep``.
         seed: seed of every random stream (noise, dropout) of a run.
+        sensor_delay: sensing-to-actuation delay [s], an integer multiple of
+            ``control_period``: the torques computed from the measurement of period k reach
+            the motors at period k + sensor_delay / control_period (``sim.loop``). A real
+            driver has at least one period (read, compute, write on the next tick); the
+            default stays 0 until the controller tolerates it (issue 14, see
+            ``control.command_history``).
     """
 
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
+    sensor_delay: NonNegative = Field(default=0.0, le=0.05)
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":
@@ -26,7 +33,18 @@ class SimParams(StrictModel):
                 f"control_period ({self.control_period}) must be an integer multiple of "
                 f"timestep ({self.timestep})"
             )
+        delay = self.sensor_delay / self.control_period
+        if abs(delay - round(delay)) > 1e-9:
+            raise ValueError(
+                f"sensor_delay ({self.sensor_delay}) must be an integer multiple of "
+                f"control_period ({self.control_period})"
+            )
         return self
+
+    @property
+    def delay_periods(self) -> int:
+        """Sensing-to-actuation delay in control periods."""
+        return int(round(self.sensor_delay / self.control_period))
 
     @property
     def substeps(self) -> int:

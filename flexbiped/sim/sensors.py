@@ -1,8 +1,13 @@
-"""Sensor models between MuJoCo and the controller: lasers, encoders, the Measurement.
+"""Sensor models between MuJoCo and the controller: lasers, encoders, IMU, the Measurement.
 
 The controller sees only what a real robot's driver would give it (``Measurement``): the 12
-quantized encoder angles and the two laser beam lengths with validity flags. Everything here
-reads the simulation's ``MjData``; nothing here is imported by ``flexbiped.control``.
+quantized encoder angles, the two laser beam lengths with validity flags and (beyond the
+paper) the pelvis IMU's gyro and accelerometer with theirs. Everything here reads the
+simulation's ``MjData``; nothing here is imported by ``flexbiped.control``.
+
+Faults (``sensors.faults``, ``params.faults``) switch on at their time and stay. Per-sensor
+sample delays (``laser.delay``, ``imu.delay``) hand the controller readings taken that many
+control periods earlier (encoders: none).
 
 Timing: ``sensordata`` (the rangefinders) is computed by MuJoCo's position stage, while
 ``qpos`` is advanced by the integrator, so after ``mj_step`` the two belong to different
@@ -20,8 +25,11 @@ import numpy as np
 
 from flexbiped.control.measurement import Measurement
 from flexbiped.errors import FlexbipedError
+from flexbiped.model.imu import ACCEL, GYRO
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES
 from flexbiped.params import EncoderParams, LaserParams, SensorParams
+from flexbiped.params.faults import Fault, parse_faults
+from flexbiped.params.sensors import ImuParams
 
 #: Fault modes of one laser: None (healthy), "stuck" (holds its last output), "out_of_range"
 #: (reports nothing, as when the floor is beyond the measuring range).
@@ -160,21 +168,117 @@ class EncoderModel:
         return quantize(q, self.step, out=q)
 
 
+class ImuModel:
+    """The pelvis gyro and accelerometer (``model.imu``) with BMI088-class errors
+    (``params.sensors.ImuParams``, figures and sources there).
+
+    Per sample, per axis: reading = truth + b + σ n, n ~ N(0, 1), σ = density · s / √dt; the
+    bias b starts at N(0, σ_b²) and walks, b ← b + walk · s · √dt · n' (s = ``noise_scale``).
+    Faults: ``dead`` (both invalid, NaN) and a gyro bias step (:meth:`add_gyro_bias`).
+
+    Args:
+        model: the compiled robot (sensors ``imu_gyro``, ``imu_accel``).
+        imu: IMU parameters. dt: sample period [s] (the control period).
+        rng: its own random stream (the lasers' stream stays as it was without an IMU).
+    """
+
+    def __init__(self, model: mujoco.MjModel, imu: ImuParams, dt: float,
+                 rng: np.random.Generator):
+        g, a = (_id(model, mujoco.mjtObj.mjOBJ_SENSOR, n) for n in (GYRO, ACCEL))
+        self._g = slice(int(model.sensor_adr[g]), int(model.sensor_adr[g]) + 3)
+        self._a = slice(int(model.sensor_adr[a]), int(model.sensor_adr[a]) + 3)
+        self.params = imu
+        self.rng = rng
+        s = imu.noise_scale
+        self._sg = imu.gyro_noise_density * s / math.sqrt(dt)
+        self._sa = imu.accel_noise_density * s / math.sqrt(dt)
+        self._wg = imu.gyro_bias_walk * s * math.sqrt(dt)
+        self._wa = imu.accel_bias_walk * s * math.sqrt(dt)
+        #: Current biases (ground truth, for tests and logs) [rad/s], [m/s²].
+        self.gyro_bias = rng.standard_normal(3) * imu.gyro_bias_sigma * s
+        self.accel_bias = rng.standard_normal(3) * imu.accel_bias_sigma * s
+        self.dead = False
+
+    def add_gyro_bias(self, step: float) -> None:
+        """A step of ``step`` [rad/s] in the gyro bias of every axis (the ``imu-bias`` fault)."""
+        self.gyro_bias = self.gyro_bias + step
+
+    def read(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(gyro (3,) [rad/s], accel (3,) [m/s²], valid)."""
+        n = self.rng.standard_normal(12)
+        self.gyro_bias = self.gyro_bias + self._wg * n[6:9]
+        self.accel_bias = self.accel_bias + self._wa * n[9:12]
+        if self.dead:
+            return np.full(3, math.nan), np.full(3, math.nan), False
+        sd = data.sensordata
+        gyro = sd[self._g] + self.gyro_bias + self._sg * n[0:3]
+        accel = sd[self._a] + self.accel_bias + self._sa * n[3:6]
+        return gyro, accel, True
+
+
+class SampleDelay:
+    """Hands out each value ``n`` calls after it was put in (``n`` = 0: at once)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self._q: list = []
+
+    def __call__(self, value):
+        if self.n == 0:
+            return value
+        self._q.append(value)
+        return self._q.pop(0) if len(self._q) > self.n else self._q[0]
+
+
+def _periods(delay: float, dt: float, what: str) -> int:
+    n = delay / dt
+    if abs(n - round(n)) > 1e-9:
+        raise FlexbipedError(f"{what} ({delay} s) must be a multiple of the control period")
+    return int(round(n))
+
+
 class SensorSuite:
     """All the robot's sensors; :meth:`measure` fills the controller's :class:`Measurement`.
 
     Args:
         model: the compiled robot.
-        sensors: sensor parameters.
+        sensors: sensor parameters (faults included).
         seed: seed of the noise/dropout stream (``numpy.random.default_rng``): same seed, same
             readings.
+        dt: the control period [s] (IMU noise discretisation, sample delays).
     """
 
-    def __init__(self, model: mujoco.MjModel, sensors: SensorParams, seed: int = 0):
+    def __init__(self, model: mujoco.MjModel, sensors: SensorParams, seed: int = 0,
+                 dt: float = 0.001):
         self.model = model
         self.rng = np.random.default_rng(seed)
         self.laser = LaserModel(model, sensors.laser, self.rng)
         self.encoder = EncoderModel(model, sensors.encoder)
+        self.imu = (ImuModel(model, sensors.imu, dt, np.random.default_rng([seed, 1]))
+                    if sensors.imu.enabled else None)
+        self.faults: list[Fault] = sorted(parse_faults(sensors.faults), key=lambda f: f.t)
+        self._next_fault = 0
+        self._bias_step = sensors.imu.fault_bias_step
+        self._laser_delay = SampleDelay(_periods(sensors.laser.delay, dt, "laser.delay"))
+        self._imu_delay = SampleDelay(_periods(sensors.imu.delay, dt, "imu.delay"))
+
+    def _apply_faults(self, t: float) -> None:
+        """Switch on every fault whose time has come (once each)."""
+        while self._next_fault < len(self.faults) and self.faults[self._next_fault].t <= t:
+            name = self.faults[self._next_fault].name
+            self._next_fault += 1
+            if name in ("laser-left", "lasers"):
+                self.laser.set_fault(0, "out_of_range")
+            if name in ("laser-right", "lasers"):
+                self.laser.set_fault(1, "out_of_range")
+            if name == "laser-stuck-left":
+                self.laser.set_fault(0, "stuck")
+            if name == "laser-stuck-right":
+                self.laser.set_fault(1, "stuck")
+            if self.imu is not None and name == "imu":
+                self.imu.dead = True
+            if self.imu is not None and name == "imu-bias":
+                self.imu.add_gyro_bias(self._bias_step)
 
     def measure(self, data: mujoco.MjData, refresh: bool = False) -> Measurement:
         """Readings at ``data.time`` (see the module note on timing).
@@ -186,6 +290,12 @@ class SensorSuite:
         if refresh:
             mujoco.mj_fwdPosition(self.model, data)
             mujoco.mj_sensorPos(self.model, data)
-        laser, valid = self.laser.read(data)
-        return Measurement(t=float(data.time), q=self.encoder.read(data), laser=laser,
-                           laser_valid=valid)
+        t = float(data.time)
+        if self.faults:
+            self._apply_faults(t)
+        laser, valid = self._laser_delay(self.laser.read(data))
+        m = Measurement(t=t, q=self.encoder.read(data), laser=laser, laser_valid=valid)
+        if self.imu is not None:
+            m.gyro, m.accel, ok = self._imu_delay(self.imu.read(data))
+            m.gyro_valid = m.accel_valid = ok
+        return m

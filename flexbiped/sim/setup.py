@@ -43,7 +43,8 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     mujoco.mj_forward(model, data)
     gains = gain_set(controller_name, cfg)
     controller = Controller(cfg, gains, reference, model=ctrl_model, calibrate=calibrate)
-    sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed)
-    loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps)
+    sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed, dt=cfg.sim.control_period)
+    loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps,
+                      cfg.sim.delay_periods)
     truth = GroundTruth(model)
     return Rig(cfg, model, data, controller, loop, truth)

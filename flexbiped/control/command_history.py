@@ -1,0 +1,61 @@
+"""The torque each motor really applied, from the controller's own delayed command history.
+
+A joint disturbance observer compares the torque that acted on a joint over the last period
+with the acceleration it produced: d̂ = Q(s) (τ_applied − J_n s q̇), Q = g/(s + g). On a robot
+whose torques reach the motors d periods after the measurement they were computed from
+(``sim.sensor_delay``; a real driver: d ≥ 1), the torque that acted over [t_{k−1}, t_k) is the
+command of period k − 1 − d, not the latest one.
+
+Why it matters (the cause of the falls at 2–3 ms, measured on the walk): feeding the latest
+command instead gives d̂ = Q (1 − e^{−sT}) τ_cmd/J_n + Q d, and with τ_cmd = J_n q̈_ref + J_n d̂
+the observer closes a loop on itself with gain L(s) = Q(s)(1 − e^{−sT}), T = d·dt. At high
+frequency |1 − e^{−jωT}| reaches 2 and for ωT ≪ 1 it is ≈ ωT, so |L| ≈ g T ω/√(g² + ω²) → g T:
+with g = 600 rad/s the loop gain is 0.6 at 1 ms, 1.2 at 2 ms, 1.8 at 3 ms — the observer
+itself goes unstable (Nyquist: |L| > 1 where its phase crosses −180°). With the applied
+torque from this history the loop cancels exactly for J = J_n (a Smith-predictor structure):
+τ_applied − J_n s q̇ = d, so d̂ = Q d and the delay only makes the compensation late (the
+residual disturbance is (1 − Q e^{−sT}) d); see ``control.delay_design`` for the cut-off.
+
+Usage per period: :meth:`applied` before the observer update (the torque that acted over the
+last period), :meth:`push` after the new command is known. With d = 0 it is the identity.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class AppliedTorqueHistory:
+    """Ring buffer of the last d + 1 commands (torque the observer sees, N m, actuator order).
+
+    Args:
+        delay: d [control periods], ≥ 0. n: channels (12).
+
+    Before the first command the motors applied zero torque (as ``sim.loop``).
+    """
+
+    def __init__(self, delay: int, n: int = 12):
+        if delay < 0:
+            raise ValueError(f"delay must be >= 0 periods, got {delay}")
+        self.delay = delay
+        self._ring = np.zeros((delay + 1, n))
+        self._i = 0
+
+    def clear(self, channels: slice, latest: np.ndarray) -> None:
+        """Forget those channels' history, e.g. when their observer restarts from rest:
+        zero them in the ring and in ``latest`` (the buffer :meth:`exchange` will store
+        next). With d = 0 nothing is stored, and nothing changes."""
+        if self.delay:
+            self._ring[:, channels] = 0.0
+            latest[channels] = 0.0
+
+    def exchange(self, tau_in: np.ndarray) -> None:
+        """``tau_in`` holds the command of the last period; store it and overwrite it, in
+        place, with the torque that really acted over the last period (the command of d
+        periods before it)."""
+        if self.delay == 0:
+            return
+        ring = self._ring
+        ring[self._i] = tau_in
+        self._i = i = (self._i + 1) % (self.delay + 1)
+        tau_in[:] = ring[i]
