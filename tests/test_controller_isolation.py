@@ -101,7 +101,9 @@ def test_step_takes_only_a_measurement_and_returns_a_command():
     assert hints[params[1]] is Measurement
     assert hints["return"] is Command
     fields = set(Measurement.__dataclass_fields__)
-    assert fields == {"t", "q", "laser", "laser_valid"}  # encoders and lasers, nothing else
+    # encoders, lasers and the IMU (beyond the paper), nothing else
+    assert fields == {"t", "q", "laser", "laser_valid", "gyro", "accel", "gyro_valid",
+                      "accel_valid"}
 
 
 @pytest.fixture(scope="module")
