@@ -14,10 +14,19 @@ with g = 600 rad/s the loop gain is 0.6 at 1 ms, 1.2 at 2 ms, 1.8 at 3 ms — th
 itself goes unstable (Nyquist: |L| > 1 where its phase crosses −180°). With the applied
 torque from this history the loop cancels exactly for J = J_n (a Smith-predictor structure):
 τ_applied − J_n s q̇ = d, so d̂ = Q d and the delay only makes the compensation late (the
-residual disturbance is (1 − Q e^{−sT}) d); see ``control.delay_design`` for the cut-off.
+residual disturbance is (1 − Q e^{−sT}) d). ``tests/test_delay.py`` shows both on one joint
+(PD 2500/100, 500 rad/s velocity filter, g = 600 rad/s): fed the latest command it is unstable
+at 3 ms, fed this history it is stable for 1–5 ms. The controller keeps one history for the 12
+joint torques and one for the 6 workspace-observer inputs (their task accelerations).
 
-Usage per period: :meth:`applied` before the observer update (the torque that acted over the
-last period), :meth:`push` after the new command is known. With d = 0 it is the identity.
+Not enough on the whole robot yet (measured on the gravity-aware 8-step walk): with this
+history the walk falls at 1 ms (7.9 s), 2 ms (4.2 s) and 4 ms (2.8 s) — two loops remain that
+the delay destabilises: the workspace observers with the 500 rad/s velocity filter, and the
+joint DOBs' diagonal nominal inertias, whose coupled spectrum diag(J_n)(M⁻¹)_aa reaches μ ≈ 3
+on the hip pairs (the DOB loop gain |1 − μ| ≈ 2 > 1 wants no phase lag at all).
+
+Usage per period: :meth:`exchange` on the observer's input buffer before the observer update.
+With d = 0 it is the identity.
 """
 
 from __future__ import annotations
