@@ -52,3 +52,56 @@ def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str,
             Lam = Lam - G @ np.linalg.solve(A @ G, G.T)
         out[i] = 1.0 / Lam[-1, -1]
     return out
+
+
+def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
+                      sole: str | None = None) -> np.ndarray:
+    """Sorted real eigenvalues μ of J_n (M⁻¹)_aa: the nominal inertias over what the motors
+    really see together (``control.delay_design``: the joint DOB loop is stable for any delay
+    iff all μ ≤ 1, and the DOB-closed joint is an acceleration source only below μ g/(1 + gT)).
+
+    Args:
+        model, q: the rigid model and encoder angles (actuator order) [rad].
+        J_n: (12,) diagonal nominal inertias or a (12, 12) matrix [kg m²].
+        sole: None: the robot free-floating (the high-frequency inertia, above the bushes'
+            decoupling); ``"right"``/``"left"``: with that sole fixed to the floor (the
+            low-frequency inertia of a stance).
+    """
+    d = mujoco.MjData(model)
+    d.qpos[3] = 1.0
+    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+           for n in ACTUATED_JOINTS]
+    d.qpos[adr] = q
+    mujoco.mj_forward(model, d)
+    M = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, M)
+    Minv = np.linalg.inv(M)
+    if sole is not None:
+        site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
+        jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+        mujoco.mj_jacSite(model, d, jp, jr, site)
+        Jc = np.vstack((jp, jr))
+        G = Minv @ Jc.T
+        Minv = Minv - G @ np.linalg.solve(Jc @ G, G.T)
+    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+           for n in ACTUATED_JOINTS]
+    Lam = Minv[np.ix_(dof, dof)]
+    Jm = np.diag(J_n) if np.ndim(J_n) == 1 else np.asarray(J_n)
+    return np.sort(np.linalg.eigvals(Jm @ Lam).real)
+
+
+def coupled_inertia(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
+    """(12, 12) ((M⁻¹)_aa)⁻¹ [kg m²], actuator order, robot free-floating: the joint-space
+    inertia all 12 motors see together above the contact decoupling. As a matrix nominal
+    inertia its :func:`coupling_spectrum` is exactly 1 free and ≤ 1 on the floor."""
+    d = mujoco.MjData(model)
+    d.qpos[3] = 1.0
+    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+           for n in ACTUATED_JOINTS]
+    d.qpos[adr] = q
+    mujoco.mj_forward(model, d)
+    M = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, M)
+    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+           for n in ACTUATED_JOINTS]
+    return np.linalg.inv(np.linalg.inv(M)[np.ix_(dof, dof)])

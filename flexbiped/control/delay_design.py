@@ -1,0 +1,193 @@
+"""The controller's loops with the sensing-to-actuation delay in them: one axis, exact discrete.
+
+This module is the analysis the delay-tolerant design (issue 14) is to be derived from. It
+models one axis of the whole-body controller as the 1 kHz code runs it, with nothing
+approximated except the mechanics:
+
+- plant: a double integrator q̈ = a, a held over each period (zero-order hold), whose true
+  inertia is J = J_n/μ (μ: the nominal inertia of the joint DOB over the inertia the motor
+  really sees in that direction — a coupled robot has a spectrum of μ, see
+  :func:`flexbiped.control.nominal_inertia.coupling_spectrum`);
+- encoder velocity: ``filters.PseudoDifferentiator`` (cut-off w_v, filter F(s) = w_v/(s + w_v));
+- joint DOB: ``observers.VelocityDisturbanceObserver`` (cut-off g, Q(s) = g/(s + g)) fed from
+  ``command_history.AppliedTorqueHistory`` (the command of d periods earlier);
+- workspace observer (cut-off g_w) on the same axis, fed the applied task acceleration;
+- task PD K_p, K_v on the measured position and the filtered velocity (eq. 22/23 with the
+  robust gains), optionally on the state predicted over the delay (``predict``);
+- the delay: the command computed from the measurement of period k acts over
+  [t_{k+d}, t_{k+d+1}) (``sim.loop``).
+
+:func:`closed_loop_matrix` builds the state-transition matrix of that loop exactly (by
+applying one period of the loop to the unit vectors of its state: the loop is linear);
+:func:`worst_mode` returns the least damped closed-loop mode. ``tests/test_delay_design.py``
+checks the matrix against the controller's own classes run in a loop, and the continuous
+formulas below against python-control with a Padé delay.
+
+Formulas (continuous; T = (d + ½) periods, the delay plus half a period of hold,
+:func:`loop_delay`):
+
+1. **Joint DOB self-loop.** With the applied torque from the history, the observer closes a
+   loop on its own estimate with gain L(s) = Q(s) (1 − μ F(s)) e^{−sT} (see
+   ``command_history``). For 0 < μ ≤ 1, |1 − μF(jω)| ≤ 1 and |Q| < 1 for ω > 0, so |L| < 1:
+   **stable for any delay** (small gain). For μ > 1, L(0) = 1 − μ and the phase of F and the
+   delay rotate it: with μ ≈ 3 (the diagonal nominal inertias on the hip pairs, measured:
+   spectrum of diag(J_n)(M⁻¹)_aa from 0.47 to 2.99) the loop oscillates at ~50–60 Hz at 4 ms
+   (the walk: hip roll and pitch at 58.7 Hz, ±250 N m, in the first second of standing).
+   Design rule: J_n ≤ the inertia the motor sees in every direction (μ ≤ 1).
+2. **The DOB-closed joint is an acceleration source only below ω_a = μ g / (1 + g T).**
+   P_a(s) = μ e^{−sT} / (1 − L(s)); for small s and small μ, 1 − Q e^{−sT} ≈ s (1 + gT)/(s + g),
+   so P_a ≈ μ (s + g) e^{−sT} / (s (1 + g T)): an integrator of gain ω_a below g. Raising g
+   does not help beyond μ/T. On the single support, the coupled inertia the support knee sees
+   with the sole on the floor is 6.5× what it sees free (μ = 0.155 for the free inertia;
+   0.015 for the ankle roll): ω_a ≈ 93/(1 + 600 T) rad/s — 69 rad/s at d = 0, 49 at 1 ms,
+   25 at 4 ms, against a task crossover of ≈ 100 rad/s. This is **the 4–14 Hz ringing** of the
+   knee and hip pitch at 4 ms: the exact discrete model gives 11 Hz (ζ < 0) for μ = 0.155,
+   d = 4 with Table I gains; the walk rang at ≈ 10 Hz in the support knee, growing
+   e-fold every ≈ 0.13 s from the first single support.
+3. **Task PD with delay and the velocity filter.** L_pd(s) = (K_p + K_v s F(s)) e^{−sT}/s²;
+   with K_p = ω_n², K_v = 2ω_n the crossover is ω_c ≈ 2.1 ω_n (105 rad/s for 2500/100) and
+   the phase margin PM = atan(K_v ω_c/K_p) − ω_c T − atan(ω_c/w_v) (:func:`pd_margin`):
+   ≈ 64° − 6.0°/ms·T → 45° needs T < ≈ 3.4 ms even on an ideal acceleration source.
+4. **Workspace observer.** On top of a non-ideal P_a it is a second disturbance loop on the
+   same axis; with the delay it is the least damped element of the exact model at g_w = 100
+   (at 4 ms, μ = 1: ζ = −0.02 with it, 0.10 at g_w = 30).
+
+What this does not yet give (measured on the 8-step gravity-aware walk): the coupled
+free-floating nominal inertia (μ ≤ 1 everywhere, rule 1) walks at zero delay (travel 1.713 m,
+band RMS 5.2 mm; main 1.703 m, 5.4 mm) and stands quietly at 4 ms, but still falls at 1–4 ms;
+a prediction of the task and posture states over the delay from the controller's own in-flight
+accelerations did not help; lowering the outer gains (ω_n 25–40) and g_w to 30 removes the
+saturation but the walk still falls at 3.7–4.9 s (2–4 ms). Rule 2 is the open problem: the
+support leg's low-frequency μ is small because the controller's nominal inertias do not know
+the floor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class AxisLoop:
+    """One axis of the controller (module docstring).
+
+    Attributes:
+        delay: d [control periods]. mu: J_n / J (nominal over true inertia).
+        joint_dob_cutoff: g [rad/s]. velocity_filter_cutoff: w_v [rad/s].
+        workspace_observer_cutoff: g_w [rad/s] (0: no workspace observer).
+        Kp, Kv: task PD gains [1/s², 1/s]. dt: control period [s].
+        predict: the PD acts on the state predicted d periods ahead from the in-flight task
+            accelerations (a Smith predictor of the outer loop).
+    """
+
+    delay: int = 0
+    mu: float = 1.0
+    joint_dob_cutoff: float = 600.0
+    velocity_filter_cutoff: float = 500.0
+    workspace_observer_cutoff: float = 100.0
+    Kp: float = 2500.0
+    Kv: float = 100.0
+    dt: float = 0.001
+    predict: bool = False
+
+
+def _observer_constants(g: float, dt: float) -> tuple[float, float]:
+    """(α, c) of ``VelocityDisturbanceObserver``: α = 1 − e^{−g dt}, c = (e^{g dt} − 1)/dt."""
+    return -math.expm1(-g * dt), math.expm1(g * dt) / dt
+
+
+def state_size(loop: AxisLoop) -> int:
+    """[q, q̇, velocity-filter state, DOB state, WOB state, d + 1 past commands, d + 1 past
+    task accelerations]."""
+    return 5 + 2 * (loop.delay + 1)
+
+
+def period(loop: AxisLoop, s: np.ndarray) -> np.ndarray:
+    """One control period of the loop from state ``s`` (reference zero); the next state.
+
+    Order as ``Controller.step``: encoder → velocity filter → observers fed the history →
+    PD (+ WOB estimate) → command (+ DOB estimate) → motors (d periods late) → physics."""
+    d, dt, mu = loop.delay, loop.dt, loop.mu
+    av = -math.expm1(-loop.velocity_filter_cutoff * dt)
+    ag, cg = _observer_constants(loop.joint_dob_cutoff, dt)
+    gw = loop.workspace_observer_cutoff
+    aw, cw = _observer_constants(gw, dt) if gw > 0 else (0.0, 0.0)
+    nb = d + 1
+    q, v, yv, yd, yw = s[:5]
+    cmd = list(s[5:5 + nb])  # commands of periods k−1 … k−1−d (accel units, τ/J_n)
+    acc = list(s[5 + nb:5 + 2 * nb])  # task accelerations of the same periods
+    vh = av / dt * (q - yv)
+    yv = yv + av * (q - yv)
+    yd = yd + ag * (cmd[d] + cg * vh - yd)  # the command that acted over the last period
+    d_joint = yd - cg * vh
+    if gw > 0:
+        yw = yw + aw * (acc[d] + cw * vh - yw)
+        d_task = yw - cw * vh
+    else:
+        d_task = 0.0
+    qp, vp = q, vh
+    if loop.predict and d:
+        qp = q + d * dt * vh + dt * dt * sum((j + 0.5) * acc[j] for j in range(d))
+        vp = vh + dt * sum(acc[:d])
+    a_task = -loop.Kp * qp - loop.Kv * vp + d_task
+    c = a_task + d_joint
+    cmd = [c] + cmd[:-1]
+    acc = [a_task] + acc[:-1]
+    a = mu * cmd[d]  # the command of period k − d, on the true inertia
+    q, v = q + v * dt + 0.5 * a * dt * dt, v + a * dt
+    return np.array([q, v, yv, yd, yw, *cmd, *acc])
+
+
+def closed_loop_matrix(loop: AxisLoop) -> np.ndarray:
+    """The loop's state-transition matrix (exact: the loop is linear in its state)."""
+    n = state_size(loop)
+    return np.column_stack([period(loop, e) for e in np.eye(n)])
+
+
+def worst_mode(loop: AxisLoop) -> tuple[float, float, float]:
+    """(spectral radius, damping ratio, frequency [Hz]) of the least damped closed-loop mode
+    (modes at the origin, pure delays, are left out). ζ < 0: unstable."""
+    ev = np.linalg.eigvals(closed_loop_matrix(loop))
+    ev = ev[np.abs(ev) > 1e-6]
+    s = np.log(ev.astype(complex)) / loop.dt
+    mag = np.abs(s)
+    zeta = np.where(mag > 0, -s.real / np.where(mag > 0, mag, 1.0), 0.0)  # z = 1: marginal
+    i = int(np.argmin(zeta))
+    return float(np.abs(ev).max()), float(zeta[i]), float(abs(s[i].imag) / (2 * math.pi))
+
+
+def loop_delay(delay_periods: int, dt: float) -> float:
+    """T [s] of the formulas: d periods and ½ period of zero-order hold."""
+    return (delay_periods + 0.5) * dt
+
+
+def dob_loop_gain(omega: np.ndarray, mu: float, g: float, w_v: float, T: float) -> np.ndarray:
+    """L(jω) = Q (1 − μ F) e^{−jωT} of formula 1 (continuous)."""
+    s = 1j * np.asarray(omega, dtype=float)
+    return g / (s + g) * (1.0 - mu * w_v / (s + w_v)) * np.exp(-s * T)
+
+
+def acceleration_source_bandwidth(mu: float, g: float, T: float) -> float:
+    """ω_a = μ g / (1 + g T) [rad/s] of formula 2."""
+    return mu * g / (1.0 + g * T)
+
+
+def pd_margin(Kp: float, Kv: float, T: float, w_v: float) -> tuple[float, float]:
+    """(crossover ω_c [rad/s], phase margin [deg]) of L = (K_p + K_v s F) e^{−sT}/s² with
+    F = w_v/(s + w_v) (formula 3). The crossover by bisection on |L| = 1 (|L| falls
+    monotonically for these PD gains)."""
+    def mag(w: float) -> float:
+        s = 1j * w
+        return abs((Kp + Kv * s * w_v / (s + w_v)) / s ** 2)
+
+    lo, hi = 1e-3, 1e5
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if mag(mid) > 1.0 else (lo, mid)
+    w = math.sqrt(lo * hi)
+    s = 1j * w
+    phase = np.angle((Kp + Kv * s * w_v / (s + w_v)) / s ** 2) - w * T
+    return w, math.degrees(phase) + 180.0

@@ -1,0 +1,139 @@
+"""The one-axis loop model of control.delay_design: checked against the controller's own
+classes run in a loop, its formulas against python-control, and its findings as numbers."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from flexbiped.control.command_history import AppliedTorqueHistory
+from flexbiped.control.delay_design import (
+    AxisLoop,
+    acceleration_source_bandwidth,
+    closed_loop_matrix,
+    dob_loop_gain,
+    loop_delay,
+    pd_margin,
+    state_size,
+    worst_mode,
+)
+from flexbiped.control.filters import PseudoDifferentiator
+from flexbiped.control.observers import VelocityDisturbanceObserver
+
+
+def _run_classes(loop: AxisLoop, q0: float, n: int) -> np.ndarray:
+    """The same axis with the controller's classes: (n,) encoder angles."""
+    dt, d = loop.dt, loop.delay
+    vel = PseudoDifferentiator(loop.velocity_filter_cutoff, dt, 1)
+    vel.reset(np.array([q0]))
+    obs = VelocityDisturbanceObserver(
+        np.array([loop.joint_dob_cutoff, loop.workspace_observer_cutoff]), dt, 2)
+    hist_cmd, hist_acc = AppliedTorqueHistory(d, 1), AppliedTorqueHistory(d, 1)
+    last_cmd, last_acc = np.zeros(1), np.zeros(1)
+    pipe = [0.0] * d
+    q, v = q0, 0.0
+    out = []
+    for _ in range(n):
+        out.append(q)
+        vh = vel(np.array([q]))[0]
+        hist_cmd.exchange(last_cmd)
+        hist_acc.exchange(last_acc)
+        est = obs.update(np.array([last_cmd[0], last_acc[0]]), np.array([vh, vh]))
+        a_task = -loop.Kp * q - loop.Kv * vh + est[1]
+        c = a_task + est[0]
+        last_cmd[0], last_acc[0] = c, a_task
+        pipe.append(c)
+        a = loop.mu * pipe.pop(0)
+        q, v = q + v * dt + 0.5 * a * dt * dt, v + a * dt
+    return np.array(out)
+
+
+@pytest.mark.parametrize("d, mu", [(0, 1.0), (2, 0.6), (4, 1.3)])
+def test_matrix_is_the_controllers_loop(d, mu):
+    loop = AxisLoop(delay=d, mu=mu)
+    A = closed_loop_matrix(loop)
+    x = np.zeros(state_size(loop))
+    x[0] = 1e-3
+    x[2] = 1e-3  # the velocity filter starts at the angle (reset)
+    model = []
+    for _ in range(300):
+        model.append(x[0])
+        x = A @ x
+    np.testing.assert_allclose(model, _run_classes(loop, 1e-3, 300), atol=1e-12, rtol=1e-9)
+
+
+def test_pd_margin_matches_python_control_with_pade():
+    for T in (0.0005, 0.0025, 0.0045):
+        w_c, pm = pd_margin(2500.0, 100.0, T, 500.0)
+        s = control.tf("s")
+        num, den = control.pade(T, 9)
+        L = (2500 + 100 * s * 500 / (s + 500)) / s ** 2 * control.tf(num, den)
+        _, pm_ref, _, w_ref = control.margin(L)
+        assert w_c == pytest.approx(w_ref, rel=1e-3)
+        assert pm == pytest.approx(pm_ref, abs=0.1)
+    # the stated numbers: crossover 105 rad/s; 45° margin lost past ≈ 3.4 ms
+    w_c, _ = pd_margin(2500.0, 100.0, 0.0, 500.0)
+    assert w_c == pytest.approx(105, abs=1)
+    assert pd_margin(2500.0, 100.0, 0.0033, 500.0)[1] > 45 > pd_margin(2500, 100, 0.0035, 500)[1]
+
+
+def test_dob_small_gain_for_mu_at_most_one_any_delay():
+    w = np.logspace(-1, 4, 3000)
+    for mu in (0.05, 0.5, 1.0):
+        assert np.abs(dob_loop_gain(w, mu, 600.0, 500.0, 0.01)).max() < 1.0
+    # and the exact discrete loop with the DOB alone (no outer PD) is stable at 4 ms
+    for mu in (0.2, 1.0):
+        r, zeta, _ = worst_mode(AxisLoop(delay=4, mu=mu, Kp=0, Kv=0,
+                                         workspace_observer_cutoff=0.0))
+        assert r <= 1.0 + 1e-9
+    # μ = 3 (diagonal nominal inertias on the hip pairs) is not: |L(0)| = 2
+    assert abs(dob_loop_gain(np.array([1e-6]), 3.0, 600, 500, 0.0)[0]) == pytest.approx(2.0)
+
+
+def test_the_measured_instabilities_are_the_models():
+    # μ ≈ 3 at 4 ms: the walk's 58.7 Hz hip roll/pitch oscillation while standing
+    _, zeta, f = worst_mode(AxisLoop(delay=4, mu=3.0))
+    assert zeta < 0 and 50 < f < 62
+    # the support knee's μ = 0.155 at 4 ms: the 4–14 Hz ringing (walk: ≈ 10 Hz)
+    _, zeta, f = worst_mode(AxisLoop(delay=4, mu=0.155))
+    assert zeta < 0 and 8 < f < 14
+    # at the paper's zero delay both directions of the nominal-inertia range are stable
+    for mu in (0.5, 1.0, 1.5):
+        assert worst_mode(AxisLoop(delay=0, mu=mu))[1] > 0.05
+    # Table I's workspace observer is the least damped element at 4 ms, μ = 1
+    assert worst_mode(AxisLoop(delay=4, mu=1.0))[1] < 0 < \
+        worst_mode(AxisLoop(delay=4, mu=1.0, workspace_observer_cutoff=30.0))[1]
+
+
+def test_acceleration_source_bandwidth_formula():
+    T4 = loop_delay(4, 0.001)
+    assert acceleration_source_bandwidth(0.155, 600.0, T4) == pytest.approx(25, abs=1)
+    assert acceleration_source_bandwidth(0.155, 600.0, loop_delay(1, 0.001)) == \
+        pytest.approx(49, abs=1)
+    # raising g does not help beyond μ/T
+    assert acceleration_source_bandwidth(0.155, 1e6, T4) == pytest.approx(0.155 / T4, rel=1e-3)
+    assert math.isclose(loop_delay(0, 0.001), 0.0005)
+
+
+def test_coupling_spectrum_of_the_nominal_inertias():
+    from flexbiped.control.controller import _nominal_encoder_angles
+    from flexbiped.control.nominal_inertia import (
+        coupled_inertia,
+        coupling_spectrum,
+        effective_joint_inertia,
+    )
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+
+    cfg = Config()
+    _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g)
+    q = _nominal_encoder_angles(model)
+    mu = coupling_spectrum(model, q, effective_joint_inertia(model, q, "right"))
+    assert 0.4 < mu[0] < 0.55 and 2.8 < mu[-1] < 3.1  # today's diagonal: up to ≈ 3
+    Jc = coupled_inertia(model, q)
+    np.testing.assert_allclose(coupling_spectrum(model, q, Jc), 1.0, atol=1e-8)
+    on_floor = coupling_spectrum(model, q, Jc, sole="right")
+    assert on_floor[-1] <= 1.0 + 1e-8
+    # the support leg's constrained directions: ankle roll ≈ 0.015, knee ≈ 0.155
+    assert on_floor[0] < 0.03 and 0.12 < on_floor[1] < 0.2
