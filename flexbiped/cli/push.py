@@ -42,6 +42,8 @@ def register(app: typer.Typer) -> None:
         out: Path = OutOption,
         as_json: bool = JsonOption,
         print_config: bool = PrintConfigOption,
+        mcap: bool = typer.Option(False, "--mcap", help="Also write an MCAP log (Foxglove) "
+                                  "next to the CSV in --out (the mcap extra)."),
     ) -> None:
         """Single-leg stance, push the pelvis along x, release: the true COG's response."""
         check_choice("--controller", controller, GAIN_SETS)
@@ -52,11 +54,14 @@ def register(app: typer.Typer) -> None:
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
+        from flexbiped.log.mcap_log import mcap_tap
+
+        tap = mcap_tap(mcap, folder)  # None without --mcap
         from flexbiped.cli.progress import progress_bar
         from flexbiped.sim.push import run_push
 
         with progress_bar(f"push {controller}", enabled=not as_json) as tick:
-            cols, summary = run_push(cfg, controller, progress=tick)
+            cols, summary = run_push(cfg, controller, progress=tick, observer=tap)
         if folder is not None:
             from flexbiped.analysis.plot_push import plot_push
             from flexbiped.log import write_csv, write_json
@@ -64,6 +69,8 @@ def register(app: typer.Typer) -> None:
             write_csv(folder / f"push_{controller}.csv", cols)
             plot_push({controller: (cols, summary)}, folder / f"push_{controller}.png")
             write_json(folder / f"push_{controller}.json", summary)
+            if tap is not None:
+                tap.write(folder / f"push_{controller}.mcap", cols, summary, cfg, "push")
         m = summary.get("metrics_x_com_true", {})
         human = (f"push {controller}: fell={summary['fell']}"
                  + (f" at {summary['fall_time']:.3f} s" if summary["fell"] else

@@ -52,6 +52,8 @@ def register(app: typer.Typer) -> None:
         out: Path = OutOption,
         as_json: bool = JsonOption,
         print_config: bool = PrintConfigOption,
+        mcap: bool = typer.Option(False, "--mcap", help="Also write an MCAP log (Foxglove) "
+                                  "next to the CSV in --out (the mcap extra)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_choice("--controller", controller, GAIN_SETS)
@@ -63,11 +65,14 @@ def register(app: typer.Typer) -> None:
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
+        from flexbiped.log.mcap_log import mcap_tap
+
+        tap = mcap_tap(mcap, folder)  # None without --mcap
         from flexbiped.cli.progress import progress_bar
         from flexbiped.sim.walk import run_walk
 
         with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
-            cols, summary, _ = run_walk(cfg, controller, progress=tick)
+            cols, summary, _ = run_walk(cfg, controller, progress=tick, observer=tap)
         if folder is not None:
             from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
             from flexbiped.log import write_csv, write_json
@@ -76,6 +81,8 @@ def register(app: typer.Typer) -> None:
             plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
             plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
             write_json(folder / f"walk_{controller}.json", summary)
+            if tap is not None:
+                tap.write(folder / f"walk_{controller}.mcap", cols, summary, cfg, "walk")
         m = summary["metrics"]
         human = (f"walk {controller}: fell={summary['fell']}"
                  + (f" at {summary['fall_time']:.2f} s ({summary['fall_reason']})"

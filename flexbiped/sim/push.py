@@ -48,12 +48,12 @@ def run_push(cfg: Config, controller: str,
             fell, fall_time = True, t
             break
         rec.record(rig, force)
+        if observer is not None:  # every recorded period, a fall's last one too
+            observer(rig, k)
         if rig.truth.pelvis_height(rig.data) < cfg.walk.fall_height or \
                 rig.truth.other_contact:
             fell, fall_time = True, t
             break
-        if observer is not None:
-            observer(rig, k)
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()

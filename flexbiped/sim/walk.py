@@ -60,14 +60,14 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             fell, fall_time, reason = True, t, "the physics blew up (MuJoCo reset the state)"
             break
         rec.record(rig, push)
+        if observer is not None:  # every recorded period, a fall's last one too
+            observer(rig, k)
         if rig.truth.pelvis_height(rig.data) < w.fall_height:
             fell, fall_time, reason = True, t, "pelvis below fall height"
             break
         if rig.truth.other_contact:
             fell, fall_time, reason = True, t, "a body other than the feet touched the floor"
             break
-        if observer is not None:
-            observer(rig, k)
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()
