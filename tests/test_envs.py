@@ -131,3 +131,14 @@ def test_import_flexbiped_does_not_import_gymnasium():
             "bad = [m for m in ('gymnasium', 'mcap') if m in sys.modules]; assert not bad, bad")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
+
+
+def test_bench_env_steps(monkeypatch):
+    from flexbiped.bench.timing import env_steps
+    from flexbiped.params import Config, with_overrides
+
+    r = env_steps(with_overrides(Config(), {"gait.steps": 1}), n=50)
+    assert r["env_steps_per_s"] > 10 and r["env_control_periods_per_step"] == 10
+    monkeypatch.setitem(sys.modules, "gymnasium", None)  # as if not installed
+    r = env_steps(Config(), n=50)
+    assert r["env_steps_per_s"] is None and "gymnasium not installed" in r["env_note"]

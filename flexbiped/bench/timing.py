@@ -1,5 +1,6 @@
 """The timings of ``flexbiped bench``: controller step, bare mj_step, closed loop, real-time
-factor — all on the robot and gait of the given Config, in microseconds unless named.
+factor, Gymnasium env steps per second (:func:`env_steps`, once; skipped with a note without
+gymnasium) — all on the robot and gait of the given Config, in microseconds unless named.
 
 Each timing runs ``repeat`` times; medians and p99s are over the pooled samples of all runs,
 the real-time factor is the median of the runs, and ``*_runs`` list the per-run medians so
@@ -97,6 +98,37 @@ def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
     return times
 
 
+def env_steps(cfg: Config, controller: str = "gravity-aware", n: int = 1000) -> dict:
+    """Steps per second of ``flexbiped/Walk-v0`` (residual mode, ``frame_skip`` 10: 10 control
+    periods per step) under uniform random actions, resets excluded (their time is reported
+    apart). Without gymnasium (the ``gym`` extra) the numbers are ``None`` with a note."""
+    try:
+        import gymnasium  # noqa: F401
+    except ImportError:
+        return {"env_steps_per_s": None,
+                "env_note": "skipped: gymnasium not installed (pip install 'flexbiped[gym]')"}
+    from flexbiped.envs import FlexbipedEnv
+
+    env = FlexbipedEnv("walk", "residual", controller=controller, config=cfg)
+    env.action_space.seed(0)
+    pc = time.perf_counter
+    t0 = pc()
+    env.reset(seed=0)
+    resets, reset_s, step_s = 1, pc() - t0, 0.0
+    for _ in range(n):
+        a = env.action_space.sample()
+        t0 = pc()
+        _, _, term, trunc, _ = env.step(a)
+        step_s += pc() - t0
+        if term or trunc:
+            t0 = pc()
+            env.reset()
+            reset_s += pc() - t0
+            resets += 1
+    return {"env_steps_per_s": n / step_s, "env_control_periods_per_step": env.frame_skip,
+            "env_reset_s": reset_s / resets, "env_resets": resets}
+
+
 def machine() -> dict:
     """What the numbers were measured on."""
     import numba
@@ -137,5 +169,6 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     for name, values in per_run.items():
         out[f"{name}_us_runs"] = [round(v, 2) for v in values]
     out["realtime_factor_runs"] = [round(v, 2) for v in rtf]
+    out.update(env_steps(cfg, controller))
     out["machine"] = machine()
     return out

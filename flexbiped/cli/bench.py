@@ -33,7 +33,8 @@ def register(app: typer.Typer) -> None:
         print_config: bool = PrintConfigOption,
         as_json: bool = JsonOption,
     ) -> None:
-        """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
+        """Controller step (median, p99), bare mj_step, closed loop, real-time factor, env
+        steps per second (flexbiped/Walk-v0; skipped without gymnasium)."""
         from flexbiped.cli.common import check_choice
         from flexbiped.errors import ConfigError
         from flexbiped.params import GAIN_SETS
