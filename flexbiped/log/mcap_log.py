@@ -33,17 +33,19 @@ Attachments: ``robot.xml`` (the simulated robot's MJCF, ``application/xml``) and
 ``run`` (scenario, controller, flexbiped version) and ``summary`` (the JSON summary's
 top-level keys, nested values as JSON strings; MCAP metadata values are strings).
 
-Why JSON-Schema'd JSON through the ``mcap`` package, not ``foxglove-sdk``: measured on an
-8-step walk (13 600 periods, 7 channels, 95 200 messages; 2-core machine, the same data):
-mcap + JSON 2.1 s to write, 3.4 MB (zstd chunks); foxglove-sdk 0.30 with protobuf
-``JointStates`` for the three joint channels and JSON for the rest 1.9 s, 3.2 MB. The sizes
-and speeds are within 10 % of each other, while ``mcap`` is a small pure-Python wheel
-(plus zstandard/lz4) that also brings the reader the tests use, and JSON decodes anywhere
-without generated protobuf classes; foxglove-sdk is a 19 MB native wheel with a
-process-global logging context. Foxglove recognises ``foxglove.JointStates`` by its schema
-name in any encoding, JSON included, and plots every ``flexbiped.*`` field.
-The numbers come from ``tests/test_mcap.py``'s helpers and a one-off script; re-measure with
-``flexbiped walk --out D --mcap`` (``time``, ``ls -l``).
+Why JSON-Schema'd JSON through the ``mcap`` package, not ``foxglove-sdk``: on the default
+8-step walk (13 600 periods, 7 channels, 95 200 messages; the same data; 2-core machine shared
+with other jobs, two runs each) mcap + JSON wrote 17.6 MB in 1.4–2.5 s; foxglove-sdk 0.30
+(protobuf ``foxglove.JointStates`` for the three joint channels, its JSON channels for the
+rest) 13.5 MB in 1.0–1.3 s. The CSV of the same walk is 6.4 MB; the walk itself takes
+1.4–3.9 s. foxglove-sdk is faster and a quarter smaller (binary doubles), not so much better
+that it pays for what it costs: a 19 MB native wheel with a process-global logging context,
+and protobuf messages that Python readers (and the tests) can only decode with generated
+classes or ``mcap-protobuf-support``. ``mcap`` is a small pure-Python wheel (plus zstandard
+and lz4) that brings its reader; JSON reads anywhere (``mcap cat --json``). Foxglove
+recognises ``foxglove.JointStates`` by its schema name in any encoding, JSON included, and
+plots every field of the ``flexbiped.*`` schemas. Floats are written at full precision
+(``repr``, as the CSV): the values read back equal the CSV's.
 
 Nothing here imports ``mcap`` at module import: :func:`mcap_tap` checks it is installed (the
 ``mcap`` extra: ``pip install flexbiped[mcap]``) before the run starts.
