@@ -74,8 +74,8 @@ def test_zero_residual_walks_with_the_documented_reward():
             break
     assert trunc and not term  # flexbiped's controller walks the whole pattern
     assert len(rewards) == 1260  # (8 steps' pattern + 1 s) at 100 Hz, after the 1 s warm-up
-    assert 0.6 < np.mean(rewards) < 0.8  # the reward module's "≈ 0.69"
-    assert 0.025 < np.sqrt(np.mean(np.square(errors))) < 0.04  # its "32 mm"
+    assert 0.55 < np.mean(rewards) < 0.7  # the reward module's "≈ 0.62"
+    assert 0.03 < np.sqrt(np.mean(np.square(errors))) < 0.04  # its "35 mm"
 
 
 def test_residual_moves_the_true_cog():

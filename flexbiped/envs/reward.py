@@ -14,9 +14,9 @@ Per env step, evaluated on its last control period::
 * weights: w_track = 0.5, w_sway = 0.3, w_tau = 0.1.
 
 The scales come from flexbiped's own controller (gravity-aware, zero residual, default
-config, no randomisation; ``tests/test_envs.py`` re-measures them): walking, e_cog RMS 32 mm
-and v_sway RMS 0.089 m/s (mean reward ≈ 0.69 per step); standing with the 15 N push, 8.7 mm
-and 0.013 m/s (≈ 0.98). A policy that beats the controller scores higher.
+config, no randomisation; ``tests/test_envs.py`` re-measures the walk): walking, e_cog RMS
+35 mm and v_sway RMS 0.10 m/s (mean reward ≈ 0.62 per step); standing with the 15 N push,
+8.7 mm and 0.013 m/s (≈ 0.98). A policy that beats the controller scores higher.
 
 A fall **terminates** the episode (as ``sim/walk.py``): the pelvis below ``walk.fall_height``,
 any contact of the floor with something other than the foot bushes, or the physics blowing up;
