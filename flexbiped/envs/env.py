@@ -21,7 +21,7 @@ built anew from the episode's config (≈ 10 ms) and flexbiped's controller alon
 warm-up (the laser zero reference is taken then: 1 s walking, 2 s standing), in both action
 modes; then the agent takes over. Speed (2-core machine shared with other jobs; ``flexbiped
 bench`` reports ``env_steps_per_s``): 570–980 env steps/s under random actions (5 700–9 800
-control periods/s; flexbiped's controller is ≈ 60 % of it), a reset ≈ 0.15 s.
+control periods/s; flexbiped's controller step is about half of it), a reset ≈ 0.15 s.
 """
 
 from __future__ import annotations
