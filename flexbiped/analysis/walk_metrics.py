@@ -12,8 +12,10 @@
 * tracking: RMS of the true COG minus the command x_cmd, and of the encoder COG x_g minus it;
 * ZMP: the estimate of Sec. V-B (eq. 30 on x_g + Δx_g, ``zmp_estimate``) against the true COP
   of the bush contact forces, RMS over the walk (where a foot touches);
-* COP margin: the smallest distance of the true COP inside the support polygon (negative:
-  outside, the robot tips);
+* COP margin: the smallest signed distance of the true COP inside the support polygon (the
+  hull of the bushes of the feet on the floor, ``analysis.support_polygon``: 0 on an edge,
+  negative outside) over the walk, and the share of the periods with contact in which the COP
+  sat on an edge (within 1 mm: the foot rests on two bushes, i.e. it is tipping or about to);
 * lasers: the share of valid periods, and the periods in which a beam met something other
   than the floor.
 """
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexbiped.analysis.support_polygon import on_edge
 from flexbiped.analysis.zmp_estimate import estimate_zmp, zero_phase
 
 BAND_HZ = (0.6, 1.6)
@@ -71,6 +74,7 @@ def walk_metrics(cols: dict, t_start: float, t_end: float, z_g: float,
             cycles = [_rms(bp[(t >= a) & (t < b)]) for a, b in zip(starts[:-1], starts[1:],
                                                                       strict=True)]
             out["dx_g_true_band_rms_per_cycle_m"] = cycles
+            out["cycle_start_times_s"] = [float(a) for a in starts[:-1]]
             out["dx_g_true_growth"] = (float(np.mean(cycles[-2:]) / np.mean(cycles[2:4]))
                                        if len(cycles) >= 5 else float("nan"))
             out["dx_g_true_slope_m_per_cycle"] = (
@@ -85,7 +89,10 @@ def walk_metrics(cols: dict, t_start: float, t_end: float, z_g: float,
     out["zmp_est_vs_cop_rms_m"] = _rms((x_zmp - cols["x_cop_true"])[ok])
     out["zmp_est_vs_cop_rms_y_m"] = _rms((cols["y_zmp_est"] - cols["y_cop_true"])[ok])
     margin = cols["cop_margin"][walking]
-    out["min_cop_margin_m"] = float(np.nanmin(margin)) if np.any(np.isfinite(margin)) else None
+    touching = np.isfinite(margin)
+    out["min_cop_margin_m"] = float(np.nanmin(margin)) if np.any(touching) else None
+    out["cop_on_edge_fraction"] = (float(np.mean(on_edge(margin[touching])))
+                                   if np.any(touching) else None)
     out["laser_valid_fraction"] = float(np.mean(cols["laser_valid"]))
     if "beam_hit_other" in cols:
         out["beam_hit_other_periods"] = int(np.sum(cols["beam_hit_other"]))

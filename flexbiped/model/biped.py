@@ -65,6 +65,17 @@ _AXES = {
 }
 
 
+def bush_offsets(r: RobotParams) -> np.ndarray:
+    """(4, 3) centres of a foot's four sphere bushes in its sole frame [m] (x forward from the
+    hinge axis, z up from the sole plane): heel-right, heel-left, toe-right, toe-left, each
+    ``bush_radius + 2 mm`` inside the sole's outline. A sphere meets the floor directly below
+    its centre, so these are the foot's contact points (``analysis.support_polygon``)."""
+    inset = r.bush_radius + 0.002
+    return np.array([[bx, by, r.bush_radius]
+                     for bx in (-r.heel_length + inset, r.foot_length - r.heel_length - inset)
+                     for by in (-r.foot_width / 2 + inset, r.foot_width / 2 - inset)])
+
+
 def _link(parent, name, pos, mass, inertia, ipos=(0.0, 0.0, 0.0)):
     b = parent.add_body(name=name, pos=list(pos))
     b.explicitinertial = True
@@ -148,16 +159,16 @@ def _add_leg(spec: mujoco.MjSpec, pelvis, side: str, r: RobotParams) -> None:
                           size=[r.foot_length / 2, r.foot_width / 2, 0.01],
                           pos=[fx, 0, -h + plate_bottom + 0.01], rgba=[0.25, 0.25, 0.3, 1])
     plate.contype, plate.conaffinity, plate.group = 0, 0, 1
-    inset = r.bush_radius + 0.002
-    for ix, bx in enumerate((-r.heel_length + inset, r.foot_length - r.heel_length - inset)):
-        for iy, by in enumerate((-r.foot_width / 2 + inset, r.foot_width / 2 - inset)):
-            g = foot.add_geom(name=f"{side}_bush_{ix}{iy}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                              size=[r.bush_radius, 0, 0], pos=[bx, by, -h + r.bush_radius],
-                              rgba=[0.1, 0.1, 0.1, 1])
-            g.contype, g.conaffinity = _BUSH, 0
-            g.solref = [r.bush_timeconst, r.bush_dampratio]
-            g.friction = [r.friction, 0.005, 0.0001]
-            g.condim = 3
+    # the bush centres, in the sole frame (the sole site lies h below the hinge axis)
+    for (ix, iy), (bx, by, bz) in zip(((0, 0), (0, 1), (1, 0), (1, 1)), bush_offsets(r),
+                                      strict=True):
+        g = foot.add_geom(name=f"{side}_bush_{ix}{iy}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                          size=[r.bush_radius, 0, 0], pos=[bx, by, -h + bz],
+                          rgba=[0.1, 0.1, 0.1, 1])
+        g.contype, g.conaffinity = _BUSH, 0
+        g.solref = [r.bush_timeconst, r.bush_dampratio]
+        g.friction = [r.friction, 0.005, 0.0001]
+        g.condim = 3
     foot.add_site(name=f"{side}_sole", pos=[0, 0, -h], size=[0.01, 0, 0], rgba=[1, 0, 0, 1])
 
 

@@ -6,7 +6,8 @@ encoder COG (controller, support frame + its origin); ``dx_g_est`` eq. (4) estim
 ``dx_g_true`` true COG minus x_g, in the true support-sole frame; ``x_com_true``,
 ``y_com_true``, ``z_com_true``; ``dq_ankle_est`` [rad]; ``flex_true`` the true passive angle of
 the support hinge as a forward lean [rad]; ``x_cop_true``, ``y_cop_true`` centre of pressure of
-the bush forces; ``cop_margin`` its distance inside the support polygon; ``pelvis_z``;
+the bush forces; ``cop_margin`` its signed distance inside the support polygon (the bushes'
+hull, see ``analysis.support_polygon``); ``pelvis_z``;
 ``laser_valid`` 1/0; ``push_force`` [N]; ``tau_max`` largest |torque| [N m]; swing-sole
 command and position (``x_swing_cmd``, ``z_swing_cmd``, ``x_swing``, ``z_swing``); the soles'
 true poses and contact flags (``{right,left}_{x,y,yaw}``, ``{right,left}_contact``).
@@ -26,7 +27,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from flexbiped.analysis.support_polygon import cop_margin
+from flexbiped.analysis.support_polygon import (
+    CONTACT_FORCE,
+    contact_points,
+    cop_margin_points,
+)
+from flexbiped.model.biped import bush_offsets
 
 if TYPE_CHECKING:
     from flexbiped.sim.setup import Rig
@@ -64,8 +70,7 @@ class Recorder:
         self.pelvis = np.full((n, 3), np.nan)  # its origin, from the position stage like COM
         self.sensordata = np.full((n, m.nsensordata), np.nan)
         self.foot_force = np.full((n, 2, 3), np.nan)
-        self.heel, self.toe = -robot.heel_length, robot.foot_length - robot.heel_length
-        self.half_width = robot.foot_width / 2
+        self.bushes = bush_offsets(robot)  # the feet's contact points, sole frame
 
     def record(self, rig: Rig, push: float) -> None:
         """Log the period just run (call after ``rig.loop.step()``); also updates the ground
@@ -124,11 +129,10 @@ class Recorder:
                "phase": np.where(raw["double"] > 0.5, "double", "single")}
         for name in COLUMNS[1:]:
             out[name] = raw[name] if name in raw else derived[name]
-        feet = np.stack([np.stack([out["right_x"], out["right_y"], out["right_yaw"]], 1),
-                         np.stack([out["left_x"], out["left_y"], out["left_yaw"]], 1)], 1)
-        contact = np.stack([out["right_fz"] > 1e-6, out["left_fz"] > 1e-6], 1)
-        out["cop_margin"] = cop_margin(cop, feet, contact, self.heel, self.toe,
-                                       self.half_width)
+        points = np.stack([contact_points(xpos[:, s], xmat[:, s], self.bushes)
+                           for s in (truth.sole["right"], truth.sole["left"])], 1)
+        contact = np.stack([out["right_fz"], out["left_fz"]], 1) > CONTACT_FORCE
+        out["cop_margin"] = cop_margin_points(cop, points, contact)
         out["laser_valid"] = raw["laser_valid_f"] > 0.5
         out["beam_hit_other"] = ~truth.beams_on_floor_many(self.sensordata[:k], xpos, xmat)
         return out
