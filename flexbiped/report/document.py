@@ -22,9 +22,11 @@ class Bullets:
 
 @dataclass
 class Claim:
-    """The paper's claim about a figure, quoted as the paper's."""
+    """The paper's claim about a figure, quoted as the paper's; ``reading``: how its names map
+    onto ours (the paper's "proposed controller" is our ``paper`` gain set)."""
 
     text: str
+    reading: str = ""
 
 
 @dataclass
@@ -38,12 +40,14 @@ class Table:
 class Figure:
     src: str  # relative to the report
     caption: str
+    headline: str = ""  # one line: what the figure shows (bold, above the caption)
 
 
 @dataclass
 class Clip:
     src: str | None  # relative to the report; None: missing, the caption says why
     caption: str
+    poster: str | None = None  # a still frame shown before playback (PNG beside the video)
 
 
 @dataclass
@@ -56,7 +60,15 @@ class Code:
     text: str
 
 
-Block = Paragraph | Bullets | Claim | Table | Figure | Clip | Links | Code
+@dataclass
+class Details:
+    """A collapsed block: ``summary`` shown, ``text`` (verbatim, e.g. a TOML file) on a click."""
+
+    summary: str
+    text: str
+
+
+Block = Paragraph | Bullets | Claim | Table | Figure | Clip | Links | Code | Details
 
 
 @dataclass

@@ -43,9 +43,17 @@ def fixed(x: float | None, decimals: int = 2, unit: str = "") -> str:
     return f"{x:.{decimals}f}" + (f" {unit}" if unit else "")
 
 
-def mm(x: float | None, decimals: int = 1) -> str:
-    """A length [m] in millimetres."""
-    return f"{x * 1e3:.{decimals}f} mm" if finite(x) else DASH
+def mm(x: float | None, decimals: int = 1, min_digits: int = 2) -> str:
+    """A length [m] in millimetres with ``decimals`` decimals — more for a small value, so that
+    at least ``min_digits`` significant digits show (0.0309 mm is "0.031 mm", not "0.0 mm");
+    exactly 0 stays "0.0 mm"."""
+    if not finite(x):
+        return DASH
+    v = x * 1e3
+    if v != 0:
+        lead = math.floor(math.log10(abs(v)))  # position of the first significant digit
+        decimals = max(decimals, min_digits - 1 - lead)
+    return f"{v:.{decimals}f} mm"
 
 
 def seconds(x: float | None, decimals: int = 2) -> str:

@@ -12,6 +12,7 @@ from flexbiped.report.document import (
     Claim,
     Clip,
     Code,
+    Details,
     Figure,
     Links,
     Paragraph,
@@ -43,6 +44,23 @@ th { background: #eef0f5; }
 caption { caption-side: bottom; font-size: .85em; color: #555; text-align: left; padding: .3em; }
 code, pre { background: #f0f0f0; border-radius: 3px; padding: 0 .25em; }
 pre { padding: .6em; overflow-x: auto; }
+.table-wrap { overflow-x: auto; max-width: 100%; -webkit-overflow-scrolling: touch; }
+.table-wrap table { margin: .4em 0; }
+td.verdict-reproduced { background: #e7f5e9; }
+td.verdict-not-reproduced { background: #fdecec; }
+td.verdict-beyond { background: #eef2fb; }
+.headline { display: block; font-weight: 600; color: #222; font-size: 1.05em; }
+.reading { display: block; margin-top: .3em; font-size: .9em; color: #5a4a00; }
+details { margin: 1em 0; background: #f7f7f9; border: 1px solid #ddd; border-radius: 4px;
+          padding: .3em .8em; }
+summary { cursor: pointer; font-weight: 600; }
+details pre { max-height: 32em; }
+@media (max-width: 650px) {
+  body { padding: .6em; font-size: 15px; }
+  table { font-size: .82em; }
+  th, td { padding: .2em .3em; }
+  nav a { margin-right: .6em; }
+}
 """
 
 
@@ -51,29 +69,45 @@ def _inline(text: str) -> str:
     return re.sub(r"`([^`]+)`", r"<code>\1</code>", html.escape(text))
 
 
+def _cell(text: str) -> str:
+    """A table cell; a verdict (reproduced / not reproduced / beyond the paper) is tinted."""
+    cls = next((c for prefix, c in (("reproduced", "verdict-reproduced"),
+                                     ("not reproduced", "verdict-not-reproduced"),
+                                     ("beyond the paper", "verdict-beyond"))
+                if text.startswith(prefix)), None)
+    return f'<td class="{cls}">{_inline(text)}</td>' if cls else f"<td>{_inline(text)}</td>"
+
+
 def _block(b: Block) -> str:
     if isinstance(b, Paragraph):
         return f'<p class="note">{_inline(b.text)}</p>' if b.note else f"<p>{_inline(b.text)}</p>"
     if isinstance(b, Claim):
-        return f"<blockquote><b>The paper:</b> {_inline(b.text)}</blockquote>"
+        reading = f'<span class="reading">{_inline(b.reading)}</span>' if b.reading else ""
+        return f"<blockquote><b>The paper:</b> {_inline(b.text)}{reading}</blockquote>"
     if isinstance(b, Bullets):
         return "<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in b.items) + "</ul>"
     if isinstance(b, Table):
         head = "".join(f"<th>{_inline(h)}</th>" for h in b.header)
-        body = "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>"
-                       for r in b.rows)
+        body = "".join("<tr>" + "".join(_cell(c) for c in r) + "</tr>" for r in b.rows)
         cap = f"<caption>{_inline(b.caption)}</caption>" if b.caption else ""
-        return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+        return (f'<div class="table-wrap"><table>{cap}<thead><tr>{head}</tr></thead>'
+                f"<tbody>{body}</tbody></table></div>")
     if isinstance(b, Figure):
-        return (f'<figure><img src="{html.escape(b.src)}" alt="{html.escape(b.caption)}">'
-                f"<figcaption>{_inline(b.caption)}</figcaption></figure>")
+        head = f'<span class="headline">{_inline(b.headline)}</span>' if b.headline else ""
+        alt = html.escape(b.headline or b.caption)
+        return (f'<figure><img src="{html.escape(b.src)}" alt="{alt}" loading="lazy">'
+                f"<figcaption>{head}{_inline(b.caption)}</figcaption></figure>")
+    if isinstance(b, Details):
+        return (f"<details><summary>{_inline(b.summary)}</summary>"
+                f"<pre><code>{html.escape(b.text)}</code></pre></details>")
     if isinstance(b, Clip):
         if b.src is None:
             media = f'<div class="missing">{_inline(b.caption)}</div>'
         elif b.src.endswith(".gif"):
             media = f'<img src="{html.escape(b.src)}" alt="{html.escape(b.caption)}">'
         else:
-            media = (f'<video controls muted loop preload="metadata" '
+            poster = f' poster="{html.escape(b.poster)}"' if b.poster else ""
+            media = (f'<video controls muted loop preload="metadata"{poster} '
                      f'src="{html.escape(b.src)}"></video>')
         cap = "" if b.src is None else f"<figcaption>{_inline(b.caption)}</figcaption>"
         return f"<figure>{media}{cap}</figure>"

@@ -10,6 +10,7 @@ from flexbiped.report.document import (
     Claim,
     Clip,
     Code,
+    Details,
     Figure,
     Links,
     Paragraph,
@@ -26,7 +27,7 @@ def _block(b: Block) -> str:
     if isinstance(b, Paragraph):
         return f"> **Note:** {b.text}" if b.note else b.text
     if isinstance(b, Claim):
-        return f"> **The paper:** {b.text}"
+        return f"> **The paper:** {b.text}" + (f"\n>\n> *{b.reading}*" if b.reading else "")
     if isinstance(b, Bullets):
         return "\n".join(f"- {i}" for i in b.items)
     if isinstance(b, Table):
@@ -37,7 +38,11 @@ def _block(b: Block) -> str:
             lines.append(f"\n*{b.caption}*")
         return "\n".join(lines)
     if isinstance(b, Figure):
-        return f"![{b.caption}]({b.src})\n\n*{b.caption}*"
+        head = f"**{b.headline}** " if b.headline else ""
+        return f"![{b.headline or b.caption}]({b.src})\n\n{head}*{b.caption}*"
+    if isinstance(b, Details):
+        return (f"<details><summary>{b.summary}</summary>\n\n```\n{b.text}\n```\n\n"
+                "</details>")
     if isinstance(b, Clip):
         return f"- *{b.caption}*" if b.src is None else f"- [{b.caption}]({b.src})"
     if isinstance(b, Links):

@@ -8,6 +8,22 @@ from flexbiped.params import GAIN_SETS
 from flexbiped.report.document import Clip
 from flexbiped.report.format import finite, get, mm, seconds
 
+#: How a gain set is named to a reader: which is the paper's and which is ours.
+LABELS = {
+    "robust": "robust (Table I, no laser feedback)",
+    "paper": "paper (eq. 29 exactly: the paper's “proposed” controller)",
+    "gravity-aware": "gravity-aware (flexbiped's redesign, not in the paper)",
+}
+#: The paper's word "proposed" read in our names, for every quoted claim that uses it.
+PROPOSED_READING = ("Reading the paper's names: its “proposed” controller is our `paper` gain "
+                    "set (eq. 29 exactly). Our `gravity-aware` set is flexbiped's redesign, not "
+                    "the paper's; its results are beyond the paper.")
+
+
+def label(name: str) -> str:
+    """A gain set's name with what it is (``"paper (eq. 29 exactly: …)"``)."""
+    return LABELS.get(name, name)
+
 
 def push_outcome(s: dict[str, Any]) -> str:
     """``"fell at 5.20 s (2.70 s after the release)"`` or ``"stood"``."""
@@ -69,7 +85,8 @@ def clips(summary: dict[str, Any], scenario: str) -> list[Clip]:
                     else "the first") + f" {clip['seconds']:.1f} s"
             out.append(Clip(clip["file"], f"{scenario}, {name}: {span}, "
                                           f"{clip['fps']:.0f} fps, {clip['width']}×"
-                                          f"{clip['height']} ({clip['backend']}){fell}"))
+                                          f"{clip['height']} ({clip['backend']}){fell}",
+                            clip.get("poster")))
             continue
         if s.get("clip_missing"):
             why = s["clip_missing"]

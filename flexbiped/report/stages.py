@@ -190,6 +190,7 @@ def _clip(cfg: Config, scenario: str, controller: str, folder: Path, tick: Tick,
                                      folder / f"{scenario}_{controller}.mp4", tick,
                                      clip.seconds, clip.width, clip.height)
     info["file"] = Path(info["file"]).name
+    info["poster"] = Path(info["poster"]).name if info.get("poster") else None
     return cols, summary, info
 
 

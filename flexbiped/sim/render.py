@@ -4,9 +4,9 @@ A :class:`ClipRecorder` is the ``observer(rig, k)`` of ``run_push`` / ``run_walk
 ``stride`` control periods it renders the robot from a camera that tracks the pelvis from the
 side (the robot walks to the right of the picture), adds each laser beam as a red capsule from
 its site along the site's +z to the measured range (yellow to the full range when the beam
-finds nothing), and streams the frame to an MP4 (H.264, yuv420p, plays in browsers) or, if
-ffmpeg is unusable, a GIF. Rendering only reads the state, so the run is the same with or
-without a clip.
+finds nothing), and streams the frame to an MP4 (H.264, yuv420p, plays in browsers; fast start:
+the index at the front) or, if ffmpeg is unusable, a GIF; a poster frame (PNG) goes beside
+it. Rendering only reads the state, so the run is the same with or without a clip.
 
 :func:`~flexbiped.sim.gl_backend.select_gl_backend` must have run before ``mujoco`` was
 imported.
@@ -64,7 +64,9 @@ class ClipRecorder:
         self.camera.elevation = -10.0
         self.option = mujoco.MjvOption()
         self._lookat: np.ndarray | None = None
-        self.path, self._writer = _open_writer(Path(path), self.fps)
+        self._video = VideoFile(path, self.fps)
+        self.path = self._video.path
+        self.poster: Path | None = None
 
     def __call__(self, rig: Any, k: int) -> None:
         """The run's observer: render period ``k`` if it falls on the stride."""
@@ -83,7 +85,7 @@ class ClipRecorder:
         self._brighten()
         self._add_floor_marks()
         self._add_beams(data)
-        self._writer.append_data(self.renderer.render())
+        self._video.append(self.renderer.render())
         self.frames += 1
 
     def _start(self, model: mujoco.MjModel) -> None:
@@ -133,25 +135,72 @@ class ClipRecorder:
             scene.ngeom += 1
 
     def close(self) -> Path:
-        """Finish the file and free the GL context; returns the file written."""
-        self._writer.close()
+        """Finish the file (and its poster frame, :attr:`poster`) and free the GL context;
+        returns the video file written."""
+        self.path, self.poster = self._video.close()
         if self.renderer is not None:
             self.renderer.close()
         return self.path
 
 
-def _open_writer(path: Path, fps: float):
-    """An imageio writer: MP4 through ffmpeg, else a GIF beside it. Returns (path, writer)."""
-    import imageio.v2 as imageio
+#: Where the poster frame is taken: this far into the clip [s] (or its last frame if shorter).
+POSTER_AT = 1.0
+#: ffmpeg options of the MP4: the ``moov`` atom (the index) moved to the front, so a browser
+#: starts playing before the whole file has arrived ("fast start").
+FASTSTART = ["-movflags", "+faststart"]
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if path.suffix.lower() != ".gif":
-        try:
-            return path, imageio.get_writer(path, fps=fps, codec="libx264", quality=7,
-                                            pixelformat="yuv420p", macro_block_size=8)
-        except Exception:  # noqa: BLE001 - no ffmpeg: fall back to a GIF
-            path = path.with_suffix(".gif")
-    return path, imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
+
+class VideoFile:
+    """A video being written frame by frame, with a poster frame saved beside it.
+
+    MP4 (H.264, yuv420p, fast start) through imageio-ffmpeg, else a GIF beside it. The poster
+    is the frame ``POSTER_AT`` seconds in (the last one of a shorter clip), written as
+    ``<name>.png`` when the video is closed; the report's ``<video poster=…>`` shows it before
+    playback.
+
+    Args:
+        path: the video file (``.mp4``, or ``.gif``). fps: frame rate [1/s].
+    """
+
+    def __init__(self, path: str | Path, fps: float):
+        import imageio.v2 as imageio
+
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.poster_index = int(round(POSTER_AT * fps))
+        self.frames = 0
+        self._poster: np.ndarray | None = None
+        if self.path.suffix.lower() != ".gif":
+            try:
+                self._writer = imageio.get_writer(
+                    self.path, fps=fps, codec="libx264", quality=7, pixelformat="yuv420p",
+                    macro_block_size=8, ffmpeg_params=FASTSTART)
+                return
+            except Exception:  # noqa: BLE001 - no ffmpeg: fall back to a GIF
+                self.path = self.path.with_suffix(".gif")
+        self._writer = imageio.get_writer(self.path, mode="I", duration=1000.0 / fps, loop=0)
+
+    @property
+    def poster_path(self) -> Path:
+        """The poster frame's PNG beside the video."""
+        return self.path.with_suffix(".png")
+
+    def append(self, frame: np.ndarray) -> None:
+        """Add one (H, W, 3) uint8 frame."""
+        self._writer.append_data(frame)
+        if self.frames <= self.poster_index:
+            self._poster = np.array(frame, copy=True)
+        self.frames += 1
+
+    def close(self) -> tuple[Path, Path | None]:
+        """Finish the file, write the poster; (video, poster or ``None`` without frames)."""
+        import imageio.v2 as imageio
+
+        self._writer.close()
+        if self._poster is None:
+            return self.path, None
+        imageio.imwrite(self.poster_path, self._poster)
+        return self.path, self.poster_path
 
 
 def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
@@ -166,8 +215,9 @@ def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
         width, height: frame size [px].
 
     Returns:
-        (columns, summary, clip) with clip = ``{"file", "frames", "fps", "seconds" (recorded),
-        "limit_s" (the ``seconds`` asked for), "width", "height", "backend"}``.
+        (columns, summary, clip) with clip = ``{"file", "poster" (PNG or ``None``), "frames",
+        "fps", "seconds" (recorded), "limit_s" (the ``seconds`` asked for), "width", "height",
+        "backend"}``.
     """
     import os
 
@@ -184,7 +234,8 @@ def record_run(cfg: Any, scenario: str, controller: str, path: str | Path,
     finally:
         written = rec.close()
     cols, summary = out[0], out[1]
-    clip = {"file": str(written), "frames": rec.frames, "fps": rec.fps,
+    clip = {"file": str(written), "poster": str(rec.poster) if rec.poster else None,
+            "frames": rec.frames, "fps": rec.fps,
             "seconds": rec.frames / rec.fps, "limit_s": seconds, "width": width, "height": height,
             "backend": os.environ.get("MUJOCO_GL", "")}
     return cols, summary, clip

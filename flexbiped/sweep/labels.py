@@ -73,7 +73,17 @@ def metric_scale(metric: str) -> tuple[str | None, float]:
     return None, 1.0
 
 
+#: Words for the metrics a figure shows most; others are shown by their column name.
+_WORDS = {
+    "residual_rms_m": "residual RMS of the true COG",
+    "settling_time_s": "settling time",
+    "peak_x_com_true_m": "peak true COG",
+    "dx_g_true_band_rms_m": "Δx_g band RMS",
+}
+
+
 def metric_label(metric: str) -> str:
-    """``metric [display unit]``."""
+    """``words [display unit]`` (``residual RMS of the true COG [mm]``), else the column name."""
     unit, _ = metric_scale(metric)
-    return f"{metric} [{unit}]" if unit else metric
+    name = _WORDS.get(metric, metric)
+    return f"{name} [{unit}]" if unit else name
