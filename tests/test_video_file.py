@@ -41,7 +41,7 @@ def test_mp4_is_fast_start_with_a_poster(tmp_path):
     for f in frames:
         video.append(f)
     path, poster = video.close()
-    assert path.suffix == ".mp4" and poster == tmp_path / "clip.png"
+    assert path.suffix == ".mp4" and poster == tmp_path / "clip.poster.png"
     boxes = _top_level_boxes(path)
     assert "moov" in boxes and "mdat" in boxes
     assert boxes.index("moov") < boxes.index("mdat"), boxes  # the index first: fast start

@@ -30,10 +30,10 @@ def plot_design(path: str | Path, paper: CogGains, gravity_aware: CogGains, mass
         gravity: g [m/s²].
     """
     import control
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from flexbiped.analysis.plot_style import pyplot
+
+    plt = pyplot()
 
     cases = [
         ("paper gains, two-mass plant", paper, None, "C0", "o"),
@@ -41,7 +41,7 @@ def plot_design(path: str | Path, paper: CogGains, gravity_aware: CogGains, mass
         ("gravity-aware gains, two-mass plant", gravity_aware, None, "C2", "s"),
         ("gravity-aware gains, pendulum plant", gravity_aware, pendulum_length, "C1", "^"),
     ]
-    fig, (ax_p, ax_s) = plt.subplots(1, 2, figsize=(13, 5.5))
+    fig, (ax_p, ax_s) = plt.subplots(1, 2, figsize=(9.5, 6.6))
     t = np.linspace(0.0, 3.0, 1501)
     top = 1.0
     for label, gains, ell, color, marker in cases:
@@ -62,17 +62,17 @@ def plot_design(path: str | Path, paper: CogGains, gravity_aware: CogGains, mass
     ax_p.axvline(-wa, color="0.5", lw=0.8, ls="--", label=f"$-\\omega_a$ = {-wa:.2f} rad/s")
     ax_p.set_xlabel("Re s [rad/s]")
     ax_p.set_ylabel("Im s [rad/s]")
-    ax_p.set_title(f"(a) closed-loop poles (eq. 24 / pendulum plant), $D_g$ = {damping:g} N s/m")
-    ax_p.legend(fontsize=8, loc="upper left")
+    ax_p.set_title(f"(a) closed-loop poles, $D_g$ = {damping:g} N s/m")
+    ax_p.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), framealpha=0.9)
     ax_p.grid(alpha=0.3)
     ax_s.set_ylim(-0.1 * top, 1.1 * top)
     ax_s.set_xlabel("time [s]")
     ax_s.set_ylabel("$x_{com}$ / unit step of $x_g^{cmd}$ [-]")
     ax_s.set_title("(b) unit step response of the true COG $x_{com}$")
-    ax_s.legend(fontsize=8, loc="lower right")
+    ax_s.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), framealpha=0.9)
     ax_s.grid(alpha=0.3)
     fig.suptitle(f"Resonance-ratio design, eq. (29) vs gravity-aware: $M_g$ = {mass:g} kg, "
-                 f"$K_g$ = {stiffness:g} N/m, ℓ = {pendulum_length:g} m "
+                 f"$K_g$ = {stiffness:g} N/m, ℓ = {pendulum_length:g} m\n"
                  "(pendulum plant: x measured from the flexible ankle axis)")
     fig.tight_layout()
     path = Path(path)

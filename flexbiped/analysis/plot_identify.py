@@ -10,10 +10,9 @@ import numpy as np
 def plot_identify(cols: dict, summary: dict, fits: dict, path: str | Path) -> Path:
     """Δx_g by eq. (4) and the simulator's true deviation [mm] over time, the push shaded,
     the fitted free response of the Fig. 4 model drawn over the fit window."""
-    import matplotlib
+    from flexbiped.analysis.plot_style import PUSH, PUSH_LABEL, pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     t = cols["t"]
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -26,13 +25,13 @@ def plot_identify(cols: dict, summary: dict, fits: dict, path: str | Path) -> Pa
                 label=f"fit: K_g = {fit.K_g:.0f} N/m, D_g = {fit.D_g:.1f} N s/m "
                       f"(M_g = {fit.mass:.0f} kg)")
     t_on = summary["release_time"] - summary["push_duration"]
-    ax.axvspan(t_on, summary["release_time"], color="0.85", zorder=0)
+    ax.axvspan(t_on, summary["release_time"], **PUSH, label=PUSH_LABEL)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("Δx_g [mm]")
     ax.set_title(f"Fig. 3: natural response under robust control, push "
-                 f"{summary['push_force']:+.0f} N for {summary['push_duration']} s (grey)")
+                 f"{summary['push_force']:+.0f} N for {summary['push_duration']} s")
     ax.grid(alpha=0.4)
-    ax.legend(fontsize=8)
+    ax.legend(loc="lower right", framealpha=0.9)
     lim = float(np.max(np.abs(cols["dx_g_true"]))) * 1.3e3
     ax.set_ylim(-lim, lim)
     fig.tight_layout()

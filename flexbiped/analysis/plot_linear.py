@@ -15,12 +15,11 @@ def plot_linear(path: str | Path, resp: LinearResponse, controller: str) -> Path
         resp: the simulated response.
         controller: gain-set name for the titles.
     """
-    import matplotlib
+    from flexbiped.analysis.plot_style import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
-    fig, (ax_c, ax_z) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
+    fig, (ax_c, ax_z) = plt.subplots(2, 1, figsize=(9.5, 7.5), sharex=True)
     t = resp.t
     ax_c.plot(t, resp.x_cmd, "k--", lw=1.2, label="command $x_g^{cmd}$")
     ax_c.plot(t, resp.x_com, color="C0", label="true COG $x_{com} = x_g + \\Delta x_g$")

@@ -20,12 +20,11 @@ def plot_linear_compare(path: str | Path, responses: Mapping[str, LinearResponse
         responses: ``{gain-set name: response}`` of ``linear_model.simulate`` on one command.
         title: extra text for the figure title.
     """
-    import matplotlib
+    from flexbiped.analysis.plot_style import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
-    fig, (ax_c, ax_d, ax_z) = plt.subplots(3, 1, figsize=(10, 9), sharex=True,
+    fig, (ax_c, ax_d, ax_z) = plt.subplots(3, 1, figsize=(9.5, 9), sharex=True,
                                            gridspec_kw={"height_ratios": [3, 2, 3]})
     first = next(iter(responses.values()))
     ax_c.plot(first.t, first.x_cmd, "k--", lw=1.2, label="command $x_g^{cmd}$ (Fig. 8)")
@@ -40,14 +39,14 @@ def plot_linear_compare(path: str | Path, responses: Mapping[str, LinearResponse
         ax.grid(alpha=0.3)
     ax_c.set_ylabel("COG x [m]")
     ax_c.set_title("(a) COG response" + (f" — {title}" if title else ""))
-    ax_c.legend(fontsize=8, loc="upper left")
+    ax_c.legend(loc="upper left")
     ax_d.set_ylabel("Δx_g [mm]")
     ax_d.set_title("(b) ankle deflection Δx_g = x_com − x_g (dotted line: command at rest)")
-    ax_d.legend(fontsize=8, loc="upper left", ncol=3)
+    ax_d.legend(loc="upper left", ncol=3)
     ax_z.set_ylabel("ZMP x [m]")
     ax_z.set_xlabel("time [s]")
     ax_z.set_title("(c) ZMP response, eq. (30) on the true COG")
-    ax_z.legend(fontsize=8, loc="upper left")
+    ax_z.legend(loc="upper left")
     fig.suptitle("Fig. 9: the Fig. 6 loop (ideal acceleration control, two-mass COG) "
                  "on the walking command")
     fig.tight_layout()

@@ -6,29 +6,23 @@ from pathlib import Path
 
 import numpy as np
 
+from flexbiped.analysis.plot_style import pyplot, save, shade_double_support
+
 
 def plot_pattern(path: str | Path, table: dict[str, np.ndarray], title: str = "") -> Path:
-    """Write a PNG of a :meth:`WalkingPattern.table`: COG/ZMP in x and y, swing foot x and z.
+    """Write a PNG of a :meth:`WalkingPattern.table`: COG/ZMP in x and y, swing foot x and z;
+    double support shaded grey (one meaning in every report figure).
 
     Args:
         path: PNG file to write.
         table: the pattern's columns (``t, x_g, y_g, x_zmp, y_zmp, x_f, z_f, phase``).
         title: extra text for the figure title.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     t = table["t"]
-    fig, (ax_x, ax_y, ax_f) = plt.subplots(3, 1, figsize=(10, 9.5), sharex=True)
-    single = table["phase"] == "single"
-    for ax in (ax_x, ax_y, ax_f):  # shade single support
-        edges = np.flatnonzero(np.diff(single.astype(int)))
-        starts = [t[i + 1] for i in edges if single[i + 1]]
-        ends = [t[i + 1] for i in edges if not single[i + 1]]
-        for i, (a, b) in enumerate(zip(starts, ends, strict=False)):
-            ax.axvspan(a, b, color="0.92", lw=0, label="single support" if i == 0 else None)
+    fig, (ax_x, ax_y, ax_f) = plt.subplots(3, 1, figsize=(9.5, 9.5), sharex=True)
+    for ax in (ax_x, ax_y, ax_f):  # shade double support, as every report figure does
+        shade_double_support(ax, t, table["phase"])
         ax.grid(alpha=0.3)
 
     ax_x.plot(t, table["x_g"], label="COG $x_g^{cmd}$")
@@ -48,14 +42,11 @@ def plot_pattern(path: str | Path, table: dict[str, np.ndarray], title: str = ""
     ax_z = ax_f.twinx()
     ax_z.plot(t, 1000 * table["z_f"], color="C3", label="swing foot $z_f$")
     ax_z.set_ylabel("$z_f$ [mm]")
-    ax_f.set_xlabel("time [s]")
     ax_f.set_title("Fig. 8 (b) swing foot motion (x_f: the non-root foot; jumps at lift-off)")
     lines = ax_f.get_legend_handles_labels()
     lines_z = ax_z.get_legend_handles_labels()
     ax_f.legend(lines[0] + lines_z[0], lines[1] + lines_z[1], loc="upper left")
+    ax_f.set_xlabel("pattern time [s]")
     fig.suptitle("LIPM walking pattern" + (f" — {title}" if title else ""))
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)

@@ -1,8 +1,8 @@
 """One look for every report figure: readable type and one meaning for each shading.
 
-The report shows a figure at most at its saved size (``WIDTH_IN`` × ``DPI`` = 880 px fits the
-page's 1060 px column without being scaled down), so a font of ``LEGEND_PT`` points in the
-figure is that size on the screen of a desktop browser (issue 13: legends were 6–7 px).
+The report's column is 1060 px wide less padding (≈ 1010 px); a figure at most ``MAX_WIDTH_IN``
+wide at ``DPI`` (1045 px) is shown at ≥ 97 % of its size there, so a font of ``LEGEND_PT``
+points in the figure stays ≥ 9.5 pt on a desktop screen (issue 13: legends were 6–7 px).
 
 Shading, everywhere: light grey = double support (both feet on the floor; the paper's Fig. 8
 phases), light orange = a push. Each shaded figure has a legend entry saying so.
@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 DPI = 110
-WIDTH_IN = 8.0
+MAX_WIDTH_IN = 9.5
 LEGEND_PT = 10
 DOUBLE_SUPPORT = {"color": "0.90", "lw": 0, "zorder": 0}
 PUSH = {"color": "#fbe3c4", "lw": 0, "zorder": 0}

@@ -10,6 +10,7 @@
   follow the start-up: the half step, then a swing of 0.375 m; NaN with fewer than 5
   cycles — e.g. after a fall), and a linear slope per cycle;
 * tracking: RMS of the true COG minus the command x_cmd, and of the encoder COG x_g minus it;
+  laterally, of the true y COG minus y_cmd;
 * ZMP: the estimate of Sec. V-B (eq. 30 on x_g + Δx_g, ``zmp_estimate``) against the true COP
   of the bush contact forces, RMS over the walk (where a foot touches);
 * COP margin: the smallest signed distance of the true COP inside the support polygon (the
@@ -82,6 +83,8 @@ def walk_metrics(cols: dict, t_start: float, t_end: float, z_g: float,
                 else float("nan"))
     out["tracking_rms_true_m"] = _rms((cols["x_com_true"] - cols["x_cmd"])[walking])
     out["tracking_rms_encoder_m"] = _rms((cols["x_g"] - cols["x_cmd"])[walking])
+    if "y_com_true" in cols and "y_cmd" in cols:
+        out["lateral_tracking_rms_true_m"] = _rms((cols["y_com_true"] - cols["y_cmd"])[walking])
     x_zmp = estimate_zmp(t, cols["x_g"] + cols["dx_g_est"], z_g, gravity)
     cols["x_zmp_est"] = x_zmp
     cols["y_zmp_est"] = estimate_zmp(t, cols["y_g"], z_g, gravity)

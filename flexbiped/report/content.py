@@ -7,7 +7,7 @@ from typing import Any
 from flexbiped.params import GAIN_SETS
 from flexbiped.report import paper_values as paper
 from flexbiped.report import sections_extra, sections_paper, verdicts
-from flexbiped.report.document import Bullets, Paragraph, Report, Section, Table
+from flexbiped.report.document import Bullets, Details, Paragraph, Report, Section, Table
 from flexbiped.report.format import DASH, finite, get, mm, num
 from flexbiped.report.options import in_force
 from flexbiped.report.outcomes import label, push_outcome, walk_outcome
@@ -16,9 +16,10 @@ TITLE = ("flexbiped: Oda & Ito, “Motion Stabilization using Laser Distance Sen
          "Robots with Flexible Joint”, reproduced on a simulated robot")
 
 
-def build_report(s: dict[str, Any]) -> Report:
-    """The report of the run whose summary is ``s`` (as written to ``summary.json``)."""
-    sections = [intro(s), comparison(s)]
+def build_report(s: dict[str, Any], params_toml: str | None = None) -> Report:
+    """The report of the run whose summary is ``s`` (as written to ``summary.json``);
+    ``params_toml``: the run's effective parameters, shown collapsed on the page."""
+    sections = [intro(s, params_toml), comparison(s)]
     for build in (sections_paper.fig3, sections_paper.design, sections_paper.fig8,
                   sections_paper.fig9, sections_paper.fig12, sections_paper.fig13,
                   sections_paper.fig14, sections_extra.beyond, sections_extra.robustness,
@@ -32,8 +33,8 @@ def build_report(s: dict[str, Any]) -> Report:
     return Report(TITLE, sections)
 
 
-def intro(s: dict[str, Any]) -> Section:
-    """What this is, how it was made, the headline results."""
+def intro(s: dict[str, Any], params_toml: str | None = None) -> Section:
+    """What this is, how it was made, the headline results, the parameters (collapsed)."""
     sec = Section("intro", "About this run", [Paragraph(
         "flexbiped rebuilds the paper's robot in MuJoCo — 12 actuated joints, a passive "
         "spring-damper hinge in each ankle, two downward laser distance sensors on the hip — "
@@ -73,6 +74,9 @@ def intro(s: dict[str, Any]) -> Section:
                      f"walk {walk_outcome(s['walk'][ga])}. Not the paper's controller: see "
                      "“Beyond the paper”.")
     sec.blocks += [Paragraph("This run at a glance:"), Bullets(items)]
+    if params_toml:
+        sec.blocks.append(Details("The run's parameters: the effective configuration "
+                                  "(`params.toml`, every default included)", params_toml))
     return sec
 
 
@@ -80,7 +84,7 @@ def _push_brief(r: dict[str, Any]) -> str:
     m = r.get("metrics_x_com_true")
     if not m:
         return "."
-    return (f" — {m['crossings']} crossings of ±{mm(m['band_m'], 0)}, settled in "
+    return (f" — {m['crossings']} crossings of ±{mm(m['band_m'], 0, 1)}, settled in "
             f"{m['settling_time_s']:.2f} s, residual RMS {mm(m['residual_rms_m'], 2)}.")
 
 

@@ -79,3 +79,16 @@ def poles(ps: list[list[float]] | None) -> str:
         seen.add(key)
         out.append(f"{re:.3f} ± {abs(im):.3f}j" if abs(im) >= 1e-3 else f"{re:.3f}")
     return ", ".join(out)
+
+
+def margin_mm(x: float | None) -> str:
+    """A COP margin [m] in mm; within 1 µm of 0 it is "0.0 mm (on an edge)" (the true COP
+    cannot leave the support polygon: on an edge the computed margin is 0 up to rounding)."""
+    if not finite(x):
+        return DASH
+    return "0.0 mm (on an edge)" if abs(x) < 1e-6 else mm(x)
+
+
+def percent(x: float | None, decimals: int = 0) -> str:
+    """A fraction in [0, 1] as a percentage."""
+    return fixed(None if not finite(x) else 100 * x, decimals) + ("" if not finite(x) else " %")

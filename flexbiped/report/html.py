@@ -49,7 +49,8 @@ pre { padding: .6em; overflow-x: auto; }
 td.verdict-reproduced { background: #e7f5e9; }
 td.verdict-not-reproduced { background: #fdecec; }
 td.verdict-beyond { background: #eef2fb; }
-.headline { display: block; font-weight: 600; color: #222; font-size: 1.05em; }
+.headline { display: block; font-weight: 600; color: #222; font-size: 1.05em;
+             margin-bottom: .3em; }
 .reading { display: block; margin-top: .3em; font-size: .9em; color: #5a4a00; }
 details { margin: 1em 0; background: #f7f7f9; border: 1px solid #ddd; border-radius: 4px;
           padding: .3em .8em; }
@@ -95,8 +96,8 @@ def _block(b: Block) -> str:
     if isinstance(b, Figure):
         head = f'<span class="headline">{_inline(b.headline)}</span>' if b.headline else ""
         alt = html.escape(b.headline or b.caption)
-        return (f'<figure><img src="{html.escape(b.src)}" alt="{alt}" loading="lazy">'
-                f"<figcaption>{head}{_inline(b.caption)}</figcaption></figure>")
+        return (f'<figure>{head}<img src="{html.escape(b.src)}" alt="{alt}" loading="lazy">'
+                f"<figcaption>{_inline(b.caption)}</figcaption></figure>")
     if isinstance(b, Details):
         return (f"<details><summary>{_inline(b.summary)}</summary>"
                 f"<pre><code>{html.escape(b.text)}</code></pre></details>")

@@ -38,8 +38,8 @@ def _block(b: Block) -> str:
             lines.append(f"\n*{b.caption}*")
         return "\n".join(lines)
     if isinstance(b, Figure):
-        head = f"**{b.headline}** " if b.headline else ""
-        return f"![{b.headline or b.caption}]({b.src})\n\n{head}*{b.caption}*"
+        head = f"**{b.headline}**\n\n" if b.headline else ""
+        return f"{head}![{b.headline or b.caption}]({b.src})\n\n*{b.caption}*"
     if isinstance(b, Details):
         return (f"<details><summary>{b.summary}</summary>\n\n```\n{b.text}\n```\n\n"
                 "</details>")

@@ -43,7 +43,7 @@ def options_text(run: dict[str, Any]) -> str:
     on = [_SHORT.get(k, k) for k in keys if opts[k]]
     off = [_SHORT.get(k, k) for k in keys if not opts[k]]
     if not on and not off:
-        return DASH
+        return "not recorded in this summary"
     return "; ".join(p for p in (("on: " + ", ".join(on)) if on else "",
                                  ("off: " + ", ".join(off)) if off else "") if p)
 

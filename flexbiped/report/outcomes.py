@@ -10,7 +10,7 @@ from flexbiped.report.format import finite, get, mm, seconds
 
 #: How a gain set is named to a reader: which is the paper's and which is ours.
 LABELS = {
-    "robust": "robust (Table I, no laser feedback)",
+    "robust": "robust (Table I)",
     "paper": "paper (eq. 29 exactly: the paper's “proposed” controller)",
     "gravity-aware": "gravity-aware (flexbiped's redesign, not in the paper)",
 }
@@ -51,7 +51,7 @@ def push_sentence(name: str, s: dict[str, Any]) -> str:
     if s.get("error") or s["fell"]:
         return f"{name}: {push_outcome(s)}."
     m = s["metrics_x_com_true"]
-    band = mm(m["band_m"], 0)
+    band = mm(m["band_m"], 0, 1)
     return (f"{name}: stood; the true COG crossed its final value ±{band} {m['crossings']} "
             f"times and settled within ±{band} {seconds(m['settling_time_s'])} after the "
             f"release; residual RMS {mm(m['residual_rms_m'], 2)}, peak "

@@ -174,7 +174,8 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
               on_progress: Callable[[str, float], None] = lambda k, f: None,
               on_done: Callable[[str, float, str | None], None] = lambda k, s, e: None,
               on_plan: Callable[[list[Task]], None] = lambda tasks: None) -> dict[str, Any]:
-    """Run everything, write the figures, ``params.toml``, ``summary.json`` and the reports.
+    """Run everything, write the figures, ``params.toml``, ``columns.md`` (the CSV column
+    dictionary), ``summary.json`` and the reports.
 
     Args:
         cfg: the parameters (``--quick`` shortenings are applied here).
@@ -188,7 +189,7 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     Returns:
         The summary (as written to ``summary.json``).
     """
-    from flexbiped.log import write_json
+    from flexbiped.log import columns, write_json
     from flexbiped.params import to_toml
     from flexbiped.report import html, markdown
     from flexbiped.report.content import build_report
@@ -201,7 +202,9 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     tasks = plan(quick, render["available"])
     workers = workers or os.cpu_count() or 1
     on_plan(tasks)
-    (folder / "params.toml").write_text(to_toml(cfg), encoding="utf-8")
+    params_toml = to_toml(cfg)
+    (folder / "params.toml").write_text(params_toml, encoding="utf-8")
+    (folder / "columns.md").write_text(columns.markdown(), encoding="utf-8")
     results = run_tasks(tasks, cfg, folder, workers, on_progress, on_done)
 
     summary: dict[str, Any] = {
@@ -224,7 +227,7 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     summary["figures"] = overlay_figures(runs["push"], runs["walk"], folder)
     summary["robustness"] = _robustness(cfg, folder, quick, workers, on_progress, on_done)
     summary["elapsed_s"] = round(time.perf_counter() - t0, 1)
-    report = build_report(summary)
+    report = build_report(summary, params_toml)
     html.write(report, folder / "report.html")
     markdown.write(report, folder / "report.md")
     summary["elapsed_s"] = round(time.perf_counter() - t0, 1)

@@ -4,9 +4,21 @@ from __future__ import annotations
 
 from typing import Any
 
+from flexbiped.log import columns
 from flexbiped.params import GAIN_SETS
-from flexbiped.report.document import Bullets, Code, Figure, Links, Paragraph, Section, Table
+from flexbiped.report import headlines
+from flexbiped.report.document import (
+    Bullets,
+    Code,
+    Details,
+    Figure,
+    Links,
+    Paragraph,
+    Section,
+    Table,
+)
 from flexbiped.report.format import fixed, get, mm, poles
+from flexbiped.report.options import options_of
 from flexbiped.report.outcomes import push_outcome, push_sentence, walk_outcome, walk_sentence
 
 _STAGE_ORDER = ["design", "linear", "pattern", "model", "identify", "push", "walk"]
@@ -48,11 +60,12 @@ def beyond(s: dict[str, Any]) -> Section:
             f"Poles on the pendulum plant, D_g = 0: {poles(ga['poles'])} rad/s; with "
             f"D_g = {d['damping']:g} N s/m: {poles(ga['poles_damped'])} rad/s.",
             f"The same gains on the two-mass plant: {poles(ga['poles_two_mass'])} rad/s.",
-            _static_gain(ga, get(s, "walk", "gravity-aware", "pattern_feedforward")),
+            _static_gain(ga, options_of(get(s, "walk", "gravity-aware") or {}).get(
+                "pattern_feedforward")),
         ]),
-        Figure("design.png", "Pole map and step responses: the eq. (29) gains on the pendulum "
-               "plant have a right-half-plane pole; the gravity-aware gains put all four poles "
-               "at −ω_a there."),
+        Figure("design.png", "Pole map and step responses of the eq. (29) and the "
+               "gravity-aware gains on the two-mass and the pendulum plant.",
+               headlines.design(d)),
         Paragraph("What the runs showed with each gain set:"),
         Bullets([f"push — {push_sentence(n, s['push'][n]).rstrip('.')}"
                  + _residual_ratio(s, n) + "." for n in GAIN_SETS]
@@ -75,7 +88,8 @@ def robustness(s: dict[str, Any]) -> Section:
         "eq. (5)'s model. Colour: RMS of the true COG about its final value from 1 s after the "
         "release; ×: the robot fell."))
     sec.blocks.append(Figure(r["figure"], "Residual vibration after a push vs push force and "
-                             "ankle-stiffness scale, robust vs gravity-aware gains."))
+                             "ankle-stiffness scale, robust vs gravity-aware gains.",
+                             headlines.robustness(r)))
     header = ["push [N]", "k_θ scale"] + [f"{c}: residual RMS" for c in r["controllers"]]
     rows = []
     for f in r["push_forces"]:
@@ -128,7 +142,8 @@ def rerun(s: dict[str, Any]) -> Section:
         Code("flexbiped reproduce --config params.toml --out results-again"
              + (" --quick" if s["quick"] else "")),
         Links([("params.toml", "params.toml"), ("biped.xml", "biped.xml"),
-               ("summary.json", "summary.json"), ("report.md", "report.md")]),
+               ("summary.json", "summary.json"), ("report.md", "report.md"),
+               ("columns.md", "columns.md")]),
     ]
     m = s.get("model", {})
     if not m.get("error"):
@@ -149,8 +164,10 @@ def rerun(s: dict[str, Any]) -> Section:
     files += [(f, f) for sc in ("push", "walk") for n in GAIN_SETS
               for f in get(s, sc, n, "files") or [] if f.endswith(".csv")]
     sec.blocks += [
-        Paragraph("Logs (CSV, one row per 1 ms control period):"),
+        Paragraph("Logs (CSV, one row per 1 ms control period; every column's unit and "
+                  "meaning in `columns.md`):"),
         Links(files),
+        Details("Column dictionary (units of every CSV column)", columns.markdown()),
         Table(["package", "version"], [[k, v] for k, v in s["versions"].items()],
               "Package versions of this run."),
         Table(["stage", "time"], [[k, fixed(v, 1, "s")] for k, v in sorted(

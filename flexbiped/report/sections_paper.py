@@ -9,11 +9,26 @@ from __future__ import annotations
 from typing import Any
 
 from flexbiped.params import GAIN_SETS
+from flexbiped.report import headlines
 from flexbiped.report import paper_values as paper
 from flexbiped.report.document import Bullets, Claim, Figure, Paragraph, Section, Table
-from flexbiped.report.format import DASH, finite, fixed, get, mm, num, poles, seconds
+from flexbiped.report.format import (
+    DASH,
+    finite,
+    fixed,
+    get,
+    margin_mm,
+    mm,
+    num,
+    percent,
+    poles,
+    seconds,
+)
+from flexbiped.report.options import in_force
 from flexbiped.report.outcomes import (
+    PROPOSED_READING,
     clips,
+    label,
     push_outcome,
     push_sentence,
     walk_outcome,
@@ -33,7 +48,8 @@ def fig3(s: dict[str, Any]) -> Section:
     sec.blocks += [
         Figure("identify.png", "Δx_g by eq. (4) from the simulated lasers after a "
                f"{i['push_force']:+.0f} N, {i['push_duration']} s push of the pelvis under "
-               "robust control, the simulator's true deviation, and the fitted Fig. 4 model."),
+               "robust control, the simulator's true deviation, and the fitted Fig. 4 model.",
+               headlines.fig3(i)),
         Bullets([
             f"Fit of the laser estimate with M_g = {i['M_g']:g} kg: K_g = {i['K_g']:.1f} N/m, "
             f"D_g = {i['D_g']:.2f} N s/m (paper: ≈ {paper.K_G:g} N/m, ≈ {paper.D_G:g} N s/m); "
@@ -55,14 +71,15 @@ def design(s: dict[str, Any]) -> Section:
     """The resonance-ratio design (eqs. 24–29)."""
     d = s["design"]
     sec = Section("design", "Eqs. (24)–(29): the resonance-ratio design",
-                  [Claim(paper.CLAIMS["design"])])
+                  [Claim(paper.CLAIMS["design"], PROPOSED_READING)])
     if d.get("error"):
         sec.blocks.append(Paragraph(f"The design stage failed: {d['error']}.", note=True))
         return sec
     sec.blocks += [
         Figure("design.png", "(a) Closed-loop poles and (b) step responses of the true COG, "
                "for the eq. (29) gains and the gravity-aware gains on the two-mass plant of "
-               "Fig. 4/6 and on the pendulum plant (see “Beyond the paper”)."),
+               "Fig. 4/6 and on the pendulum plant (see “Beyond the paper”).",
+               headlines.design(d)),
         Bullets([
             f"From M_g = {d['mass']:g} kg, K_g = {d['stiffness']:g} N/m (eq. 5, the design "
             f"inputs): ω_a = {d['omega_a']:.4f} rad/s, ω_m = {d['omega_m']:.4f} rad/s, "
@@ -86,7 +103,8 @@ def fig8(s: dict[str, Any]) -> Section:
         return sec
     sec.blocks += [
         Figure("pattern.png", "COG and ZMP commands in x and y, and the swing foot's x and "
-               "height, of the pattern every walk below follows (single support shaded)."),
+               "height, of the pattern every walk below follows (grey: double support, as in "
+               "every figure).", headlines.fig8(p)),
         Bullets([
             f"{p['steps']} steps in {p['duration']:.2f} s; steps of {p['step_time']:.2f} s "
             f"({p['single_support']:.2f} s single + {p['double_support']:.2f} s double "
@@ -121,7 +139,7 @@ def fig9(s: dict[str, Any]) -> Section:
     sec.blocks += [
         Figure("linear.png", "The Fig. 6 loop (ideal acceleration control, two-mass COG, "
                f"D_g = {lin['damping']:g} N s/m) driven by the pattern's x command: every gain "
-               "set overlaid."),
+               "set overlaid.", headlines.fig9(lin)),
         Table(["gain set", "k_gp / k_gv / K_r", "tracking RMS", "tracking max", "max |Δx_g|",
                "residual RMS after", "ringing after", "ZMP error RMS"], rows,
               "Tracking is x_com − x_cmd; ‘after’ is the 4 s at rest after the pattern ends; "
@@ -142,27 +160,29 @@ def _ringing_sentence(name: str, m: dict[str, Any]) -> str:
 
 def fig12(s: dict[str, Any]) -> Section:
     """The push experiment (Fig. 12), all controllers overlaid, clips."""
-    sec = Section("fig12", "Fig. 12: the COG after a push", [Claim(paper.CLAIMS["fig12"])])
+    sec = Section("fig12", "Fig. 12: the COG after a push",
+                  [Claim(paper.CLAIMS["fig12"], PROPOSED_READING)])
     runs = s["push"]
     first = next((r for r in runs.values() if not r.get("error")), {})
     rows = []
     for name in GAIN_SETS:
         r = runs[name]
         m = r.get("metrics_x_com_true") or {}
-        rows.append([name, push_outcome(r), str(m.get("crossings", DASH)),
+        rows.append([label(name), push_outcome(r), str(m.get("crossings", DASH)),
                      seconds(m.get("settling_time_s")), mm(m.get("residual_rms_m"), 2),
                      num(m.get("damping_ratio"), 3), mm(r.get("peak_x_com_true_m")),
-                     " … ".join(mm(x) for x in r.get("cop_range_m") or []) or DASH])
+                     " … ".join(mm(x) for x in r.get("cop_range_m") or []) or DASH,
+                     in_force(r)])
     sec.blocks += [
         Figure("push.png", "x_g + Δx_g from the lasers (as the paper plots it) and the true COG "
                "for each controller; below, the deflection Δx_g true and by eq. (4). Push "
-               "interval grey."),
+               "interval light orange.", headlines.fig12(runs)),
         Paragraph(f"Single-leg stance on the right foot; a {first.get('push_force', 0):+.0f} N "
                   f"push of the pelvis along x for {first.get('push_duration', DASH)} s, "
                   f"released at {first.get('release_time', 0):.2f} s."),
         Bullets([push_sentence(n, runs[n]) for n in GAIN_SETS]),
         Table(["controller", "outcome", "crossings ±1 mm", "settling ±1 mm", "residual RMS",
-               "ζ", "peak |x_com|", "true COP x range"], rows,
+               "ζ", "peak |x_com|", "true COP x range", "options in force"], rows,
               "Metrics of the true COG after the release, about its final value; a robot that "
               "fell has none."),
         *clips(s, "push"),
@@ -178,33 +198,53 @@ def fig12(s: dict[str, Any]) -> Section:
 
 def fig13(s: dict[str, Any]) -> Section:
     """The walk (Fig. 13), all controllers overlaid, clips."""
-    sec = Section("fig13", "Fig. 13: the COG while walking", [Claim(paper.CLAIMS["fig13"])])
+    sec = Section("fig13", "Fig. 13: the COG while walking",
+                  [Claim(paper.CLAIMS["fig13"], PROPOSED_READING)])
     runs = s["walk"]
     rows = []
     for name in GAIN_SETS:
         r = runs[name]
         if r.get("error"):
-            rows.append([name, walk_outcome(r)] + [DASH] * 6)
+            rows.append([label(name), walk_outcome(r)] + [DASH] * 7 + [in_force(r)])
             continue
         m = r.get("metrics", {})
         growth = m.get("dx_g_true_growth")
-        rows.append([name, walk_outcome(r), f"{r['steps_completed']} / {r['steps']}",
+        rows.append([label(name), walk_outcome(r), f"{r['steps_completed']} / {r['steps']}",
                      f"{r['travelled_distance']:.3f} / {r['planned_distance']:.3f} m",
                      mm(m.get("dx_g_true_band_rms_m")),
                      DASH if not finite(growth) else f"×{growth:.2f}",
-                     mm(m.get("tracking_rms_true_m")), mm(m.get("min_cop_margin_m"))])
+                     mm(m.get("tracking_rms_true_m")), margin_mm(m.get("min_cop_margin_m")),
+                     percent(m.get("cop_on_edge_fraction")), in_force(r)])
     band = get(next(iter(runs.values())), "metrics", "band_hz") or [None, None]
+    settle = next((r.get("settle_time") for r in runs.values() if "settle_time" in r), 1.0)
     sec.blocks += [
         Figure("walk_cog.png", "x_g + Δx_g from the lasers (as the paper plots it), the true "
-               "COG and the command; below, Δx_g true and by eq. (4). Double support grey."),
-        Bullets([walk_sentence(n, runs[n]) for n in GAIN_SETS]),
+               "COG and the command; below, Δx_g true and by eq. (4). Grey: double support. "
+               f"Time axis: pattern time, the log's t minus the {settle:g} s the robot stands "
+               "before the pattern starts — the same axis as Fig. 8.", headlines.fig13(runs)),
+        Bullets([walk_sentence(label(n), runs[n]) for n in GAIN_SETS]),
+        Figure("walk_cycles.png", "The true Δx_g band-passed around the ankle resonance, RMS "
+               "per step cycle (one single-support start to the next), per controller: the "
+               "paper's “gradually raised up” as numbers. Cycles 1–2 follow the start-up (the "
+               "half step); growth compares the last two with cycles 3–4.",
+               headlines.cycles(runs)),
+        Figure("walk_lateral.png", "Lateral motion while walking: the true y COG against the "
+               "command (cosh functions, Fig. 8) and the true y COP with the eq. (30) estimate "
+               "on the encoder y_g; pattern time, grey: double support.",
+               headlines.lateral(runs)),
         Table(["controller", "outcome", "steps", "travelled / planned", "Δx_g band RMS",
-               "growth", "tracking RMS", "min COP margin"], rows,
+               "growth", "tracking RMS", "min COP margin", "COP on an edge",
+               "options in force"], rows,
               f"Δx_g band: the true deflection band-passed {band[0]}–{band[1]} Hz (around the "
               "ankle resonance; the step rate is inside the band too), RMS over the walk; "
               "growth: RMS of the last two step cycles over the first two (needs 4 cycles); "
-              "tracking: true COG − command; COP margin: the true COP's smallest distance "
-              "inside the support polygon (negative: outside)."),
+              "tracking: true COG − command; COP margin: the smallest signed distance of the "
+              "true COP to the edge of the support polygon, the convex hull of the bush "
+              "contact points of the feet on the floor (positive inside, 0 on an edge, "
+              "negative outside; no contact: not counted); COP on an edge: share of the "
+              "periods with contact in which it was within 1 mm of an edge (the foot on two "
+              "bushes, tipping or about to). The COP of contact forces cannot leave that hull, "
+              "so a tipping foot reads 0, not less."),
         *clips(s, "walk"),
     ]
     fell = [n for n in GAIN_SETS if runs[n].get("fell")]
@@ -219,17 +259,20 @@ def fig13(s: dict[str, Any]) -> Section:
 def fig14(s: dict[str, Any]) -> Section:
     """The ZMP estimate of Sec. V-B against the true COP (Fig. 14)."""
     sec = Section("fig14", "Fig. 14: the estimated ZMP while walking",
-                  [Claim(paper.CLAIMS["fig14"])])
+                  [Claim(paper.CLAIMS["fig14"], PROPOSED_READING)])
     runs = s["walk"]
-    rows = [[n, walk_outcome(runs[n]), mm(get(runs[n], "metrics", "zmp_est_vs_cop_rms_m")),
+    rows = [[label(n), walk_outcome(runs[n]),
+             mm(get(runs[n], "metrics", "zmp_est_vs_cop_rms_m")),
              mm(get(runs[n], "metrics", "zmp_est_vs_cop_rms_y_m")),
-             fixed(get(runs[n], "metrics", "laser_valid_fraction"), 3)] for n in GAIN_SETS]
+             fixed(get(runs[n], "metrics", "laser_valid_fraction"), 3), in_force(runs[n])]
+            for n in GAIN_SETS]
     sec.blocks += [
         Figure("walk_zmp.png", "The ZMP estimated as the paper does (eq. 30 on the twice-"
                "differentiated x_g + Δx_g) beside the true centre of pressure of the simulated "
-               "contact forces, one panel per controller."),
+               "contact forces, one panel per controller; pattern time (as Fig. 8 and 13), "
+               "grey: double support.", headlines.fig14(runs)),
         Table(["controller", "outcome", "RMS(ZMP estimate − true COP) x",
-               "same, y", "valid laser share"], rows,
+               "same, y", "valid laser share", "options in force"], rows,
               "Over the walk (until a fall), where a foot touches the floor."),
         Paragraph("The simulator gives what the paper's robot could not measure: the true "
                   "COP. The estimate's error against it is the number behind the paper's "

@@ -22,7 +22,8 @@ Tick = Callable[[float], None]
 #: Columns the overlay figures of Figs. 12–14 read (the CSVs hold every column).
 PUSH_PLOT_COLUMNS = ("t", "x_g", "dx_g_est", "dx_g_true", "x_com_true", "x_cop_true")
 WALK_PLOT_COLUMNS = ("t", "phase", "x_cmd", "x_g", "dx_g_est", "dx_g_true", "x_com_true",
-                     "x_cop_true", "x_zmp_est")
+                     "x_cop_true", "x_zmp_est", "y_cmd", "y_com_true", "y_cop_true",
+                     "y_zmp_est")
 
 
 @dataclass(frozen=True)
@@ -234,7 +235,12 @@ def overlay_figures(push_runs: dict[str, tuple[dict, dict]],
     """Figs. 12, 13, 14 with every controller overlaid (or stacked); ``{name: (cols,
     summary)}`` as the plotting functions take them. Returns the file names."""
     from flexbiped.analysis.plot_push import plot_push
-    from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
+    from flexbiped.analysis.plot_walk import (
+        plot_walk_cog,
+        plot_walk_cycles,
+        plot_walk_lateral,
+        plot_walk_zmp,
+    )
 
     files = []
     if push_runs:
@@ -245,5 +251,7 @@ def overlay_figures(push_runs: dict[str, tuple[dict, dict]],
         longest = dict(sorted(walk_runs.items(), key=lambda kv: -len(kv[1][0]["t"])))
         files.append(plot_walk_cog(longest, folder / "walk_cog.png").name)
         files.append(plot_walk_zmp(walk_runs, folder / "walk_zmp.png").name)
+        files.append(plot_walk_cycles(walk_runs, folder / "walk_cycles.png").name)
+        files.append(plot_walk_lateral(longest, folder / "walk_lateral.png").name)
     return files
 

@@ -12,6 +12,8 @@ never by hand:
 * the robust walk "gradually raised up": reproduced when the Δx_g band RMS grew
   (``GROWTH_RAISED``) over the walk; a fall or no growth is not what the paper saw;
 * the `paper` walk "keeps stable": reproduced when it walked every step with no growth;
+* a walk too short to measure growth (fewer than 5 step cycles, e.g. ``--quick``):
+  **undecided** — unless the robot fell;
 * anything of the `gravity-aware` set, and every comparison with the true COP (which the paper
   could not measure): **beyond the paper**.
 """
@@ -26,6 +28,7 @@ REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
 BEYOND = "beyond the paper"
 INPUT = "input (not a result)"
+UNDECIDED = "undecided"  # the run cannot tell (a quick run's two steps give no growth)
 
 #: Relative agreement that counts as "≈" for a printed number.
 NUMBER_TOLERANCE = 0.10
@@ -76,11 +79,13 @@ def walk(name: str, runs: dict[str, dict[str, Any]]) -> str:
         if r.get("fell"):
             return NOT_REPRODUCED + " (fell; the paper's robot walked on)"
         if not finite(growth):
-            return NOT_REPRODUCED + " (too few step cycles to tell growth)"
+            return UNDECIDED + " (too few step cycles to tell growth)"
         return REPRODUCED if growth > GROWTH_RAISED else \
             f"{NOT_REPRODUCED} (growth ×{growth:.2f})"
     if r.get("fell"):
         return NOT_REPRODUCED + " (fell)"
-    if finite(growth) and growth > GROWTH_RAISED:
+    if not finite(growth):
+        return UNDECIDED + " (walked every step; too few step cycles to tell growth)"
+    if growth > GROWTH_RAISED:
         return f"{NOT_REPRODUCED} (growth ×{growth:.2f})"
     return REPRODUCED

@@ -155,8 +155,8 @@ class VideoFile:
 
     MP4 (H.264, yuv420p, fast start) through imageio-ffmpeg, else a GIF beside it. The poster
     is the frame ``POSTER_AT`` seconds in (the last one of a shorter clip), written as
-    ``<name>.png`` when the video is closed; the report's ``<video poster=…>`` shows it before
-    playback.
+    ``<name>.poster.png`` when the video is closed; the report's ``<video poster=…>`` shows it
+    before playback.
 
     Args:
         path: the video file (``.mp4``, or ``.gif``). fps: frame rate [1/s].
@@ -183,7 +183,7 @@ class VideoFile:
     @property
     def poster_path(self) -> Path:
         """The poster frame's PNG beside the video."""
-        return self.path.with_suffix(".png")
+        return self.path.with_suffix(".poster.png")
 
     def append(self, frame: np.ndarray) -> None:
         """Add one (H, W, 3) uint8 frame."""
