@@ -58,6 +58,13 @@ def test_report_has_a_section_per_paper_figure(quick_run):
     assert "Paper vs flexbiped" in page and "Beyond the paper" in page
     assert "QUICK RUN" in page and "QUICK RUN" in md  # a quick run says so
     assert page.count("<b>The paper:</b>") >= 7  # the paper's claim quoted per figure
+    # what a reader of the paper wants: verdicts, parameters, columns, the walk per cycle
+    assert "<th>verdict</th>" in page and "<details>" in page
+    assert (out / "columns.md").is_file() and "`cop_margin`" in (out / "columns.md").read_text(
+        encoding="utf-8")
+    for png in ("walk_cycles.png", "walk_lateral.png"):
+        assert f'src="{png}"' in page and (out / png).is_file()
+    assert '<div class="table-wrap"><table>' in page  # narrow screens scroll the table
 
 
 def test_summary_json_schema(quick_run):
@@ -91,6 +98,9 @@ def test_clips_present_or_explained(quick_run):
         clip = s["push"][c].get("clip")
         if clip:
             assert (out / clip["file"]).stat().st_size > 1000
+            if clip["file"].endswith(".mp4"):  # a poster frame beside it, shown before playback
+                assert (out / clip["poster"]).stat().st_size > 1000
+                assert f'poster="{clip["poster"]}"' in page
         else:
             assert f"push, {c}: no clip" in page
 

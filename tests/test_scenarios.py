@@ -49,7 +49,7 @@ def test_two_step_walk_gravity_aware(walk):
     print(f"\nwalk 2 steps gravity-aware: travelled {s['travelled_distance']:.4f} of "
           f"{s['planned_distance']:.4f} m; estimator RMS error {rms * 1e3:.3f} mm; "
           f"band RMS {m['dx_g_true_band_rms_m'] * 1e3:.2f} mm; min COP margin "
-          f"{m['min_cop_margin_m'] * 1e3:.1f} mm")
+          f"{m['min_cop_margin_m'] * 1e3:.1f} mm, on an edge {m['cop_on_edge_fraction']:.0%}")
     assert not s["fell"] and s["fall_time"] is None
     assert s["steps_completed"] == 2
     # the plan: the last two footprints' midpoint, 0.125 + 0.25 / 2 (first step, one step)
@@ -63,7 +63,11 @@ def test_two_step_walk_gravity_aware(walk):
     n = round((s["settle_time"] + s["pattern_duration"] + 1.0) / 0.001)
     assert len(cols["t"]) == n and cols["t"][0] == 0.0
     assert np.all(cols["laser_valid"])
-    assert m["min_cop_margin_m"] > 0  # the COP stayed inside the support polygon
+    # The COP of unilateral contact forces lies in the hull of its contact points (the bushes):
+    # never outside (margin ≥ 0 up to rounding), on an edge only while a foot rocks on two bushes.
+    margin = cols["cop_margin"][np.isfinite(cols["cop_margin"])]
+    assert margin.min() > -1e-9 and m["min_cop_margin_m"] > -1e-9
+    assert 0 <= m["cop_on_edge_fraction"] < 0.3
     assert np.all(cols["pelvis_z"] > 0.5)
 
 
