@@ -31,7 +31,10 @@ _LOOP = {  # push and walk logs (sim.recorder), one row per control period
     "phase": Column("–", "pattern phase: single or double support"),
     "x_cmd": Column("m", "commanded COG x (pattern), world"),
     "y_cmd": Column("m", "commanded COG y (pattern), world"),
-    "ax_cmd": Column("m/s²", "x COG acceleration command handed to eq. (18)"),
+    "ax_cmd": Column("m/s²", "x COG acceleration command p̈_g^cmd of eq. (22): the pattern's, "
+                             "after the pendulum-inverse feed-forward (x_cmd is its position)"),
+    "ax_ref": Column("m/s²", "x COG acceleration p̈_g^ref handed to eq. (18): ax_cmd + the PD "
+                             "feedback + the reaction-force term of eq. (22)"),
     "x_g": Column("m", "COG x from the encoders (rigid model, the paper's p_g), world"),
     "y_g": Column("m", "COG y from the encoders, world"),
     "dx_g_est": Column("m", "Δx_g estimated from the lasers, eq. (4)"),

@@ -21,6 +21,8 @@ _SHORT = {
     "ankle_spring_feedforward": "spring FF",
     "lateral_tilt_compensation": "tilt comp.",
     "reaction_in_double_support": "K_r in double support",
+    "compliant_double_support": "compliant double support",
+    "laser_terms_for_robust": "laser terms for robust",
 }
 _NOT_SWITCHES = ("gain_set", "controller")
 
@@ -59,7 +61,7 @@ def belief_text(run: dict[str, Any]) -> str:
         v = b.get(key)
         if finite(v):
             parts.append(f"{sym} {v:.4g} {unit}")
-    src = b.get("source")
+    src = str(b.get("source") or "").split(";")[0]  # the origin; the world's details follow
     return ", ".join(parts) + (f" ({src})" if src else "")
 
 

@@ -85,8 +85,8 @@ def robustness(s: dict[str, Any]) -> Section:
     sec.blocks.append(Paragraph(
         "Each cell is a push experiment (single stance, push held 0.5 s, shortened to 5 s "
         "after the release) with the simulated ankle's k_θ scaled; the controller keeps "
-        "eq. (5)'s model. Colour: RMS of the true COG about its final value from 1 s after the "
-        "release; ×: the robot fell."))
+        "its belief (the one its gains were designed from). Colour: RMS of the true COG "
+        "about its final value from 1 s after the release; ×: the robot fell."))
     sec.blocks.append(Figure(r["figure"], "Residual vibration after a push vs push force and "
                              "ankle-stiffness scale, robust vs gravity-aware gains.",
                              headlines.robustness(r)))

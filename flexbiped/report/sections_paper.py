@@ -81,8 +81,9 @@ def design(s: dict[str, Any]) -> Section:
                "Fig. 4/6 and on the pendulum plant (see “Beyond the paper”).",
                headlines.design(d)),
         Bullets([
-            f"From M_g = {d['mass']:g} kg, K_g = {d['stiffness']:g} N/m (eq. 5, the design "
-            f"inputs): ω_a = {d['omega_a']:.4f} rad/s, ω_m = {d['omega_m']:.4f} rad/s, "
+            f"From M_g = {d['mass']:g} kg, K_g = {d['stiffness']:g} N/m (the belief the "
+            f"design uses: {_belief_origin(s)}): ω_a = {d['omega_a']:.4f} rad/s, "
+            f"ω_m = {d['omega_m']:.4f} rad/s, "
             f"resonance ratio K = {d['resonance_ratio']:.4f} (= √5).",
             f"Eq. (29): k_gp = {d['k_gp']:.4f} 1/s², k_gv = {d['k_gv']:.4f} 1/s, "
             f"K_r = {d['K_r']:.5f} 1/kg — Table I prints 40, 25, 0.13 (rounded).",
@@ -279,3 +280,9 @@ def fig14(s: dict[str, Any]) -> Section:
                   "“large unreliable fluctuations”."),
     ]
     return sec
+
+
+def _belief_origin(s: dict[str, Any]) -> str:
+    """Where the design's belief came from: the identification, the user, or eq. (5)."""
+    src = get(s, "belief", "source") or get(s, "walk", "gravity-aware", "belief", "source")
+    return str(src).split(";")[0] if src else "eq. (5)"
