@@ -8,12 +8,15 @@ from typing import Any
 from flexbiped.params import GAIN_SETS
 from flexbiped.report.format import finite, get, mm
 
+#: Lateral tracking RMS [m] below which the headline says the COG "follows" the command.
+LATERAL_FOLLOWS = 0.010
+
 
 def _push_part(name: str, r: dict[str, Any]) -> str:
     if r.get("error"):
         return f"{name}: run failed"
     if r.get("fell"):
-        return f"{name} falls {r['fall_time'] - r['release_time']:.1f} s after the push"
+        return f"{name} falls {r['fall_time'] - r['release_time']:.1f} s after the release"
     m = r.get("metrics_x_com_true") or {}
     return (f"{name} settles in {m.get('settling_time_s', float('nan')):.1f} s "
             f"({m.get('crossings', '?')} crossings of ±1 mm)")
@@ -77,11 +80,15 @@ def cycles(runs: dict[str, dict[str, Any]]) -> str:
 
 
 def lateral(runs: dict[str, dict[str, Any]]) -> str:
-    parts = [f"{n} {mm(get(runs, n, 'metrics', 'lateral_tracking_rms_true_m'))}"
-             for n in GAIN_SETS if get(runs, n, "metrics", "lateral_tracking_rms_true_m")
-             is not None]
-    return ("The lateral COG follows the cosh command (RMS true − command: " + ", ".join(parts)
-            + "); the true COP moves from foot to foot at each support exchange.")
+    rms = {n: get(runs, n, "metrics", "lateral_tracking_rms_true_m") for n in GAIN_SETS}
+    rms = {n: v for n, v in rms.items() if finite(v)}
+    if not rms:
+        return "Lateral COG and ZMP while walking."
+    verb = ("follows the cosh command within" if max(rms.values()) < LATERAL_FOLLOWS
+            else "against the cosh command:")
+    return (f"The lateral COG {verb} " + ", ".join(f"{n} {mm(v)}" for n, v in rms.items())
+            + " RMS (true − command); the true COP moves from foot to foot at each support "
+            "exchange.")
 
 
 def fig14(runs: dict[str, dict[str, Any]]) -> str:

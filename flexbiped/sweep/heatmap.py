@@ -116,7 +116,7 @@ def plot_heatmaps(panels: Mapping[str, Sequence[Row]], x: str, y: str, metric: s
             for (i, j), v in np.ndenumerate(z * factor):
                 if np.isfinite(v) and not fell[i, j]:
                     shade = norm(v)
-                    ax.text(xs[j], ys[i], f"{v:.3g}", ha="center", va="center", fontsize=8,
+                    ax.text(xs[j], ys[i], f"{v:.3g}", ha="center", va="center", fontsize=9,
                             color="white" if np.ma.getdata(shade) < 0.55 else "black")
         ax.set_xticks(xs)
         ax.set_yticks(ys)
@@ -134,7 +134,7 @@ def plot_heatmaps(panels: Mapping[str, Sequence[Row]], x: str, y: str, metric: s
         handles.append(Line2D([], [], ls="", marker="$!$", color="crimson", ms=9,
                               label="run failed"))
     if handles:
-        fig.legend(handles=handles, loc="lower right", fontsize=8, frameon=True)
+        fig.legend(handles=handles, loc="lower right", fontsize=10, frameon=True)
     fig.suptitle(title or f"{metric_label(metric)} over {x} × {y}")
     path = Path(path)
     fig.savefig(path, dpi=110)
