@@ -43,9 +43,17 @@ def fixed(x: float | None, decimals: int = 2, unit: str = "") -> str:
     return f"{x:.{decimals}f}" + (f" {unit}" if unit else "")
 
 
-def mm(x: float | None, decimals: int = 1) -> str:
-    """A length [m] in millimetres."""
-    return f"{x * 1e3:.{decimals}f} mm" if finite(x) else DASH
+def mm(x: float | None, decimals: int = 1, min_digits: int = 2) -> str:
+    """A length [m] in millimetres with ``decimals`` decimals — more for a small value, so that
+    at least ``min_digits`` significant digits show (0.0309 mm is "0.031 mm", not "0.0 mm");
+    exactly 0 stays "0.0 mm"."""
+    if not finite(x):
+        return DASH
+    v = x * 1e3
+    if v != 0:
+        lead = math.floor(math.log10(abs(v)))  # position of the first significant digit
+        decimals = max(decimals, min_digits - 1 - lead)
+    return f"{v:.{decimals}f} mm"
 
 
 def seconds(x: float | None, decimals: int = 2) -> str:
@@ -71,3 +79,16 @@ def poles(ps: list[list[float]] | None) -> str:
         seen.add(key)
         out.append(f"{re:.3f} ± {abs(im):.3f}j" if abs(im) >= 1e-3 else f"{re:.3f}")
     return ", ".join(out)
+
+
+def margin_mm(x: float | None) -> str:
+    """A COP margin [m] in mm; within 1 µm of 0 it is "0.0 mm (on an edge)" (the true COP
+    cannot leave the support polygon: on an edge the computed margin is 0 up to rounding)."""
+    if not finite(x):
+        return DASH
+    return "0.0 mm (on an edge)" if abs(x) < 1e-6 else mm(x)
+
+
+def percent(x: float | None, decimals: int = 0) -> str:
+    """A fraction in [0, 1] as a percentage."""
+    return fixed(None if not finite(x) else 100 * x, decimals) + ("" if not finite(x) else " %")
