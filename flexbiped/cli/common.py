@@ -33,6 +33,22 @@ StiffnessScaleOption = typer.Option(None, "--ankle-stiffness-scale",
                                     help="Scale of the simulated ankle k_θ only.")
 
 
+#: Real-sensing options (issue 14) shared by push, walk and identify.
+SensorDelayOption = typer.Option(None, "--sensor-delay",
+                                 help="Sensing-to-actuation delay (s), a multiple of the period.")
+FaultOption = typer.Option(None, "--fault",
+                           help="Scheduled sensor fault NAME@T (repeatable), e.g. lasers@5.")
+ImuNoiseScaleOption = typer.Option(None, "--imu-noise-scale",
+                                   help="Scale of every IMU noise, bias and walk figure.")
+
+
+def sensing_overrides(sensor_delay: float | None, faults: list[str] | None,
+                      imu_noise_scale: float | None) -> dict[str, Any]:
+    """The overrides of the real-sensing options (``None`` / empty: not given)."""
+    return {"sim.sensor_delay": sensor_delay, "sensors.faults": faults or None,
+            "sensors.imu.noise_scale": imu_noise_scale}
+
+
 def fault_overrides(seed: int | None, laser_noise: float | None,
                     laser_dropout: float | None,
                     ankle_stiffness_scale: float | None = None) -> dict[str, Any]:

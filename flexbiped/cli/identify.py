@@ -9,17 +9,21 @@ import typer
 
 from flexbiped.cli.common import (
     ConfigOption,
+    FaultOption,
+    ImuNoiseScaleOption,
     JsonOption,
     LaserDropoutOption,
     LaserNoiseOption,
     OutOption,
     PrintConfigOption,
     SeedOption,
+    SensorDelayOption,
     emit,
     fault_overrides,
     load,
     out_dir,
     print_config_and_exit,
+    sensing_overrides,
 )
 
 
@@ -33,6 +37,9 @@ def register(app: typer.Typer) -> None:
         seed: int = SeedOption,
         laser_noise: float = LaserNoiseOption,
         laser_dropout: float = LaserDropoutOption,
+        sensor_delay: float = SensorDelayOption,
+        fault: list[str] = FaultOption,
+        imu_noise_scale: float = ImuNoiseScaleOption,
         config: Path = ConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
@@ -40,7 +47,8 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
         cfg = load(config, {"belief.mass": mass,
-                            **fault_overrides(seed, laser_noise, laser_dropout)})
+                            **fault_overrides(seed, laser_noise, laser_dropout),
+                            **sensing_overrides(sensor_delay, fault, imu_noise_scale)})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:

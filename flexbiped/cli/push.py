@@ -8,12 +8,15 @@ import typer
 
 from flexbiped.cli.common import (
     ConfigOption,
+    FaultOption,
+    ImuNoiseScaleOption,
     JsonOption,
     LaserDropoutOption,
     LaserNoiseOption,
     OutOption,
     PrintConfigOption,
     SeedOption,
+    SensorDelayOption,
     StiffnessScaleOption,
     check_choice,
     emit,
@@ -21,6 +24,7 @@ from flexbiped.cli.common import (
     load,
     out_dir,
     print_config_and_exit,
+    sensing_overrides,
 )
 from flexbiped.params import GAIN_SETS
 
@@ -38,6 +42,9 @@ def register(app: typer.Typer) -> None:
         laser_noise: float = LaserNoiseOption,
         laser_dropout: float = LaserDropoutOption,
         ankle_stiffness_scale: float = StiffnessScaleOption,
+        sensor_delay: float = SensorDelayOption,
+        fault: list[str] = FaultOption,
+        imu_noise_scale: float = ImuNoiseScaleOption,
         config: Path = ConfigOption,
         out: Path = OutOption,
         as_json: bool = JsonOption,
@@ -50,6 +57,7 @@ def register(app: typer.Typer) -> None:
         cfg = load(config, {
             "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
             **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
+            **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         })
         if print_config:
             print_config_and_exit(cfg)

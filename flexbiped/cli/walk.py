@@ -8,12 +8,15 @@ import typer
 
 from flexbiped.cli.common import (
     ConfigOption,
+    FaultOption,
+    ImuNoiseScaleOption,
     JsonOption,
     LaserDropoutOption,
     LaserNoiseOption,
     OutOption,
     PrintConfigOption,
     SeedOption,
+    SensorDelayOption,
     StiffnessScaleOption,
     check_choice,
     emit,
@@ -21,6 +24,7 @@ from flexbiped.cli.common import (
     load,
     out_dir,
     print_config_and_exit,
+    sensing_overrides,
 )
 from flexbiped.params import GAIN_SETS
 
@@ -45,6 +49,9 @@ def register(app: typer.Typer) -> None:
         laser_noise: float = LaserNoiseOption,
         laser_dropout: float = LaserDropoutOption,
         ankle_stiffness_scale: float = StiffnessScaleOption,
+        sensor_delay: float = SensorDelayOption,
+        fault: list[str] = FaultOption,
+        imu_noise_scale: float = ImuNoiseScaleOption,
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
             help="Pendulum-inverse feed-forward of the gravity-aware/paper sets (default on)."),
@@ -61,6 +68,7 @@ def register(app: typer.Typer) -> None:
             "gait.steps": steps, "push_at": push_at, "walk_push_force": push_force,
             "pattern_feedforward": feedforward,
             **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
+            **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         })
         if print_config:
             print_config_and_exit(cfg)
