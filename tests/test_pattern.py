@@ -84,7 +84,7 @@ def test_rest_at_both_ends(wp):
 def test_eq30_gives_the_support_ankle_in_single_support(gait):
     p = WalkingPattern(gait)
     k, h = gait.z_g / G, 1e-4
-    lateral = gait.lateral_amplitude > 0
+    lateral = p.lateral_amplitude > 0
     for ph in (ph for ph in p.phases if ph.kind == "single"):
         for t in np.linspace(ph.t0 + 2 * h, ph.t1 - 2 * h, 9):
             s = p.sample(t)
@@ -144,7 +144,7 @@ def test_analytic_derivatives_match_finite_differences(gait):
 
 def test_regular_steps_are_symmetric(wp):
     gait = GaitParams()
-    w, A = 0.5 * gait.step_width, gait.lateral_amplitude
+    w, A = 0.5 * gait.step_width, wp.lateral_amplitude
     for ph in wp.phases[5:-3:2]:  # single supports 3..7 (2 follows the half first step)
         assert ph.kind == "single"
         s = wp.sample(0.5 * (ph.t0 + ph.t1))

@@ -20,10 +20,11 @@ class GaitParams(StrictModel):
         foot_height: peak height of the swing sole above the floor [m].
         step_width: y distance between the two feet's centre lines [m].
         lateral_amplitude: peak lateral COG excursion toward the support foot [m]; 0 keeps
-            the COG in the sagittal plane. The default 0.065 m is the value for which the
-            double-support quintic moves the lateral ZMP monotonically from foot to foot
-            (0.060 m makes it swing right-left-right beyond the foot centres, which tipped
-            the simulated robot sideways in double support).
+            the COG in the sagittal plane. ``None`` (default): derived from the step width
+            and the timing as the periodic LIPM gait's amplitude
+            (``pattern.lateral.periodic_lateral_amplitude``: 0.0656 m for the paper's gait,
+            0.050 m for 0.6 s + 0.2 s). A fixed 0.065 m — the hand-tuned value of the paper's
+            gait — made the 0.6 s + 0.2 s pattern's lateral ZMP reach 0.71 m (issue 15).
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -37,7 +38,7 @@ class GaitParams(StrictModel):
     final_double_support: Positive = 1.2
     foot_height: NonNegative = Field(default=0.045, le=0.3)
     step_width: Positive = Field(default=0.16, le=0.6)
-    lateral_amplitude: NonNegative = Field(default=0.065, le=0.3)
+    lateral_amplitude: NonNegative | None = Field(default=None, le=0.3)
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

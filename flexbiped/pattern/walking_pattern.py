@@ -56,6 +56,7 @@ import numpy as np
 
 from flexbiped.control.reference import GridReference
 from flexbiped.params import GaitParams
+from flexbiped.pattern.lateral import periodic_lateral_amplitude
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
 
@@ -143,8 +144,24 @@ def _side_y(gait: GaitParams, side: str) -> float:
     return (0.5 if side == "left" else -0.5) * gait.step_width
 
 
-def _timeline(gait: GaitParams) -> tuple[list[tuple[str, float, float]], list[Phase]]:
-    """Footprints (side, x, y) and phases of the walk."""
+def regular_landings(gait: GaitParams) -> list[tuple[float, float]]:
+    """The landing (x, y) [m] of each step of the regular gait: x = first_step_length +
+    (k − 1) step_length, y = ±step_width/2 on the swing foot's side."""
+    out = []
+    for k in range(1, gait.steps + 1):
+        sup = gait.first_support if k % 2 == 1 else _OTHER[gait.first_support]
+        out.append((gait.first_step_length + (k - 1) * gait.step_length,
+                    _side_y(gait, _OTHER[sup])))
+    return out
+
+
+def _timeline(gait: GaitParams, landings: list[tuple[float, float]] | None = None
+              ) -> tuple[list[tuple[str, float, float]], list[Phase]]:
+    """Footprints (side, x, y) and phases of the walk (``landings``: (x, y) of each step,
+    default :func:`regular_landings`)."""
+    landings = regular_landings(gait) if landings is None else landings
+    if len(landings) != gait.steps:
+        raise ValueError(f"need {gait.steps} landings, got {len(landings)}")
     first, other = gait.first_support, _OTHER[gait.first_support]
     prints = [(first, 0.0, _side_y(gait, first)), (other, 0.0, _side_y(gait, other))]
     last = {first: prints[0], other: prints[1]}  # each foot's current footprint
@@ -155,7 +172,7 @@ def _timeline(gait: GaitParams) -> tuple[list[tuple[str, float, float]], list[Ph
     for k in range(1, gait.steps + 1):
         sup = first if k % 2 == 1 else other
         sw = _OTHER[sup]
-        land = (sw, gait.first_step_length + (k - 1) * gait.step_length, _side_y(gait, sw))
+        land = (sw, float(landings[k - 1][0]), float(landings[k - 1][1]))
         phases.append(Phase("single", t, t + gait.single_support, k, sup, sw,
                             last[sup][1:], last[sw][1:], land[1:]))
         t += gait.single_support
@@ -234,6 +251,8 @@ class WalkingPattern:
     Args:
         gait: the gait parameters.
         gravity: g [m/s²] of the LIPM.
+        landings: (x, y) [m] of each step's landing (default: the regular gait of ``gait``);
+            the walker re-plans with adapted ones (``control.balance.step_adaptation``).
 
     Attributes:
         duration: length of the walk [s].
@@ -243,11 +262,12 @@ class WalkingPattern:
         omega: LIPM ω = sqrt(g/z_g) [rad/s].
     """
 
-    def __init__(self, gait: GaitParams, gravity: float = GRAVITY) -> None:
+    def __init__(self, gait: GaitParams, gravity: float = GRAVITY,
+                 landings: list[tuple[float, float]] | None = None) -> None:
         self.gait = gait
         self.gravity = gravity
         self.omega = lipm_omega(gait.z_g, gravity)
-        self.footprints, self.phases = _timeline(gait)
+        self.footprints, self.phases = _timeline(gait, landings)
         self.duration = self.phases[-1].t1
         singles = [ph for ph in self.phases if ph.kind == "single"]
         # The walk ends midway between each foot's last footprint (with one step the last two
@@ -260,13 +280,21 @@ class WalkingPattern:
         cd_x, q_x = _plan_axis(self.phases, self.omega, [ph.support_xy[0] for ph in singles],
                                [None] * len(singles), 0.0, self._end[0])
         A = gait.lateral_amplitude
+        if A is None:  # derived from the width and the timing (pattern.lateral)
+            A = periodic_lateral_amplitude(gait.step_width, gait.single_support,
+                                           gait.double_support, self.omega)
+        #: The lateral amplitude in force [m] (given, or derived).
+        self.lateral_amplitude = A
         if A == 0.0:  # COG held on the sagittal plane; the lateral LIPM then pivots on y = 0
             y_ankle = [0.0] * len(singles)
             y_fixed: list[tuple[float, float] | None] = [(0.0, 0.0)] * len(singles)
         else:
             y_ankle = [ph.support_xy[1] for ph in singles]
-            # regular steps: peak distance A from the midline, toward the support foot
-            y_fixed = [(math.copysign(A, ys) - ys, 0.0) for ys in y_ankle]
+            # regular steps: peak distance A from the midline between the feet (the nominal
+            # width w: the peak sits w/2 − A inside the support ankle), toward the support foot
+            inset = 0.5 * gait.step_width - A
+            y_fixed = [(-math.copysign(inset, ys - mid), 0.0)
+                       for ys, mid in zip(y_ankle, self._midlines(singles), strict=True)]
             y_fixed[0] = y_fixed[-1] = None
         cd_y, q_y = _plan_axis(self.phases, self.omega, y_ankle, y_fixed, 0.0, self._end[1])
 
@@ -287,6 +315,12 @@ class WalkingPattern:
             else:
                 qx, qy = next(doubles_xy)
                 self._compiled.append((False, ph, ph.t0, qx, qy, None))
+
+    @staticmethod
+    def _midlines(singles: list[Phase]) -> list[float]:
+        """Per single support, the y [m] midway between the support foot and the foot that
+        swings (the midline of that step, for footprints moved sideways by adaptation)."""
+        return [0.5 * (ph.support_xy[1] + ph.swing_to[1]) for ph in singles]
 
     def sample(self, t: float) -> PatternSample:
         """The pattern at time t [s]; before 0 the initial state, after the end the final one."""
