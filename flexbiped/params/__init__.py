@@ -1,5 +1,6 @@
 """Typed parameters with units (pydantic); one TOML file can override any of them."""
 
+from flexbiped.params.balance import BalanceParams
 from flexbiped.params.belief import BeliefParams, belief_to_toml, load_belief
 from flexbiped.params.config import (
     Config,
@@ -17,6 +18,7 @@ from flexbiped.params.sensors import EncoderParams, LaserParams, SensorParams
 
 __all__ = [
     "GAIN_SETS",
+    "BalanceParams",
     "BeliefParams",
     "Config",
     "ControllerParams",

@@ -10,6 +10,7 @@ from typing import Any
 from pydantic import Field, ValidationError
 
 from flexbiped.errors import ConfigError
+from flexbiped.params.balance import BalanceParams
 from flexbiped.params.base import StrictModel
 from flexbiped.params.belief import BeliefParams
 from flexbiped.params.controller import ControllerParams
@@ -30,6 +31,7 @@ class Config(StrictModel):
     sim: SimParams = Field(default_factory=SimParams)
     push: PushParams = Field(default_factory=PushParams)
     walk: WalkParams = Field(default_factory=WalkParams)
+    balance: BalanceParams = Field(default_factory=BalanceParams)
 
 
 def _describe(err: ValidationError) -> str:

@@ -1,5 +1,7 @@
 """Simulation and scenario parameters: timing, the push of Figs. 3/12, the walk of Fig. 13."""
 
+from typing import Literal
+
 from pydantic import Field, model_validator
 
 from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
@@ -59,10 +61,13 @@ class WalkParams(StrictModel):
         push_at: time of an optional push during the walk [s] (``-1``: none).
         walk_push_force: x force of that push [N].
         walk_push_duration: its duration [s].
+        walk_push_direction: ``x`` (forward for a positive force) or ``y`` (to the left),
+            world frame, on the pelvis.
         fall_height: the pelvis below this height [m] counts as a fall.
     """
 
     push_at: Finite = -1.0
     walk_push_force: Finite = Field(default=0.0, ge=-500, le=500)
     walk_push_duration: Positive = 0.2
+    walk_push_direction: Literal["x", "y"] = "x"
     fall_height: Positive = 0.35

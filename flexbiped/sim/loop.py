@@ -39,9 +39,10 @@ class ClosedLoop:
         # Live views of MuJoCo's blow-up warning counters (see blown_up).
         self._blow_up = [data.warning[i] for i in _BLOW_UP]
 
-    def set_push(self, force_x: float) -> None:
-        """Horizontal force on the pelvis (applied at its COM), world x [N]."""
-        self.data.xfrc_applied[self._pelvis, 0] = force_x
+    def set_push(self, force_x: float, axis: int = 0) -> None:
+        """Horizontal force on the pelvis (applied at its COM), world x (``axis`` 0) or
+        y (1) [N]."""
+        self.data.xfrc_applied[self._pelvis, axis] = force_x
 
     def step(self) -> None:
         """Advance one control period."""

@@ -29,9 +29,12 @@ class Rig:
 
 
 def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | None = None,
-              calibrate: tuple[float, float] = (0.3, 1.0)) -> Rig:
+              calibrate: tuple[float, float] = (0.3, 1.0), walker=None) -> Rig:
     """Simulated robot (flexible, ``ankle_stiffness_scale`` applied) + a controller with its
-    own rigid copy built from the unscaled parameters (its belief model)."""
+    own rigid copy built from the unscaled parameters (its belief model).
+
+    ``walker``: a callable ``(cfg, gains, ctrl_model) -> Walker``; the loop then drives the
+    walker and ``Rig.controller`` is its whole-body controller (``reference`` unused)."""
     r = cfg.robot
     _, model = build_model(r, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
     _, ctrl_model = build_model(r.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
@@ -42,9 +45,14 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
         data.qpos[:] = qpos0
     mujoco.mj_forward(model, data)
     gains = gain_set(controller_name, cfg)
-    controller = Controller(cfg, gains, reference, model=ctrl_model, calibrate=calibrate)
+    if walker is not None:
+        driven = walker(cfg, gains, ctrl_model)
+        controller = driven.controller
+    else:
+        driven = controller = Controller(cfg, gains, reference, model=ctrl_model,
+                                         calibrate=calibrate)
     sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed)
-    loop = ClosedLoop(model, data, controller, sensors, cfg.sim.substeps)
+    loop = ClosedLoop(model, data, driven, sensors, cfg.sim.substeps)
     truth = GroundTruth(model)
     return Rig(cfg, model, data, controller, loop, truth)
 

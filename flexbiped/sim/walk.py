@@ -3,8 +3,16 @@
 The robot starts at rest in the nominal double stance; it stands still for ``settle`` seconds
 (the laser zero reference is taken then), then tracks the pattern of Fig. 8. A fall (pelvis
 below ``walk.fall_height``, or any contact with the floor other than the bushes, or a blown-up
-state) stops the run and is reported. An optional push acts during the walk
-(``walk.push_at``, ``walk_push_force``, ``walk_push_duration``).
+state) stops the run and is reported. An optional push acts on the pelvis during the walk
+(``walk.push_at``, ``walk_push_force``, ``walk_push_duration``, ``walk_push_direction`` x|y).
+
+With ``balance.dcm_feedback`` (default) the robot walks with the :class:`~flexbiped.control.
+walker.Walker` — the DCM stabilizer and step adaptation around the paper's controller, the
+pattern re-planned from adapted steps; with it false, the paper-only path: a ``Controller``
+tracking the fixed pattern (the reproduction's figures). The walker adds the columns
+``xi_x, xi_y`` (measured DCM of the load), ``xi_ref_x, xi_ref_y`` (the plan's),
+``zmp_cmd_x, zmp_cmd_y`` (the stabilizer's ZMP) and ``offset_x, offset_y`` (its COG offset),
+world frame [m], and the summary the planned and adapted landings.
 
 Double support (the closed chain through the floor): the kinematic root stays the rear foot
 until it lifts off (DESIGN.md); the front foot — the one that just landed — is held by the
@@ -20,14 +28,20 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numpy as np
+
 from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.control.reference import GridReference
+from flexbiped.control.walker import Walker
 from flexbiped.params import Config
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.recorder import Recorder
 from flexbiped.sim.setup import build_rig, controller_report
 
 SETTLE = 1.0  # standing still before the pattern starts [s]
+#: Columns the walker adds to the walk log (world frame, m).
+WALKER_COLUMNS = ("xi_x", "xi_y", "xi_ref_x", "xi_ref_y", "zmp_cmd_x", "zmp_cmd_y",
+                  "offset_x", "offset_y")
 
 
 def walk_reference(pattern: WalkingPattern, dt: float, n: int) -> GridReference:
@@ -45,17 +59,30 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
-    ref = walk_reference(pattern, dt, n)
-    rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
+    walker: Walker | None = None
+    if cfg.balance.dcm_feedback:
+        def make(cfg_, gains, model):
+            nonlocal walker
+            walker = Walker(cfg_, gains, cfg_.gait, start=SETTLE, model=model)
+            return walker
+        rig = build_rig(cfg, controller, None, None, walker=make)
+    else:
+        ref = walk_reference(pattern, dt, n)
+        rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
     rec = Recorder(n, rig)
+    extra = np.full((n, 8), np.nan)
     w = cfg.walk
+    axis = 0 if w.walk_push_direction == "x" else 1
     fell, fall_time, reason = False, None, None
     for k in range(n):
         t = k * dt
         push = w.walk_push_force if w.push_at >= 0 and w.push_at <= t < w.push_at + \
             w.walk_push_duration else 0.0
-        rig.loop.set_push(push)
+        rig.loop.set_push(push, axis)
         rig.loop.step()
+        if walker is not None:
+            st = walker.stabilizer
+            extra[k] = (*walker.dcm, *walker.dcm_ref, *walker.zmp_cmd, *st.offset)
         if rig.loop.blown_up():
             fell, fall_time, reason = True, t, "the physics blew up (MuJoCo reset the state)"
             break
@@ -71,6 +98,10 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()
+    if walker is not None:
+        for i, name in enumerate(WALKER_COLUMNS):
+            cols[name] = extra[: len(cols["t"]), i]
+        pattern = walker.pattern
     t_end = SETTLE + pattern.duration
     g = cfg.gait
     x = cols["x_com_true"]  # empty if the physics blew up in the first period
@@ -92,7 +123,19 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
         **controller_report(rig),
+        "push": {"at": w.push_at, "force": w.walk_push_force,
+                 "duration": w.walk_push_duration, "direction": w.walk_push_direction,
+                 "impulse": abs(w.walk_push_force) * w.walk_push_duration
+                 if w.push_at >= 0 else 0.0},
+        "lateral_amplitude": pattern.lateral_amplitude,
     }
+    if walker is not None:
+        summary["options"] = walker.options()
+        summary["landings_planned"] = walker.original_landings
+        summary["landings"] = walker.landings
+        summary["adaptations"] = [{"t": a, "step": j, "landing": list(p)}
+                                  for a, j, p in walker.adaptations]
+        summary["replan_time_max_s"] = walker.replan_time_max
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
     return cols, summary, pattern
