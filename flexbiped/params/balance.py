@@ -7,7 +7,11 @@ Everything here is beyond the paper; each part is a named switch that travels in
   feet. It sets the DCM loop's slow pole at about −k, below the LIPM's ω = 4.19 rad/s and the
   ankle resonance ω_a = 6.3 rad/s, where the reaction-force loop works. The combined loop
   (``control.balance.loop_model``, tested with python-control) is stable for the
-  gravity-aware set with every pole's damping ≥ 0.4 at k = 2 (0.33 at k = 4).
+  gravity-aware set (slowest pair −1.26 ± 1.76j, damping ≥ 0.32 at k = 2) and for robust.
+  **Measured in the simulation it is not**: the nominal gravity-aware walk with the feedback
+  on oscillated and grew at ≈ 0.75 Hz and fell for k ≥ 1 (k = 0.5 walked, Δx_g band RMS
+  12.6 mm against 5.4 mm without) — hence ``dcm_feedback`` defaults to false (see the issue
+  15 note: the linear model omits double support, the ZMP bound and the sole's roll).
 * ``dcm_filter_cutoff`` ω_f = 25 rad/s: the measured DCM is low-passed (second order, two
   real poles at −ω_f) — above the DCM and reaction-force loops, so it barely shifts them,
   and low enough that the 50 µm laser steps and encoder noise in ξ = x + ẋ/ω stay ≈ 1 mm.
@@ -42,7 +46,7 @@ from flexbiped.params.base import NonNegative, Positive, StrictModel
 class BalanceParams(StrictModel):
     """See the module docstring."""
 
-    dcm_feedback: bool = True
+    dcm_feedback: bool = False
     dcm_lateral: bool = False
     dcm_uses_lasers: bool = True
     dcm_gain: NonNegative = Field(default=2.0, le=50.0)

@@ -6,10 +6,11 @@ below ``walk.fall_height``, or any contact with the floor other than the bushes,
 state) stops the run and is reported. An optional push acts on the pelvis during the walk
 (``walk.push_at``, ``walk_push_force``, ``walk_push_duration``, ``walk_push_direction`` x|y).
 
-With ``balance.dcm_feedback`` (default) the robot walks with the :class:`~flexbiped.control.
-walker.Walker` — the DCM stabilizer and step adaptation around the paper's controller, the
-pattern re-planned from adapted steps; with it false, the paper-only path: a ``Controller``
-tracking the fixed pattern (the reproduction's figures). The walker adds the columns
+The robot walks with the :class:`~flexbiped.control.walker.Walker` (the object a robot driver
+builds). With ``balance.dcm_feedback`` false (default) it is the paper-only path, bit for bit:
+the ``Controller`` tracking the fixed pattern (the reproduction's figures); with it true, the
+DCM stabilizer and step adaptation act around it and the pattern is re-planned from adapted
+steps. The walker adds the columns
 ``xi_x, xi_y`` (measured DCM of the load), ``xi_ref_x, xi_ref_y`` (the plan's),
 ``zmp_cmd_x, zmp_cmd_y`` (the stabilizer's ZMP) and ``offset_x, offset_y`` (its COG offset),
 world frame [m], and the summary the planned and adapted landings.
@@ -60,15 +61,12 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     walker: Walker | None = None
-    if cfg.balance.dcm_feedback:
-        def make(cfg_, gains, model):
-            nonlocal walker
-            walker = Walker(cfg_, gains, cfg_.gait, start=SETTLE, model=model)
-            return walker
-        rig = build_rig(cfg, controller, None, None, walker=make)
-    else:
-        ref = walk_reference(pattern, dt, n)
-        rig = build_rig(cfg, controller, ref, None, calibrate=(0.3, SETTLE - 0.1))
+
+    def make(cfg_, gains, model):
+        nonlocal walker
+        walker = Walker(cfg_, gains, cfg_.gait, start=SETTLE, model=model)
+        return walker
+    rig = build_rig(cfg, controller, None, None, walker=make)
     rec = Recorder(n, rig)
     extra = np.full((n, 8), np.nan)
     w = cfg.walk

@@ -1,0 +1,72 @@
+"""The walker (issue 15): the one object a driver builds; with the stabilizer off it is the
+paper's controller on the fixed pattern, bit for bit; a re-plan keeps the reference
+continuous."""
+
+import numpy as np
+import pytest
+
+from flexbiped.control.controller import Controller
+from flexbiped.control.gain_sets import gain_set
+from flexbiped.control.walker import Walker
+from flexbiped.params import Config, with_overrides
+from flexbiped.pattern.walking_pattern import WalkingPattern
+from flexbiped.sim.setup import build_rig
+from flexbiped.sim.walk import SETTLE, walk_reference
+
+
+def _torques(cfg, walker: bool, n: int) -> np.ndarray:
+    if walker:
+        rig = build_rig(cfg, "gravity-aware", None, None,
+                        walker=lambda c, g, m: Walker(c, g, c.gait, start=SETTLE, model=m))
+    else:
+        pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
+        ref = walk_reference(pattern, cfg.sim.control_period, n + 10)
+        rig = build_rig(cfg, "gravity-aware", ref, None, calibrate=(0.3, SETTLE - 0.1))
+    out = np.zeros((n, 12))
+    for k in range(n):
+        rig.loop.step()
+        out[k] = rig.data.ctrl
+    return out
+
+
+def test_walker_without_stabilizer_is_the_paper_path():
+    """2.8 s: standing, the initial double support and the first single support."""
+    cfg = Config()
+    assert not cfg.balance.dcm_feedback
+    a, b = _torques(cfg, True, 2800), _torques(cfg, False, 2800)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_replan_keeps_the_reference_continuous():
+    cfg = with_overrides(Config(), {"dcm_feedback": True})
+    w = Walker(cfg, gain_set("gravity-aware", cfg), start=SETTLE, compiled=False)
+    ph = next(p for p in w.pattern.phases if p.kind == "single" and p.step == 2)
+    t = SETTLE + ph.t0 + 0.3
+    k = round(t / w.dt)
+    w._fill(t, k, ph)
+    before = w.sample._buf.copy()
+    old_next = w._rows[k + 1].copy()
+    lx, ly = w.landings[1]
+    w._replan(t, k, 2, (lx + 0.05, ly + 0.03), SETTLE + ph.t1)
+    w._fill(t, k, w.pattern.phases[w._idx[k]])
+    after = w.sample._buf.copy()
+    # COG (plan + offset) and swing foot: position, velocity, acceleration unchanged at t
+    for rows in ((0, 1, 3, 4), (6, 7, 9, 10), (12, 13)):
+        np.testing.assert_allclose(after[list(rows)], before[list(rows)], atol=1e-9)
+    assert w.landings[1] == pytest.approx((lx + 0.05, ly + 0.03))
+    assert w.landings[-1][0] == pytest.approx(w.original_landings[-1][0] + 0.05)
+    # the plan itself moved (the new pattern goes further)
+    assert w._rows[k + 1][3] != pytest.approx(old_next[3], abs=1e-6)
+    # the swing foot lands on the adapted target
+    t1 = SETTLE + ph.t1
+    k1 = round(t1 / w.dt) - 1
+    w._fill(t1 - w.dt, k1, w.pattern.phases[w._idx[k1]])
+    assert w.sample._buf[0] == pytest.approx(lx + 0.05, abs=1e-4)
+    assert w.sample._buf[1] == pytest.approx(ly + 0.03, abs=1e-4)
+
+
+def test_controller_api_unchanged():
+    cfg = Config()
+    w = Walker(cfg, gain_set("robust", cfg), start=SETTLE, compiled=False)
+    assert isinstance(w.controller, Controller)
+    assert w.options()["dcm_feedback"] is False
