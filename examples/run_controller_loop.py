@@ -1,7 +1,8 @@
 """Run the flexbiped controller in a hand-written 1 kHz loop, without ``flexbiped.sim``.
 
 This is what a robot driver does: every millisecond it reads the 12 joint encoders and the two
-laser distance sensors, packs them into a ``Measurement``, calls ``Controller.step`` and sends
+laser distance sensors, packs them into a ``Measurement``, calls ``step`` (a ``Walker`` to walk,
+a ``Controller`` on a stance reference to stand) and sends
 the returned torques to the motors. Here plain MuJoCo on an MJCF file stands in for the robot
 (``flexbiped model --out D`` exports one as ``D/biped.xml``; without ``--mjcf`` the default
 robot is built): the "driver" reads ``MjData`` directly (encoder angles from ``qpos``, beam
@@ -31,6 +32,7 @@ from flexbiped.control.controller import Controller
 from flexbiped.control.gain_sets import gain_set
 from flexbiped.control.measurement import Measurement
 from flexbiped.control.reference import StanceReference
+from flexbiped.control.walker import Walker
 from flexbiped.model.biped import build_model
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS
 from flexbiped.model.posture import single_stance_qpos
@@ -74,14 +76,17 @@ def main() -> None:
         calibrate = (0.3, 1.0)
     else:
         mujoco.mj_resetDataKeyframe(model, data, 0)  # the nominal double stance
-        pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
-        duration = args.duration or SETTLE + pattern.duration + 1.0
-        reference = pattern.grid_reference(dt, int(round(duration / dt)) + 1, SETTLE)
-        calibrate = (0.3, SETTLE - 0.1)
+        duration = args.duration or SETTLE + WalkingPattern(cfg.gait).duration + 1.0
     mujoco.mj_forward(model, data)
     # The controller: its own rigid model copy (from the design parameters), the gains
-    # designed from its belief.
-    controller = Controller(cfg, gain_set(args.controller, cfg), reference, calibrate=calibrate)
+    # designed from its belief. Walking: one Walker from the Config, the belief and the plan
+    # (cfg.gait) — pattern, stabilizer (cfg.balance) and step adaptation live inside it.
+    gains = gain_set(args.controller, cfg)
+    if args.scenario == "stand":
+        driven = controller = Controller(cfg, gains, reference, calibrate=calibrate)
+    else:
+        driven = Walker(cfg, gains, cfg.gait, start=SETTLE)
+        controller = driven.controller
 
     # What the driver reads: encoder joints and rangefinder addresses.
     qadr = np.array([model.joint(n).qposadr[0] for n in ACTUATED_JOINTS])
@@ -107,7 +112,7 @@ def main() -> None:
         beams = np.round(data.sensordata[laser_adr] / las.resolution) * las.resolution
         valid = (beams >= las.range_min) & (beams <= las.range_max)
         m = Measurement(t=k * dt, q=q, laser=np.where(valid, beams, np.nan), laser_valid=valid)
-        pending.append(controller.step(m).tau)
+        pending.append(driven.step(m).tau)
         data.ctrl[:] = pending.pop(0)  # --- to the motors (late by --delay periods) ---
         mujoco.mj_step2(model, data)
         for _ in range(substeps - 1):

@@ -52,12 +52,29 @@ def register(app: typer.Typer) -> None:
         out: Path = OutOption,
         as_json: bool = JsonOption,
         print_config: bool = PrintConfigOption,
+        step_length: float = typer.Option(None, "--step-length", help="Step length (m)."),
+        single_support: float = typer.Option(None, "--single-support",
+                                             help="Single-support time (s)."),
+        double_support: float = typer.Option(None, "--double-support",
+                                             help="Double-support time (s)."),
+        push_duration: float = typer.Option(None, "--push-duration",
+                                            help="Duration of the push (s)."),
+        push_direction: str = typer.Option(None, "--push-direction",
+                                           help="Direction of the push: x or y (world)."),
+        stabilizer: bool = typer.Option(None, "--stabilizer/--no-stabilizer",
+                                        help="DCM stabilizer and step adaptation (default "
+                                        "off: see params.balance)."),
         mcap: bool = typer.Option(False, "--mcap", help="Also write an MCAP log (Foxglove) "
                                   "next to the CSV in --out (the mcap extra)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_choice("--controller", controller, GAIN_SETS)
+        if push_direction is not None:
+            check_choice("--push-direction", push_direction, ("x", "y"))
         cfg = load(config, {
+            "gait.step_length": step_length, "single_support": single_support,
+            "double_support": double_support, "walk_push_duration": push_duration,
+            "walk_push_direction": push_direction, "dcm_feedback": stabilizer,
             "gait.steps": steps, "push_at": push_at, "walk_push_force": push_force,
             "pattern_feedforward": feedforward,
             **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
