@@ -29,6 +29,17 @@ def test_robust_push_is_bit_identical_with_every_laser_lost():
     assert sa["options"]["lateral_tilt_compensation"] is False
 
 
+def test_robust_walk_is_bit_identical_with_every_laser_lost_until_it_falls():
+    """The same for the walk: the robust set's true COG does not depend on the lasers, over
+    the whole run (both fall at the same period, or neither does)."""
+    cfg = with_overrides(Config(), {"gait.steps": 3})
+    a, sa, _ = run_walk(cfg, "robust")
+    b, sb, _ = run_walk(with_overrides(cfg, {"sensors.laser.dropout": 1.0}), "robust")
+    assert sb["metrics"]["laser_valid_fraction"] == 0.0
+    assert sa["fell"] == sb["fell"] and sa["fall_time"] == sb["fall_time"]
+    np.testing.assert_array_equal(a["x_com_true"], b["x_com_true"])
+
+
 def test_robust_uses_the_lasers_only_when_switched_on_by_name():
     """With ``laser_terms_for_robust`` the spring feed-forward acts, and a laser loss shows."""
     over = {"controller.laser_terms_for_robust": True}
