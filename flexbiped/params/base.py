@@ -1,6 +1,9 @@
-"""Shared pydantic machinery: strict models (unknown keys refused) and finite number types."""
+"""Shared pydantic machinery: strict models (unknown keys refused), finite number types, and
+reading a TOML file with one-line errors."""
 
-from typing import Annotated
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -10,7 +13,7 @@ Finite = Annotated[float, Field(allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 #: A finite float >= 0.
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-#: A probability in [0, 1).
+#: A probability in [0, 1].
 Probability = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
 
 
@@ -21,3 +24,22 @@ class StrictModel(BaseModel):
     # floats).
     model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False,
                               strict=True)
+
+
+def read_toml(path: str | Path, what: str) -> dict[str, Any]:
+    """The TOML file at ``path`` as a dict; ``what`` names the file in errors ("config").
+
+    Raises:
+        ConfigError: missing, malformed or not UTF-8 (one line naming the file).
+    """
+    from flexbiped.errors import ConfigError
+
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f"{what} file not found: {str(p)!r}")
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"malformed TOML in {str(p)!r}: {err}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{what} file {str(p)!r} is not UTF-8 text") from None

@@ -8,13 +8,12 @@ the simulated robot's spring or damper; mismatch studies perturb the world, neve
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 from pydantic import Field
 
 from flexbiped.errors import ConfigError
-from flexbiped.params.base import NonNegative, Positive, StrictModel
+from flexbiped.params.base import NonNegative, Positive, StrictModel, read_toml
 
 #: ``source`` of the default belief.
 PAPER_SOURCE = "paper eq. (5)"
@@ -76,14 +75,7 @@ def load_belief(path: str | Path) -> BeliefParams:
     from pydantic import ValidationError
 
     p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"belief file not found: {str(p)!r}")
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(f"malformed TOML in {str(p)!r}: {err}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"belief file {str(p)!r} is not UTF-8 text") from None
+    data = read_toml(p, "belief")
     table = data.get("belief")
     if not isinstance(table, dict):
         raise ConfigError(f"belief file {str(p)!r} has no [belief] table")

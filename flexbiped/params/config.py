@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +10,7 @@ from pydantic import Field, ValidationError
 
 from flexbiped.errors import ConfigError
 from flexbiped.params.balance import BalanceParams
-from flexbiped.params.base import StrictModel
+from flexbiped.params.base import StrictModel, read_toml
 from flexbiped.params.belief import BeliefParams
 from flexbiped.params.controller import ControllerParams
 from flexbiped.params.gait import GaitParams
@@ -61,16 +60,7 @@ def load_config(path: str | Path | None = None) -> Config:
     """Load a TOML file over the defaults (``None``: the defaults)."""
     if path is None:
         return Config()
-    p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"config file not found: {str(p)!r}")
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(f"malformed TOML in {str(p)!r}: {err}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"config file {str(p)!r} is not UTF-8 text") from None
-    return build_config(data)
+    return build_config(read_toml(path, "config"))
 
 
 def _field_paths(model: StrictModel, prefix: str = "", out: dict[str, str] | None = None
