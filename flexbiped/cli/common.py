@@ -41,6 +41,11 @@ FaultOption = typer.Option(None, "--fault",
 ImuNoiseScaleOption = typer.Option(None, "--imu-noise-scale",
                                    help="Scale of every IMU noise, bias and walk figure.")
 
+#: The world's ground (issue 16), shared by walk and push; the controller is not told.
+TerrainOption = typer.Option(None, "--terrain",
+                             help="Ground: flat, slope:DEG@X, step:HEIGHT@X or rough:AMPLITUDE@X "
+                             "(X ahead of the feet, m; default 0.4).")
+
 
 def sensing_overrides(sensor_delay: float | None, faults: list[str] | None,
                       imu_noise_scale: float | None) -> dict[str, Any]:

@@ -18,6 +18,7 @@ from flexbiped.cli.common import (
     SeedOption,
     SensorDelayOption,
     StiffnessScaleOption,
+    TerrainOption,
     check_choice,
     emit,
     fault_overrides,
@@ -49,6 +50,7 @@ def register(app: typer.Typer) -> None:
         out: Path = OutOption,
         as_json: bool = JsonOption,
         print_config: bool = PrintConfigOption,
+        terrain: str = TerrainOption,
         mcap: bool = typer.Option(False, "--mcap", help="Also write an MCAP log (Foxglove) "
                                   "next to the CSV in --out (the mcap extra)."),
     ) -> None:
@@ -56,6 +58,7 @@ def register(app: typer.Typer) -> None:
         check_choice("--controller", controller, GAIN_SETS)
         cfg = load(config, {
             "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
+            "sim.terrain": terrain,
             **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         })

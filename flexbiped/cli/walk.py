@@ -18,6 +18,7 @@ from flexbiped.cli.common import (
     SeedOption,
     SensorDelayOption,
     StiffnessScaleOption,
+    TerrainOption,
     check_choice,
     emit,
     fault_overrides,
@@ -71,6 +72,7 @@ def register(app: typer.Typer) -> None:
         stabilizer: bool = typer.Option(None, "--stabilizer/--no-stabilizer",
                                         help="DCM stabilizer and step adaptation (default "
                                         "off: see params.balance)."),
+        terrain: str = TerrainOption,
         mcap: bool = typer.Option(False, "--mcap", help="Also write an MCAP log (Foxglove) "
                                   "next to the CSV in --out (the mcap extra)."),
     ) -> None:
@@ -83,7 +85,7 @@ def register(app: typer.Typer) -> None:
             "double_support": double_support, "walk_push_duration": push_duration,
             "walk_push_direction": push_direction, "dcm_feedback": stabilizer,
             "gait.steps": steps, "push_at": push_at, "walk_push_force": push_force,
-            "pattern_feedforward": feedforward,
+            "pattern_feedforward": feedforward, "sim.terrain": terrain,
             **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         })
@@ -109,7 +111,7 @@ def register(app: typer.Typer) -> None:
             if tap is not None:
                 tap.write(folder / f"walk_{controller}.mcap", cols, summary, cfg, "walk")
         m = summary["metrics"]
-        human = (f"walk {controller}: fell={summary['fell']}"
+        human = (f"walk {controller} on {summary['terrain']}: fell={summary['fell']}"
                  + (f" at {summary['fall_time']:.2f} s ({summary['fall_reason']})"
                     if summary["fell"] else "")
                  + f", {summary['steps_completed']}/{summary['steps']} steps, travelled "

@@ -46,7 +46,9 @@ import numpy as np
 from flexbiped.model.imu import add_imu
 from flexbiped.model.inertia import box_inertia, rod_inertia
 from flexbiped.model.names import FLOOR, LASER_SITES, LEG_JOINTS, NOMINAL_KEY, PELVIS, SIDES
+from flexbiped.model.terrain import add_terrain
 from flexbiped.params import LaserParams, RobotParams
+from flexbiped.params.terrain import TerrainSpec
 
 _Y = [0.0, 1.0, 0.0]
 _X = [1.0, 0.0, 0.0]
@@ -174,8 +176,11 @@ def _add_leg(spec: mujoco.MjSpec, pelvis, side: str, r: RobotParams) -> None:
 
 
 def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
-               laser_z: float = 0.03) -> mujoco.MjSpec:
-    """The robot as an MjSpec (no keyframe); ``laser_z``: beam sources above the hip point [m]."""
+               laser_z: float = 0.03, terrain: TerrainSpec | None = None,
+               seed: int = 0) -> mujoco.MjSpec:
+    """The robot as an MjSpec (no keyframe); ``laser_z``: beam sources above the hip point [m];
+    ``terrain``: the world's ground beyond the level floor (``model.terrain``; ``None`` or
+    flat: the floor only — always so for the controller's own model), ``seed`` its heights."""
     r = robot
     spec = mujoco.MjSpec()
     spec.modelname = "flexbiped"
@@ -193,6 +198,9 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
                         rgba=[0.85, 0.85, 0.8, 1])
     floor.contype, floor.conaffinity = 1, _FLOOR_AFF
     floor.friction = [r.friction, 0.005, 0.0001]
+    if terrain is not None:
+        add_terrain(spec, floor, terrain, seed, (1, _FLOOR_AFF), [r.friction, 0.005, 0.0001],
+                    FLOOR_HALF_SIZE)
     wb.add_light(pos=[0, -1, 3], dir=[0, 0.3, -1])
     tx, ty, tz = r.torso_size
     pelvis = _link(wb, PELVIS, (0, 0, 0.7), r.torso_mass,
@@ -227,9 +235,11 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
 
 
 def build_model(robot: RobotParams, laser: LaserParams, z_g: float = 0.56,
-                timestep: float = 0.001) -> tuple[mujoco.MjSpec, mujoco.MjModel]:
+                timestep: float = 0.001, terrain: TerrainSpec | None = None,
+                seed: int = 0) -> tuple[mujoco.MjSpec, mujoco.MjModel]:
     """Compile the robot with the laser height set for the nominal posture and a ``nominal``
-    keyframe (both feet on the floor, at rest, COG ``z_g`` high).
+    keyframe (both feet on the floor, at rest, COG ``z_g`` high); ``terrain``, ``seed``: see
+    :func:`build_spec` (the world's model only).
 
     Returns:
         (spec, model); ``spec.to_xml()`` is a self-contained MJCF.
@@ -241,7 +251,7 @@ def build_model(robot: RobotParams, laser: LaserParams, z_g: float = 0.56,
     qpos = double_stance_qpos(model, robot, z_g)
     pelvis_z = float(qpos[2])
     laser_z = laser.height - pelvis_z
-    spec = build_spec(robot, laser, timestep, laser_z=laser_z)
+    spec = build_spec(robot, laser, timestep, laser_z=laser_z, terrain=terrain, seed=seed)
     key = spec.add_key(name=NOMINAL_KEY)
     key.qpos = qpos.tolist()
     key.qvel = [0.0] * (model.nv)

@@ -2,7 +2,7 @@
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
 
@@ -20,12 +20,23 @@ class SimParams(StrictModel):
             driver has at least one period (read, compute, write on the next tick); the
             default stays 0 until the controller tolerates it (issue 14, see
             ``control.command_history``).
+        terrain: the world's ground, ``flat`` or ``slope:DEG@X``, ``step:HEIGHT@X``,
+            ``rough:AMPLITUDE@X`` (``params.terrain``; the controller is not told).
     """
 
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
     sensor_delay: NonNegative = Field(default=0.0, le=0.05)
+    terrain: str = "flat"
+
+    @field_validator("terrain")
+    @classmethod
+    def _terrain(cls, v: str) -> str:
+        from flexbiped.params.terrain import parse_terrain
+
+        parse_terrain(v)  # raises ValueError naming the bad spec and the valid forms
+        return v
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":

@@ -11,28 +11,31 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+#: ``foot_of`` code of a ground geom (the floor plane and any terrain geom: the world body's).
+GROUND = -2
+
 
 @njit(cache=True)
 def pyramidal_foot_sums(geom: np.ndarray, pos: np.ndarray, efc_address: np.ndarray,
                         dim: np.ndarray, efc_force: np.ndarray, foot_of: np.ndarray,
-                        floor: int, out: np.ndarray) -> bool:  # pragma: no cover - compiled
+                        out: np.ndarray) -> bool:  # pragma: no cover - compiled
     """Fill ``out`` (2, 3) with, per foot, Σ f_n, Σ f_n x, Σ f_n y over its contacts.
 
     Args:
         geom (ncon, 2), pos (ncon, 3), efc_address (ncon,), dim (ncon,): the contact list's
             fields (MuJoCo's strided views). efc_force (nefc,): constraint forces.
-        foot_of (ngeom,): 0/1 for the right/left bush geoms, −1 for any other geom.
-        floor: the floor's geom id. out (2, 3): written.
+        foot_of (ngeom,): 0/1 for the right/left bush geoms, ``GROUND`` for the ground's
+            geoms (floor and terrain), −1 for any other geom. out (2, 3): written.
     Returns:
-        True if a geom other than a bush touches the floor (a fall).
+        True if a geom other than a bush touches the ground (a fall).
     """
     out[:, :] = 0.0
     other = False
     for i in range(geom.shape[0]):
-        g1, g2 = geom[i, 0], geom[i, 1]
-        foot = foot_of[g2] if g1 == floor else foot_of[g1]
+        f1, f2 = foot_of[geom[i, 0]], foot_of[geom[i, 1]]
+        foot = f2 if f1 == GROUND else f1
         if foot < 0:
-            if g1 == floor or g2 == floor:
+            if f1 == GROUND or f2 == GROUND:
                 other = True
             continue
         adr = efc_address[i]

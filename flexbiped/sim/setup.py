@@ -10,7 +10,9 @@ import numpy as np
 from flexbiped.control.controller import Controller
 from flexbiped.control.gain_sets import gain_set
 from flexbiped.model.biped import build_model
+from flexbiped.model.terrain import TerrainProfile
 from flexbiped.params import Config
+from flexbiped.params.terrain import parse_terrain
 from flexbiped.sim.loop import ClosedLoop
 from flexbiped.sim.sensors import SensorSuite
 from flexbiped.sim.truth import GroundTruth
@@ -36,7 +38,10 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     ``walker``: a callable ``(cfg, gains, ctrl_model) -> Walker``; the loop then drives the
     walker and ``Rig.controller`` is its whole-body controller (``reference`` unused)."""
     r = cfg.robot
-    _, model = build_model(r, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    terrain = parse_terrain(cfg.sim.terrain)
+    _, model = build_model(r, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep,
+                           terrain=terrain, seed=cfg.sim.seed)
+    # the controller's belief: the designed robot on a level floor (it is not told the terrain)
     _, ctrl_model = build_model(r.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
                                 cfg.sim.timestep)
     data = mujoco.MjData(model)
@@ -54,14 +59,16 @@ def build_rig(cfg: Config, controller_name: str, reference, qpos0: np.ndarray | 
     sensors = SensorSuite(model, cfg.sensors, seed=cfg.sim.seed, dt=cfg.sim.control_period)
     loop = ClosedLoop(model, data, driven, sensors, cfg.sim.substeps,
                       cfg.sim.delay_periods)
-    truth = GroundTruth(model)
+    truth = GroundTruth(model, None if terrain.kind == "flat" else
+                        TerrainProfile(terrain, cfg.sim.seed))
     return Rig(cfg, model, data, controller, loop, truth)
 
 
 def controller_report(rig: Rig) -> dict:
     """What every run's JSON summary states about its controller: the options in force, the
     belief it ran on, and the robot-grade counters (encoder readings held, joints left limp,
-    reference samples off the clock grid)."""
+    reference samples off the clock grid) — and the world's terrain it ran on, which the
+    controller was not told (``params.terrain``)."""
     c = rig.controller
     ref = c.reference
     return {
@@ -70,4 +77,5 @@ def controller_report(rig: Rig) -> dict:
         "encoder_hold_periods": c.encoder_holds,
         "limp_joints": sorted(c.limp_joints),
         "reference_jitter_count": getattr(ref, "jitter_count", 0),
+        "terrain": parse_terrain(rig.cfg.sim.terrain).name,
     }

@@ -6,7 +6,10 @@
   x_g is the COG of the rigid model at the encoder angles (DESIGN.md) — contact creep of the
   bushes then does not enter it;
 * the true passive hinge angles; the bush contact forces (→ the true centre of pressure, the
-  force-sensor ZMP); contacts of anything else with the floor (a fall).
+  force-sensor ZMP); contacts of anything else with the ground (a fall).
+
+The ground is every geom of the world body: the floor plane and the terrain's geoms
+(``model.terrain``); the beams' floor distance uses the terrain's height profile.
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from flexbiped.model.names import (
     PELVIS,
     SOLE_SITES,
 )
-from flexbiped.sim.contact_sums import pyramidal_foot_sums
+from flexbiped.model.terrain import TerrainProfile
+from flexbiped.sim.contact_sums import GROUND, pyramidal_foot_sums
 
 
 def _id(m, obj, name):
@@ -34,9 +38,10 @@ class GroundTruth:
 
     Args:
         model: the simulated robot.
+        terrain: its ground's height profile (``None``: the level floor z = 0).
     """
 
-    def __init__(self, model: mujoco.MjModel):
+    def __init__(self, model: mujoco.MjModel, terrain: TerrainProfile | None = None):
         m = model
         self.model = m
         self._pelvis = _id(m, mujoco.mjtObj.mjOBJ_BODY, PELVIS)
@@ -44,6 +49,7 @@ class GroundTruth:
         self._flex = np.array([m.jnt_qposadr[_id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]
                                for n in FLEX_JOINTS])
         self._floor = _id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR)
+        self.terrain = terrain
         jids = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in ACTUATED_JOINTS]
         self._act_q = np.array([m.jnt_qposadr[j] for j in jids])
         self._lo = m.jnt_range[jids, 0] + 1e-3
@@ -55,6 +61,8 @@ class GroundTruth:
             for i, s in enumerate(("right", "left")):
                 if name.startswith(f"{s}_bush"):
                     self._foot_of[g] = i
+            if m.geom_bodyid[g] == 0:  # the world's: floor and terrain
+                self._foot_of[g] = GROUND
         self._f6 = np.zeros(6)
         self._laser_site = [_id(m, mujoco.mjtObj.mjOBJ_SITE, n) for n in LASER_SITES]
         self._laser_adr = [int(m.sensor_adr[_id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
@@ -110,16 +118,17 @@ class GroundTruth:
         if self._pyramidal:
             self.other_contact = pyramidal_foot_sums(
                 con.geom, con.pos, con.efc_address, con.dim, d.efc_force, self._foot_of,
-                self._floor, self.foot_force)
+                self.foot_force)
             return
         ff = self.foot_force
         ff[:] = 0.0
         self.other_contact = False
         for i, ((g1, g2), (px, py, _)) in enumerate(zip(con.geom.tolist(), con.pos.tolist(),
                                                         strict=True)):
-            foot = self._foot_of[g2 if g1 == self._floor else g1]
+            f1, f2 = self._foot_of[g1], self._foot_of[g2]
+            foot = f2 if f1 == GROUND else f1
             if foot < 0:
-                self.other_contact = self.other_contact or self._floor in (g1, g2)
+                self.other_contact = self.other_contact or GROUND in (f1, f2)
                 continue
             mujoco.mj_contactForce(self.model, d, i, self._f6)
             fn = float(self._f6[0])
@@ -133,8 +142,9 @@ class GroundTruth:
         return (float(self.foot_force[:, 1].sum() / fz), float(self.foot_force[:, 2].sum() / fz))
 
     def beams_on_floor(self, d: mujoco.MjData, tol: float = 1e-3) -> bool:
-        """True when both rangefinders read the distance to the floor plane along their beam
-        (within ``tol`` [m]): a shorter reading means the beam met the robot. Uses the
+        """True when both rangefinders read the distance to the ground along their beam
+        (within ``tol`` [m]; the floor z = 0 or the terrain's profile): a shorter reading
+        means the beam met the robot. Uses the
         rangefinder values and site poses of the same position stage."""
         return bool(self.beams_on_floor_many(d.sensordata, d.site_xpos, d.site_xmat, tol))
 
@@ -147,7 +157,10 @@ class GroundTruth:
             dz = site_xmat[..., s, 8]  # the beam direction's world z
             reading = sensordata[..., a]
             down = dz < 0.0
-            floor = site_xpos[..., s, 2] / np.where(down, -dz, 1.0)  # beam length to z = 0
+            if self.terrain is None:
+                floor = site_xpos[..., s, 2] / np.where(down, -dz, 1.0)  # beam to z = 0
+            else:
+                floor = self.terrain.ray_length(site_xpos[..., s, :], site_xmat[..., s, 2::3])
             ok &= down & (reading >= 0.0) & (reading >= floor - tol)
         return ok
 

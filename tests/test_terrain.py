@@ -1,0 +1,131 @@
+"""Terrain scenes (``params.terrain``, ``model.terrain``): parsing, geometry against MuJoCo's
+own ray casts, contact with the bushes, the controller's model kept flat, the ground truth."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from flexbiped.errors import ConfigError
+from flexbiped.model.biped import build_model
+from flexbiped.model.names import LASER_SITES
+from flexbiped.model.terrain import ROUGH_LENGTH, TERRAIN_PREFIX, TerrainProfile
+from flexbiped.params import Config, with_overrides
+from flexbiped.params.terrain import TerrainSpec, parse_terrain
+from flexbiped.sim.truth import GroundTruth
+
+CFG = Config()
+SPECS = ("slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4", "rough:0.01@0.4")
+
+
+def _world(spec: str, seed: int = 3):
+    t = parse_terrain(spec)
+    _, m = build_model(CFG.robot, CFG.sensors.laser, CFG.belief.z_g, CFG.sim.timestep,
+                       terrain=t, seed=seed)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    return t, m, d
+
+
+def test_parse_forms_and_defaults():
+    assert parse_terrain("flat") == TerrainSpec("flat")
+    assert parse_terrain("slope:-3@0.6") == TerrainSpec("slope", -3.0, 0.6)
+    assert parse_terrain("step:0.02") == TerrainSpec("step", 0.02, 0.4)
+    assert parse_terrain("rough:0.01").name == "rough:0.01@0.4"
+    assert parse_terrain("step:0") == TerrainSpec("flat")
+
+
+@pytest.mark.parametrize("bad", ["hill:3", "slope", "slope:x@1", "slope:30", "step:0.5",
+                                 "step:0.02@0.0", "rough:-0.01", "rough:nan", "step:0.02@1e9"])
+def test_bad_specs_are_one_line_config_errors(bad):
+    with pytest.raises(ConfigError) as err:
+        with_overrides(CFG, {"terrain": bad})
+    assert "\n" not in str(err.value) and "terrain" in str(err.value)
+
+
+@pytest.mark.parametrize("spec", SPECS)
+def test_ground_height_matches_mujocos_ray(spec):
+    """The profile (ground truth) equals what a vertical ray in MuJoCo meets, the robot's
+    geoms excluded (group 0 only), over the walk region and at the floor's far corners."""
+    t, m, d = _world(spec)
+    prof = TerrainProfile(t, 3)
+    rng = np.random.default_rng(1)
+    pts = np.r_[np.c_[rng.uniform(-1, 4, 300), rng.uniform(-0.9, 0.9, 300)],
+                [[100.0, 0.0], [-100.0, 50.0], [0.399, 0.0], [0.401, 0.0]]]
+    gid = np.zeros(1, np.int32)
+    group = np.array([1, 0, 0, 0, 0, 0], np.uint8)
+    for x, y in pts:
+        dist = mujoco.mj_ray(m, d, np.array([x, y, 20.0]), np.array([0.0, 0.0, -1.0]), group,
+                             1, -1, gid)
+        assert gid[0] >= 0, (x, y)
+        assert 20.0 - dist == pytest.approx(float(prof.height(x, y)), abs=1e-7), (x, y)
+
+
+def test_profiles_shape():
+    up = TerrainProfile(parse_terrain("slope:5@0.4"))
+    assert up.height(1.4) == pytest.approx(math.tan(math.radians(5)))
+    assert up.height(0.3) == 0.0
+    down = TerrainProfile(parse_terrain("step:-0.02@0.4"))
+    assert (down.height(0.39), down.height(0.41)) == (0.0, -0.02)
+    rough = TerrainProfile(parse_terrain("rough:0.01@0.4"), seed=5)
+    x = np.linspace(0.4, 0.4 + ROUGH_LENGTH, 4001)
+    h = rough.height(x, 0.1)
+    assert np.max(np.abs(h)) <= 0.01 + 1e-12 and np.std(h) > 0.002
+    assert h[0] == pytest.approx(0.0, abs=1e-12) and h[-1] == pytest.approx(0.0, abs=1e-12)
+    other = TerrainProfile(parse_terrain("rough:0.01@0.4"), seed=6).height(x, 0.1)
+    assert np.max(np.abs(other - h)) > 0.005  # seeded: another seed, another ground
+
+
+def test_bushes_stand_on_a_step_and_bodies_count_as_falls():
+    """The robot moved onto a 2 cm step: its bushes touch the step's geom (the floor's contact
+    bits), and a shank pushed into it is a body contact (a fall for the ground truth)."""
+    t, m, d = _world("step:0.02@0.15")
+    step = m.geom(f"{TERRAIN_PREFIX}_step").id
+    d.qpos[0] += 0.5
+    d.qpos[2] += 0.02 - 0.001  # 1 mm into the step
+    mujoco.mj_forward(m, d)
+    truth = GroundTruth(m, TerrainProfile(t))
+    pairs = {tuple(g) for g in d.contact.geom.tolist()}
+    bush = [p for p in pairs if step in p and any(
+        (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "").startswith(("right_bush",
+                                                                             "left_bush"))
+        for g in p)]
+    assert len(bush) == 8
+    truth.update_contacts(d)
+    assert not truth.other_contact
+    d.qpos[2] -= 0.45  # the legs' capsules into the step
+    mujoco.mj_forward(m, d)
+    truth.update_contacts(d)
+    assert truth.other_contact
+
+
+@pytest.mark.parametrize("spec", ["step:0.02@0.4", "slope:-5@0.4", "rough:0.01@0.4"])
+def test_beams_see_the_terrain_and_the_truth_knows_it(spec):
+    """At the nominal posture the beams (0.5 m ahead) already meet the terrain: a reading off
+    the level floor, yet ``beams_on_floor`` (with the profile) says ground, not robot."""
+    t, m, d = _world(spec)
+    readings = np.array([d.sensordata[m.sensor_adr[m.sensor(n).id]] for n in LASER_SITES])
+    prof = TerrainProfile(t, 3)
+    expect = [prof.ray_length(d.site_xpos[m.site(n).id], d.site_xmat[m.site(n).id][2::3])
+              for n in LASER_SITES]
+    np.testing.assert_allclose(readings, expect, atol=1e-9)
+    assert np.max(np.abs(readings - CFG.sensors.laser.height)) > 1e-3
+    assert GroundTruth(m, prof).beams_on_floor(d)
+
+
+def test_the_controller_model_is_flat():
+    """``build_rig`` gives the terrain to the world only: the controller's rigid model has no
+    terrain geom, the world's has."""
+    from flexbiped.sim.setup import build_rig
+
+    cfg = with_overrides(CFG, {"terrain": "step:0.02@0.4"})
+    rig = build_rig(cfg, "gravity-aware", None, walker=None)
+
+    def names(model):
+        return [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+                for g in range(model.ngeom)]
+    assert any(n.startswith(TERRAIN_PREFIX) for n in names(rig.model))
+    assert not any(n.startswith(TERRAIN_PREFIX) for n in names(rig.controller.model))
+    assert rig.truth.terrain is not None
