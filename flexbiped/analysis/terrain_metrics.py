@@ -1,0 +1,90 @@
+"""Metrics of walks on terrain (issue 16): the deflection estimate's error against the truth,
+and the DOB touchdown detector replayed on a logged walk against the true contact forces."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from flexbiped.control.estimation.touchdown import TouchdownDetector
+
+#: The true touchdown: the swing foot's bush forces above this for ``TRUE_HOLD`` [N].
+TRUE_FORCE = 20.0
+TRUE_HOLD = 0.005
+#: The lifted foot counts as free after this long below 1 N [s].
+FREE_TIME = 0.02
+
+
+def estimate_error(cols: dict, t0: float, t1: float) -> dict[str, float]:
+    """``dx_g_est − dx_g_true`` over [t0, t1] [s]: RMS and max |·| [m] (laser-valid rows)."""
+    t = cols["t"]
+    e = np.asarray(cols["dx_g_est"]) - np.asarray(cols["dx_g_true"])
+    m = (t >= t0) & (t <= t1) & np.isfinite(e)
+    if not m.any():
+        return {"dx_g_error_rms_m": math.nan, "dx_g_error_max_m": math.nan}
+    return {"dx_g_error_rms_m": float(np.sqrt(np.mean(e[m] ** 2))),
+            "dx_g_error_max_m": float(np.max(np.abs(e[m])))}
+
+
+def _swing_force(cols: dict) -> np.ndarray:
+    return np.where(np.asarray(cols["support"]) == "right", cols["left_fz"], cols["right_fz"])
+
+
+def true_touchdowns(cols: dict, t_planned: np.ndarray, window: float = 0.3) -> list[float]:
+    """Per planned touchdown T: in its single-support phase, once the lifted foot has been free
+    (true force < 1 N) for ``FREE_TIME``, the first time up to T + ``window`` that its true
+    force stays above ``TRUE_FORCE`` for ``TRUE_HOLD``; NaN if none or the log ended first."""
+    t, f = np.asarray(cols["t"]), _swing_force(cols)
+    single = np.asarray(cols["phase"]) == "single"
+    dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
+    need, free_need = max(1, int(round(TRUE_HOLD / dt))), max(1, int(round(FREE_TIME / dt)))
+    out = []
+    for T in t_planned:
+        k = int(np.searchsorted(t, T - 0.5 * dt)) - 1
+        if k < 0 or not single[k]:
+            out.append(math.nan)
+            continue
+        while k > 0 and single[k - 1]:
+            k -= 1
+        hit, free, run = math.nan, 0, 0
+        for j in range(k, int(np.searchsorted(t, T + window))):
+            if free < free_need:
+                free = free + 1 if f[j] < 1.0 else 0
+                continue
+            run = run + 1 if f[j] > TRUE_FORCE else 0
+            if run >= need:
+                hit = float(t[j - need + 1])
+                break
+        out.append(hit)
+    return out
+
+
+def replay_touchdowns(cols: dict, internals: dict, **detector) -> tuple[TouchdownDetector,
+                                                                        list[float]]:
+    """Run :class:`TouchdownDetector` over a logged walk (``sim.estimation_log``): in every
+    single-support period, the swing leg's DOB load torques and Jacobian. Returns the
+    detector (its counts) and, per planned touchdown, the detected time (NaN: none)."""
+    t = np.asarray(cols["t"])
+    dt = internals["dt"]
+    det = TouchdownDetector(dt, **detector)
+    planned = internals["t_touchdown_planned"]
+    phase = np.asarray(cols["phase"])
+    tau_c = np.take_along_axis(internals["tau_load"], internals["perm"], 1)
+    J = internals["J_f"]
+    found = {T: math.nan for T in planned}
+    prev_single = False
+    for k in range(len(t)):
+        single = phase[k] == "single"
+        if single and not prev_single:
+            det.start_swing(float(t[k]))
+        prev_single = single
+        if not single or t[k] < planned[0] - 2.0:
+            continue
+        T = next((p for p in planned if p >= t[k] - 1e-9), None)
+        if T is None:
+            continue
+        was = det.contact
+        if det.update(float(t[k]), tau_c[k, 6:12], J[k, :, 6:12], T) and not was:
+            found[T] = det.t_contact
+    return det, [found[T] for T in planned]
