@@ -9,8 +9,8 @@ deflection, beams), eq. (5) and the bytes of the CSV files.
 import numpy as np
 import pytest
 
-from flexbiped.cli.walk import WALK_COLUMNS
 from flexbiped.log import write_csv
+from flexbiped.log.columns import WALK_COLUMNS
 from flexbiped.params import Config
 from flexbiped.sim.identify import run_identification
 from flexbiped.sim.push import run_push

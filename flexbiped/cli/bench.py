@@ -7,41 +7,33 @@ import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    PrintConfigOption,
-    emit,
-    load,
-    print_config_and_exit,
-)
+from flexbiped.cli.common import emit, print_config_and_exit
+from flexbiped.cli.options import AsJson, ConfigFile, Controller, PrintConfig, build
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def bench(
-        controller: str = typer.Option("gravity-aware", "--controller", help="Gain set."),
+        controller: Controller = "gravity-aware",
         steps: int = typer.Option(None, "--steps", help="Steps of the timed walk (default 8)."),
         process: bool = typer.Option(True, "--process/--no-process",
                                      help="Also time `flexbiped walk` from process start."),
         repeat: int = typer.Option(3, "--repeat", help="Runs of each timing (pooled)."),
-        config: Path = ConfigOption,
-        print_config: bool = PrintConfigOption,
-        as_json: bool = JsonOption,
+        config: ConfigFile = None,
+        print_config: PrintConfig = False,
+        as_json: AsJson = False,
     ) -> None:
         """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
-        from flexbiped.cli.common import check_choice
+        from flexbiped.cli.options import check_controller
         from flexbiped.errors import ConfigError
-        from flexbiped.params import GAIN_SETS
 
-        check_choice("--controller", controller, GAIN_SETS)
+        check_controller(controller)
         if repeat < 1:
             raise ConfigError(f"--repeat must be ≥ 1, got {repeat}")
-        cfg = load(config, {"gait.steps": steps})
+        cfg = build(config, {"gait.steps": steps})
         if print_config:
             print_config_and_exit(cfg)
         from flexbiped.bench.timing import run_all

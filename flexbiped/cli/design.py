@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    OutOption,
-    PrintConfigOption,
-    emit,
-    load,
-    out_dir,
-    print_config_and_exit,
-)
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import AsJson, BeliefFile, ConfigFile, OutDir, PrintConfig, build
 
 
 def _pairs(poles) -> list[list[float]]:
@@ -27,23 +17,25 @@ def register(app: typer.Typer) -> None:
 
     @app.command("design")
     def design(
-        mass: float = typer.Option(None, "--mass", help="M_g [kg] (default: eq. 5, 30)."),
+        mass: float = typer.Option(None, "--mass", help="M_g \\[kg] (default: eq. 5, 30)."),
         stiffness: float = typer.Option(None, "--stiffness",
-                                        help="K_g [N/m] (default: eq. 5, 1200)."),
+                                        help="K_g \\[N/m] (default: eq. 5, 1200)."),
         damping: float = typer.Option(
             None, "--damping",
-            help="D_g [N s/m] for the poles (default 0: the design condition of eq. 24)."),
+            help="D_g \\[N s/m] for the poles (default 0: the design condition of eq. 24)."),
         pendulum_length: float = typer.Option(
             None, "--pendulum-length",
-            help="ℓ, COG height above the flexible ankle axis [m] (default 0.5)."),
-        as_json: bool = JsonOption,
-        out: Path = OutOption,
-        config: Path = ConfigOption,
-        print_config: bool = PrintConfigOption,
+            help="ℓ, COG height above the flexible ankle axis \\[m] (default 0.5)."),
+        belief: BeliefFile = None,
+        as_json: AsJson = False,
+        out: OutDir = None,
+        config: ConfigFile = None,
+        print_config: PrintConfig = False,
     ) -> None:
         """Gains k_gp, k_gv, K_r of eq. (29) and of the gravity-aware design, and their poles."""
-        cfg = load(config, {"mass": mass, "stiffness": stiffness, "damping": damping,
-                            "pendulum_length": pendulum_length})
+        cfg = build(config, {"belief.mass": mass, "belief.stiffness": stiffness,
+                             "belief.damping": damping, "belief.pendulum_length": pendulum_length},
+                    belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

@@ -7,20 +7,24 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    LaserDropoutOption,
-    LaserNoiseOption,
-    OutOption,
-    PrintConfigOption,
-    SeedOption,
-    emit,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    ConfigFile,
+    HingeDampingScale,
+    LaserDropout,
+    LaserMountError,
+    LaserNoise,
+    OutDir,
+    Payload,
+    PrintConfig,
+    Seed,
+    StiffnessScale,
+    build,
     fault_overrides,
-    load,
-    out_dir,
-    print_config_and_exit,
+    world_overrides,
 )
+from flexbiped.log.columns import IDENTIFY_COLUMNS
 
 
 def register(app: typer.Typer) -> None:
@@ -29,18 +33,25 @@ def register(app: typer.Typer) -> None:
         from_csv: Path = typer.Option(None, "--from-csv", dir_okay=False,
                                       help="Fit a logged free response instead of simulating."),
         column: str = typer.Option("dx_g_est", "--column", help="Column of --from-csv."),
-        mass: float = typer.Option(None, "--mass", help="M_g [kg] of the fit (default 30)."),
-        seed: int = SeedOption,
-        laser_noise: float = LaserNoiseOption,
-        laser_dropout: float = LaserDropoutOption,
-        config: Path = ConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
-        print_config: bool = PrintConfigOption,
+        mass: float = typer.Option(None, "--mass", help="M_g \\[kg] of the fit (default 30)."),
+        seed: Seed = None,
+        laser_noise: LaserNoise = None,
+        laser_dropout: LaserDropout = None,
+        ankle_stiffness_scale: StiffnessScale = None,
+        hinge_damping_scale: HingeDampingScale = None,
+        payload: Payload = None,
+        laser_mount_error: LaserMountError = None,
+        config: ConfigFile = None,
+        out: OutDir = None,
+        as_json: AsJson = False,
+        print_config: PrintConfig = False,
     ) -> None:
-        """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5)."""
-        cfg = load(config, {"belief.mass": mass,
-                            **fault_overrides(seed, laser_noise, laser_dropout)})
+        """Push under robust control, fit the Fig. 4 model to Δx_g: K_g, D_g (eq. 5);
+        --out also writes belief.toml (read it back with --belief)."""
+        cfg = build(config, {
+            "belief.mass": mass, **fault_overrides(seed, laser_noise, laser_dropout),
+            **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
+                              laser_mount_error)})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:
@@ -63,8 +74,7 @@ def register(app: typer.Typer) -> None:
             from flexbiped.analysis.plot_identify import plot_identify
             from flexbiped.log import write_csv, write_json
 
-            write_csv(folder / "identify.csv", {k: cols[k] for k in (
-                "t", "dx_g_est", "dx_g_true", "x_g", "x_com_true", "push_force")})
+            write_csv(folder / "identify.csv", {k: cols[k] for k in IDENTIFY_COLUMNS})
             if fits:
                 plot_identify(cols, summary, fits, folder / "identify.png")
             write_json(folder / "identify.json", summary)

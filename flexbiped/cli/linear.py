@@ -2,22 +2,19 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    OutOption,
-    PrintConfigOption,
-    check_choice,
-    emit,
-    load,
-    out_dir,
-    print_config_and_exit,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    Controller,
+    OutDir,
+    PrintConfig,
+    build,
+    check_controller,
 )
-from flexbiped.params import GAIN_SETS
 
 
 def register(app: typer.Typer) -> None:
@@ -25,18 +22,18 @@ def register(app: typer.Typer) -> None:
 
     @app.command("linear")
     def linear(
-        controller: str = typer.Option("paper", "--controller",
-                                       help=f"Gain set: {', '.join(GAIN_SETS)}."),
+        controller: Controller = "paper",
         damping: float = typer.Option(
-            None, "--damping", help="D_g [N s/m] (default: eq. 5, 30; 0 gives eq. 24)."),
-        config: Path = ConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
-        print_config: bool = PrintConfigOption,
+            None, "--damping", help="D_g \\[N s/m] (default: eq. 5, 30; 0 gives eq. 24)."),
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        out: OutDir = None,
+        as_json: AsJson = False,
+        print_config: PrintConfig = False,
     ) -> None:
         """Simulate Fig. 6 (ideal acceleration control, two-mass COG) on the pattern; Fig. 9."""
-        check_choice("--controller", controller, GAIN_SETS)
-        cfg = load(config, {"damping": damping})
+        check_controller(controller)
+        cfg = build(config, {"belief.damping": damping}, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

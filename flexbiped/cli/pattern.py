@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    OutOption,
-    PrintConfigOption,
-    emit,
-    load,
-    out_dir,
-    print_config_and_exit,
-)
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import AsJson, ConfigFile, OutDir, PrintConfig, build
 
 
 def register(app: typer.Typer) -> None:
@@ -24,13 +14,13 @@ def register(app: typer.Typer) -> None:
     @app.command("pattern")
     def pattern(
         steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
-        config: Path = ConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
-        print_config: bool = PrintConfigOption,
+        config: ConfigFile = None,
+        out: OutDir = None,
+        as_json: AsJson = False,
+        print_config: PrintConfig = False,
     ) -> None:
         """COG, ZMP and swing-foot commands of the walk; pattern.csv and pattern.png (Fig. 8)."""
-        cfg = load(config, {"steps": steps})
+        cfg = build(config, {"gait.steps": steps})
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

@@ -2,66 +2,78 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    LaserDropoutOption,
-    LaserNoiseOption,
-    OutOption,
-    PrintConfigOption,
-    SeedOption,
-    StiffnessScaleOption,
-    check_choice,
-    emit,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    Controller,
+    HingeDampingScale,
+    LaserDropout,
+    LaserMountError,
+    LaserNoise,
+    OutDir,
+    Payload,
+    PrintConfig,
+    Seed,
+    StiffnessScale,
+    build,
+    check_controller,
     fault_overrides,
-    load,
-    out_dir,
-    print_config_and_exit,
+    world_overrides,
 )
-from flexbiped.params import GAIN_SETS
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def push(
-        controller: str = typer.Option("gravity-aware", "--controller",
-                                       help="Gain set: robust, paper or gravity-aware."),
-        push_force: float = typer.Option(None, "--push-force",
-                                         help="Signed x force on the pelvis, world frame [N]."),
-        push_duration: float = typer.Option(None, "--push-duration", help="Push length [s]."),
-        duration: float = typer.Option(None, "--duration", help="Time logged after release [s]."),
-        seed: int = SeedOption,
-        laser_noise: float = LaserNoiseOption,
-        laser_dropout: float = LaserDropoutOption,
-        ankle_stiffness_scale: float = StiffnessScaleOption,
-        config: Path = ConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
-        print_config: bool = PrintConfigOption,
+        controller: Controller = "gravity-aware",
+        push_force: float = typer.Option(
+            None, "--push-force", help="Signed x force on the pelvis, world frame \\[N]."),
+        push_duration: float = typer.Option(None, "--push-duration",
+                                            help="Push length \\[s]."),
+        duration: float = typer.Option(None, "--duration",
+                                       help="Time logged after release \\[s]."),
+        seed: Seed = None,
+        laser_noise: LaserNoise = None,
+        laser_dropout: LaserDropout = None,
+        ankle_stiffness_scale: StiffnessScale = None,
+        hinge_damping_scale: HingeDampingScale = None,
+        payload: Payload = None,
+        laser_mount_error: LaserMountError = None,
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        out: OutDir = None,
+        as_json: AsJson = False,
+        print_config: PrintConfig = False,
     ) -> None:
         """Single-leg stance, push the pelvis along x, release: the true COG's response."""
-        check_choice("--controller", controller, GAIN_SETS)
-        cfg = load(config, {
-            "push_force": push_force, "push_duration": push_duration, "push.duration": duration,
-            **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
-        })
+        check_controller(controller)
+        cfg = build(config, {
+            "push.push_force": push_force, "push.push_duration": push_duration,
+            "push.duration": duration,
+            **fault_overrides(seed, laser_noise, laser_dropout),
+            **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
+                              laser_mount_error),
+        }, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
         from flexbiped.cli.progress import progress_bar
+        from flexbiped.log.state_log import StateLog
         from flexbiped.sim.push import run_push
 
+        state = StateLog(cfg.sim.control_period) if folder is not None else None
         with progress_bar(f"push {controller}", enabled=not as_json) as tick:
-            cols, summary = run_push(cfg, controller, progress=tick)
+            cols, summary = run_push(cfg, controller, progress=tick, observer=state)
         if folder is not None:
             from flexbiped.analysis.plot_push import plot_push
             from flexbiped.log import write_csv, write_json
 
             write_csv(folder / f"push_{controller}.csv", cols)
+            write_csv(folder / f"push_{controller}_state.csv", state.columns())
             plot_push({controller: (cols, summary)}, folder / f"push_{controller}.png")
             write_json(folder / f"push_{controller}.json", summary)
         m = summary.get("metrics_x_com_true", {})

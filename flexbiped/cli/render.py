@@ -6,18 +6,18 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    OutOption,
-    PrintConfigOption,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    Controller,
+    OutDir,
+    PrintConfig,
+    build,
     check_choice,
-    emit,
-    load,
-    out_dir,
-    print_config_and_exit,
+    check_controller,
 )
-from flexbiped.params import GAIN_SETS
 
 SCENARIOS = ("push", "walk")
 
@@ -28,21 +28,22 @@ def register(app: typer.Typer) -> None:
     @app.command("render")
     def render(
         scenario: str = typer.Argument(..., help="push or walk."),
-        controller: str = typer.Option("gravity-aware", "--controller",
-                                       help=f"Gain set: {', '.join(GAIN_SETS)}."),
+        controller: Controller = "gravity-aware",
         seconds: float = typer.Option(None, "--seconds",
-                                      help="Record only the first SECONDS of the run [s]."),
-        width: int = typer.Option(640, "--width", min=64, max=1280, help="Frame width [px]."),
-        height: int = typer.Option(360, "--height", min=64, max=720, help="Frame height [px]."),
-        config: Path = ConfigOption,
-        print_config: bool = PrintConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
+                                      help="Record only the first SECONDS of the run \\[s]."),
+        width: int = typer.Option(640, "--width", min=64, max=1280, help="Frame width \\[px]."),
+        height: int = typer.Option(360, "--height", min=64, max=720,
+                                   help="Frame height \\[px]."),
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        print_config: PrintConfig = False,
+        out: OutDir = None,
+        as_json: AsJson = False,
     ) -> None:
         """MP4 (GIF without ffmpeg) of a run from a side camera tracking the pelvis."""
         check_choice("scenario", scenario, SCENARIOS)
-        check_choice("--controller", controller, GAIN_SETS)
-        cfg = load(config)
+        check_controller(controller)
+        cfg = build(config, None, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out if out is not None else Path("results"))

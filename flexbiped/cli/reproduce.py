@@ -8,19 +8,22 @@ from pathlib import Path
 
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    LaserDropoutOption,
-    LaserNoiseOption,
-    PrintConfigOption,
-    SeedOption,
-    StiffnessScaleOption,
-    emit,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    HingeDampingScale,
+    LaserDropout,
+    LaserMountError,
+    LaserNoise,
+    Payload,
+    PrintConfig,
+    Seed,
+    StiffnessScale,
+    build,
     fault_overrides,
-    load,
-    out_dir,
-    print_config_and_exit,
+    world_overrides,
 )
 
 
@@ -70,18 +73,24 @@ def register(app: typer.Typer) -> None:
                                    help="Short runs (for tests): not the reproduction."),
         workers: int = typer.Option(None, "--workers", min=1,
                                     help="Worker processes (default: one per core)."),
-        seed: int = SeedOption,
-        laser_noise: float = LaserNoiseOption,
-        laser_dropout: float = LaserDropoutOption,
-        ankle_stiffness_scale: float = StiffnessScaleOption,
-        config: Path = ConfigOption,
-        print_config: bool = PrintConfigOption,
-        as_json: bool = JsonOption,
+        seed: Seed = None,
+        laser_noise: LaserNoise = None,
+        laser_dropout: LaserDropout = None,
+        ankle_stiffness_scale: StiffnessScale = None,
+        hinge_damping_scale: HingeDampingScale = None,
+        payload: Payload = None,
+        laser_mount_error: LaserMountError = None,
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        print_config: PrintConfig = False,
+        as_json: AsJson = False,
     ) -> None:
         """Run every stage (design, linear, pattern, model, identify, push ×3, walk ×3, clips)
         in parallel; write report.html, report.md and summary.json."""
-        cfg = load(config, fault_overrides(seed, laser_noise, laser_dropout,
-                                           ankle_stiffness_scale))
+        cfg = build(config, {
+            **fault_overrides(seed, laser_noise, laser_dropout),
+            **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
+                              laser_mount_error)}, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

@@ -2,20 +2,24 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    OutOption,
-    PrintConfigOption,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    Controller,
+    HingeDampingScale,
+    LaserMountError,
+    OutDir,
+    Payload,
+    PrintConfig,
+    StiffnessScale,
+    build,
     check_choice,
-    emit,
-    load,
-    out_dir,
-    print_config_and_exit,
+    check_controller,
+    world_overrides,
 )
 
 #: Default metric coloured in the heat map, per scenario.
@@ -26,8 +30,7 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def sweep(
         scenario: str = typer.Option("push", "--scenario", help="push or walk."),
-        controller: str = typer.Option("gravity-aware", "--controller",
-                                       help="Gain set: robust, paper or gravity-aware."),
+        controller: Controller = "gravity-aware",
         param: list[str] = typer.Option(
             None, "--param", help="NAME=START:STOP:N: N evenly spaced values, inclusive "
             "(N = 1: START); repeat for a Cartesian grid. NAME: any config name, e.g. "
@@ -43,19 +46,23 @@ def register(app: typer.Typer) -> None:
         metric: str = typer.Option(None, "--metric",
                                    help="Metric coloured in the heat map (default: "
                                    "residual_rms_m for push, dx_g_true_band_rms_m for walk)."),
-        config: Path = ConfigOption,
-        print_config: bool = PrintConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
+        ankle_stiffness_scale: StiffnessScale = None,
+        hinge_damping_scale: HingeDampingScale = None,
+        payload: Payload = None,
+        laser_mount_error: LaserMountError = None,
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        print_config: PrintConfig = False,
+        out: OutDir = None,
+        as_json: AsJson = False,
     ) -> None:
         """One run per grid point (seeded from its values): DIR/sweep.csv, DIR/sweep.png."""
-        from flexbiped.params import GAIN_SETS
         from flexbiped.sweep.executors import EXECUTORS
         from flexbiped.sweep.grid import grid_points, parse_specs
         from flexbiped.sweep.run_one import SCENARIOS, metric_names
 
         check_choice("--scenario", scenario, SCENARIOS)
-        check_choice("--controller", controller, GAIN_SETS)
+        check_controller(controller)
         check_choice("--executor", executor, EXECUTORS)
         if address and executor != "ray":
             from flexbiped.errors import ConfigError
@@ -65,7 +72,8 @@ def register(app: typer.Typer) -> None:
             from flexbiped.errors import ConfigError
 
             raise ConfigError(f"--workers {workers} must be at least 1")
-        cfg = load(config)
+        cfg = build(config, world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
+                                            laser_mount_error), belief)
         if print_config:
             print_config_and_exit(cfg)
         specs = parse_specs(cfg, param or [])
@@ -92,7 +100,7 @@ def register(app: typer.Typer) -> None:
             result["csv"] = str(write_csv(folder / "sweep.csv",
                                           to_columns(res.rows, res.param_names)))
             if len(specs) == 2:
-                from flexbiped.sweep.heatmap import plot_heatmaps
+                from flexbiped.analysis.plot_sweep import plot_heatmaps
 
                 x, y = specs[0].name, specs[1].name
                 result["png"] = str(plot_heatmaps(

@@ -2,77 +2,79 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import typer
 
-from flexbiped.cli.common import (
-    ConfigOption,
-    JsonOption,
-    LaserDropoutOption,
-    LaserNoiseOption,
-    OutOption,
-    PrintConfigOption,
-    SeedOption,
-    StiffnessScaleOption,
-    check_choice,
-    emit,
+from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.options import (
+    AsJson,
+    BeliefFile,
+    ConfigFile,
+    Controller,
+    HingeDampingScale,
+    LaserDropout,
+    LaserMountError,
+    LaserNoise,
+    OutDir,
+    Payload,
+    PrintConfig,
+    Seed,
+    StiffnessScale,
+    build,
+    check_controller,
     fault_overrides,
-    load,
-    out_dir,
-    print_config_and_exit,
+    world_overrides,
 )
-from flexbiped.params import GAIN_SETS
-
-WALK_COLUMNS = (
-    "t", "support", "phase", "x_cmd", "x_g", "dx_g_est", "dx_g_true", "x_com_true",
-    "x_zmp_est", "x_cop_true", "y_cop_true", "pelvis_z", "y_cmd", "y_g", "y_com_true",
-    "y_zmp_est", "z_com_true", "dq_ankle_est", "flex_true", "cop_margin", "laser_valid",
-    "beam_hit_other", "push_force", "tau_max", "x_swing_cmd", "z_swing_cmd", "x_swing",
-    "z_swing",
-)
+from flexbiped.log.columns import WALK_COLUMNS
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def walk(
-        controller: str = typer.Option("gravity-aware", "--controller",
-                                       help="Gain set: robust, paper or gravity-aware."),
+        controller: Controller = "gravity-aware",
         steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
-        seed: int = SeedOption,
-        push_at: float = typer.Option(None, "--push-at", help="Time of a push [s]."),
-        push_force: float = typer.Option(None, "--push-force", help="Its x force [N]."),
-        laser_noise: float = LaserNoiseOption,
-        laser_dropout: float = LaserDropoutOption,
-        ankle_stiffness_scale: float = StiffnessScaleOption,
+        seed: Seed = None,
+        push_at: float = typer.Option(None, "--push-at", help="Time of a push \\[s]."),
+        push_force: float = typer.Option(None, "--push-force", help="Its x force \\[N]."),
+        laser_noise: LaserNoise = None,
+        laser_dropout: LaserDropout = None,
+        ankle_stiffness_scale: StiffnessScale = None,
+        hinge_damping_scale: HingeDampingScale = None,
+        payload: Payload = None,
+        laser_mount_error: LaserMountError = None,
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
             help="Pendulum-inverse feed-forward of the gravity-aware/paper sets (default on)."),
-        config: Path = ConfigOption,
-        out: Path = OutOption,
-        as_json: bool = JsonOption,
-        print_config: bool = PrintConfigOption,
+        belief: BeliefFile = None,
+        config: ConfigFile = None,
+        out: OutDir = None,
+        as_json: AsJson = False,
+        print_config: PrintConfig = False,
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
-        check_choice("--controller", controller, GAIN_SETS)
-        cfg = load(config, {
-            "gait.steps": steps, "push_at": push_at, "walk_push_force": push_force,
-            "pattern_feedforward": feedforward,
-            **fault_overrides(seed, laser_noise, laser_dropout, ankle_stiffness_scale),
-        })
+        check_controller(controller)
+        cfg = build(config, {
+            "gait.steps": steps, "walk.push_at": push_at, "walk.walk_push_force": push_force,
+            "controller.pattern_feedforward": feedforward,
+            **fault_overrides(seed, laser_noise, laser_dropout),
+            **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
+                              laser_mount_error),
+        }, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
         from flexbiped.cli.progress import progress_bar
+        from flexbiped.log.state_log import StateLog
         from flexbiped.sim.walk import run_walk
 
+        state = StateLog(cfg.sim.control_period) if folder is not None else None
         with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
-            cols, summary, _ = run_walk(cfg, controller, progress=tick)
+            cols, summary, _ = run_walk(cfg, controller, progress=tick, observer=state)
         if folder is not None:
             from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
             from flexbiped.log import write_csv, write_json
 
             write_csv(folder / f"walk_{controller}.csv", {k: cols[k] for k in WALK_COLUMNS})
+            write_csv(folder / f"walk_{controller}_state.csv", state.columns())
             plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
             plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
             write_json(folder / f"walk_{controller}.json", summary)

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from flexbiped.log.json_text import to_json
+
 
 def _cell(v: Any) -> str:
     if isinstance(v, bool | np.bool_):
@@ -76,8 +78,6 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
 
 def write_json(path: str | Path, obj: Mapping[str, Any]) -> Path:
     """Write a JSON summary (numpy-safe; NaN and inf become null)."""
-    from flexbiped.cli.common import to_json
-
     path = Path(path)
     _atomic_write(path, to_json(dict(obj)) + "\n")
     return path

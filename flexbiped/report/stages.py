@@ -145,9 +145,9 @@ def pattern(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
 
 
 def model(cfg: Config, folder: Path, tick: Tick) -> dict[str, Any]:
-    """Build the robot, write biped.xml, measure it (``cli.model.model_summary``)."""
-    from flexbiped.cli.model import model_summary
+    """Build the robot, write biped.xml, measure it (``sim.model_summary.model_summary``)."""
     from flexbiped.model.biped import build_model
+    from flexbiped.sim.model_summary import model_summary
 
     spec, mj = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
     (folder / "biped.xml").write_text(spec.to_xml(), encoding="utf-8")
@@ -217,8 +217,8 @@ def walk(cfg: Config, controller: str, folder: Path, tick: Tick,
     Returns:
         (summary, columns for the overlay figures).
     """
-    from flexbiped.cli.walk import WALK_COLUMNS
     from flexbiped.log import write_csv, write_json
+    from flexbiped.log.columns import WALK_COLUMNS
 
     cols, summary, info = _clip(cfg, "walk", controller, folder, tick, clip)
     write_csv(folder / f"walk_{controller}.csv", {k: cols[k] for k in WALK_COLUMNS})

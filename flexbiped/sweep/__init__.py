@@ -3,5 +3,5 @@
 ``grid`` parses ``NAME=START:STOP:N`` specs into a Cartesian grid; ``run_one`` runs one point
 (seeded from its parameter values, failures recorded); ``executors`` runs a list of points on
 a local process pool or a Ray cluster; ``runner`` ties these together into rows for
-``sweep.csv``; ``heatmap`` and ``robustness`` draw them.
+``sweep.csv``; ``robustness`` runs the report's map, drawn by ``analysis.plot_sweep``.
 """

@@ -18,7 +18,6 @@ from typing import Any
 
 from flexbiped.params import Config, with_overrides
 from flexbiped.sweep.grid import ParamSpec
-from flexbiped.sweep.heatmap import plot_heatmaps
 from flexbiped.sweep.runner import run_sweep
 
 #: Shortened push runs: stance before the push [s], time logged after the release [s].
@@ -98,6 +97,8 @@ def robustness_map(cfg: Config | None = None,
         folder.mkdir(parents=True, exist_ok=True)
         result["csv"] = str(write_csv(folder / "robustness.csv",
                                       to_columns(res.rows, res.param_names)))
+        from flexbiped.analysis.plot_sweep import plot_heatmaps
+
         panels = {c: [r for r in res.rows if r["controller"] == c] for c in controllers}
         title = ("Robustness: residual vibration of the true COG after a push "
                  "(× = fell)\nvs push force and scale of the simulated ankle stiffness k_θ")

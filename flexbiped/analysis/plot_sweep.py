@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from flexbiped.analysis.labels import metric_label, metric_scale, param_label
 from flexbiped.params import Config
-from flexbiped.sweep.labels import metric_label, metric_scale, param_label
 
 Row = Mapping[str, Any]
 #: Largest cell count for which each cell's value is printed.
