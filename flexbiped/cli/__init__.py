@@ -16,7 +16,7 @@ from flexbiped.errors import FlexbipedError
 
 COMMAND_MODULES = (
     "design", "linear", "pattern", "model", "identify", "push", "walk",
-    "reproduce", "render", "bench", "sweep",
+    "reproduce", "render", "bench", "sweep", "view",
 )
 
 app = typer.Typer(
