@@ -2,8 +2,9 @@
 
 The walk and push CSVs hold what the analysis needs (COG, COP, estimates), not the robot's
 pose; a :class:`StateLog` — the ``observer(rig, k)`` of ``run_walk``/``run_push`` — copies
-MuJoCo's ``qpos`` after every period into ``<run>_state.csv``: ``t`` [s] (the period's start,
-k·dt, as in the run's CSV) and one column per position coordinate, named
+MuJoCo's ``qpos`` after every period into ``<run>_state.csv``: ``t`` [s] (MuJoCo's clock: the
+time this ``qpos`` belongs to, the end of the period — the run's CSV row of the next period,
+whose true COG is computed from it) and one column per position coordinate, named
 ``<joint>`` for hinges and slides, ``<joint>_{x,y,z,qw,qx,qy,qz}`` for a free joint,
 ``<joint>_{qw,qx,qy,qz}`` for a ball joint [m, rad, quaternion components]. Replaying sets
 each row's ``qpos`` and runs ``mj_forward``: what was seen, not a new simulation.
@@ -55,7 +56,7 @@ class StateLog:
             self._rows = np.full((self._capacity, 1 + len(q)), np.nan)
         if self.k == len(self._rows):
             self._rows = np.concatenate((self._rows, np.full_like(self._rows, np.nan)))
-        self._rows[self.k, 0] = k * self.dt
+        self._rows[self.k, 0] = rig.data.time
         self._rows[self.k, 1:] = q
         self.k += 1
 
