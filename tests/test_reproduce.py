@@ -58,6 +58,13 @@ def test_report_has_a_section_per_paper_figure(quick_run):
     assert "Paper vs flexbiped" in page and "Beyond the paper" in page
     assert "QUICK RUN" in page and "QUICK RUN" in md  # a quick run says so
     assert page.count("<b>The paper:</b>") >= 7  # the paper's claim quoted per figure
+    # what a reader of the paper wants: verdicts, parameters, columns, the walk per cycle
+    assert "<th>verdict</th>" in page and "<details>" in page
+    assert (out / "columns.md").is_file() and "`cop_margin`" in (out / "columns.md").read_text(
+        encoding="utf-8")
+    for png in ("walk_cycles.png", "walk_lateral.png"):
+        assert f'src="{png}"' in page and (out / png).is_file()
+    assert '<div class="table-wrap"><table>' in page  # narrow screens scroll the table
 
 
 def test_summary_json_schema(quick_run):
@@ -73,7 +80,18 @@ def test_summary_json_schema(quick_run):
     for c in CONTROLLERS:
         assert isinstance(s["push"][c]["fell"], bool)
         assert isinstance(s["walk"][c]["fell"], bool)
-    assert s["design"]["k_gp"] == pytest.approx(40.0)
+    # Designed from the identified belief, as the paper did (eq. 29: k_gp = ω_a² = K_g/M_g
+    # with the identified K_g, no longer the paper's 1200 N/m exactly).
+    assert s["belief"]["origin"] == "identified"
+    assert s["belief"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+    assert s["design"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+    assert s["design"]["k_gp"] == pytest.approx(s["identify"]["K_g"] / 30.0)
+    assert s["design"]["k_gp"] == pytest.approx(40.0, rel=0.03)
+    for c in CONTROLLERS:
+        assert s["walk"][c]["belief"]["stiffness"] == pytest.approx(s["identify"]["K_g"])
+        assert s["walk"][c]["options"]["gain_set"] == c
+    params = (out / "params.toml").read_text(encoding="utf-8")
+    assert "[belief]" in params and "identify:" in params
     assert set(s["versions"]) >= {"python", "flexbiped", "mujoco", "numpy", "scipy",
                                   "control", "matplotlib"}
     # A fall is stated in the report, in words.
@@ -91,6 +109,9 @@ def test_clips_present_or_explained(quick_run):
         clip = s["push"][c].get("clip")
         if clip:
             assert (out / clip["file"]).stat().st_size > 1000
+            if clip["file"].endswith(".mp4"):  # a poster frame beside it, shown before playback
+                assert (out / clip["poster"]).stat().st_size > 1000
+                assert f'poster="{clip["poster"]}"' in page
         else:
             assert f"push, {c}: no clip" in page
 

@@ -1,5 +1,6 @@
 """The timings of ``flexbiped bench``: controller step, bare mj_step, closed loop, real-time
-factor — all on the robot and gait of the given Config, in microseconds unless named.
+factor, Gymnasium env steps per second (:func:`env_steps`, once; skipped with a note without
+gymnasium) — all on the robot and gait of the given Config, in microseconds unless named.
 
 Each timing runs ``repeat`` times; medians and p99s are over the pooled samples of all runs,
 the real-time factor is the median of the runs, and ``*_runs`` list the per-run medians so
@@ -10,6 +11,7 @@ run's measurements only.
 
 from __future__ import annotations
 
+import gc
 import os
 import platform
 import time
@@ -56,26 +58,34 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
 
 def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
                     compiled: bool = True) -> list[float]:
-    """Replay recorded measurements through a fresh controller; seconds per ``step``
-    (the first 100 periods, start-up, left out)."""
+    """Replay recorded measurements through a fresh controller (built, its compiled kernels
+    loaded, before the first period); seconds per ``step``, every period of the walk."""
     from flexbiped.control.controller import Controller
     from flexbiped.control.gain_sets import gain_set
     from flexbiped.model.biped import build_model
     from flexbiped.pattern.walking_pattern import WalkingPattern
     from flexbiped.sim.walk import SETTLE, walk_reference
 
-    _, model = build_model(cfg.robot, cfg.sensors.laser, cfg.belief.z_g, cfg.sim.timestep)
+    _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
+                           cfg.sim.timestep)
     ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
                          cfg.sim.control_period, len(measurements))
     ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
                       calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
     times = []
     pc = time.perf_counter
+    # As a real-time driver does after its set-up: move every object alive now out of the
+    # garbage collector's reach. Without it a full collection walks the recorded walk's
+    # ~14 000 measurements inside some period (measured: 8–12 ms steps); with it the
+    # collector only sees what the steps themselves allocate.
+    gc.collect()
+    gc.freeze()
     for m in measurements:
         t0 = pc()
         ctrl.step(m)
         times.append(pc() - t0)
-    return times[100:]
+    gc.unfreeze()
+    return times
 
 
 def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
@@ -97,6 +107,37 @@ def bare_mj_step(cfg: Config, n: int = 20000) -> list[float]:
     return times
 
 
+def env_steps(cfg: Config, controller: str = "gravity-aware", n: int = 1000) -> dict:
+    """Steps per second of ``flexbiped/Walk-v0`` (residual mode, ``frame_skip`` 10: 10 control
+    periods per step) under uniform random actions, resets excluded (their time is reported
+    apart). Without gymnasium (the ``gym`` extra) the numbers are ``None`` with a note."""
+    try:
+        import gymnasium  # noqa: F401
+    except ImportError:
+        return {"env_steps_per_s": None,
+                "env_note": "skipped: gymnasium not installed (pip install 'flexbiped[gym]')"}
+    from flexbiped.envs import FlexbipedEnv
+
+    env = FlexbipedEnv("walk", "residual", controller=controller, config=cfg)
+    env.action_space.seed(0)
+    pc = time.perf_counter
+    t0 = pc()
+    env.reset(seed=0)
+    resets, reset_s, step_s = 1, pc() - t0, 0.0
+    for _ in range(n):
+        a = env.action_space.sample()
+        t0 = pc()
+        _, _, term, trunc, _ = env.step(a)
+        step_s += pc() - t0
+        if term or trunc:
+            t0 = pc()
+            env.reset()
+            reset_s += pc() - t0
+            resets += 1
+    return {"env_steps_per_s": n / step_s, "env_control_periods_per_step": env.frame_skip,
+            "env_reset_s": reset_s / resets, "env_resets": resets}
+
+
 def machine() -> dict:
     """What the numbers were measured on."""
     import numba
@@ -108,7 +149,7 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, rtf, runs = [], [], [], [], []
+    mj, loop, ctrl, rtf, runs, longest = [], [], [], [], [], []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": []}
     for _ in range(repeat):
         s = bare_mj_step(cfg)
@@ -119,16 +160,22 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         per_run["closed_loop"].append(_stats(r["_periods"])[0])
         rtf.append(r["realtime_factor"])
         runs.append(r)
-        c = controller_step(cfg, r["_measurements"], controller)
+        c_all = controller_step(cfg, r["_measurements"], controller)
+        longest.append(max(c_all))
+        c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
     # the NumPy reference path, for comparison: one run only
-    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)
+    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)[100:]
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
     out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)
     out["realtime_factor"] = float(np.median(rtf))
     out["controller_step_us"], out["controller_step_p99_us"] = _stats(ctrl)
     out["controller_steps_timed"] = len(ctrl)
+    # The longest single step of each walk, its first period and every support switch
+    # included: a robot's period is 1 ms, so this must stay below 1000 µs.
+    out["controller_step_max_us"] = 1e6 * max(longest)
+    out["controller_step_max_us_runs"] = [round(1e6 * v, 1) for v in longest]
     out["controller_step_numpy_us"] = _stats(numpy_ctrl)[0]
     out["closed_loop_over_mj_step"] = out["closed_loop_step_us"] / out["mj_step_us"]
     out["walk_wall_s"] = float(np.median([r["walk_wall_s"] for r in runs]))
@@ -137,5 +184,6 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     for name, values in per_run.items():
         out[f"{name}_us_runs"] = [round(v, 2) for v in values]
     out["realtime_factor_runs"] = [round(v, 2) for v in rtf]
+    out.update(env_steps(cfg, controller))
     out["machine"] = machine()
     return out

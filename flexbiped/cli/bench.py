@@ -26,7 +26,8 @@ def register(app: typer.Typer) -> None:
         print_config: PrintConfig = False,
         as_json: AsJson = False,
     ) -> None:
-        """Controller step (median, p99), bare mj_step, closed loop, real-time factor."""
+        """Controller step (median, p99), bare mj_step, closed loop, real-time factor, env
+        steps per second (flexbiped/Walk-v0; skipped without gymnasium)."""
         from flexbiped.cli.options import check_controller
         from flexbiped.errors import ConfigError
 

@@ -33,6 +33,20 @@ def out_dir(path: Path | None) -> Path | None:
     return path
 
 
+def chain_observers(*observers):
+    """One ``observer(rig, k)`` calling each given one in turn (``None``s skipped); ``None``
+    if none is given (the runs then skip the call)."""
+    chain = [o for o in observers if o is not None]
+    if not chain:
+        return None
+
+    def observe(rig, k: int) -> None:
+        for o in chain:
+            o(rig, k)
+
+    return observe
+
+
 def emit(result: dict[str, Any], as_json: bool, human: str | None = None) -> None:
     """Print the result: JSON on stdout with ``--json``, else a short human summary."""
     if as_json:

@@ -11,7 +11,9 @@ from flexbiped.cli.common import emit, out_dir, print_config_and_exit
 from flexbiped.cli.options import (
     AsJson,
     ConfigFile,
+    Faults,
     HingeDampingScale,
+    ImuNoiseScale,
     LaserDropout,
     LaserMountError,
     LaserNoise,
@@ -19,12 +21,14 @@ from flexbiped.cli.options import (
     Payload,
     PrintConfig,
     Seed,
+    SensorDelay,
     StiffnessScale,
     build,
     fault_overrides,
+    sensing_overrides,
     world_overrides,
 )
-from flexbiped.log.columns import IDENTIFY_COLUMNS
+from flexbiped.log.layouts import IDENTIFY_COLUMNS
 
 
 def register(app: typer.Typer) -> None:
@@ -41,6 +45,9 @@ def register(app: typer.Typer) -> None:
         hinge_damping_scale: HingeDampingScale = None,
         payload: Payload = None,
         laser_mount_error: LaserMountError = None,
+        sensor_delay: SensorDelay = None,
+        fault: Faults = None,
+        imu_noise_scale: ImuNoiseScale = None,
         config: ConfigFile = None,
         out: OutDir = None,
         as_json: AsJson = False,
@@ -51,7 +58,8 @@ def register(app: typer.Typer) -> None:
         cfg = build(config, {
             "belief.mass": mass, **fault_overrides(seed, laser_noise, laser_dropout),
             **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
-                              laser_mount_error)})
+                              laser_mount_error),
+            **sensing_overrides(sensor_delay, fault, imu_noise_scale)})
         if print_config:
             print_config_and_exit(cfg)
         if from_csv is not None:

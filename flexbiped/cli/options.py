@@ -43,6 +43,19 @@ LaserNoise = Annotated[float | None, typer.Option("--laser-noise", help="Laser n
 LaserDropout = Annotated[float | None, typer.Option(
     "--laser-dropout", help="Probability a laser reading is lost, each period \\[0-1].")]
 
+# --------------------------------------------------------------------------- real sensing
+SensorDelay = Annotated[float | None, typer.Option(
+    "--sensor-delay", help="Sensing-to-actuation delay \\[s], a multiple of the period.")]
+Faults = Annotated[list[str] | None, typer.Option(
+    "--fault", help="Scheduled sensor fault NAME@T (repeatable), e.g. lasers@5.")]
+ImuNoiseScale = Annotated[float | None, typer.Option(
+    "--imu-noise-scale", help="Scale of every IMU noise, bias and walk figure.")]
+
+# --------------------------------------------------------------------------- logs
+Mcap = Annotated[bool, typer.Option(
+    "--mcap", help="Also write an MCAP log (Foxglove) next to the CSV in --out (the mcap "
+                   "extra).")]
+
 # --------------------------------------------------------------------------- world mismatch
 StiffnessScale = Annotated[float | None, typer.Option(
     "--ankle-stiffness-scale", help="Scale of the simulated ankle k_θ only (the belief stays).")]
@@ -75,6 +88,13 @@ def fault_overrides(seed: int | None = None, laser_noise: float | None = None,
     """Overrides of the sensor-fault options (``None``: not given)."""
     return {"sim.seed": seed, "sensors.laser.noise": laser_noise,
             "sensors.laser.dropout": laser_dropout}
+
+
+def sensing_overrides(sensor_delay: float | None = None, faults: list[str] | None = None,
+                      imu_noise_scale: float | None = None) -> dict[str, Any]:
+    """Overrides of the real-sensing options (``None`` / empty: not given)."""
+    return {"sim.sensor_delay": sensor_delay, "sensors.faults": faults or None,
+            "sensors.imu.noise_scale": imu_noise_scale}
 
 
 def world_overrides(ankle_stiffness_scale: float | None = None,

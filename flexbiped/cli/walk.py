@@ -4,27 +4,32 @@ from __future__ import annotations
 
 import typer
 
-from flexbiped.cli.common import emit, out_dir, print_config_and_exit
+from flexbiped.cli.common import chain_observers, emit, out_dir, print_config_and_exit
 from flexbiped.cli.options import (
     AsJson,
     BeliefFile,
     ConfigFile,
     Controller,
+    Faults,
     HingeDampingScale,
+    ImuNoiseScale,
     LaserDropout,
     LaserMountError,
     LaserNoise,
+    Mcap,
     OutDir,
     Payload,
     PrintConfig,
     Seed,
+    SensorDelay,
     StiffnessScale,
     build,
     check_controller,
     fault_overrides,
+    sensing_overrides,
     world_overrides,
 )
-from flexbiped.log.columns import WALK_COLUMNS
+from flexbiped.log.layouts import WALK_COLUMNS
 
 
 def register(app: typer.Typer) -> None:
@@ -41,6 +46,9 @@ def register(app: typer.Typer) -> None:
         hinge_damping_scale: HingeDampingScale = None,
         payload: Payload = None,
         laser_mount_error: LaserMountError = None,
+        sensor_delay: SensorDelay = None,
+        fault: Faults = None,
+        imu_noise_scale: ImuNoiseScale = None,
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
             help="Pendulum-inverse feed-forward of the gravity-aware/paper sets (default on)."),
@@ -49,6 +57,7 @@ def register(app: typer.Typer) -> None:
         out: OutDir = None,
         as_json: AsJson = False,
         print_config: PrintConfig = False,
+        mcap: Mcap = False,
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
@@ -58,17 +67,21 @@ def register(app: typer.Typer) -> None:
             **fault_overrides(seed, laser_noise, laser_dropout),
             **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
                               laser_mount_error),
+            **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         }, belief)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
         from flexbiped.cli.progress import progress_bar
+        from flexbiped.log.mcap_log import mcap_tap
         from flexbiped.log.state_log import StateLog
         from flexbiped.sim.walk import run_walk
 
         state = StateLog(cfg.sim.control_period) if folder is not None else None
+        tap = mcap_tap(mcap, folder)  # None without --mcap
         with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
-            cols, summary, _ = run_walk(cfg, controller, progress=tick, observer=state)
+            cols, summary, _ = run_walk(cfg, controller, progress=tick,
+                                        observer=chain_observers(state, tap))
         if folder is not None:
             from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
             from flexbiped.log import write_csv, write_json
@@ -78,6 +91,8 @@ def register(app: typer.Typer) -> None:
             plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
             plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
             write_json(folder / f"walk_{controller}.json", summary)
+            if tap is not None:
+                tap.write(folder / f"walk_{controller}.mcap", cols, summary, cfg, "walk")
         m = summary["metrics"]
         human = (f"walk {controller}: fell={summary['fell']}"
                  + (f" at {summary['fall_time']:.2f} s ({summary['fall_reason']})"

@@ -15,7 +15,7 @@ import numpy as np
 from flexbiped.analysis.oscillation import push_metrics
 from flexbiped.params import Config
 from flexbiped.sim.recorder import Recorder
-from flexbiped.sim.setup import build_rig
+from flexbiped.sim.setup import build_rig, controller_report
 from flexbiped.sim.stance import single_stance
 
 
@@ -48,12 +48,12 @@ def run_push(cfg: Config, controller: str,
             fell, fall_time = True, t
             break
         rec.record(rig, force)
+        if observer is not None:  # every recorded period, a fall's last one too
+            observer(rig, k)
         if rig.truth.pelvis_height(rig.data) < cfg.walk.fall_height or \
                 rig.truth.other_contact:
             fell, fall_time = True, t
             break
-        if observer is not None:
-            observer(rig, k)
         if progress is not None and k % 200 == 0:
             progress(k / n)
     cols = rec.columns()
@@ -67,6 +67,7 @@ def run_push(cfg: Config, controller: str,
         "push_start": t_on,
         "gains": {"K_gp": rig.controller.gains.K_gp, "K_gv": rig.controller.gains.K_gv,
                   "K_r": rig.controller.gains.K_r},
+        **controller_report(rig),
         "saturated_periods": rig.controller.saturated,
         "joint_limit_periods": rec.joint_limit_periods(),
         "laser_valid_fraction": float(np.mean(cols["laser_valid"])) if len(cols["t"]) else None,

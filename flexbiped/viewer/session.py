@@ -71,7 +71,8 @@ class PatternClock:
         self.running = running
         self.stop_requested = False
         self.tau = 0.0
-        self._held: GridSample | None = None if running else self._freeze(grid.sample(0.0))
+        self._held: tuple[str, str, np.ndarray] | None = (
+            None if running else self._freeze(grid.sample(0.0)))
 
     @property
     def held(self) -> bool:
@@ -105,17 +106,23 @@ class PatternClock:
             self.stop_requested = True
         return True
 
-    def _freeze(self, s: GridSample) -> GridSample:
+    def _freeze(self, s: GridSample) -> tuple[str, str, np.ndarray]:
+        """(phase, support, row) to hold: positions kept; velocities, accelerations (and,
+        the row being 21 long, the COG's jerk and snap) zero."""
         row = np.concatenate((s.task, s.support_pos))
         row[6:18] = 0.0  # velocities and accelerations of the swing foot and the COG
         row.setflags(write=False)
-        return GridSample(s.t, s.phase, s.support, row)
+        return s.phase, s.support, row
+
+    @property
+    def jitter_count(self) -> int:
+        """Off-grid samples of the wrapped reference (``GridReference.jitter_count``)."""
+        return getattr(self.grid, "jitter_count", 0)
 
     def sample(self, t: float):
         """The reference at controller time t [s]."""
         if self._held is not None:
-            h = self._held
-            return GridSample(t, h.phase, h.support, np.concatenate((h.task, h.support_pos)))
+            return GridSample(t, *self._held)
         tau = t - self.offset
         s = self.grid.sample(tau)
         self.tau = tau
