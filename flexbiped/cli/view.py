@@ -17,18 +17,22 @@ from flexbiped.cli.options import (
     BeliefFile,
     ConfigFile,
     Controller,
+    Faults,
     HingeDampingScale,
+    ImuNoiseScale,
     LaserDropout,
     LaserMountError,
     LaserNoise,
     Payload,
     PrintConfig,
     Seed,
+    SensorDelay,
     StiffnessScale,
     build,
     check_choice,
     check_controller,
     fault_overrides,
+    sensing_overrides,
     world_overrides,
 )
 from flexbiped.errors import ConfigError
@@ -112,6 +116,9 @@ def register(app: typer.Typer) -> None:
         hinge_damping_scale: HingeDampingScale = None,
         payload: Payload = None,
         laser_mount_error: LaserMountError = None,
+        sensor_delay: SensorDelay = None,
+        fault: Faults = None,
+        imu_noise_scale: ImuNoiseScale = None,
         belief: BeliefFile = None,
         config: ConfigFile = None,
         as_json: AsJson = False,
@@ -130,6 +137,7 @@ def register(app: typer.Typer) -> None:
             **fault_overrides(seed, laser_noise, laser_dropout),
             **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
                               laser_mount_error),
+            **sensing_overrides(sensor_delay, fault, imu_noise_scale),
         }, belief)
         if print_config:
             print_config_and_exit(cfg)

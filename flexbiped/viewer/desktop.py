@@ -1,10 +1,12 @@
 """The live run in MuJoCo's desktop viewer (``mujoco.viewer.launch_passive``).
 
 The passive viewer renders the run's own ``MjData`` from its window thread; this loop (the
-main thread) advances the driver to the wall clock, then ``sync()``s. The viewer's mouse
-drag (double-click a body, Ctrl + right-drag) becomes ``xfrc_applied`` during ``sync``; the
-loop clears the scripted push before each ``sync`` and hands what the drag left there to the
-driver as the user's force. Keys (the viewer passes unused ones to ``key_callback``):
+main thread) advances the driver to the wall clock, then ``sync()``s. The passive viewer does
+not write the mouse drag (double-click a body, Ctrl + right-drag) into ``xfrc_applied`` itself
+(checked: after ``sync`` it stays zero), so after each ``sync`` the loop turns the window's
+perturbation state into forces with ``mjv_applyPerturbForce`` and hands them to the driver as
+the user's force. (Run under Xvfb; the drag itself, which needs a mouse, is untested.)
+Keys (the viewer passes unused ones to ``key_callback``):
 ``G`` next gain set, ``1``/``2`` kill or revive the left/right laser, ``W`` start/stop
 walking, ``P`` push. Δx_g (estimate and truth, mm) is plotted in a figure overlay, and a status
 line goes to stderr once a second of run time.
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import queue
 import sys
+import threading
 import time
 from collections.abc import Callable
 from typing import Any
@@ -58,6 +61,7 @@ def run_desktop(make_driver: Callable[[], Any], duration: float | None,
     d = make_driver()
     keys: queue.Queue[int] = queue.Queue()
     gains_cycle = None
+    before = set(threading.enumerate())
     with mujoco.viewer.launch_passive(d.model, d.data, key_callback=keys.put) as v:
         pelvis = d.model.body(PELVIS).id
         v.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
@@ -92,7 +96,10 @@ def run_desktop(make_driver: Callable[[], Any], duration: float | None,
             if target - d.time > 0.1 or d.finished:
                 anchor = (now, d.time)
             v.sync()
-            d.set_user_force(np.array(d.data.xfrc_applied))
+            with v.lock():  # the drag, as the window's perturbation state has it
+                d.data.xfrc_applied[:] = 0.0
+                mujoco.mjv_applyPerturbForce(d.model, d.data, v.perturb)
+                d.set_user_force(np.array(d.data.xfrc_applied))
             tr = d.panel()["trace"]
             if len(tr["t"]) > 1:
                 _fill(fig, {k: np.asarray(x) for k, x in tr.items()})
@@ -104,4 +111,8 @@ def run_desktop(make_driver: Callable[[], Any], duration: float | None,
                 print(f"flexbiped view: {d.status_line()}", file=log, flush=True)
                 next_line = float("inf") if d.finished else np.floor(d.time) + 1.0
             time.sleep(max(0.0, FRAME_PERIOD - (time.monotonic() - now)))
+    # Let the window thread leave its render loop before the interpreter exits: GLFW's
+    # atexit terminate would otherwise wait on it forever (seen under Xvfb).
+    for thread in set(threading.enumerate()) - before:
+        thread.join(timeout=5.0)
     return d
