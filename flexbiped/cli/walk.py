@@ -24,6 +24,7 @@ from flexbiped.cli.options import (
     SensorDelay,
     StiffnessScale,
     build,
+    check_choice,
     check_controller,
     fault_overrides,
     sensing_overrides,
@@ -52,6 +53,18 @@ def register(app: typer.Typer) -> None:
         feedforward: bool = typer.Option(
             None, "--feedforward/--no-feedforward",
             help="Pendulum-inverse feed-forward of the gravity-aware/paper sets (default on)."),
+        step_length: float = typer.Option(None, "--step-length", help="Step length \\[m]."),
+        single_support: float = typer.Option(None, "--single-support",
+                                             help="Single-support time \\[s]."),
+        double_support: float = typer.Option(None, "--double-support",
+                                             help="Double-support time \\[s]."),
+        push_duration: float = typer.Option(None, "--push-duration",
+                                            help="Duration of the push \\[s]."),
+        push_direction: str = typer.Option(None, "--push-direction",
+                                           help="Direction of the push: x or y (world)."),
+        stabilizer: bool = typer.Option(None, "--stabilizer/--no-stabilizer",
+                                        help="DCM stabilizer and step adaptation (default "
+                                        "off: see params.balance)."),
         belief: BeliefFile = None,
         config: ConfigFile = None,
         out: OutDir = None,
@@ -61,7 +74,12 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
+        if push_direction is not None:
+            check_choice("--push-direction", push_direction, ("x", "y"))
         cfg = build(config, {
+            "gait.step_length": step_length, "gait.single_support": single_support,
+            "gait.double_support": double_support, "walk.walk_push_duration": push_duration,
+            "walk.walk_push_direction": push_direction, "dcm_feedback": stabilizer,
             "gait.steps": steps, "walk.push_at": push_at, "walk.walk_push_force": push_force,
             "controller.pattern_feedforward": feedforward,
             **fault_overrides(seed, laser_noise, laser_dropout),

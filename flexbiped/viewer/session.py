@@ -1,11 +1,12 @@
 """A closed-loop run advanced a period at a time, for a live viewer to watch and poke.
 
 :class:`LiveSession` builds the run exactly as the batch scenarios do — the same
-:func:`~flexbiped.sim.setup.build_rig`, reference, control period, calibration window, push
-schedule and fall checks as ``sim.walk.run_walk`` (``walk``, ``stand``) and
-``sim.push.run_push`` (``push``) — and then lets a viewer drive it in real time with
-:meth:`LiveSession.advance`. ``tests/test_view.py`` checks that, left alone, it produces the
-same true COG as ``run_walk``, period for period, to the last bit. The viewer only watches; the
+:func:`~flexbiped.sim.setup.build_rig`, walker (:class:`~flexbiped.control.walker.Walker`) or
+reference, control period, calibration window, push schedule and fall checks as
+``sim.walk.run_walk`` (``walk``, ``stand``) and ``sim.push.run_push`` (``push``) — and then
+lets a viewer drive it in real time with :meth:`LiveSession.advance`. ``tests/test_view.py``
+checks that, left alone, it produces the same true COG as ``run_walk``, period for period, to
+the last bit. The viewer only watches; the
 user may poke, and every poke is a switch on the world or the controller that a real operator
 would have:
 
@@ -14,12 +15,13 @@ would have:
 - :meth:`push_now`: the scenario's push (``push.push_force`` for ``push.push_duration``) now;
 - :meth:`set_gains`: switch the gain set (robust, paper, gravity-aware) between two periods;
 - :meth:`set_laser`: kill or revive a laser (the ``out_of_range`` fault of ``sim.sensors``);
-- :meth:`set_walking`: stop and start the pattern's clock. A stop takes effect at the next
-  period that is safe to hold — standing before the pattern, in double support (both feet
-  down), or after it — and then holds that row's positions with zero velocity and
-  acceleration. A start continues the pattern from rest only (before it moves: ``stand`` is
-  the walk's rig with the clock stopped from the start); a stop mid-walk is final until a
-  reset (:attr:`PatternClock.can_start` says why).
+- :meth:`set_walking`: stop and start the walker's plan clock (:class:`WalkerClock`). A stop
+  takes effect at the next period that is safe to hold — standing before the pattern, in
+  double support (both feet down), or after it — and then holds that sample's positions with
+  zero velocity and acceleration. A start continues the plan from rest only (``stand`` is the
+  walk's rig with the clock stopped from its first period; starting it shifts the plan's time,
+  the walk then runs as ``walk`` does after its calibration); a stop mid-walk is final until a
+  reset (:attr:`WalkerClock.can_start` says why).
 
 Live signals for plots (:meth:`LiveSession.trace`) are sampled every ``TRACE_STRIDE`` periods:
 Δx_g estimated (eq. 4) and true, the encoder COG x_g and the true COG x [m].
@@ -27,12 +29,12 @@ Live signals for plots (:meth:`LiveSession.trace`) are sampled every ``TRACE_STR
 
 from __future__ import annotations
 
+import dataclasses
 from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
 
-from flexbiped.control.reference import GridReference, GridSample
 from flexbiped.errors import ConfigError
 from flexbiped.model.names import PELVIS
 from flexbiped.params import GAIN_SETS, Config
@@ -48,31 +50,39 @@ TRACE_SECONDS = 10.0
 KILLED = "out_of_range"
 
 
-class PatternClock:
-    """The walk's reference with a clock that can stop and restart.
+class WalkerClock:
+    """Sits between the loop and the walk's :class:`~flexbiped.control.walker.Walker`: it
+    passes every period straight through while the walk runs (the walk, bit for bit), and it
+    can stop the plan's clock and start it again.
 
-    While running, ``sample(t)`` is the wrapped grid's row at τ = t − offset (offset 0 until
-    the first stop: the reference is then the walk's own, row for row). A stop waits for a
-    row that is safe to hold (``phase == "double"``, or τ outside the pattern's moving part
-    [t_start, t_end)), then freezes τ there and serves that row with zero task velocity and
-    acceleration.
+    A stop waits for a period that is safe to hold (the walker's sample in double support, or
+    its plan time outside the moving part [t_start, t_end)), then hands the walker's
+    controller that sample every period with zero velocity, acceleration, jerk and snap. A
+    start continues the plan from rest only (:attr:`can_start`): the walker then sees the plan
+    time τ = t − offset, offset chosen so that τ resumes at the walker's calibration end
+    (the laser zero reference stays the one taken standing); ``stand`` is held from its first
+    period.
 
     Args:
-        grid: the walk's tabulated reference (``sim.walk.walk_reference``).
-        t_start, t_end: pattern time of its first and last moving row [s].
-        running: start with the clock running (``False``: held at τ = 0, standing).
+        walker: the walk's walker (built by ``build_rig`` as ``run_walk`` builds it).
+        running: start with the clock running (``False``: held from the first period).
     """
 
-    def __init__(self, grid: GridReference, t_start: float, t_end: float,
-                 running: bool = True):
-        self.grid = grid
-        self.t_start, self.t_end = t_start, t_end
+    def __init__(self, walker, running: bool = True):
+        self.walker = walker
+        self.controller = walker.controller
         self.offset = 0.0
-        self.running = running
-        self.stop_requested = False
+        self.stop_requested = not running
         self.tau = 0.0
-        self._held: tuple[str, str, np.ndarray] | None = (
-            None if running else self._freeze(grid.sample(0.0)))
+        self._held: tuple[str, str, np.ndarray] | None = None
+
+    @property
+    def t_start(self) -> float:
+        return self.walker.start
+
+    @property
+    def t_end(self) -> float:
+        return self.walker.start + self.walker.pattern.duration
 
     @property
     def held(self) -> bool:
@@ -81,56 +91,51 @@ class PatternClock:
 
     @property
     def can_start(self) -> bool:
-        """A held clock may restart only from rest: before the pattern moves or after it.
+        """A held clock may restart only from rest: before the plan moves (or after it).
 
-        Mid-walk the pattern carries the COG's momentum (the LIPM's velocity at that row); a
-        restart from a stop would ask for that velocity at once (measured: the gravity-aware
-        walk, stopped in the double support after 4 s and restarted 4 s later, fell 1.8 s
-        after the restart), so a stop mid-walk is final until a reset.
+        Mid-walk the plan carries the COG's momentum (the LIPM's velocity at that row); a
+        restart from a stop would ask for that velocity at once (measured on the fixed-pattern
+        path: the gravity-aware walk, stopped in double support after 4 s and restarted 4 s
+        later, fell 1.8 s after the restart), so a stop mid-walk is final until a reset.
         """
-        return self._held is not None and not self.t_start <= self.tau < self.t_end
+        return self._held is not None and self.tau < self.t_start
 
     def request(self, walking: bool, t: float) -> bool:
-        """Ask the clock to run (``walking``) or to stop at the next safe row; t: now [s].
-
+        """Ask the clock to run (``walking``) or to stop at the next safe period; t: now [s].
         Returns whether the request was taken (a restart needs :attr:`can_start`)."""
         if walking:
             self.stop_requested = False
             if self._held is not None:
                 if not self.can_start:
                     return False
-                dt = self.grid.dt
-                self.offset = round((t - self.tau) / dt) * dt  # stay on the grid
+                dt = self.walker.dt
+                resume = max(self.tau, self.walker.calibrate[1])
+                self.offset = round((t - resume) / dt) * dt  # stay on the control grid
                 self._held = None
         elif self._held is None:
             self.stop_requested = True
         return True
 
-    def _freeze(self, s: GridSample) -> tuple[str, str, np.ndarray]:
-        """(phase, support, row) to hold: positions kept; velocities, accelerations (and,
-        the row being 21 long, the COG's jerk and snap) zero."""
-        row = np.concatenate((s.task, s.support_pos))
-        row[6:18] = 0.0  # velocities and accelerations of the swing foot and the COG
-        row.setflags(write=False)
-        return s.phase, s.support, row
-
-    @property
-    def jitter_count(self) -> int:
-        """Off-grid samples of the wrapped reference (``GridReference.jitter_count``)."""
-        return getattr(self.grid, "jitter_count", 0)
-
-    def sample(self, t: float):
-        """The reference at controller time t [s]."""
+    def step(self, m):
+        """One control period (``ClosedLoop`` calls it as it calls the walker)."""
         if self._held is not None:
-            return GridSample(t, *self._held)
-        tau = t - self.offset
-        s = self.grid.sample(tau)
-        self.tau = tau
-        if self.stop_requested and (s.phase == "double" or not
-                                    self.t_start <= tau < self.t_end):
+            phase, support, row = self._held
+            s = self.walker.sample
+            s._buf[:] = row
+            s.t, s.phase, s.support = m.t, phase, support
+            return self.controller.step(m)
+        mw = m if self.offset == 0.0 else dataclasses.replace(m, t=m.t - self.offset)
+        cmd = self.walker.step(mw)
+        self.tau = mw.t
+        s = self.walker.sample
+        if self.stop_requested and (s.phase == "double" or
+                                    not self.t_start <= self.tau < self.t_end):
             self.stop_requested = False
-            self._held = self._freeze(s)
-        return s
+            row = s._buf.copy()
+            row[6:18] = 0.0  # velocities and accelerations of the swing foot and the COG
+            row[21:25] = 0.0  # the COG's jerk and snap
+            self._held = (s.phase, s.support, row)
+        return cmd
 
 
 @dataclass
@@ -168,7 +173,7 @@ class LiveSession:
                               f"{', '.join(GAIN_SETS)}")
         self.cfg, self.scenario, self.controller = cfg, scenario, controller
         self.dt = cfg.sim.control_period
-        self.clock: PatternClock | None = None
+        self.clock: WalkerClock | None = None
         if scenario == "push":
             from flexbiped.sim.stance import single_stance
 
@@ -177,20 +182,24 @@ class LiveSession:
             self.rig: Rig = build_rig(cfg, controller, ref, q0,
                                       calibrate=(0.3, max(0.4, p.settle_time - 0.3)))
             self._pushes = [(p.settle_time, p.settle_time + p.push_duration, p.push_force)]
+            self._axis = 0
         else:
-            from flexbiped.pattern.walking_pattern import WalkingPattern
-            from flexbiped.sim.walk import SETTLE, walk_reference
+            from flexbiped.control.walker import Walker
+            from flexbiped.sim.walk import SETTLE
 
-            pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
-            n = int(round((SETTLE + pattern.duration + 1.0) / self.dt))
-            grid = walk_reference(pattern, self.dt, n)
-            self.clock = PatternClock(grid, SETTLE, SETTLE + pattern.duration,
-                                      running=scenario == "walk")
-            self.rig = build_rig(cfg, controller, self.clock, None,
-                                 calibrate=(0.3, SETTLE - 0.1))
+            made = []
+
+            def make(cfg_, gains, model):  # as run_walk builds its walker
+                made.append(Walker(cfg_, gains, cfg_.gait, start=SETTLE, model=model))
+                return made[0]
+
+            self.rig = build_rig(cfg, controller, None, None, walker=make)
+            self.clock = WalkerClock(made[0], running=scenario == "walk")
+            self.rig.loop.controller = self.clock  # the loop now steps the walker through it
             w = cfg.walk
             self._pushes = ([(w.push_at, w.push_at + w.walk_push_duration, w.walk_push_force)]
                             if w.push_at >= 0 else [])
+            self._axis = 0 if w.walk_push_direction == "x" else 1
         m = self.rig.model
         self.model, self.data = m, self.rig.data
         self._pelvis = m.body(PELVIS).id
@@ -217,7 +226,7 @@ class LiveSession:
         self.push_force = push
         xfrc = self.data.xfrc_applied
         xfrc[:] = self.user_xfrc
-        xfrc[self._pelvis, 0] += push
+        xfrc[self._pelvis, self._axis] += push
         rig.loop.step()
         self.k += 1
         if rig.loop.blown_up():
@@ -291,7 +300,7 @@ class LiveSession:
 
     def set_walking(self, walking: bool) -> bool:
         """Start or stop the pattern (walk and stand only; see the module docstring and
-        :attr:`PatternClock.can_start`); returns whether the switch was taken."""
+        :attr:`WalkerClock.can_start`); returns whether the switch was taken."""
         return self.clock is not None and self.clock.request(walking, self.time)
 
     @property
