@@ -129,3 +129,15 @@ def test_the_controller_model_is_flat():
     assert any(n.startswith(TERRAIN_PREFIX) for n in names(rig.model))
     assert not any(n.startswith(TERRAIN_PREFIX) for n in names(rig.controller.model))
     assert rig.truth.terrain is not None
+
+
+@pytest.mark.parametrize("command", ["walk", "push", "view"])
+def test_cli_bad_terrain_exits_2_with_one_line(cli, command):
+    r = cli(command, "--terrain", "step:high")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "terrain" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_cli_terrain_reaches_the_config(cli):
+    r = cli("walk", "--terrain", "slope:-3@0.6", "--print-config")
+    assert r.returncode == 0 and 'terrain = "slope:-3@0.6"' in r.stdout

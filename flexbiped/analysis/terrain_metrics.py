@@ -88,3 +88,44 @@ def replay_touchdowns(cols: dict, internals: dict, **detector) -> tuple[Touchdow
         if det.update(float(t[k]), tau_c[k, 6:12], J[k, :, 6:12], T) and not was:
             found[T] = det.t_contact
     return det, [found[T] for T in planned]
+
+
+def replay_ground(cols: dict, internals: dict, spacing: float, ell: float, k_theta: float,
+                  reference: bool = True, calibrate: tuple[float, float] = (0.3, 1.0),
+                  **estimator) -> np.ndarray:
+    """Eqs. (1)–(4) re-run over a logged walk with the :class:`GroundEstimator` correcting the
+    beams: the Δx_g estimate [m] per period (NaN where a beam is invalid). ``reference``: use
+    the support ankle's DOB load torque / ``k_theta`` as the lean reference (else jumps only).
+    No low-pass, no laser gate: the open-loop effect of the correction alone."""
+    from flexbiped.control.deflection import DeflectionEstimator
+    from flexbiped.control.estimation.ground import GroundEstimator
+    from flexbiped.control.joint_order import ANKLE_PITCH
+
+    t = np.asarray(cols["t"])
+    n = len(t)
+    ground = GroundEstimator(internals["dt"], **estimator)
+    defl = DeflectionEstimator(spacing, ell)
+    ank = internals["perm"][:, ANKLE_PITCH]
+    tau = internals["tau_load"][np.arange(n), ank]
+    laser, pred, uz = internals["laser"], internals["laser_pred"], internals["beam_uz"]
+    valid = internals["laser_valid"].all(axis=1)
+    support = np.asarray(cols["support"])
+    z_swing = np.asarray(cols["z_swing"])
+    out = np.full(n, np.nan)
+    for k in range(n):
+        if k > 0 and support[k] != support[k - 1]:
+            ground.reroot(float(t[k]), float(z_swing[k - 1]))
+        if not valid[k]:
+            continue
+        lever = float(internals["lever"][k])
+        c = defl.offset
+        r = (float(pred[k, 0] - laser[k, 0]) - c, float(pred[k, 1] - laser[k, 1]) - c)
+        ref = tau[k] / k_theta if reference and t[k] >= calibrate[1] else None
+        ground.update(float(t[k]), r, lever, ref)
+        dl, dr = ground.corrected((float(laser[k, 0]), float(laser[k, 1])),
+                                  (float(uz[k, 0]), float(uz[k, 1])))
+        diff = defl.difference(dl, dr, float(pred[k, 0]), float(pred[k, 1]), lever)
+        if calibrate[0] <= t[k] < calibrate[1]:
+            defl.add_calibration_sample(diff)
+        out[k] = defl.estimate(diff)[1]
+    return out

@@ -75,11 +75,15 @@ class GroundEstimator:
         dt: period [s]. cutoff: ω_c of the slow part [rad/s] (used only with a reference).
         jump: smallest change of e_i taken as a ground edge [m]. v_max: largest plausible
             rate of e_i from lean alone [m/s] (the hip plate's, as ``LaserGate``).
+        blank: after a re-rooting no edge is detected for this long [s] (the lean jumps
+            there: another hinge carries the body; the new ankle's DOB settles).
     """
 
     def __init__(self, dt: float, cutoff: float = 10.0, jump: float = 0.004,
-                 v_max: float = 0.2):
+                 v_max: float = 0.2, blank: float = 0.03):
         self.dt = dt
+        self.blank = blank
+        self._blank_until = -math.inf
         self.alpha = -math.expm1(-cutoff * dt)
         self.jump = jump
         self.v_max = v_max
@@ -90,16 +94,28 @@ class GroundEstimator:
         #: Ground edges detected so far (telemetry).
         self.edges = 0
 
+    def reroot(self, t: float, z_landed: float) -> None:
+        """The support switches at t [s] to the foot that landed, whose sole the rigid
+        kinematics put ``z_landed`` [m] above the old support sole just before the switch
+        (``SupportKinematics.p_f[2]``; ±0.3 mm on the level floor, +H on a step of H): the
+        ground under the beams is that much lower relative to the new sole. The lean jumps
+        too (another hinge carries the body): no edge is read for ``blank``."""
+        self.h[0] -= z_landed
+        self.h[1] -= z_landed
+        self._blank_until = t + self.blank
+
     def update(self, t: float, r: tuple[float, float], lever: float,
                dq_ref: float | None = None) -> tuple[float, float]:
-        """One accepted pair of beams: r_i = d_i^des − d_i [m] (NaN: that beam invalid), the
-        lever l [m] and the reference lean Δq_ref [rad] (None/NaN: none). Returns (ĥ_l, ĥ_r).
+        """One accepted pair of beams: r_i = d_i^des − d_i − c [m] (c: the zero reference of
+        eq. 3; NaN: that beam invalid), the lever l [m] and the reference lean Δq_ref [rad]
+        (None/NaN: none). Returns (ĥ_l, ĥ_r).
 
         With a reference the first sample seeds ĥ_i = e_i (what stands under the beams at
         start is ground); without one ĥ starts at 0 and the zero reference (calibration)
         keeps its role."""
         ref = dq_ref is not None and math.isfinite(dq_ref)
         lean = lever * dq_ref if ref else 0.0
+        blank = t < self._blank_until
         for i in (0, 1):
             ri = r[i]
             if not math.isfinite(ri):
@@ -108,6 +124,9 @@ class GroundEstimator:
             last = self._e[i]
             if ref and not self._seeded:
                 self.h[i] = e
+            elif blank:
+                if ref:
+                    self.h[i] += self.alpha * (e - self.h[i])
             elif last == last and abs(e - last) > self.jump + self.v_max * (t - self._t[i]):
                 self.h[i] += e - last  # a ground edge: re-reference, read no lean
                 self.edges += 1
