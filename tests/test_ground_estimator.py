@@ -1,5 +1,7 @@
 """GroundEstimator on synthetic beams: a known lean Δq(t) plus known ground h(x_b) under the
-beams (ramps, steps, a re-rooting onto a step, bumps); the truth is the lean, l Δq."""
+beams (ramps, steps, a re-rooting onto a step, bumps); the truth is the lean, l Δq. The ankle
+load torque is k Δq with the hinge's k = 650 N m/rad while the estimator starts from the
+belief's 447 (as on the simulated robot)."""
 
 import math
 
@@ -9,91 +11,102 @@ import pytest
 from flexbiped.control.estimation.ground import GroundEstimator
 
 DT = 0.001
-LEVER = 0.45
 T = np.arange(0.0, 6.0, DT)
-X_B = 0.45 + 0.2 * T  # beam spots ahead of the support sole, walking at 0.2 m/s [m]
+STEP, PERIOD = 0.25, 1.2  # the paper's gait: 0.25 m every 1.2 s
+SOLE = STEP * np.floor(T / PERIOD)  # the support sole's x, world [m]
+LEVER = 0.40 + STEP * (T / PERIOD - np.floor(T / PERIOD))  # beams ahead of the sole [m]
+X_B = SOLE + LEVER  # the beams' spots, world [m]
 LEAN = 0.002 + 0.004 * np.sin(2 * math.pi * 1.0 * T)  # static + 1 Hz ringing [rad]
+K_HINGE = 650.0
+TAU = K_HINGE * LEAN  # the support ankle's load torque [N m]
 
 
-def _run(h, dq_ref=None, shift=None, noise=25e-6, seed=0):
-    """Feed r_i = l Δq + h_i (+ noise, − a re-rooting shift); returns r − ĥ − l Δq per beam
-    (the error left in eqs. 3–4's numerator) and the raw error h."""
+def _run(ground, tau=None, noise=25e-6, seed=0):
+    """Walk over ``ground(x)`` (world heights [m], one callable or one per beam): the beams
+    read r_i = l Δq + ground(x_b) − ground(sole) (+ noise); at each re-rooting the estimator
+    is told the landed sole's height. Returns r − ĥ − l Δq per beam (the error left in
+    eqs. 3–4's numerator), the raw error and the estimator."""
     rng = np.random.default_rng(seed)
-    est = GroundEstimator(DT)
-    h = np.broadcast_to(h, (2, len(T)))
-    s = np.zeros(len(T)) if shift is None else shift
+    est = GroundEstimator(DT, k_theta=447.0)
+    beams = ground if isinstance(ground, tuple) else (ground, ground)
+    base = beams[0](SOLE)
+    raw = np.vstack([g(X_B) - base for g in beams])
     out = np.empty((2, len(T)))
     for k, t in enumerate(T):
-        r = LEVER * LEAN[k] + h[:, k] - s[k] + noise * rng.standard_normal(2)
-        ref = None if dq_ref is None else dq_ref[k]
-        hl, hr = est.update(t, (r[0], r[1]), LEVER, ref)
-        out[:, k] = r - (hl, hr) - LEVER * LEAN[k]
-    return out, h - s, est
+        if k and SOLE[k] != SOLE[k - 1]:
+            est.reroot(t, float(base[k] - base[k - 1]))
+        r = LEVER[k] * LEAN[k] + raw[:, k] + noise * rng.standard_normal(2)
+        hl, hr = est.update(t, (r[0], r[1]), LEVER[k], None if tau is None else tau[k])
+        out[:, k] = r - (hl, hr) - LEVER[k] * LEAN[k]
+    return out, raw, est
+
+
+def _step(height, at):
+    return lambda x: np.where(np.asarray(x) >= at, height, 0.0)
 
 
 def test_flat_floor_without_reference_changes_nothing():
-    err, _, est = _run(np.zeros(len(T)))
+    err, _, est = _run(lambda x: np.zeros_like(x))
     assert est.edges == 0 and np.max(np.abs(err)) < 1.5e-4  # the noise only
 
 
 @pytest.mark.parametrize("height", [0.02, -0.02, 0.01])
 def test_step_edge_is_re_referenced_not_read_as_lean(height):
-    """A step at x = 1.0 under the beams: uncorrected it reads as a lean of h/l for the rest of
-    the run; the estimator's error stays at the noise (one edge per beam)."""
-    h = np.where(X_B >= 1.0, height, 0.0)
-    err, raw, est = _run(h)
+    """A step at x = 1.6 (the beams cross it at t ≈ 3.2 s, the feet never reach it):
+    uncorrected it reads as a lean of h/l for the rest of the run; the estimator's error stays
+    at the noise (one edge per beam)."""
+    err, raw, est = _run(_step(height, 1.6))
     assert est.edges == 2
     assert np.max(np.abs(raw)) == pytest.approx(abs(height))
     assert np.max(np.abs(err)) < 3e-4
 
 
 def test_re_rooting_onto_the_step_is_absorbed():
-    """The beams cross the edge at t ≈ 2.75 s; at t = 4 s the support foot lands on the step:
-    the prediction drops by H (the new sole is H higher), the ground under the beams relative
-    to the sole is 0 again. Both shifts are re-referenced; the error stays at the noise."""
+    """The beams cross the edge at x = 0.95 at t ≈ 1.9 s (an edge each); at t = 4.8 s the
+    support sole re-roots at x = 1.0, on the step: the prediction drops by H and ``reroot``
+    hands the landed sole's height; the ground under the beams relative to the sole is 0
+    again, the error stays at the noise (and the re-rooting is no edge)."""
     H = 0.02
-    h = np.where(X_B >= 1.0, H, 0.0)
-    shift = np.where(T >= 4.0, H, 0.0)
-    err, raw, est = _run(h, shift=shift)
-    assert est.edges == 4
-    assert np.max(np.abs(raw[:, T > 4.1])) < 1e-12
+    err, raw, est = _run(_step(H, 0.95))
+    assert est.edges == 2
+    assert np.max(np.abs(raw[:, T > 4.81])) < 1e-12 and np.max(np.abs(raw)) == H
     assert np.max(np.abs(err)) < 3e-4
 
 
 def test_ramp_needs_the_torque_reference():
-    """A 5° ramp from x = 0.8 under the beams, the sole level: without a reference the error
-    grows as the ramp (no edge); with the ankle-torque lean (0.5 mrad bias, 20 % of the 1 Hz
-    ringing lost, as a lagging DOB might) it stays within a few mm."""
+    """A 5° ramp from x = 1.3 under the beams (from t ≈ 3.8 s), the soles level: without the
+    torque the error grows as the ramp (no edge); with it (0.3 N m of noise) the filter
+    follows the ramp as a slope along the beams' travel and the error stays within a few mm."""
     sigma = math.tan(math.radians(5.0))
-    h = sigma * np.clip(X_B - 0.8, 0.0, None)
-    err0, raw, _ = _run(h)
-    assert np.max(np.abs(err0)) == pytest.approx(np.max(raw), rel=1e-2)  # ≈ 0.1 m: untouched
-    ref = 0.0005 + 0.002 + 0.8 * 0.004 * np.sin(2 * math.pi * T)
-    err, _, est = _run(h, dq_ref=ref)
+
+    def ramp(x):
+        return sigma * np.clip(np.asarray(x) - 1.3, 0.0, None)
+    err0, raw, _ = _run(ramp)
+    assert np.max(np.abs(err0)) == pytest.approx(np.max(raw), rel=1e-2)  # untouched
+    rng = np.random.default_rng(3)
+    err, _, est = _run(ramp, tau=TAU + 0.3 * rng.standard_normal(len(T)))
     assert est.edges == 0
-    rms = float(np.sqrt(np.mean(err[:, T > 0.5] ** 2)))
-    assert rms < 2.5e-3 and np.max(np.abs(err[:, T > 0.5])) < 4e-3
-    assert rms < 0.05 * float(np.sqrt(np.mean(raw ** 2)))
+    late = T > 1.0
+    rms = float(np.sqrt(np.mean(err[:, late] ** 2)))
+    assert rms < 1.5e-3 and np.max(np.abs(err[:, late])) < 5e-3
+    assert rms < 0.1 * float(np.sqrt(np.mean(raw ** 2)))
 
 
-def test_the_lean_passes_above_the_cutoff():
-    """No ground, a reference that knows only the static lean: the 1 Hz ringing still reaches
-    eqs. (3)–(4) through the lasers (attenuated by the complementary split at 10 rad/s:
-    |s/(s + ω_c)| at 2π rad/s ≈ 0.53), the static part comes from the reference."""
-    ref = np.full(len(T), 0.002)
-    err, _, _ = _run(np.zeros(len(T)), dq_ref=ref)
-    passed = LEVER * 0.004 * np.sin(2 * math.pi * T) + err[0]  # what the lasers hand on
-    amp = float(np.sqrt(2 * np.mean(passed[T > 1.0] ** 2))) / (LEVER * 0.004)
-    w = 2 * math.pi
-    assert amp == pytest.approx(w / math.hypot(w, 10.0), rel=0.05)
+def test_the_hinge_stiffness_is_learnt():
+    """Level ground: the filter starts from the belief's 447 N m/rad and learns the hinge's
+    650 from the lean the torque and the beams share; the lean reaches eqs. (3)–(4) whole."""
+    err, _, est = _run(lambda x: np.zeros_like(x), tau=TAU)
+    assert est.stiffness == pytest.approx(K_HINGE, rel=0.03)
+    assert float(np.sqrt(np.mean(err[:, T > 1.0] ** 2))) < 3e-4
 
 
 def test_bumps_reach_the_estimate_bounded():
-    """3 cm bumps of ±1 cm at 0.2 m/s (≈ 1 Hz at the beams): the jump detector stays quiet
-    and the error stays within the bump height (the documented limit)."""
-    h = 0.01 * np.sin(2 * math.pi * X_B / 0.15)
-    err, _, est = _run(np.vstack([h, -h]), dq_ref=LEAN)
-    assert est.edges == 0 and np.max(np.abs(err)) <= 0.0101
+    """15 cm bumps of ±1 cm, opposite under the two beams (their mean is flat): no edge, and
+    each beam's error stays within the bump height (the filter estimates the mean only)."""
+    def bumps(x):
+        return 0.01 * np.sin(2 * math.pi * np.asarray(x) / 0.15)
+    err, _, est = _run((bumps, lambda x: -bumps(x)), tau=TAU)
+    assert est.edges == 0 and np.max(np.abs(err)) <= 0.0105
 
 
 def test_corrected_readings_move_the_floor_back():

@@ -95,7 +95,8 @@ def replay_ground(cols: dict, internals: dict, spacing: float, ell: float, k_the
                   **estimator) -> np.ndarray:
     """Eqs. (1)–(4) re-run over a logged walk with the :class:`GroundEstimator` correcting the
     beams: the Δx_g estimate [m] per period (NaN where a beam is invalid). ``reference``: use
-    the support ankle's DOB load torque / ``k_theta`` as the lean reference (else jumps only).
+    the support ankle's DOB load torque (``k_theta``: the filter's initial stiffness), else
+    edges only.
     No low-pass, no laser gate: the open-loop effect of the correction alone."""
     from flexbiped.control.deflection import DeflectionEstimator
     from flexbiped.control.estimation.ground import GroundEstimator
@@ -103,7 +104,7 @@ def replay_ground(cols: dict, internals: dict, spacing: float, ell: float, k_the
 
     t = np.asarray(cols["t"])
     n = len(t)
-    ground = GroundEstimator(internals["dt"], **estimator)
+    ground = GroundEstimator(internals["dt"], k_theta=k_theta, **estimator)
     defl = DeflectionEstimator(spacing, ell)
     ank = internals["perm"][:, ANKLE_PITCH]
     tau = internals["tau_load"][np.arange(n), ank]
@@ -118,12 +119,12 @@ def replay_ground(cols: dict, internals: dict, spacing: float, ell: float, k_the
         if not valid[k]:
             continue
         lever = float(internals["lever"][k])
-        c = defl.offset
-        r = (float(pred[k, 0] - laser[k, 0]) - c, float(pred[k, 1] - laser[k, 1]) - c)
-        ref = tau[k] / k_theta if reference and t[k] >= calibrate[1] else None
-        ground.update(float(t[k]), r, lever, ref)
-        dl, dr = ground.corrected((float(laser[k, 0]), float(laser[k, 1])),
-                                  (float(uz[k, 0]), float(uz[k, 1])))
+        dl, dr = float(laser[k, 0]), float(laser[k, 1])
+        if t[k] >= calibrate[1]:  # after the zero reference: the ground relative to it
+            c = defl.offset
+            r = (float(pred[k, 0]) - dl - c, float(pred[k, 1]) - dr - c)
+            ground.update(float(t[k]), r, lever, float(tau[k]) if reference else None)
+            dl, dr = ground.corrected((dl, dr), (float(uz[k, 0]), float(uz[k, 1])))
         diff = defl.difference(dl, dr, float(pred[k, 0]), float(pred[k, 1]), lever)
         if calibrate[0] <= t[k] < calibrate[1]:
             defl.add_calibration_sample(diff)

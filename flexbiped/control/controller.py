@@ -35,6 +35,7 @@ from flexbiped.control.compiled_step import (
     singular_system,
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.estimation.ground import GroundEstimator
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
@@ -202,6 +203,12 @@ class Controller:
         self._q_good_t = np.full(12, -math.inf)
         self._encoder_hold_time = c.encoder_hold_time + 0.5 * self.dt  # clock rounding
         self.ref = None
+        #: Beyond the paper (issue 16, ``controller.ground_estimator``): the ground under the
+        #: beams relative to the support sole (``estimation.ground``); None when off.
+        self.ground = GroundEstimator(self.dt, self.k_theta) \
+            if c.ground_estimator != "off" else None
+        self._ground_torque = c.ground_estimator == "torque"
+        self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
         if compiled:
             self._warm_up()
 
@@ -230,6 +237,7 @@ class Controller:
             "reaction_in_double_support": bool(K_r > 0 and self.reaction_in_ds),
             "compliant_double_support": bool(self.compliant_ds),
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
+            "ground_estimator": self.cfg.controller.ground_estimator,
         }
 
     def belief(self) -> dict:
@@ -280,6 +288,8 @@ class Controller:
         """
         (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = geometry[2:6]
         pred = (-zl / ul, -zr / ur)  # the rigid model's beams to the floor z = 0
+        if self.ground is not None and valid_l and valid_r and t >= self.calibrate[1]:
+            laser = self._ground_corrected(t, laser, pred, (ul, ur), 0.5 * (xl + xr))
         valid = valid_l and valid_r and self.gate.accept(t, laser, pred)
         if valid:
             est = self.deflection
@@ -300,6 +310,19 @@ class Controller:
         elif not calibrated or t - self._last_good_t > self._hold_time:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
+
+    def _ground_corrected(self, t: float, laser: list[float], pred: tuple[float, float],
+                          u_z: tuple[float, float], lever: float) -> list[float]:
+        """The beams with the ground under them moved back onto the support sole's plane
+        (``estimation.ground``); with ``torque`` the support ankle's DOB load torque (its
+        estimate plus the spring feed-forward it carried) is the lean reference."""
+        c = self.deflection.offset
+        tau = None
+        if self._ground_torque and self._J_n is not None:
+            a = self._ankle
+            tau = float(self._J_n[a] * self._d12[a] + self._ff_last)
+        self.ground.update(t, (pred[0] - laser[0] - c, pred[1] - laser[1] - c), lever, tau)
+        return list(self.ground.corrected((laser[0], laser[1]), u_z))
 
     def _cog_gains(self) -> float:
         """Blend the COG gains by β into the stacked gain vector; returns K_r."""
@@ -379,6 +402,8 @@ class Controller:
         else:
             qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
+            if self.ground is not None and self.support is not None:  # the landed sole
+                self.ground.reroot(t, float(self.kin.p_f[2]))
             self._switch_support(ref, q_act, qd_act)
         kin = self.kin
         kin.update(q_act, self.support)
@@ -410,6 +435,7 @@ class Controller:
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.
         ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
+        self._ff_last = ff
         self._applied.exchange(self._tau_in)
         self._applied_a6.exchange(self._a6)
         if self.compiled:

@@ -93,6 +93,10 @@ class ControllerParams(StrictModel):
             (zero torque) while the others go on. 20 ms: a few lost frames of a joint bus.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
+        ground_estimator: beyond the paper (issue 16) — the ground under the beams relative to
+            the support sole (``control.estimation.ground``): ``off`` (eqs. 1–4 as the paper),
+            ``edges`` (step edges and re-rootings onto a step re-referenced), ``torque``
+            (also slopes, with the support ankle's DOB load torque / k_θ as the slow lean).
     """
 
     K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
@@ -127,6 +131,7 @@ class ControllerParams(StrictModel):
     K_fp_double_support: list[Finite] = Field(default_factory=lambda: [50.0, 50.0, 50.0])
     K_fv_double_support: list[Finite] = Field(default_factory=lambda: [14.1, 14.1, 14.1])
     encoder_hold_time: NonNegative = 0.02
+    ground_estimator: Literal["off", "edges", "torque"] = "off"
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv", "K_fp_double_support",
                           "K_fv_double_support")(_three)

@@ -41,23 +41,34 @@ readings d_i + ĥ_i |u_z| (the floor moved back onto the sole's plane):
    ĥ_i jumps by the same amount, so e_i − ĥ_i stays continuous. This also absorbs the
    re-rooting shift when the support foot lands on the step (the kinematics then predict a
    jump the measurement does not show).
-2. *Slopes and slow ground* need a deflection reference Δq_ref that the ground does not
-   affect: the support ankle's load torque τ_load from its joint DOB (force-sensorless, as the
-   paper's observers: between the actuated ankle and the passive hinge there is almost no mass,
-   so the motor carries the spring, τ_load ≈ k_θ Δq + c_θ Δq̇; DESIGN.md's findings) divided
-   by the belief's k_θ — or the IMU tilt filter (``estimation.tilt_filter``) where there is
-   one. ĥ_i low-passes e_i at ``cutoff``: below it the lean comes from the torque, above it
-   from the lasers (a complementary filter). A ramp's h grows at tan σ · ẋ_b (≈ 17 mm/s at 5°
-   and 0.2 m/s); the first-order filter lags it by (17 mm/s)/ω_c ≈ 1.7 mm at 10 rad/s.
-   Errors of the reference enter below ω_c one to one: friction (0.3 N m / 650 N m/rad ≈
-   0.5 mrad), the moment arm between the actuated ankle and the hinge (3.5 cm × ≈ 35 N of
-   shear at 1 m/s² ≈ 2 mrad), the belief's k_θ error (a few % of the static lean).
-   Without a reference (``dq_ref`` None or NaN) only the jumps are tracked: steps are fixed,
-   slopes are not.
+2. *Slopes and slow ground* need a lean reference the ground does not affect: the support
+   ankle's load torque τ_load from its joint DOB (force-sensorless, as the paper's
+   observers: between the actuated ankle and the passive hinge there is almost no mass, so the
+   motor carries the spring, τ_load ≈ k_θ Δq + c_θ Δq̇; DESIGN.md's findings) — or the IMU
+   tilt filter (``estimation.tilt_filter``) where there is one. The belief's k_θ is not good
+   enough for it: eq. (5)'s point-mass pendulum gives 447 N m/rad, the logged walks fit
+   τ_load / Δq_true ≈ 630 (the hinge has 650), and a 45 % gain error in the lean read from the
+   torque made the closed loop fall on the level floor. So a Kalman filter learns the
+   stiffness with the ground, from the mean r̄ of the two beams (per-beam edges removed):
 
-What the fix cannot do: a beam over rough ground whose bumps pass faster than ω_c still reads
-them as lean (bounded by the bump height · ℓ/l); a beam that meets the robot's own foot looks
-like a step up and back (``LaserGate`` and ``beam_hit_other`` deal with that).
+       state x = [κ, h, σ]  (κ = 1/k_θ [rad/(N m)], h the ground under the beams [m], σ its
+                             slope relative to the sole along the beams' travel [–])
+       κ⁺ = κ,  h⁺ = h + σ Δx_b,  σ⁺ = σ + n_σ,  h gets n_h too
+                             (Δx_b: the beams' advance in the support frame this period, from
+                             the kinematics; 0 across a re-rooting)
+       r̄ = l τ_load κ + h + v,   v ~ N(0, R)  (R: the lean the torque does not explain —
+                             DOB lag, friction, the 3.5 cm between the actuated ankle and the
+                             hinge — and the bushes)
+
+   κ is observable because the lean swings every step (τ_load changes by ≈ 30 N m) while the
+   ground changes only with the beams' travel; a ramp is a constant σ (h grows with x_b, not
+   with time). The initial κ is the belief's 1/k_θ with a 50 % σ. Without a torque
+   (``tau`` None) only the edges are tracked: steps are fixed, slopes are not.
+
+What the fix cannot do: rough ground whose bumps pass the beams faster than the filter
+follows (n_h, n_σ) still reads as lean, bounded by the bump height · ℓ/l; a beam that meets the
+robot's own foot looks like a step up and back (``LaserGate`` and ``beam_hit_other`` deal with
+that); when the robot falls the lean no longer follows the spring and κ wanders.
 
 Tested in ``tests/test_ground_estimator.py`` on synthetic beams over known ramps, steps and
 bumps with a known lean.
@@ -67,74 +78,105 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 
 class GroundEstimator:
     """ĥ_l, ĥ_r [m]: the floor under each beam above the support sole's plane.
 
     Args:
-        dt: period [s]. cutoff: ω_c of the slow part [rad/s] (used only with a reference).
-        jump: smallest change of e_i taken as a ground edge [m]. v_max: largest plausible
-            rate of e_i from lean alone [m/s] (the hip plate's, as ``LaserGate``).
-        blank: after a re-rooting no edge is detected for this long [s] (the lean jumps
-            there: another hinge carries the body; the new ankle's DOB settles).
+        dt: period [s].
+        k_theta: the belief's hinge stiffness [N m/rad] (the filter's initial 1/κ).
+        jump: smallest change of a beam's unexplained part taken as a ground edge [m].
+        v_max: largest plausible rate of that part from lean alone [m/s] (the hip plate's,
+            as ``LaserGate``).
+        blank: after a re-rooting no edge is read and the filter is not updated for this long
+            [s] (the lean jumps there: another hinge carries the body; its DOB settles).
+        height_walk, slope_walk: σ of n_h [m] and n_σ [–] per period.
+        residual: √R [m].
     """
 
-    def __init__(self, dt: float, cutoff: float = 10.0, jump: float = 0.004,
-                 v_max: float = 0.2, blank: float = 0.03):
+    def __init__(self, dt: float, k_theta: float = 447.0, jump: float = 0.004,
+                 v_max: float = 0.2, blank: float = 0.03, height_walk: float = 2e-6,
+                 slope_walk: float = 1e-3, residual: float = 2e-3):
         self.dt = dt
-        self.blank = blank
-        self._blank_until = -math.inf
-        self.alpha = -math.expm1(-cutoff * dt)
         self.jump = jump
         self.v_max = v_max
+        self.blank = blank
+        self._blank_until = -math.inf
+        self.x = np.array([1.0 / k_theta, 0.0, 0.0])
+        self.P = np.diag([(0.5 / k_theta) ** 2, 1e-4, 1e-4])
+        self.Q = np.diag([0.0, height_walk ** 2, slope_walk ** 2])
+        self.R = residual ** 2
+        self.offset = [0.0, 0.0]  # per-beam edges [m]
         self.h = [0.0, 0.0]
         self._e = [math.nan, math.nan]
         self._t = [-math.inf, -math.inf]
-        self._seeded = False
+        self._lever = math.nan
         #: Ground edges detected so far (telemetry).
         self.edges = 0
+
+    @property
+    def stiffness(self) -> float:
+        """The learnt hinge stiffness 1/κ [N m/rad]."""
+        return 1.0 / self.x[0]
+
+    @property
+    def slope(self) -> float:
+        """σ: the ground's slope under the beams relative to the support sole [–]."""
+        return float(self.x[2])
 
     def reroot(self, t: float, z_landed: float) -> None:
         """The support switches at t [s] to the foot that landed, whose sole the rigid
         kinematics put ``z_landed`` [m] above the old support sole just before the switch
         (``SupportKinematics.p_f[2]``; ±0.3 mm on the level floor, +H on a step of H): the
         ground under the beams is that much lower relative to the new sole. The lean jumps
-        too (another hinge carries the body): no edge is read for ``blank``."""
-        self.h[0] -= z_landed
-        self.h[1] -= z_landed
+        too (another hinge carries the body): nothing is read for ``blank``."""
+        self.offset[0] -= z_landed
+        self.offset[1] -= z_landed
         self._blank_until = t + self.blank
+        self._lever = math.nan
+        self._e = [math.nan, math.nan]
+        self.h = [self.offset[0] + self.x[1], self.offset[1] + self.x[1]]
 
     def update(self, t: float, r: tuple[float, float], lever: float,
-               dq_ref: float | None = None) -> tuple[float, float]:
-        """One accepted pair of beams: r_i = d_i^des − d_i − c [m] (c: the zero reference of
-        eq. 3; NaN: that beam invalid), the lever l [m] and the reference lean Δq_ref [rad]
-        (None/NaN: none). Returns (ĥ_l, ĥ_r).
-
-        With a reference the first sample seeds ĥ_i = e_i (what stands under the beams at
-        start is ground); without one ĥ starts at 0 and the zero reference (calibration)
-        keeps its role."""
-        ref = dq_ref is not None and math.isfinite(dq_ref)
-        lean = lever * dq_ref if ref else 0.0
+               tau: float | None = None) -> tuple[float, float]:
+        """One pair of beams: r_i = d_i^des − d_i − c [m] (c: eq. 3's zero reference; NaN:
+        that beam invalid), the lever l [m] and the support ankle's DOB load torque τ_load
+        [N m] (None/NaN: none, edges only). Returns (ĥ_l, ĥ_r)."""
+        use = tau is not None and math.isfinite(tau)
+        x, P = self.x, self.P
         blank = t < self._blank_until
+        if use:  # predict: the ground moves with the beams' travel
+            dxb = lever - self._lever if self._lever == self._lever else 0.0
+            F = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, dxb], [0.0, 0.0, 1.0]])
+            x[:] = F @ x
+            P[:] = F @ P @ F.T + self.Q
+        self._lever = lever
+        lean = lever * tau * x[0] if use else 0.0
+        z, m = 0.0, 0
         for i in (0, 1):
             ri = r[i]
             if not math.isfinite(ri):
                 continue
-            e = ri - lean
+            e = ri - lean - x[1] - self.offset[i]  # what neither lean nor ground explains
             last = self._e[i]
-            if ref and not self._seeded:
-                self.h[i] = e
-            elif blank:
-                if ref:
-                    self.h[i] += self.alpha * (e - self.h[i])
-            elif last == last and abs(e - last) > self.jump + self.v_max * (t - self._t[i]):
-                self.h[i] += e - last  # a ground edge: re-reference, read no lean
+            if not blank and last == last and \
+                    abs(e - last) > self.jump + self.v_max * (t - self._t[i]):
+                self.offset[i] += e - last  # a ground edge: re-reference, read no lean
                 self.edges += 1
-            elif ref:
-                self.h[i] += self.alpha * (e - self.h[i])
+                e = last
             self._e[i], self._t[i] = e, t
-        if ref:
-            self._seeded = True
+            z += ri - self.offset[i]
+            m += 1
+        if use and m and not blank:
+            H = np.array([lever * tau, 1.0, 0.0])
+            PH = P @ H
+            K = PH / (H @ PH + self.R)
+            x += K * (z / m - H @ x)
+            P -= np.outer(K, PH)
+        h = x[1] if use else 0.0
+        self.h = [self.offset[0] + h, self.offset[1] + h]
         return self.h[0], self.h[1]
 
     def corrected(self, d: tuple[float, float], u_z: tuple[float, float]) -> tuple[float, float]:
