@@ -71,3 +71,5 @@ def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
     assert all(math.isnan(b) for a, b in zip(truth, found, strict=True) if math.isnan(a))
     assert det.counts()["late"] == 0 and det.counts()["early"] == 0
     assert det.counts()["on_time"] == len(pairs)
+    assert summary["touchdowns"]["on_time"] == len(pairs)  # what the JSON states
+    assert summary["touchdowns"]["true_found"] == len(pairs)

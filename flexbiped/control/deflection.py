@@ -14,6 +14,11 @@ same eqs. (1)–(2) as the measurement, so that the rigid model's own hip tilt c
 
 Calibration (Sec. II): a zero reference — the mean of d_mid^des − d_mid while standing still
 with the spring unloaded — absorbs the static sag of the rubber bushes and model offsets.
+
+Eqs. (1)–(4) assume the floor under the beams is the support sole's plane (flat and level);
+a floor h above that plane reads as Δq ≈ h/l, Δx_g ≈ ℓ h/l. What goes wrong on ramps, at step
+edges and on rough ground, and the fix (``controller.ground_estimator``): the docstring of
+``control.estimation.ground``.
 """
 
 from __future__ import annotations

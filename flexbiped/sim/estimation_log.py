@@ -15,6 +15,10 @@ Per period (after the controller's step; arrays of n rows, the walk's log length
 * ``laser`` (n, 2), ``laser_valid`` (n, 2), ``laser_pred`` (n, 2) the rigid prediction
   [m], ``beam_uz`` (n, 2) the beams' z direction, ``lever`` (n,) [m];
 * ``t_touchdown_planned``: the pattern's touchdown times (ends of single support) [s].
+
+The summary gains ``touchdowns``: the early / late / on-time counts of
+``control.estimation.touchdown`` replayed on the log (not in the loop: the walker owns the
+swing), and how many true touchdowns the contact forces show.
 """
 
 from __future__ import annotations
@@ -54,4 +58,11 @@ def run_walk_logged(cfg: Config, controller: str) -> tuple[dict, dict, dict]:
     internals["t_touchdown_planned"] = np.array(
         [SETTLE + ph.t1 for ph in pattern.phases if ph.kind == "single"])
     internals["dt"] = dt
+    if n:
+        from flexbiped.analysis.terrain_metrics import replay_touchdowns, true_touchdowns
+
+        det, _ = replay_touchdowns(cols, internals)
+        truth = true_touchdowns(cols, internals["t_touchdown_planned"])
+        summary["touchdowns"] = {**det.counts(), "source": "DOB replay (not in the loop)",
+                                 "true_found": int(sum(t == t for t in truth))}
     return cols, summary, internals
