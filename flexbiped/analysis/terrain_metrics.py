@@ -32,7 +32,8 @@ def _swing_force(cols: dict) -> np.ndarray:
 
 
 def true_touchdowns(cols: dict, t_planned: np.ndarray, window: float = 0.3) -> list[float]:
-    """Per planned touchdown T: in its single-support phase, once the lifted foot has been free
+    """Per planned touchdown T: in its single-support phase (which begins after the previous
+    T; NaN if the log ended before it), once the lifted foot has been free
     (true force < 1 N) for ``FREE_TIME``, the first time up to T + ``window`` that its true
     force stays above ``TRUE_FORCE`` for ``TRUE_HOLD``; NaN if none or the log ended first."""
     t, f = np.asarray(cols["t"]), _swing_force(cols)
@@ -40,13 +41,20 @@ def true_touchdowns(cols: dict, t_planned: np.ndarray, window: float = 0.3) -> l
     dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
     need, free_need = max(1, int(round(TRUE_HOLD / dt))), max(1, int(round(FREE_TIME / dt)))
     out = []
+    previous = -math.inf
     for T in t_planned:
         k = int(np.searchsorted(t, T - 0.5 * dt)) - 1
         if k < 0 or not single[k]:
             out.append(math.nan)
+            previous = T
             continue
         while k > 0 and single[k - 1]:
             k -= 1
+        if t[k] <= previous:  # the log ended before this step's swing began
+            out.append(math.nan)
+            previous = T
+            continue
+        previous = T
         hit, free, run = math.nan, 0, 0
         for j in range(k, int(np.searchsorted(t, T + window))):
             if free < free_need:
@@ -62,9 +70,11 @@ def true_touchdowns(cols: dict, t_planned: np.ndarray, window: float = 0.3) -> l
 
 def replay_touchdowns(cols: dict, internals: dict, **detector) -> tuple[TouchdownDetector,
                                                                         list[float]]:
-    """Run :class:`TouchdownDetector` over a logged walk (``sim.estimation_log``): in every
-    single-support period, the swing leg's DOB load torques and Jacobian. Returns the
-    detector (its counts) and, per planned touchdown, the detected time (NaN: none)."""
+    """Run :class:`TouchdownDetector` over a logged walk (``sim.estimation_log``): from each
+    lift-off (the start of single support) until the contact, into the double support if the
+    foot is late, the swing leg's DOB load torques and Jacobian (columns 6–11: the non-root
+    foot). Returns the detector (its counts) and, per planned touchdown, the detected time
+    (NaN: none)."""
     t = np.asarray(cols["t"])
     dt = internals["dt"]
     det = TouchdownDetector(dt, **detector)
@@ -74,18 +84,17 @@ def replay_touchdowns(cols: dict, internals: dict, **detector) -> tuple[Touchdow
     J = internals["J_f"]
     found = {T: math.nan for T in planned}
     prev_single = False
+    T = None
     for k in range(len(t)):
         single = phase[k] == "single"
-        if single and not prev_single:
+        if single and not prev_single:  # lift-off: a new swing toward the next touchdown
             det.start_swing(float(t[k]))
+            T = next((p for p in planned if p >= t[k] - 1e-9), None)
         prev_single = single
-        if not single or t[k] < planned[0] - 2.0:
+        # the swing lasts until contact, into the double support if the foot is late
+        if T is None or det.contact:
             continue
-        T = next((p for p in planned if p >= t[k] - 1e-9), None)
-        if T is None:
-            continue
-        was = det.contact
-        if det.update(float(t[k]), tau_c[k, 6:12], J[k, :, 6:12], T) and not was:
+        if det.update(float(t[k]), tau_c[k, 6:12], J[k, :, 6:12], T):
             found[T] = det.t_contact
     return det, [found[T] for T in planned]
 
