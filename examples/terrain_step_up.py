@@ -33,28 +33,29 @@ def main() -> None:
     a = ap.parse_args()
     edge = parse_terrain(a.terrain).start
     a.out.mkdir(parents=True, exist_ok=True)
-    runs, rows, events = {}, [], []
+    runs, rows, events = {}, [], {}
     for mode in a.modes.split(","):
         cfg = with_overrides(Config(), {"terrain": a.terrain,
                                         "controller.ground_estimator": mode})
         cols, summary, internals = run_walk_logged(cfg, "gravity-aware")
         runs[mode] = (cols, summary)
         t = np.asarray(cols["t"])
-        if not events:
-            te = beam_edge_time(t, internals["laser"])
-            if te is not None:
-                events.append((te, "beams reach the edge"))
-            on = np.flatnonzero((np.asarray(cols["right_x"]) > edge)
-                                | (np.asarray(cols["left_x"]) > edge))
-            if len(on):
-                events.append((float(t[on[0]]), "an ankle past the edge"))
+        te = beam_edge_time(t, internals["laser"])
+        if te is not None:
+            events["beams reach the edge"] = min(te, events.get("beams reach the edge", te))
+        on = np.flatnonzero((np.asarray(cols["right_x"]) > edge)
+                            | (np.asarray(cols["left_x"]) > edge))
+        if len(on):
+            ta = float(t[on[0]])
+            events["an ankle past the edge"] = min(ta, events.get("an ankle past the edge", ta))
         t_end = (summary["fall_time"] or summary["settle_time"] + summary["pattern_duration"])
         rows.append({"mode": mode, "fell": summary["fell"], "fall_time": summary["fall_time"],
                      "steps": summary["steps_completed"],
                      "travel": summary["travelled_distance"] / summary["planned_distance"],
                      **estimate_error(cols, summary["settle_time"], t_end - 0.5)})
     name = a.terrain.replace(":", "_").replace("@", "_at_")
-    path = plot_step_estimate(runs, a.out / f"terrain_{name}.png", events,
+    path = plot_step_estimate(runs, a.out / f"terrain_{name}.png",
+                              [(te, label) for label, te in events.items()],
                               title=f"Δx_g across a step the controller is not told "
                                     f"({a.terrain}, gravity-aware)")
     print(json.dumps({"figure": str(path), "runs": rows}, indent=2))

@@ -113,3 +113,25 @@ def test_corrected_readings_move_the_floor_back():
     est = GroundEstimator(DT)
     est.h = [0.02, -0.01]
     assert est.corrected((0.67, 0.70), (-1.0, -0.5)) == pytest.approx((0.69, 0.68))
+
+
+def test_closed_loop_edges_mode_across_a_step():
+    """The walk (gravity-aware, 4 steps) toward a 2 cm step at x = 0.765 m that the beams
+    cross at ≈ 4.7 s while the feet stay on the level floor: eqs. (1)–(4) alone read the step
+    as ≈ 22 mm of Δx_g; with ``controller.ground_estimator = "edges"`` the estimate stays
+    within a few mm of the truth (measured: RMS 27 → 0.9 mm over 4.9–6.3 s)."""
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    errors = {}
+    for mode in ("off", "edges"):
+        cfg = with_overrides(Config(), {"terrain": "step:0.02@0.765", "gait.steps": 4,
+                                        "controller.ground_estimator": mode})
+        cols, summary, _ = run_walk(cfg, "gravity-aware")
+        t = cols["t"]
+        w = (t > 4.9) & (t < 6.3)  # after the edge, before a foot reaches it
+        assert summary["options"]["ground_estimator"] == mode
+        assert summary["terrain"] == "step:0.02@0.765"
+        errors[mode] = float(np.sqrt(np.mean((cols["dx_g_est"][w] - cols["dx_g_true"][w]) ** 2)))
+    assert errors["off"] > 0.012
+    assert errors["edges"] < 0.003

@@ -60,7 +60,7 @@ def plot_step_estimate(runs: Mapping[str, tuple[dict, dict]], path: str | Path,
     ax.set_ylabel("Δx_g [mm]")
     ax_e.set_ylabel("estimate − truth [mm]")
     ax_e.set_xlabel("pattern time [s]")
-    ax.legend(loc="lower left", ncol=2, fontsize=8)
+    ax.legend(loc="upper left", ncol=3, fontsize=8)
     ax_e.legend(loc="lower left", ncol=3, fontsize=8)
     for a in (ax, ax_e):
         a.grid(True, alpha=0.3)
