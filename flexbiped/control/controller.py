@@ -35,11 +35,13 @@ from flexbiped.control.compiled_step import (
     singular_system,
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.estimation.fusion import DeflectionFusion
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
+from flexbiped.control.modes import Ladder
 from flexbiped.control.nominal_inertia import effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
 from flexbiped.control.posture_constraints import PostureLaw, level_angles_from_row
@@ -95,6 +97,15 @@ class Controller:
                                               cfg.belief.pendulum_length)
         self.calibrate = calibrate
         self.gate = LaserGate(c.laser_gate)
+        #: ``cfg.controller.estimator``: "lasers" (eqs. 1–4, the paper) or "fusion".
+        self.estimator = c.estimator
+        self.fusion = (DeflectionFusion(self.dt, cfg.sensors.laser.spacing,
+                                        cfg.belief.pendulum_length, cfg.belief, cfg.sensors.imu,
+                                        cfg.sensors.laser, model, c.laser_gate,
+                                        c.laser_hold_time)
+                       if c.estimator == "fusion" else None)
+        #: The degradation ladder (``control.modes``): mode, timeline, safe-stop latch.
+        self.ladder = Ladder()
         cm = cfg.belief
         self.inverse = PendulumInverse(cm.mass, cm.stiffness, cm.pendulum_length, cm.gravity)
         self.feedforward = bool(c.pattern_feedforward and gains.K_r > 0)
@@ -230,6 +241,7 @@ class Controller:
             "reaction_in_double_support": bool(K_r > 0 and self.reaction_in_ds),
             "compliant_double_support": bool(self.compliant_ds),
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
+            "estimator": self.estimator,
         }
 
     def belief(self) -> dict:
@@ -295,6 +307,36 @@ class Controller:
                 self._last_good_t = t
         self.laser_ok = valid
         calibrated = t >= self.calibrate[1]
+        self.ladder.update(t, 2 if t - self._last_good_t <= self._hold_time else 0, False,
+                           math.inf, False)  # the paper's sensing: lasers or nothing
+        if valid and calibrated:
+            self.beta = min(1.0, self.beta + self._blend_rate)
+        elif not calibrated or t - self._last_good_t > self._hold_time:
+            self.beta = max(0.0, self.beta - self._blend_rate)
+        return self._dx_held if calibrated else 0.0
+
+    def _fused(self, t: float, m: Measurement, ok_l: bool, ok_r: bool,
+               geometry: list[list[float]], ref) -> float:
+        """Δx_g [m] from the fusion of encoders, IMU and lasers, the ladder's mode and the
+        trust weight β (as :meth:`_deflection`: β rises while the mode is above
+        ``encoders``, falls once it has been there longer than the hold time)."""
+        f = self.fusion
+        t0, t1 = self.calibrate
+        double = ref.phase != "single"
+        task = ref.task
+        f.update(t, geometry, self.support, m.laser.tolist(), [ok_l, ok_r], m.gyro,
+                 m.gyro_valid, m.accel, m.accel_valid, (float(task[15]), float(task[16])),
+                 t0 <= t < t1, geometry[1][0], geometry[0][0] if double else None)
+        calibrated = t >= t1
+        lad = self.ladder
+        lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx, calibrated)
+        valid = lad.trusted
+        self.laser_ok = f.lasers_now == 2
+        if valid:
+            self.dq_ankle = f.dq
+            self._dx_held = self.dx_filter(f.dx)
+            self._dy_held = -self._z_g * math.tan(f.roll)
+            self._last_good_t = t
         if valid and calibrated:
             self.beta = min(1.0, self.beta + self._blend_rate)
         elif not calibrated or t - self._last_good_t > self._hold_time:
@@ -385,7 +427,10 @@ class Controller:
 
         geometry = kin.vectors.tolist()
         ok_l, ok_r = m.laser_valid.tolist()
-        dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
+        if self.fusion is None:
+            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
+        else:
+            dx = self._fused(t, m, ok_l, ok_r, geometry, ref)
         self.dx_g = dx
         K_r = self._cog_gains()
         if self.compliant_ds:
@@ -430,7 +475,8 @@ class Controller:
         if self._limp is not None:  # joints whose encoder is lost beyond the hold time
             self.tau[self._limp] = 0.0
             self._tau_in[self._limp] = 0.0
-        return Command(tau=self.tau.copy())
+        lad = self.ladder
+        return Command(tau=self.tau.copy(), mode=lad.mode, stop=lad.stop)
 
     def _hold_encoders(self, t: float, q: np.ndarray) -> np.ndarray:
         """A non-finite encoder angle holds that joint's last good value for at most

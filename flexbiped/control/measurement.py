@@ -54,6 +54,12 @@ class Command:
 
     Attributes:
         tau: (12,) motor torques [N m] in actuator order, already within the torque limits.
+        mode: the sensing mode the controller runs on (``control.modes.MODES``:
+            ``two-lasers``, ``laser-imu``, ``imu``, ``encoders``).
+        stop: a safe stop is under way (``control.modes``): the walk ends after the
+            current step and the robot stands in double support.
     """
 
     tau: np.ndarray
+    mode: str = "two-lasers"
+    stop: bool = False

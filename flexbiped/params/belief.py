@@ -32,6 +32,11 @@ class BeliefParams(StrictModel):
         pendulum_length: ℓ, COG height above the flexible ankle axis [m]; the lever of
             eq. (4) and the pendulum length of the gravity-aware design.
         gravity: g [m/s²].
+        foot_rocking: ρ, the support foot's pitch on its rubber bushes per unit hinge
+            deflection [-]: both turn under the same ankle torque, so the lasers and the IMU
+            see (1 + ρ) Δθ (``control.estimation.fusion``). Design data of the bushes
+            (ρ = k_θ / k_bush): 0.048 measured once on the design robot in the Fig. 3
+            experiment (slope of the sole pitch against the hinge angle after the release).
         source: where these numbers come from (``"paper eq. (5)"``, or what ``identify``
             measured, with its options); travels into every result.
     """
@@ -42,6 +47,7 @@ class BeliefParams(StrictModel):
     z_g: Positive = 0.56
     pendulum_length: Positive = 0.50
     gravity: Positive = Field(default=9.81)
+    foot_rocking: float = Field(default=0.048, ge=0.0, le=1.0)
     source: str = PAPER_SOURCE
 
     @property

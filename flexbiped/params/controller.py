@@ -93,6 +93,14 @@ class ControllerParams(StrictModel):
             (zero torque) while the others go on. 20 ms: a few lost frames of a joint bus.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
+        estimator: how the controller estimates the deflection (``control.estimation``):
+            ``"lasers"`` the paper's eqs. (1)–(4) alone (the sensing of the paper's figures,
+            which ``reproduce`` uses for them); ``"fusion"`` (default) encoders + IMU +
+            lasers with the zero reference corrected for the static load, and the
+            degradation ladder down to a safe stop (``control.modes``). Fusion is the
+            default because it is what a robot should run: a lost laser degrades it one
+            rung instead of dropping the reaction-force law, and its estimate is the more
+            accurate one (identification 10.8 % → ≤ 3 % of the RMS).
     """
 
     K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
@@ -122,6 +130,7 @@ class ControllerParams(StrictModel):
     lateral_tilt_limit: NonNegative = 0.02
     reaction_in_double_support: bool = False
     laser_gate: Positive = 0.005
+    estimator: Literal["lasers", "fusion"] = "fusion"
     laser_terms_for_robust: bool = False
     compliant_double_support: bool = True
     K_fp_double_support: list[Finite] = Field(default_factory=lambda: [50.0, 50.0, 50.0])

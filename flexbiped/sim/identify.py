@@ -11,6 +11,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import asdict
 
+import numpy as np
+
 from flexbiped.analysis.identification import FreeResponseFit, fit_free_response
 from flexbiped.params import BeliefParams, Config
 from flexbiped.sim.push import run_push
@@ -35,6 +37,9 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
     M = cfg.belief.mass
     est = fit_free_response(cols["t"], cols["dx_g_est"], M, t_start=t0)
     true = fit_free_response(cols["t"], cols["dx_g_true"], M, t_start=t0)
+    after = cols["t"] >= t0
+    err = cols["dx_g_est"][after] - cols["dx_g_true"][after]
+    rms_true = float(np.sqrt(np.mean(cols["dx_g_true"][after] ** 2)))
     summary = {
         "fell": False,
         "M_g": M, "K_g": est.K_g, "D_g": est.D_g, "omega_n": est.omega_n, "zeta": est.zeta,
@@ -45,6 +50,10 @@ def run_identification(cfg: Config, progress: Callable[[float], None] | None = N
         "ankle_stiffness": cfg.robot.ankle_stiffness * cfg.robot.ankle_stiffness_scale,
         "ankle_damping": cfg.robot.ankle_damping,
         "options": push["options"],
+        # RMS(Δx_g est − true) / RMS(true) over the free response (issue 14: ≤ 3 %)
+        "estimator_error_fraction": float(np.sqrt(np.mean(err ** 2))) / rms_true,
+        "estimator_bias_m": float(np.mean(err)),
+        "estimator": push["options"].get("estimator"),
     }
     return cols, summary, {"estimate": est, "true": true}
 
