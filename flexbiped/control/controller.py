@@ -326,7 +326,7 @@ class Controller:
         task = ref.task
         f.update(t, geometry, self.support, m.laser.tolist(), [ok_l, ok_r], m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid, (float(task[15]), float(task[16])),
-                 t0 <= t < t1, geometry[1][0], geometry[0][0] if double else None)
+                 t0 <= t < t1, double)
         calibrated = t >= t1
         lad = self.ladder
         lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx, calibrated)
@@ -334,7 +334,9 @@ class Controller:
         self.laser_ok = f.lasers_now == 2
         if valid:
             self.dq_ankle = f.dq
-            self._dx_held = self.dx_filter(f.dx)
+            # no extra low-pass: the filter already weighs the lasers against the gyro, and
+            # a lag would smear the step of Δx_g at a support switch (the new root's)
+            self._dx_held = self.dx_filter.y = f.dx
             self._dy_held = -self._z_g * math.tan(f.roll)
             self._last_good_t = t
         if valid and calibrated:

@@ -124,6 +124,8 @@ class Walker:
         self.dcm = [0.0, 0.0]
         self.dcm_ref = [0.0, 0.0]
         self.zmp_cmd = [0.0, 0.0]
+        #: When the safe stop re-planned the walk to end after the current step [s].
+        self.stopped_at: float | None = None
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -147,6 +149,8 @@ class Walker:
         k = 0 if k < 0 or not math.isfinite(t) else (self.n - 1 if k >= self.n else k)
         ph = self.pattern.phases[self._idx[k]]
         c = self.controller
+        if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
+            self._stop(t, k, ph)
         active = self.bal.dcm_feedback and t >= self.calibrate[1] and c.support is not None
         if c.support is not None:
             self._stabilize(k, ph, active)
@@ -223,6 +227,25 @@ class Walker:
         self._last_adapt = t
         self._adapt_count[j] = self._adapt_count.get(j, 0) + 1
         self.adaptations.append((t, j, new))
+
+    def _stop(self, t: float, k: int, ph) -> None:
+        """The safe stop: re-plan the walk to end after the current step (its landing
+        kept), in the final double support at rest; the reference stays continuous (the
+        COG jump goes into the stabilizer's offset, which relaxes)."""
+        self.stopped_at = t
+        j = max(ph.step, 1)  # before the first step: that step still ends the walk
+        if j >= self.gait.steps:
+            return  # the plan ends after this step anyway
+        self.gait = self.gait.model_copy(update={"steps": j})
+        self.landings = self.landings[:j]
+        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        for i in (0, 1):
+            self.stabilizer.shift(i, old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i])
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+        self.pattern = pattern
 
     def _replan(self, t: float, k: int, j: int, new: tuple[float, float], t1: float) -> None:
         """Re-plan from the adapted landing of step ``j`` (later steps translate with it)."""

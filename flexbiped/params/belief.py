@@ -37,6 +37,10 @@ class BeliefParams(StrictModel):
             see (1 + ρ) Δθ (``control.estimation.fusion``). Design data of the bushes
             (ρ = k_θ / k_bush): 0.048 measured once on the design robot in the Fig. 3
             experiment (slope of the sole pitch against the hinge angle after the release).
+        foot_load_pitch: the support foot's static pitch on its bushes per newton of normal
+            load [rad/N]: the hinge sits behind the centre of the bushes (the foot centre
+            is 20 mm ahead), so the load tips the foot heel-down. Design data: −0.54 mrad
+            under the full weight (343 N) measured on the design robot in the single stance.
         source: where these numbers come from (``"paper eq. (5)"``, or what ``identify``
             measured, with its options); travels into every result.
     """
@@ -48,6 +52,7 @@ class BeliefParams(StrictModel):
     pendulum_length: Positive = 0.50
     gravity: Positive = Field(default=9.81)
     foot_rocking: float = Field(default=0.048, ge=0.0, le=1.0)
+    foot_load_pitch: float = Field(default=-1.57e-6, ge=-1e-3, le=1e-3)
     source: str = PAPER_SOURCE
 
     @property

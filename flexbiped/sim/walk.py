@@ -134,6 +134,10 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         summary["adaptations"] = [{"t": a, "step": j, "landing": list(p)}
                                   for a, j, p in walker.adaptations]
         summary["replan_time_max_s"] = walker.replan_time_max
+        summary["safe_stop_time"] = walker.stopped_at
+    lad = rig.controller.ladder  # control.modes
+    summary["mode_timeline"] = [[t, mode] for t, mode in lad.timeline]
+    summary["final_mode"] = lad.mode
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
     return cols, summary, pattern

@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 
 import mujoco
+import numpy as np
 
 from flexbiped.control.deflection import LaserGate
 from flexbiped.control.estimation.tilt_filter import TiltFilter
@@ -108,6 +109,7 @@ class DeflectionFusion:
                  min_lever: float = 0.05):
         self.dt, self.L, self.ell = dt, spacing, ell
         self.rho = belief.foot_rocking
+        self._load_pitch = belief.foot_load_pitch  # rad/N
         s = imu.noise_scale
         sg, sw, sb = imu.gyro_noise_density * s, imu.gyro_bias_walk * s, imu.gyro_bias_sigma * s
         # the random walk without a gyro must follow the body (≈ 0.5 rad/s peak rates)
@@ -119,8 +121,17 @@ class DeflectionFusion:
         M, g = belief.mass, belief.gravity
         self._Mg, self._k_theta = M * g, belief.k_theta
         self._m_tot, self._m_foot, self._x_foot = foot_masses(model)
-        self._cal = [0.0, 0.0]
+        self._weight = self._m_tot * g
+        site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[0])
+        self._h = -float(model.site_pos[site][2])  # hinge axis above the sole (design) [m]
         self._cal_n = 0
+        self._cal_done = False
+        self._cal_t0 = math.nan
+        self._cal_AtA = np.zeros((3, 3))
+        self._cal_Atb = np.zeros((3, 2))
+        self._cal_sum = [0.0, 0.0]
+        self._K, self._D = belief.stiffness, belief.damping
+        self._M = M
         self.offset = [0.0, 0.0]
         self._last_ok = [-math.inf, -math.inf]
         self._gyro_t = -math.inf
@@ -135,6 +146,7 @@ class DeflectionFusion:
         self.gyro_alive = False
         self.gyro_bias = 0.0
         self.static_dq = 0.0
+        self.foot_pitch = 0.0
 
     def expected_static(self, x_g: float, x_swing: float | None) -> float:
         """Δθ_s [rad]: the hinge deflection the belief expects at rest with the rigid COG at
@@ -149,8 +161,7 @@ class DeflectionFusion:
 
     def update(self, t: float, geometry: list[list[float]], support: str,
                laser: list[float], ok: list[bool], gyro, gyro_ok: bool, accel, accel_ok: bool,
-               a_cmd: tuple[float, float], calibrating: bool, x_g: float,
-               x_swing: float | None) -> None:
+               a_cmd: tuple[float, float], calibrating: bool, double: bool) -> None:
         """One period.
 
         Args:
@@ -158,10 +169,17 @@ class DeflectionFusion:
             laser: [d_l, d_r] [m]; ok: their validity. gyro, accel: (3,) readings (pelvis
                 frame) [rad/s], [m/s²] and validity. a_cmd: commanded COG (ẍ, ÿ) [m/s²]
                 (support frame). calibrating: inside the zero-reference window (standing
-                still). x_g: rigid COG x [m]; x_swing: the other sole's x [m] if on the
-                floor (double stance), else None.
+                still). double: both feet on the floor (double support).
         """
         (xl, yl, zl), (xr, yr, zr), (ux, uy, uz) = geometry[2], geometry[3], geometry[4]
+        (fx, fy, _), (x_g, gy, _) = geometry[0], geometry[1]
+        x_swing = fx if double else None
+        w_root = 1.0
+        if double:  # the root's share of the weight, by the COG between the soles
+            r2 = fx * fx + fy * fy
+            lam = (x_g * fx + gy * fy) / r2 if r2 > 1e-6 else 0.5
+            w_root = 1.0 - min(1.0, max(0.0, lam))
+        self.foot_pitch = phi_load = self._load_pitch * self._weight * w_root
         uzr = geometry[5][2]
         th_r = math.atan2(-ux, -uz)
         ph_r = math.atan2(uy, -uz)
@@ -194,25 +212,33 @@ class DeflectionFusion:
         self.lasers_now = n_now
         self.n_lasers = sum(1 for i in (0, 1) if t - self._last_ok[i] <= self.hold)
         if calibrating and n_now == 2:
-            self.static_dq = dqs = self.expected_static(x_g, x_swing)
-            c = lever * (1.0 + self.rho) * dqs
-            self._cal[0] += D[0] - c
-            self._cal[1] += D[1] - c
-            self._cal_n += 1
-            self.offset = [self._cal[0] / self._cal_n, self._cal[1] / self._cal_n]
+            self._calibrate(t, lever, D, x_g, x_swing, phi_load)
+        elif not calibrating and self._cal_n and not self._cal_done:
+            self._solve_calibration()
         Dl, Dr = D[0] - self.offset[0], D[1] - self.offset[1]
         half = 0.5 * self.L
         if n_now == 2:
-            R.update(ph_r + (Dr - Dl) / self.L, self.var_d * 2.0 / (self.L * self.L))
-            P.update(th_r + 0.5 * (Dl + Dr) / lever, self.var_d / (2.0 * lever * lever))
+            droll = (Dr - Dl) / self.L
+            R.update(ph_r + droll, self.var_d * 2.0 / (self.L * self.L))
+            # each beam's length with the roll's share removed, then the exact pitch
+            a = self._tilt(pred[0] - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll)
+                           / lever)
+            b = self._tilt(pred[1] - Dr + half * droll, xr, zr, geometry[5][0], uzr,
+                           (Dr - half * droll) / lever)
+            P.update(th_r + 0.5 * (a + b), self.var_d / (2.0 * lever * lever))
         elif n_now == 1:
             droll = R.theta - ph_r
-            z = (Dl + half * droll) if use[0] else (Dr - half * droll)
-            P.update(th_r + z / lever, (self.var_d + half * half * R.p00) / (lever * lever))
+            if use[0]:
+                a = self._tilt(pred[0] - Dl - half * droll, xl, zl, ux, uz,
+                               (Dl + half * droll) / lever)
+            else:
+                a = self._tilt(pred[1] - Dr + half * droll, xr, zr, geometry[5][0], uzr,
+                               (Dr - half * droll) / lever)
+            P.update(th_r + a, (self.var_d + half * half * R.p00) / (lever * lever))
         if accel_ok and accel is not None:
             self._accel(accel, a_cmd)
         # -- outputs
-        dqL = P.theta - th_r
+        dqL = P.theta - th_r - phi_load
         k = 1.0 / (1.0 + self.rho)
         self.dq = dq = k * dqL
         self.dx = self.ell * math.tan(dq)
@@ -224,6 +250,64 @@ class DeflectionFusion:
         self._theta_r, self._support = th_r, support
         self.sigma_dx = self.ell * k * P.sigma
         self.gyro_bias = P.bias
+
+    def _tilt(self, d: float, x: float, z: float, ux: float, uz: float, a0: float) -> float:
+        """α [rad]: the tilt about the hinge axis (x = 0, z = h in the support frame) of a
+        beam whose rigid source is (x, z) and direction (u_x, u_z) that makes it read d [m].
+        Rotating both by α, the beam reads d(α) = −z'/u_z' with z' = h + (z − h) cos α −
+        x sin α and u_z' = u_z cos α − u_x sin α; Newton from the linear α0 = D/l (eq. 3;
+        at 40 mrad the linear form is ≈ 6 % off: the source drops by (z − h) α²/2 and the
+        tilted beam is 1/cos α longer)."""
+        h = self._h
+        a = a0
+        for _ in range(2):
+            c, s_ = math.cos(a), math.sin(a)
+            zp = h + (z - h) * c - x * s_
+            uzp = uz * c - ux * s_
+            f = -zp / uzp - d
+            dzp = -(z - h) * s_ - x * c
+            duz = -uz * s_ - ux * c
+            df = -(dzp * uzp - zp * duz) / (uzp * uzp)
+            a -= f / df
+        return a
+
+    def _calibrate(self, t: float, lever: float, D: list[float], x_g: float,
+                   x_swing: float | None, phi_load: float) -> None:
+        """One zero-reference sample: D_i minus the expected static deflection, fitted with
+        the free response of the belief's plant on the spring(s) (module note)."""
+        self.static_dq = dqs = self.expected_static(x_g, x_swing)
+        c = lever * ((1.0 + self.rho) * dqs + phi_load)
+        if self._cal_n == 0:
+            self._cal_t0 = t
+            feet = 1 if x_swing is None else 2
+            ell = self.ell
+            K = (feet * self._k_theta - self._Mg * ell) / (ell * ell)  # N/m at the COG
+            wn = math.sqrt(max(K, 1e-9) / self._M)
+            zeta = min(0.9, feet * self._D / (2.0 * math.sqrt(max(K, 1e-9) * self._M)))
+            self._cal_w = (zeta * wn, wn * math.sqrt(1.0 - zeta * zeta))
+        s, wd = self._cal_w
+        tau = t - self._cal_t0
+        e = math.exp(-s * tau)
+        a = np.array([1.0, e * math.cos(wd * tau), e * math.sin(wd * tau)])
+        self._cal_AtA += np.outer(a, a)
+        b = (D[0] - c, D[1] - c)
+        self._cal_Atb[:, 0] += a * b[0]
+        self._cal_Atb[:, 1] += a * b[1]
+        self._cal_sum[0] += b[0]
+        self._cal_sum[1] += b[1]
+        self._cal_n += 1
+        n = self._cal_n
+        self.offset = [self._cal_sum[0] / n, self._cal_sum[1] / n]  # until solved
+
+    def _solve_calibration(self) -> None:
+        """At the end of the window: c_i the constant of the fit (the mean if singular)."""
+        self._cal_done = True
+        try:
+            x = np.linalg.solve(self._cal_AtA, self._cal_Atb)
+        except np.linalg.LinAlgError:
+            return
+        if np.all(np.isfinite(x[0])):
+            self.offset = [float(x[0, 0]), float(x[0, 1])]
 
     def _accel(self, f, a_cmd: tuple[float, float]) -> None:
         """Accelerometer tilt: learn its offset while lasers are alive, else correct."""
