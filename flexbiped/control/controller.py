@@ -36,6 +36,7 @@ from flexbiped.control.compiled_step import (
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.estimation.fusion import DeflectionFusion
+from flexbiped.control.estimation.pendulum_model import PendulumPrediction
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
@@ -104,6 +105,9 @@ class Controller:
                                         cfg.sensors.laser, model, c.laser_gate,
                                         c.laser_hold_time)
                        if c.estimator == "fusion" else None)
+        #: The encoders-only rung's deflection: the belief's plant (``pendulum_model``).
+        self.pendulum = PendulumPrediction(self.dt, cfg.belief)
+        self._dx_prev = 0.0
         #: The degradation ladder (``control.modes``): mode, timeline, safe-stop latch.
         self.ladder = Ladder()
         cm = cfg.belief
@@ -332,6 +336,7 @@ class Controller:
         lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx, calibrated)
         valid = lad.trusted
         self.laser_ok = f.lasers_now == 2
+        pend = self.pendulum
         if valid:
             self.dq_ankle = f.dq
             # no extra low-pass: the filter already weighs the lasers against the gyro, and
@@ -339,6 +344,18 @@ class Controller:
             self._dx_held = self.dx_filter.y = f.dx
             self._dy_held = -self._z_g * math.tan(f.roll)
             self._last_good_t = t
+            rate = f.dx_rate if f.gyro_alive else (f.dx - self._dx_prev) / self.dt
+            pend.follow(f.dx, rate)
+            self._dx_prev = f.dx
+        elif calibrated and lad.stop:
+            # encoders only: the belief's plant from the last trusted state, for the stop
+            pend.dx += self.cfg.belief.pendulum_length * f.switch_dtheta
+            dx = pend.predict(geometry[1][0], float(self._a6[3]), double)
+            self._dx_held = self.dx_filter.y = dx
+            self.dq_ankle = math.atan(dx / self.cfg.belief.pendulum_length)
+            self._dy_held *= 1.0 - self._blend_rate  # no roll estimate: Δy_g fades out
+            self._last_good_t = t
+            valid = True
         if valid and calibrated:
             self.beta = min(1.0, self.beta + self._blend_rate)
         elif not calibrated or t - self._last_good_t > self._hold_time:

@@ -147,6 +147,7 @@ class DeflectionFusion:
         self.gyro_bias = 0.0
         self.static_dq = 0.0
         self.foot_pitch = 0.0
+        self.switch_dtheta = 0.0
 
     def expected_static(self, x_g: float, x_swing: float | None) -> float:
         """Δθ_s [rad]: the hinge deflection the belief expects at rest with the rigid COG at
@@ -243,6 +244,11 @@ class DeflectionFusion:
         self.dq = dq = k * dqL
         self.dx = self.ell * math.tan(dq)
         self.roll = R.theta - ph_r
+        #: the rigid pelvis pitch's change at a support switch [rad] (0 otherwise): the
+        #: new root's hinge carries Δθ_old + θ_r,old − θ_r,new (the closed chain).
+        self.switch_dtheta = 0.0
+        if support != self._support and self._theta_r == self._theta_r:
+            self.switch_dtheta = self._theta_r - th_r
         if support == self._support and self._theta_r == self._theta_r:
             rate_r = (th_r - self._theta_r) / self.dt
             self.dq_rate = k * (P.rate - rate_r) if g_ok else 0.0
