@@ -328,8 +328,8 @@ class Controller:
         t0, t1 = self.calibrate
         double = ref.phase != "single"
         task = ref.task
-        f.update(t, geometry, self.support, m.laser.tolist(), [ok_l, ok_r], m.gyro,
-                 m.gyro_valid, m.accel, m.accel_valid, (float(task[15]), float(task[16])),
+        f.update(t, self.kin.vectors, self.support, m.laser, m.laser_valid, m.gyro,
+                 m.gyro_valid, m.accel, m.accel_valid, (task[15].item(), task[16].item()),
                  t0 <= t < t1, double)
         calibrated = t >= t1
         lad = self.ladder

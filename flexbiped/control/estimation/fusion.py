@@ -68,264 +68,150 @@ import math
 import mujoco
 import numpy as np
 
-from flexbiped.control.deflection import LaserGate
-from flexbiped.control.estimation.tilt_filter import TiltFilter
+from flexbiped.control.estimation import fusion_kernel as K
 from flexbiped.model.names import SOLE_SITES
 
 #: Accelerometer tilt variance [rad²] (see the module note).
 ACCEL_TILT_VAR = 0.05 ** 2
 #: Time constant of the accelerometer-offset learning [s].
 ACCEL_OFFSET_TAU = 2.0
+_SUPPORT = {"right": 0, "left": 1}
 
 
-def foot_masses(model: mujoco.MjModel) -> tuple[float, float, float]:
+def foot_masses(model: mujoco.MjModel) -> tuple[float, float, float, float]:
     """(robot mass [kg], one foot's mass below the hinge [kg], the foot COM's x ahead of its
-    sole point [m]) from the controller's rigid model (design data)."""
+    sole point [m], the hinge axis's height above the sole [m]) from the controller's rigid
+    model (design data)."""
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[0])
     foot = int(model.site_bodyid[site])
-    total = float(sum(model.body_mass))
-    return total, float(model.body_mass[foot]), float(model.body_ipos[foot][0]
-                                                       - model.site_pos[site][0])
+    return (float(sum(model.body_mass)), float(model.body_mass[foot]),
+            float(model.body_ipos[foot][0] - model.site_pos[site][0]),
+            -float(model.site_pos[site][2]))
 
 
 class DeflectionFusion:
     """Δθ, Δx_g (eq. 4), their rates and the body roll from encoders, IMU and lasers.
 
+    The arithmetic of a period runs compiled (``fusion_kernel``) on one state vector.
+
     Args:
         dt: control period [s]. spacing: L [m]. ell: ℓ [m]. belief: ``BeliefParams``.
         imu: ``ImuParams`` (data-sheet figures). laser: ``LaserParams``.
-        model: the controller's rigid model (masses for the zero reference).
-        gate: laser plausibility gate [m] (``LaserGate``). hold: a source counts as alive
-            this long after its last accepted reading [s]. min_lever: |l| below this [m]
-            refuses the lasers (ill-conditioned eq. 3).
+        model: the controller's rigid model (masses and hinge height: design data).
+        gate: laser plausibility gate [m] (as ``LaserGate``: jumps and stuck readings).
+        hold: a source counts as alive this long after its last accepted reading [s].
+        min_lever: |l| below this [m] refuses the lasers (ill-conditioned eq. 3).
 
-    Read after :meth:`update`: ``dq`` (hinge Δθ [rad]), ``dx`` (Δx_g [m]), ``dq_rate``,
-    ``dx_rate``, ``roll`` (Δφ [rad]), ``sigma_dx`` [m], ``n_lasers`` (beams alive, 0–2),
-    ``gyro_alive``, ``lasers_now`` (beams used this period), ``gyro_bias`` [rad/s].
+    Read after :meth:`update`: ``dq`` (hinge Δθ [rad]), ``dx`` (Δx_g [m]), ``dx_rate``
+    [m/s], ``roll`` (Δφ [rad]), ``sigma_dx`` [m], ``n_lasers`` (beams alive, 0–2),
+    ``lasers_now`` (beams used this period), ``gyro_alive``, ``switch_dtheta`` (the rigid
+    pelvis pitch's change at a support switch [rad]: the new root's hinge carries
+    Δθ_old + θ_r,old − θ_r,new), ``static_dq`` (the expected static Δθ_s of the last
+    calibration sample), ``gyro_bias`` [rad/s] and ``offset`` (c_l, c_r) [m].
     """
 
     def __init__(self, dt: float, spacing: float, ell: float, belief, imu, laser,
                  model: mujoco.MjModel, gate: float, hold: float = 0.05,
                  min_lever: float = 0.05):
         self.dt, self.L, self.ell = dt, spacing, ell
-        self.rho = belief.foot_rocking
-        self._load_pitch = belief.foot_load_pitch  # rad/N
         s = imu.noise_scale
-        sg, sw, sb = imu.gyro_noise_density * s, imu.gyro_bias_walk * s, imu.gyro_bias_sigma * s
-        # the random walk without a gyro must follow the body (≈ 0.5 rad/s peak rates)
-        self.pitch = TiltFilter(dt, sg, sw, sb, free_walk=0.5)
-        self.roll_f = TiltFilter(dt, sg, sw, sb, free_walk=0.5)
-        self.var_d = laser.resolution ** 2 / 12.0 + laser.noise ** 2
-        self.gates = (LaserGate(gate), LaserGate(gate))
-        self.hold, self.min_lever = hold, min_lever
+        m_tot, m_foot, x_foot, h = foot_masses(model)
         M, g = belief.mass, belief.gravity
-        self._Mg, self._k_theta = M * g, belief.k_theta
-        self._m_tot, self._m_foot, self._x_foot = foot_masses(model)
-        self._weight = self._m_tot * g
-        site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[0])
-        self._h = -float(model.site_pos[site][2])  # hinge axis above the sole (design) [m]
-        self._cal_n = 0
+        Pm = np.zeros(K.PARAM_SIZE)
+        Pm[K.DT], Pm[K.SPACING], Pm[K.ELL] = dt, spacing, ell
+        Pm[K.RHO], Pm[K.LOAD_PITCH] = belief.foot_rocking, belief.foot_load_pitch
+        Pm[K.WEIGHT], Pm[K.HINGE_H] = m_tot * g, h
+        Pm[K.MG], Pm[K.K_THETA] = M * g, belief.k_theta
+        Pm[K.M_TOT], Pm[K.M_FOOT], Pm[K.X_FOOT] = m_tot, m_foot, x_foot
+        Pm[K.VAR_D] = laser.resolution ** 2 / 12.0 + laser.noise ** 2
+        Pm[K.HOLD], Pm[K.MIN_LEVER] = hold, min_lever
+        Pm[K.GATE_W], Pm[K.V_MAX], Pm[K.STUCK_T], Pm[K.STUCK_M] = gate, 0.2, 0.15, 1e-3
+        Pm[K.Q_TH] = (imu.gyro_noise_density * s) ** 2 * dt
+        Pm[K.Q_B] = (imu.gyro_bias_walk * s) ** 2 * dt
+        Pm[K.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
+        Pm[K.ACC_A], Pm[K.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
+        # the free response of the belief's plant on one / two springs (calibration fit)
+        for feet, (i_s, i_w) in ((1, (K.CAL_S1, K.CAL_WD1)), (2, (K.CAL_S2, K.CAL_WD2))):
+            stiff = max(feet * belief.k_theta - M * g * ell, 1e-9) / (ell * ell)  # N/m
+            wn = math.sqrt(stiff / M)
+            zeta = min(0.9, feet * belief.damping / (2.0 * math.sqrt(stiff * M)))
+            Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
+        self.Pm = Pm
+        self.S = K.initial_state(imu.gyro_bias_sigma * s)
         self._cal_done = False
-        self._cal_t0 = math.nan
-        self._cal_AtA = np.zeros((3, 3))
-        self._cal_Atb = np.zeros((3, 2))
-        self._cal_sum = [0.0, 0.0]
-        self._K, self._D = belief.stiffness, belief.damping
-        self._M = M
-        self.offset = [0.0, 0.0]
-        self._last_ok = [-math.inf, -math.inf]
-        self._gyro_t = -math.inf
-        self._acc_off = [0.0, 0.0]
-        self._acc_a = dt / ACCEL_OFFSET_TAU
-        self._theta_r = math.nan
-        self._support = ""
-        self.dq = self.dx = self.dq_rate = self.dx_rate = self.roll = 0.0
-        self.sigma_dx = math.inf
-        self.n_lasers = 0
-        self.lasers_now = 0
-        self.gyro_alive = False
-        self.gyro_bias = 0.0
+        self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
         self.static_dq = 0.0
-        self.foot_pitch = 0.0
-        self.switch_dtheta = 0.0
+        self.sigma_dx = math.inf
+        self.n_lasers = self.lasers_now = 0
+        self.gyro_alive = False
+        # compile (or load) now, not inside a 1 kHz period: one step on a copy
+        V = np.zeros((9, 3))
+        V[2:4, 2] = 0.6
+        V[4:6, 2] = -1.0
+        K.fusion_step(self.S.copy(), Pm, 0.0, V, 0, np.full(2, 0.6), np.ones(2, dtype=bool),
+                      np.zeros(3), True, np.array([0.0, 0.0, 9.81]), True, 0.0, 0.0, True,
+                      False)
+
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The zero references (c_l, c_r) [m]."""
+        return float(self.S[K.OFFSET]), float(self.S[K.OFFSET + 1])
+
+    @property
+    def gyro_bias(self) -> float:
+        """The pitch gyro's bias estimate [rad/s]."""
+        return float(self.S[K.P_B])
+
+    @property
+    def roll_bias(self) -> float:
+        """The roll gyro's bias estimate [rad/s]."""
+        return float(self.S[K.R_TH + 1])
 
     def expected_static(self, x_g: float, x_swing: float | None) -> float:
         """Δθ_s [rad]: the hinge deflection the belief expects at rest with the rigid COG at
         x_g [m] (support frame); ``x_swing``: the other sole's x [m] if it stands on the
-        floor too (double stance), else None (module note)."""
+        floor too (double stance), else None (module note; the kernel's formula)."""
+        Pm = self.Pm
         feet = 1 if x_swing is None else 2
-        moment = self._m_foot * self._x_foot  # the root foot, x_f from its sole point
+        moment = Pm[K.M_FOOT] * Pm[K.X_FOOT]
         if x_swing is not None:
-            moment += self._m_foot * (x_swing + self._x_foot)
-        x_a = (self._m_tot * x_g - moment) / (self._m_tot - feet * self._m_foot)
-        return self._Mg * x_a / (feet * self._k_theta - self._Mg * self.ell)
+            moment += Pm[K.M_FOOT] * (x_swing + Pm[K.X_FOOT])
+        x_a = (Pm[K.M_TOT] * x_g - moment) / (Pm[K.M_TOT] - feet * Pm[K.M_FOOT])
+        return float(Pm[K.MG] * x_a / (feet * Pm[K.K_THETA] - Pm[K.MG] * Pm[K.ELL]))
 
-    def update(self, t: float, geometry: list[list[float]], support: str,
-               laser: list[float], ok: list[bool], gyro, gyro_ok: bool, accel, accel_ok: bool,
-               a_cmd: tuple[float, float], calibrating: bool, double: bool) -> None:
+    def update(self, t: float, V: np.ndarray, support: str, laser: np.ndarray,
+               valid: np.ndarray, gyro: np.ndarray, gyro_ok: bool, accel: np.ndarray,
+               accel_ok: bool, a_cmd: tuple[float, float], calibrating: bool,
+               double: bool) -> None:
         """One period.
 
         Args:
-            t: time [s]. geometry: rows of ``SupportKinematics.vectors``. support: the root.
-            laser: [d_l, d_r] [m]; ok: their validity. gyro, accel: (3,) readings (pelvis
-                frame) [rad/s], [m/s²] and validity. a_cmd: commanded COG (ẍ, ÿ) [m/s²]
-                (support frame). calibrating: inside the zero-reference window (standing
-                still). double: both feet on the floor (double support).
+            t: time [s]. V: (9, 3) ``SupportKinematics.vectors`` (rigid geometry, support
+                frame). support: the root ("right"/"left").
+            laser: (2,) [d_l, d_r] [m]; valid: (2,) bool. gyro, accel: (3,) readings
+                (pelvis frame) [rad/s], [m/s²], and their validity. a_cmd: commanded COG
+                (ẍ, ÿ) [m/s²] (support frame). calibrating: inside the zero-reference
+                window (standing still). double: both feet on the floor.
         """
-        (xl, yl, zl), (xr, yr, zr), (ux, uy, uz) = geometry[2], geometry[3], geometry[4]
-        (fx, fy, _), (x_g, gy, _) = geometry[0], geometry[1]
-        x_swing = fx if double else None
-        w_root = 1.0
-        if double:  # the root's share of the weight, by the COG between the soles
-            r2 = fx * fx + fy * fy
-            lam = (x_g * fx + gy * fy) / r2 if r2 > 1e-6 else 0.5
-            w_root = 1.0 - min(1.0, max(0.0, lam))
-        self.foot_pitch = phi_load = self._load_pitch * self._weight * w_root
-        uzr = geometry[5][2]
-        th_r = math.atan2(-ux, -uz)
-        ph_r = math.atan2(uy, -uz)
-        P, R = self.pitch, self.roll_f
-        g_ok = gyro_ok and gyro is not None
-        if g_ok:
-            wx, wy = float(gyro[0]), float(gyro[1])
-            g_ok = math.isfinite(wx) and math.isfinite(wy)
-        if g_ok:
-            self._gyro_t = t
-            P.predict(wy)
-            R.predict(wx)
-        else:
-            P.predict(None)
-            R.predict(None)
-        self.gyro_alive = t - self._gyro_t <= self.hold
-        # -- lasers: the rigid prediction, the gate, the differences
-        lever = 0.5 * (xl + xr)
-        pred = (-zl / uz, -zr / uzr)
-        use = [False, False]
-        D = [0.0, 0.0]
-        if abs(lever) >= self.min_lever:
-            for i in (0, 1):
-                d = laser[i]
-                if ok[i] and d == d and self.gates[i].accept(t, [d], [pred[i]]):
-                    use[i] = True
-                    D[i] = pred[i] - d
-                    self._last_ok[i] = t
-        n_now = use[0] + use[1]
-        self.lasers_now = n_now
-        self.n_lasers = sum(1 for i in (0, 1) if t - self._last_ok[i] <= self.hold)
-        if calibrating and n_now == 2:
-            self._calibrate(t, lever, D, x_g, x_swing, phi_load)
-        elif not calibrating and self._cal_n and not self._cal_done:
+        if not calibrating and not self._cal_done and self.S[K.CAL_N] > 0:
             self._solve_calibration()
-        Dl, Dr = D[0] - self.offset[0], D[1] - self.offset[1]
-        half = 0.5 * self.L
-        if n_now == 2:
-            droll = (Dr - Dl) / self.L
-            R.update(ph_r + droll, self.var_d * 2.0 / (self.L * self.L))
-            # each beam's length with the roll's share removed, then the exact pitch
-            a = self._tilt(pred[0] - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll)
-                           / lever)
-            b = self._tilt(pred[1] - Dr + half * droll, xr, zr, geometry[5][0], uzr,
-                           (Dr - half * droll) / lever)
-            P.update(th_r + 0.5 * (a + b), self.var_d / (2.0 * lever * lever))
-        elif n_now == 1:
-            droll = R.theta - ph_r
-            if use[0]:
-                a = self._tilt(pred[0] - Dl - half * droll, xl, zl, ux, uz,
-                               (Dl + half * droll) / lever)
-            else:
-                a = self._tilt(pred[1] - Dr + half * droll, xr, zr, geometry[5][0], uzr,
-                               (Dr - half * droll) / lever)
-            P.update(th_r + a, (self.var_d + half * half * R.p00) / (lever * lever))
-        if accel_ok and accel is not None:
-            self._accel(accel, a_cmd)
-        # -- outputs
-        dqL = P.theta - th_r - phi_load
-        k = 1.0 / (1.0 + self.rho)
-        self.dq = dq = k * dqL
-        self.dx = self.ell * math.tan(dq)
-        self.roll = R.theta - ph_r
-        #: the rigid pelvis pitch's change at a support switch [rad] (0 otherwise): the
-        #: new root's hinge carries Δθ_old + θ_r,old − θ_r,new (the closed chain).
-        self.switch_dtheta = 0.0
-        if support != self._support and self._theta_r == self._theta_r:
-            self.switch_dtheta = self._theta_r - th_r
-        if support == self._support and self._theta_r == self._theta_r:
-            rate_r = (th_r - self._theta_r) / self.dt
-            self.dq_rate = k * (P.rate - rate_r) if g_ok else 0.0
-        self.dx_rate = self.ell * self.dq_rate
-        self._theta_r, self._support = th_r, support
-        self.sigma_dx = self.ell * k * P.sigma
-        self.gyro_bias = P.bias
-
-    def _tilt(self, d: float, x: float, z: float, ux: float, uz: float, a0: float) -> float:
-        """α [rad]: the tilt about the hinge axis (x = 0, z = h in the support frame) of a
-        beam whose rigid source is (x, z) and direction (u_x, u_z) that makes it read d [m].
-        Rotating both by α, the beam reads d(α) = −z'/u_z' with z' = h + (z − h) cos α −
-        x sin α and u_z' = u_z cos α − u_x sin α; Newton from the linear α0 = D/l (eq. 3;
-        at 40 mrad the linear form is ≈ 6 % off: the source drops by (z − h) α²/2 and the
-        tilted beam is 1/cos α longer)."""
-        h = self._h
-        a = a0
-        for _ in range(2):
-            c, s_ = math.cos(a), math.sin(a)
-            zp = h + (z - h) * c - x * s_
-            uzp = uz * c - ux * s_
-            f = -zp / uzp - d
-            dzp = -(z - h) * s_ - x * c
-            duz = -uz * s_ - ux * c
-            df = -(dzp * uzp - zp * duz) / (uzp * uzp)
-            a -= f / df
-        return a
-
-    def _calibrate(self, t: float, lever: float, D: list[float], x_g: float,
-                   x_swing: float | None, phi_load: float) -> None:
-        """One zero-reference sample: D_i minus the expected static deflection, fitted with
-        the free response of the belief's plant on the spring(s) (module note)."""
-        self.static_dq = dqs = self.expected_static(x_g, x_swing)
-        c = lever * ((1.0 + self.rho) * dqs + phi_load)
-        if self._cal_n == 0:
-            self._cal_t0 = t
-            feet = 1 if x_swing is None else 2
-            ell = self.ell
-            K = (feet * self._k_theta - self._Mg * ell) / (ell * ell)  # N/m at the COG
-            wn = math.sqrt(max(K, 1e-9) / self._M)
-            zeta = min(0.9, feet * self._D / (2.0 * math.sqrt(max(K, 1e-9) * self._M)))
-            self._cal_w = (zeta * wn, wn * math.sqrt(1.0 - zeta * zeta))
-        s, wd = self._cal_w
-        tau = t - self._cal_t0
-        e = math.exp(-s * tau)
-        a = np.array([1.0, e * math.cos(wd * tau), e * math.sin(wd * tau)])
-        self._cal_AtA += np.outer(a, a)
-        b = (D[0] - c, D[1] - c)
-        self._cal_Atb[:, 0] += a * b[0]
-        self._cal_Atb[:, 1] += a * b[1]
-        self._cal_sum[0] += b[0]
-        self._cal_sum[1] += b[1]
-        self._cal_n += 1
-        n = self._cal_n
-        self.offset = [self._cal_sum[0] / n, self._cal_sum[1] / n]  # until solved
+        (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
+         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = K.fusion_step(
+            self.S, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
+            accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
+        if calibrating:
+            self.static_dq = dqs
 
     def _solve_calibration(self) -> None:
-        """At the end of the window: c_i the constant of the fit (the mean if singular)."""
+        """At the end of the window: c_i the constant of the fit of D_i − l((1+ρ)Δθ_s +
+        φ_load) with the belief's free response (the mean if singular)."""
         self._cal_done = True
+        S = self.S
+        AtA = S[K.CAL_ATA:K.CAL_ATA + 9].reshape(3, 3)
+        Atb = S[K.CAL_ATB:K.CAL_ATB + 6].reshape(3, 2)
         try:
-            x = np.linalg.solve(self._cal_AtA, self._cal_Atb)
+            x = np.linalg.solve(AtA, Atb)
         except np.linalg.LinAlgError:
             return
         if np.all(np.isfinite(x[0])):
-            self.offset = [float(x[0, 0]), float(x[0, 1])]
-
-    def _accel(self, f, a_cmd: tuple[float, float]) -> None:
-        """Accelerometer tilt: learn its offset while lasers are alive, else correct."""
-        fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
-        if not (fz > 5.0 and math.isfinite(fx) and math.isfinite(fy)):
-            return
-        tilt = ((a_cmd[0] - fx) / fz, (fy - a_cmd[1]) / fz)
-        filters = (self.pitch, self.roll_f)
-        if self.n_lasers > 0:
-            a = self._acc_a
-            for i in (0, 1):
-                self._acc_off[i] += a * (tilt[i] - filters[i].theta - self._acc_off[i])
-        else:
-            for i in (0, 1):
-                filters[i].update(tilt[i] - self._acc_off[i], ACCEL_TILT_VAR)
+            S[K.OFFSET], S[K.OFFSET + 1] = x[0, 0], x[0, 1]

@@ -1,0 +1,218 @@
+"""The compiled period of :class:`~flexbiped.control.estimation.fusion.DeflectionFusion`.
+
+The equations are the fusion module's (read them there); this is the same arithmetic on one
+state vector and one parameter vector, compiled with numba so that the fused estimate costs
+the 1 kHz step about as much as the paper's laser-only eqs. (1)–(4) did (issue 14: controller
+step median ≤ 25 µs). ``tests/test_fusion_estimator.py`` checks it against known signals.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# -- state vector S -----------------------------------------------------------------------
+P_TH, P_B, P_RATE, P_00, P_01, P_11 = 0, 1, 2, 3, 4, 5  # pitch filter (Θ, b, rate, P)
+R_TH = 6  # roll filter: the same six from here
+GATE = 12  # per beam i: GATE + 6 i + (last, t_last, same, same_t, same_pred, stuck)
+LAST_OK = 24  # two: last accepted time per beam
+GYRO_T, ACC_OFF = 26, 27  # ACC_OFF: two (pitch, roll)
+THETA_R, SUPPORT = 29, 30
+OFFSET = 31  # two
+CAL_N, CAL_SUM, CAL_T0, CAL_ATA, CAL_ATB = 33, 34, 36, 37, 46  # ATA 9, ATB 6 (3×2)
+STATE_SIZE = 52
+# -- parameter vector Pm ------------------------------------------------------------------
+(DT, SPACING, ELL, RHO, LOAD_PITCH, WEIGHT, HINGE_H, MG, K_THETA, M_TOT, M_FOOT, X_FOOT,
+ VAR_D, HOLD, MIN_LEVER, GATE_W, V_MAX, STUCK_T, STUCK_M, Q_TH, Q_B, Q_FREE, ACC_A, CAL_S1,
+ CAL_WD1, CAL_S2, CAL_WD2, ACC_VAR) = range(28)
+PARAM_SIZE = 28
+
+
+def initial_state(bias_sigma: float) -> np.ndarray:
+    """A fresh state: filters at zero with P = diag(1e-4, σ_b²); nothing accepted yet."""
+    S = np.zeros(STATE_SIZE)
+    for base in (P_TH, R_TH):
+        S[base + 3], S[base + 5] = 1e-4, bias_sigma ** 2
+    for i in (0, 1):
+        g = GATE + 6 * i
+        S[g], S[g + 1], S[g + 2] = math.nan, -math.inf, math.nan
+        S[LAST_OK + i] = -math.inf
+    S[GYRO_T] = -math.inf
+    S[THETA_R], S[SUPPORT], S[CAL_T0] = math.nan, -1.0, math.nan
+    return S
+
+
+@njit(cache=True)
+def _predict(S, b, u, ok, Pm):  # pragma: no cover - compiled
+    dt = Pm[DT]
+    if not ok:
+        S[b + 2] = 0.0
+        S[b + 3] += Pm[Q_FREE]
+        S[b + 5] += Pm[Q_B]
+        return
+    rate = u - S[b + 1]
+    S[b + 2] = rate
+    S[b] += dt * rate
+    p00, p01, p11 = S[b + 3], S[b + 4], S[b + 5]
+    S[b + 3] = p00 - 2.0 * dt * p01 + dt * dt * p11 + Pm[Q_TH]
+    S[b + 4] = p01 - dt * p11
+    S[b + 5] = p11 + Pm[Q_B]
+
+
+@njit(cache=True)
+def _correct(S, b, z, r):  # pragma: no cover - compiled
+    p00, p01, p11 = S[b + 3], S[b + 4], S[b + 5]
+    s = p00 + r
+    k0, k1 = p00 / s, p01 / s
+    e = z - S[b]
+    S[b] += k0 * e
+    S[b + 1] += k1 * e
+    S[b + 3] = (1.0 - k0) * p00
+    S[b + 4] = (1.0 - k0) * p01
+    S[b + 5] = p11 - k1 * p01
+
+
+@njit(cache=True)
+def _gate(S, i, t, d, pred, Pm):  # pragma: no cover - compiled
+    """``control.deflection.LaserGate.accept`` for one beam."""
+    g = GATE + 6 * i
+    if d != S[g + 2]:
+        S[g + 2], S[g + 3], S[g + 5] = d, t, 0.0
+        S[g + 4] = pred
+    elif S[g + 5] > 0.0 or (t - S[g + 3] >= Pm[STUCK_T]
+                             and abs(pred - S[g + 4]) > Pm[STUCK_M]):
+        S[g + 5] = 1.0
+        return False
+    last = S[g]
+    if last == last and abs(d - last) > Pm[GATE_W] + Pm[V_MAX] * (t - S[g + 1]):
+        return False
+    S[g], S[g + 1] = d, t
+    return True
+
+
+@njit(cache=True)
+def _tilt(d, x, z, ux, uz, a0, h):  # pragma: no cover - compiled
+    a = a0
+    for _ in range(2):
+        c, s = math.cos(a), math.sin(a)
+        zp = h + (z - h) * c - x * s
+        uzp = uz * c - ux * s
+        f = -zp / uzp - d
+        dzp = -(z - h) * s - x * c
+        duz = -uz * s - ux * c
+        a -= f / (-(dzp * uzp - zp * duz) / (uzp * uzp))
+    return a
+
+
+@njit(cache=True)
+def fusion_step(S, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_ok, ax, ay,
+                calibrating, double):  # pragma: no cover - compiled
+    """One period (``DeflectionFusion.update``). Returns (Δx_g, Δθ, Δφ, beams alive, beams
+    used now, gyro alive, σ(Δx_g), Δẋ_g, θ_r change at a support switch, Δθ_s)."""
+    fx, fy, x_g, gy = V[0, 0], V[0, 1], V[1, 0], V[1, 1]
+    xl, zl, xr, zr = V[2, 0], V[2, 2], V[3, 0], V[3, 2]
+    ux, uy, uz, uxr, uzr = V[4, 0], V[4, 1], V[4, 2], V[5, 0], V[5, 2]
+    w_root = 1.0
+    if double:
+        r2 = fx * fx + fy * fy
+        lam = (x_g * fx + gy * fy) / r2 if r2 > 1e-6 else 0.5
+        w_root = 1.0 - min(1.0, max(0.0, lam))
+    phi_load = Pm[LOAD_PITCH] * Pm[WEIGHT] * w_root
+    th_r = math.atan2(-ux, -uz)
+    ph_r = math.atan2(uy, -uz)
+    g_ok = gyro_ok and math.isfinite(gyro[0]) and math.isfinite(gyro[1])
+    if g_ok:
+        S[GYRO_T] = t
+    _predict(S, P_TH, gyro[1], g_ok, Pm)
+    _predict(S, R_TH, gyro[0], g_ok, Pm)
+    gyro_alive = t - S[GYRO_T] <= Pm[HOLD]
+    lever = 0.5 * (xl + xr)
+    pred0, pred1 = -zl / uz, -zr / uzr
+    use0 = use1 = False
+    D0 = D1 = 0.0
+    if abs(lever) >= Pm[MIN_LEVER]:
+        d = laser[0]
+        if valid[0] and d == d and _gate(S, 0, t, d, pred0, Pm):
+            use0, D0 = True, pred0 - d
+            S[LAST_OK] = t
+        d = laser[1]
+        if valid[1] and d == d and _gate(S, 1, t, d, pred1, Pm):
+            use1, D1 = True, pred1 - d
+            S[LAST_OK + 1] = t
+    n_now = int(use0) + int(use1)
+    n_alive = int(t - S[LAST_OK] <= Pm[HOLD]) + int(t - S[LAST_OK + 1] <= Pm[HOLD])
+    dqs = 0.0
+    if calibrating and n_now == 2:
+        # static hinge deflection the belief expects (fusion module note)
+        feet = 2.0 if double else 1.0
+        moment = Pm[M_FOOT] * Pm[X_FOOT]
+        if double:
+            moment += Pm[M_FOOT] * (fx + Pm[X_FOOT])
+        x_a = (Pm[M_TOT] * x_g - moment) / (Pm[M_TOT] - feet * Pm[M_FOOT])
+        dqs = Pm[MG] * x_a / (feet * Pm[K_THETA] - Pm[MG] * Pm[ELL])
+        c = lever * ((1.0 + Pm[RHO]) * dqs + phi_load)
+        if S[CAL_N] == 0.0:
+            S[CAL_T0] = t
+        s_, wd = (Pm[CAL_S2], Pm[CAL_WD2]) if double else (Pm[CAL_S1], Pm[CAL_WD1])
+        tau = t - S[CAL_T0]
+        e = math.exp(-s_ * tau)
+        a = (1.0, e * math.cos(wd * tau), e * math.sin(wd * tau))
+        for r in range(3):
+            for k in range(3):
+                S[CAL_ATA + 3 * r + k] += a[r] * a[k]
+            S[CAL_ATB + 2 * r] += a[r] * (D0 - c)
+            S[CAL_ATB + 2 * r + 1] += a[r] * (D1 - c)
+        S[CAL_N] += 1.0
+        S[CAL_SUM] += D0 - c
+        S[CAL_SUM + 1] += D1 - c
+        S[OFFSET] = S[CAL_SUM] / S[CAL_N]  # the mean until the fit is solved
+        S[OFFSET + 1] = S[CAL_SUM + 1] / S[CAL_N]
+    Dl, Dr = D0 - S[OFFSET], D1 - S[OFFSET + 1]
+    L = Pm[SPACING]
+    half = 0.5 * L
+    h = Pm[HINGE_H]
+    var_d = Pm[VAR_D]
+    if n_now == 2:
+        droll = (Dr - Dl) / L
+        _correct(S, R_TH, ph_r + droll, var_d * 2.0 / (L * L))
+        a0 = _tilt(pred0 - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll) / lever, h)
+        a1 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr, (Dr - half * droll) / lever,
+                   h)
+        _correct(S, P_TH, th_r + 0.5 * (a0 + a1), var_d / (2.0 * lever * lever))
+    elif n_now == 1:
+        droll = S[R_TH] - ph_r
+        if use0:
+            a0 = _tilt(pred0 - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll) / lever,
+                       h)
+        else:
+            a0 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr,
+                       (Dr - half * droll) / lever, h)
+        _correct(S, P_TH, th_r + a0, (var_d + half * half * S[R_TH + 3]) / (lever * lever))
+    if accel_ok and accel[2] > 5.0 and math.isfinite(accel[0]) and math.isfinite(accel[1]):
+        tilt0 = (ax - accel[0]) / accel[2]
+        tilt1 = (accel[1] - ay) / accel[2]
+        if n_alive > 0:  # learn the accelerometer's offset against the lasers
+            S[ACC_OFF] += Pm[ACC_A] * (tilt0 - S[P_TH] - S[ACC_OFF])
+            S[ACC_OFF + 1] += Pm[ACC_A] * (tilt1 - S[R_TH] - S[ACC_OFF + 1])
+        else:
+            _correct(S, P_TH, tilt0 - S[ACC_OFF], Pm[ACC_VAR])
+            _correct(S, R_TH, tilt1 - S[ACC_OFF + 1], Pm[ACC_VAR])
+    k = 1.0 / (1.0 + Pm[RHO])
+    ell = Pm[ELL]
+    dq = k * (S[P_TH] - th_r - phi_load)
+    dx = ell * math.tan(dq)
+    roll = S[R_TH] - ph_r
+    sw = float(support)
+    switch = 0.0
+    dq_rate = 0.0
+    prev = S[THETA_R]
+    if prev == prev:
+        if sw != S[SUPPORT]:
+            switch = prev - th_r
+        elif g_ok:
+            dq_rate = k * (S[P_RATE] - (th_r - prev) / Pm[DT])
+    S[THETA_R], S[SUPPORT] = th_r, sw
+    sigma = ell * k * math.sqrt(max(S[P_TH + 3], 0.0))
+    return (dx, dq, roll, n_alive, n_now, gyro_alive, sigma, ell * dq_rate, switch, dqs)
