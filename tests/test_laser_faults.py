@@ -1,6 +1,8 @@
 """Closed-loop laser faults (issue 8): a stuck sensor and an out-of-range sensor during a push
 are detected, the gains blend to the fallback without a step, the torques stay finite, and
-the controller recovers when the data return."""
+the controller recovers when the data return — the paper's laser-only sensing
+(``controller.estimator = "lasers"``); with the fusion (issue 14) the law stays on the
+``laser-imu`` rung instead."""
 
 import numpy as np
 import pytest
@@ -13,9 +15,8 @@ STUCK = (1.5, 2.3)   # left laser repeats its last output (during and after the 
 OUT = (2.7, 3.1)     # right laser reports nothing
 
 
-@pytest.fixture(scope="module")
-def faulted():
-    cfg = with_overrides(Config(), SHORT)
+def _run(estimator: str):
+    cfg = with_overrides(Config(), {**SHORT, "controller.estimator": estimator})
 
     def inject(rig, k):
         t = (k + 1) * cfg.sim.control_period  # the fault acts on the next measurement
@@ -23,8 +24,17 @@ def faulted():
         laser.set_fault(0, "stuck" if STUCK[0] <= t < STUCK[1] else None)
         laser.set_fault(1, "out_of_range" if OUT[0] <= t < OUT[1] else None)
 
-    cols, summary = run_push(cfg, "gravity-aware", observer=inject)
-    return cols, summary
+    return run_push(cfg, "gravity-aware", observer=inject)
+
+
+@pytest.fixture(scope="module")
+def faulted():
+    return _run("lasers")
+
+
+@pytest.fixture(scope="module")
+def faulted_fusion():
+    return _run("fusion")
 
 
 def _window(cols, a, b):
@@ -59,3 +69,16 @@ def test_out_of_range_is_invalid_and_the_controller_recovers(faulted):
     # the estimate tracks the true deflection again once the data are back
     err = cols["dx_g_est"][after] - cols["dx_g_true"][after]
     assert np.sqrt(np.mean(err**2)) < 1e-3
+
+
+def test_with_the_fusion_one_beam_and_the_gyro_keep_the_law(faulted_fusion):
+    """The same faults with the fusion: the stuck beam is refused as before, but the law
+    stays gravity-aware (β = 1) on the other beam and the gyro, and the estimate stays
+    within 0.5 mm RMS of the truth through both faults."""
+    cols, summary = faulted_fusion
+    assert not summary["fell"]
+    faults = _window(cols, STUCK[0] + 0.2, OUT[1])
+    assert np.mean(~cols["laser_valid"][_window(cols, STUCK[0] + 0.2, STUCK[1])]) > 0.5
+    assert cols["gain_blend"][faults].min() == pytest.approx(1.0)
+    err = cols["dx_g_est"][faults] - cols["dx_g_true"][faults]
+    assert np.sqrt(np.mean(err**2)) < 5e-4

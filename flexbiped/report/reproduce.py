@@ -226,6 +226,8 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     t0 = time.perf_counter()
     if quick:
         cfg = with_overrides(cfg, QUICK_OVERRIDES)
+    # The paper's figures keep the paper's sensing: the lasers alone, eqs. (1)-(4) (issue 14)
+    cfg = with_overrides(cfg, {"controller.estimator": "lasers"})
     render = _render_check()
     tasks = plan(quick, render["available"])
     workers = workers or os.cpu_count() or 1

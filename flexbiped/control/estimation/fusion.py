@@ -138,6 +138,7 @@ class DeflectionFusion:
             Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
         self.Pm = Pm
         self.S = K.initial_state(imu.gyro_bias_sigma * s)
+        self.H = np.zeros((K.HISTORY, 4))
         self._cal_done = False
         self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
         self.static_dq = 0.0
@@ -148,7 +149,7 @@ class DeflectionFusion:
         V = np.zeros((9, 3))
         V[2:4, 2] = 0.6
         V[4:6, 2] = -1.0
-        K.fusion_step(self.S.copy(), Pm, 0.0, V, 0, np.full(2, 0.6), np.ones(2, dtype=bool),
+        K.fusion_step(self.S.copy(), self.H.copy(), Pm, 0.0, V, 0, np.full(2, 0.6), np.ones(2, dtype=bool),
                       np.zeros(3), True, np.array([0.0, 0.0, 9.81]), True, 0.0, 0.0, True,
                       False)
 
@@ -197,7 +198,7 @@ class DeflectionFusion:
             self._solve_calibration()
         (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
          self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = K.fusion_step(
-            self.S, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
+            self.S, self.H, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
             accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
         if calibrating:
             self.static_dq = dqs

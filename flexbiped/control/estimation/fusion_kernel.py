@@ -22,7 +22,17 @@ GYRO_T, ACC_OFF = 26, 27  # ACC_OFF: two (pitch, roll)
 THETA_R, SUPPORT = 29, 30
 OFFSET = 31  # two
 CAL_N, CAL_SUM, CAL_T0, CAL_ATA, CAL_ATB = 33, 34, 36, 37, 46  # ATA 9, ATB 6 (3×2)
-STATE_SIZE = 52
+INT_P, INT_R, COUNT = 52, 53, 54  # gyro-integrated pitch, roll [rad]; periods run
+STATE_SIZE = 55
+#: A beam whose reading has repeated for ``STUCK_FUSED_T`` [s] while the lasers pulled the
+#: roll estimate more than ``STUCK_ROLL`` [rad] away from the gyro's integral is stuck (a
+#: frozen beam shows up as a roll the gyro does not see): with the gyro it is found in tens of
+#: milliseconds instead of the rigid-motion test's 0.15 s.
+STUCK_FUSED_T, STUCK_ROLL = 0.02, 5e-4
+#: History of (Θ − ∫, Φ − ∫, b_pitch, b_roll), one row per period (a ring): when a beam is
+#: found stuck, the filters rewind to the moment its reading froze and add the gyro's
+#: increments since, so the frozen beam's pull on the pitch and roll is undone.
+HISTORY = 512
 # -- parameter vector Pm ------------------------------------------------------------------
 (DT, SPACING, ELL, RHO, LOAD_PITCH, WEIGHT, HINGE_H, MG, K_THETA, M_TOT, M_FOOT, X_FOOT,
  VAR_D, HOLD, MIN_LEVER, GATE_W, V_MAX, STUCK_T, STUCK_M, Q_TH, Q_B, Q_FREE, ACC_A, CAL_S1,
@@ -75,16 +85,36 @@ def _correct(S, b, z, r):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _gate(S, i, t, d, pred, Pm):  # pragma: no cover - compiled
-    """``control.deflection.LaserGate.accept`` for one beam."""
+def _gate(S, Hst, i, t, d, pred, gyro_alive, Pm):  # pragma: no cover - compiled
+    """``control.deflection.LaserGate.accept`` for one beam, plus the fused stuck test; on
+    the period a beam is found stuck, rewinds the filters (:data:`HISTORY`)."""
     g = GATE + 6 * i
     if d != S[g + 2]:
         S[g + 2], S[g + 3], S[g + 5] = d, t, 0.0
         S[g + 4] = pred
-    elif S[g + 5] > 0.0 or (t - S[g + 3] >= Pm[STUCK_T]
-                             and abs(pred - S[g + 4]) > Pm[STUCK_M]):
-        S[g + 5] = 1.0
+        return _jump(S, g, t, d, Pm)
+    if S[g + 5] > 0.0:
         return False
+    ago = int(round((t - S[g + 3]) / Pm[DT])) + 1
+    j = int(S[COUNT] - ago) % HISTORY if ago < HISTORY and ago <= S[COUNT] else -1
+    stuck = t - S[g + 3] >= Pm[STUCK_T] and abs(pred - S[g + 4]) > Pm[STUCK_M]
+    if not stuck and gyro_alive and j >= 0 and t - S[g + 3] >= STUCK_FUSED_T:
+        # the lasers pulled the roll away from the gyro's while this reading stood still
+        stuck = abs(S[R_TH] - S[INT_R] - Hst[j, 1]) > STUCK_ROLL
+    if stuck:
+        S[g + 5] = 1.0
+        if j >= 0:
+            S[P_TH] = Hst[j, 0] + S[INT_P]
+            S[R_TH] = Hst[j, 1] + S[INT_R]
+            S[P_B], S[R_TH + 1] = Hst[j, 2], Hst[j, 3]
+        return False
+    return _jump(S, g, t, d, Pm)
+
+
+@njit(cache=True)
+def _jump(S, g, t, d, Pm):  # pragma: no cover - compiled
+    """The jump test of ``LaserGate``: within gate + v_max · (time since the last accepted
+    reading) of it."""
     last = S[g]
     if last == last and abs(d - last) > Pm[GATE_W] + Pm[V_MAX] * (t - S[g + 1]):
         return False
@@ -107,7 +137,7 @@ def _tilt(d, x, z, ux, uz, a0, h):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def fusion_step(S, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_ok, ax, ay,
+def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_ok, ax, ay,
                 calibrating, double):  # pragma: no cover - compiled
     """One period (``DeflectionFusion.update``). Returns (Δx_g, Δθ, Δφ, beams alive, beams
     used now, gyro alive, σ(Δx_g), Δẋ_g, θ_r change at a support switch, Δθ_s)."""
@@ -127,6 +157,9 @@ def fusion_step(S, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_
         S[GYRO_T] = t
     _predict(S, P_TH, gyro[1], g_ok, Pm)
     _predict(S, R_TH, gyro[0], g_ok, Pm)
+    if g_ok:
+        S[INT_P] += Pm[DT] * S[P_TH + 2]
+        S[INT_R] += Pm[DT] * S[R_TH + 2]
     gyro_alive = t - S[GYRO_T] <= Pm[HOLD]
     lever = 0.5 * (xl + xr)
     pred0, pred1 = -zl / uz, -zr / uzr
@@ -134,11 +167,11 @@ def fusion_step(S, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_
     D0 = D1 = 0.0
     if abs(lever) >= Pm[MIN_LEVER]:
         d = laser[0]
-        if valid[0] and d == d and _gate(S, 0, t, d, pred0, Pm):
+        if valid[0] and d == d and _gate(S, Hst, 0, t, d, pred0, gyro_alive, Pm):
             use0, D0 = True, pred0 - d
             S[LAST_OK] = t
         d = laser[1]
-        if valid[1] and d == d and _gate(S, 1, t, d, pred1, Pm):
+        if valid[1] and d == d and _gate(S, Hst, 1, t, d, pred1, gyro_alive, Pm):
             use1, D1 = True, pred1 - d
             S[LAST_OK + 1] = t
     n_now = int(use0) + int(use1)
@@ -214,5 +247,9 @@ def fusion_step(S, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, accel_
         elif g_ok:
             dq_rate = k * (S[P_RATE] - (th_r - prev) / Pm[DT])
     S[THETA_R], S[SUPPORT] = th_r, sw
+    j = int(S[COUNT]) % HISTORY
+    Hst[j, 0], Hst[j, 1] = S[P_TH] - S[INT_P], S[R_TH] - S[INT_R]
+    Hst[j, 2], Hst[j, 3] = S[P_B], S[R_TH + 1]
+    S[COUNT] += 1.0
     sigma = ell * k * math.sqrt(max(S[P_TH + 3], 0.0))
     return (dx, dq, roll, n_alive, n_now, gyro_alive, sigma, ell * dq_rate, switch, dqs)
