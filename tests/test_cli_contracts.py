@@ -89,7 +89,8 @@ def test_push_json_and_files(runs):
     for k in ("settling_time_s", "crossings", "residual_rms_m", "damping_ratio", "band_m"):
         assert k in d["metrics_x_com_true"], k
     assert sorted(p.name for p in folder.iterdir()) == [
-        "push_gravity-aware.csv", "push_gravity-aware.json", "push_gravity-aware.png"]
+        "push_gravity-aware.csv", "push_gravity-aware.json", "push_gravity-aware.png",
+        "push_gravity-aware_state.csv"]  # the state log, for replay
     tab = _csv(folder / "push_gravity-aware.csv", PUSH_COLUMNS)
     assert len(tab["t"]) == round((1.5 + 2.0) / 0.001)
     # full precision: the JSON's numbers are reproduced exactly from the CSV
@@ -120,9 +121,13 @@ def test_walk_json_and_files(runs):
         assert k in m, k
     assert d["planned_distance"] == pytest.approx(0.0625)  # half the 0.125 m first step
     assert {"walk_gravity-aware.csv", "walk_cog_gravity-aware.png",
-            "walk_zmp_gravity-aware.png"} <= {
+            "walk_zmp_gravity-aware.png", "walk_gravity-aware_state.csv"} <= {
         p.name for p in folder.iterdir()}
     tab = _csv(folder / "walk_gravity-aware.csv", WALK_COLUMNS)
+    state = read_csv(folder / "walk_gravity-aware_state.csv")
+    assert {"t", "root_x", "root_qw"} <= set(state)  # one pose per logged period (replay),
+    assert len(state["t"]) == len(tab["t"])  # at the end of the period (MuJoCo's clock)
+    np.testing.assert_allclose(state["t"], tab["t"] + 0.001, rtol=0, atol=1e-9)
     assert set(np.unique(tab["laser_valid"])) <= {0.0, 1.0}  # booleans as 1/0
     assert d["travelled_distance"] == float(tab["x_com_true"][-1] - tab["x_com_true"][0])
     assert d["metrics"]["laser_valid_fraction"] == pytest.approx(np.mean(tab["laser_valid"]))
