@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from flexbiped.control.estimation import fusion_kernel as K
+from flexbiped.control.estimation import fusion_kernel as fk
 from flexbiped.control.estimation.fusion import DeflectionFusion, foot_masses
 from flexbiped.model.biped import build_model
 from flexbiped.params import Config
@@ -64,7 +64,7 @@ def _run(f, n, dtheta, roll, gyro_bias=(0.0, 0.0), lasers=None, gyro_on=None, ca
     rng = np.random.default_rng(seed)
     V = _geometry()
     rho = B.foot_rocking
-    phi_load = B.foot_load_pitch * f.Pm[K.WEIGHT]
+    phi_load = B.foot_load_pitch * f.Pm[fk.WEIGHT]
     alpha = (1.0 + rho) * dtheta + phi_load
     sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
     rate_a = np.diff(np.r_[alpha, alpha[-1]]) / DT
@@ -91,7 +91,7 @@ def test_exact_tilt_inverts_the_beam_geometry():
     for a in (-0.04, 0.01, 0.04):
         d = _beams(a, 0.0)[0]
         D = 0.63 / 1.0 - d  # rigid prediction − reading
-        got = K._tilt.py_func(d, SRC[0, 0], SRC[0, 2], 0.0, -1.0, D / SRC[0, 0], H)
+        got = fk._tilt.py_func(d, SRC[0, 0], SRC[0, 2], 0.0, -1.0, D / SRC[0, 0], H)
         assert got == pytest.approx(a, abs=1e-9)
 
 

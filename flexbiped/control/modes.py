@@ -14,10 +14,11 @@ mode            estimate of Δθ, Δx_g and Δφ             terms of the law ke
 ``imu``         gyro integrated with the learnt bias,   all, while σ(Δx_g) ≤
                 drift bounded by the accelerometer      ``SIGMA_MAX``; Δy_g from the
                                                         gyro roll
-``encoders``    none (rigid kinematics only)            the robust law: COG gains blend
-                                                        to ``K_gp_robust``/``K_gv_robust``
-                                                        with K_r = 0, no laser terms — and
-                                                        the **safe stop**
+``encoders``    none measured: the belief's pendulum    the reaction force and the spring
+                plant (``pendulum_model``) driven by    feed-forward on the prediction;
+                the encoder COG and the commanded       Δy_g fades out (no roll) — and the
+                acceleration, from the last trusted     **safe stop**. (A law that reads
+                state                                   no deflection, robust, goes on.)
 ==============  ======================================  ===============================
 
 A rung's sources count as alive for ``hold`` seconds after their last accepted reading, so a
@@ -28,7 +29,11 @@ Safe stop: once the ladder reaches ``encoders`` after the calibration (no deflec
 can be trusted), :attr:`Ladder.stop` latches: the walker finishes the current step, comes to
 rest in double support and stands (``Walker`` re-plans the walk ending after that step). It
 stays latched even if a sensor returns: a robot that lost every estimate once is stopped
-for a human to look at, not walked on by choice.
+for a human to look at, not walked on by choice. Why not the robust law for the last rung:
+on this robot the robust set does not walk the paper's gait (it falls at 6.9 s of the 8-step
+walk with every sensor healthy), so fading to it during a step is a fall; the belief's
+prediction, started from the last trusted state, carries the ≈ 2 s of the stop (measured:
+``--fault lasers@5 --fault imu@7`` stands at the end, its prediction off by up to ~16 mm).
 """
 
 from __future__ import annotations

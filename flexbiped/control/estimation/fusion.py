@@ -15,9 +15,15 @@ up positive):
 * Θ, Φ — the pelvis pitch and roll relative to the floor, the filter states. The gyro
   measures their rates (ω_y, ω_x in the pelvis frame, + bias).
 * The laser deflection Δθ_L = Θ − θ_r is what the lasers and the IMU both see: the passive
-  hinge Δθ *and* the support foot rocking on its rubber bushes. Both rotate under the same
-  ankle torque, so the foot's share is a fixed ratio ρ (``belief.foot_rocking``):
-  Δθ_L = (1 + ρ) Δθ. Eq. (4) needs the hinge alone: **Δx_g = ℓ tan(Δθ_L / (1 + ρ))**.
+  hinge Δθ *and* the support foot pitching on its rubber bushes. Both turn under the same
+  ankle torque, so the foot's share is a fixed ratio ρ (``belief.foot_rocking``), plus the
+  static pitch of the load on a foot whose bushes are centred ahead of the hinge
+  (φ_load = ``belief.foot_load_pitch`` · W_root, W_root the root's share of the weight: all
+  of it in single support, in double support by where the COG lies between the soles):
+  Δθ_L = (1 + ρ) Δθ + φ_load. Eq. (4) needs the hinge alone:
+  **Δx_g = ℓ tan((Δθ_L − φ_load) / (1 + ρ))** (the truth, ``dx_g_true``, is measured in the
+  support sole's frame: the foot's own pitch is not a deflection). Identification: the
+  laser angle over the hinge angle is 1.048 — the 4.8 % scale error of eqs. (1)–(4).
 
 Per beam i (left at y = +L/2, right at −L/2) the rigid prediction d_i^des = −z_i/u_z,i (beam
 source height over the floor along its direction) and the difference D_i = d_i^des − d_i:
@@ -58,7 +64,24 @@ the deflection the belief expects, from the rigid model's masses (design data):
     Δθ_s = M_g g x_a / (n k_θ − M_g g ℓ),   k_θ = K_g ℓ² + M_g g ℓ   (n = feet on the floor)
 
 (single stance: Δx_s = M_g g x_a / (K_g ℓ), the static deflection of the pendulum plant of
-``control.feedforward``), so that c_i = mean(D_i) − l (1 + ρ) Δθ_s.
+``control.feedforward``). The robot is not quite still in the window either: after the
+initial drop it rings on the spring(s) (the walk's 0.3–0.9 s window holds about one cycle of
+±0.5 mrad). So D_i − l((1 + ρ)Δθ_s + φ_load) is fitted by least squares with the belief's
+free response, c + e^{−σt}(A cos ω_d t + B sin ω_d t) (σ, ω_d from M_g, K_g, D_g on one
+spring, or from 2 k_θ on two), and c_i is the constant of the fit.
+
+**Stuck beams**: besides the jump and the rigid-motion tests of ``LaserGate``, a beam whose
+reading has stood still for 20 ms while the lasers pulled the roll more than 0.5 mrad away
+from the gyro's integral is stuck (a frozen beam shows up as a roll the gyro does not see);
+the filters then rewind to the period its reading froze, plus the gyro's increments since
+(a 512-period history), so the frozen beam's pull is undone.
+
+Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
+RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
+reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded run replayed
+through both): 0.64 mm RMS (eqs. 1–4: 0.72 mm). The rest is the support foot's pitch on its
+bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
+torque nor by the load), which every sensor sees and the sole-frame truth excludes.
 """
 
 from __future__ import annotations
@@ -68,7 +91,7 @@ import math
 import mujoco
 import numpy as np
 
-from flexbiped.control.estimation import fusion_kernel as K
+from flexbiped.control.estimation import fusion_kernel as fk
 from flexbiped.model.names import SOLE_SITES
 
 #: Accelerometer tilt variance [rad²] (see the module note).
@@ -117,28 +140,28 @@ class DeflectionFusion:
         s = imu.noise_scale
         m_tot, m_foot, x_foot, h = foot_masses(model)
         M, g = belief.mass, belief.gravity
-        Pm = np.zeros(K.PARAM_SIZE)
-        Pm[K.DT], Pm[K.SPACING], Pm[K.ELL] = dt, spacing, ell
-        Pm[K.RHO], Pm[K.LOAD_PITCH] = belief.foot_rocking, belief.foot_load_pitch
-        Pm[K.WEIGHT], Pm[K.HINGE_H] = m_tot * g, h
-        Pm[K.MG], Pm[K.K_THETA] = M * g, belief.k_theta
-        Pm[K.M_TOT], Pm[K.M_FOOT], Pm[K.X_FOOT] = m_tot, m_foot, x_foot
-        Pm[K.VAR_D] = laser.resolution ** 2 / 12.0 + laser.noise ** 2
-        Pm[K.HOLD], Pm[K.MIN_LEVER] = hold, min_lever
-        Pm[K.GATE_W], Pm[K.V_MAX], Pm[K.STUCK_T], Pm[K.STUCK_M] = gate, 0.2, 0.15, 1e-3
-        Pm[K.Q_TH] = (imu.gyro_noise_density * s) ** 2 * dt
-        Pm[K.Q_B] = (imu.gyro_bias_walk * s) ** 2 * dt
-        Pm[K.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
-        Pm[K.ACC_A], Pm[K.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
+        Pm = np.zeros(fk.PARAM_SIZE)
+        Pm[fk.DT], Pm[fk.SPACING], Pm[fk.ELL] = dt, spacing, ell
+        Pm[fk.RHO], Pm[fk.LOAD_PITCH] = belief.foot_rocking, belief.foot_load_pitch
+        Pm[fk.WEIGHT], Pm[fk.HINGE_H] = m_tot * g, h
+        Pm[fk.MG], Pm[fk.K_THETA] = M * g, belief.k_theta
+        Pm[fk.M_TOT], Pm[fk.M_FOOT], Pm[fk.X_FOOT] = m_tot, m_foot, x_foot
+        Pm[fk.VAR_D] = laser.resolution ** 2 / 12.0 + laser.noise ** 2
+        Pm[fk.HOLD], Pm[fk.MIN_LEVER] = hold, min_lever
+        Pm[fk.GATE_W], Pm[fk.V_MAX], Pm[fk.STUCK_T], Pm[fk.STUCK_M] = gate, 0.2, 0.15, 1e-3
+        Pm[fk.Q_TH] = (imu.gyro_noise_density * s) ** 2 * dt
+        Pm[fk.Q_B] = (imu.gyro_bias_walk * s) ** 2 * dt
+        Pm[fk.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
+        Pm[fk.ACC_A], Pm[fk.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
         # the free response of the belief's plant on one / two springs (calibration fit)
-        for feet, (i_s, i_w) in ((1, (K.CAL_S1, K.CAL_WD1)), (2, (K.CAL_S2, K.CAL_WD2))):
+        for feet, (i_s, i_w) in ((1, (fk.CAL_S1, fk.CAL_WD1)), (2, (fk.CAL_S2, fk.CAL_WD2))):
             stiff = max(feet * belief.k_theta - M * g * ell, 1e-9) / (ell * ell)  # N/m
             wn = math.sqrt(stiff / M)
             zeta = min(0.9, feet * belief.damping / (2.0 * math.sqrt(stiff * M)))
             Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
         self.Pm = Pm
-        self.S = K.initial_state(imu.gyro_bias_sigma * s)
-        self.H = np.zeros((K.HISTORY, 4))
+        self.S = fk.initial_state(imu.gyro_bias_sigma * s)
+        self.H = np.zeros((fk.HISTORY, 4))
         self._cal_done = False
         self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
         self.static_dq = 0.0
@@ -149,24 +172,24 @@ class DeflectionFusion:
         V = np.zeros((9, 3))
         V[2:4, 2] = 0.6
         V[4:6, 2] = -1.0
-        K.fusion_step(self.S.copy(), self.H.copy(), Pm, 0.0, V, 0, np.full(2, 0.6), np.ones(2, dtype=bool),
-                      np.zeros(3), True, np.array([0.0, 0.0, 9.81]), True, 0.0, 0.0, True,
-                      False)
+        fk.fusion_step(self.S.copy(), self.H.copy(), Pm, 0.0, V, 0, np.full(2, 0.6),
+                       np.ones(2, dtype=bool), np.zeros(3), True, np.array([0.0, 0.0, 9.81]),
+                       True, 0.0, 0.0, True, False)
 
     @property
     def offset(self) -> tuple[float, float]:
         """The zero references (c_l, c_r) [m]."""
-        return float(self.S[K.OFFSET]), float(self.S[K.OFFSET + 1])
+        return float(self.S[fk.OFFSET]), float(self.S[fk.OFFSET + 1])
 
     @property
     def gyro_bias(self) -> float:
         """The pitch gyro's bias estimate [rad/s]."""
-        return float(self.S[K.P_B])
+        return float(self.S[fk.P_B])
 
     @property
     def roll_bias(self) -> float:
         """The roll gyro's bias estimate [rad/s]."""
-        return float(self.S[K.R_TH + 1])
+        return float(self.S[fk.R_TH + 1])
 
     def expected_static(self, x_g: float, x_swing: float | None) -> float:
         """Δθ_s [rad]: the hinge deflection the belief expects at rest with the rigid COG at
@@ -174,11 +197,11 @@ class DeflectionFusion:
         floor too (double stance), else None (module note; the kernel's formula)."""
         Pm = self.Pm
         feet = 1 if x_swing is None else 2
-        moment = Pm[K.M_FOOT] * Pm[K.X_FOOT]
+        moment = Pm[fk.M_FOOT] * Pm[fk.X_FOOT]
         if x_swing is not None:
-            moment += Pm[K.M_FOOT] * (x_swing + Pm[K.X_FOOT])
-        x_a = (Pm[K.M_TOT] * x_g - moment) / (Pm[K.M_TOT] - feet * Pm[K.M_FOOT])
-        return float(Pm[K.MG] * x_a / (feet * Pm[K.K_THETA] - Pm[K.MG] * Pm[K.ELL]))
+            moment += Pm[fk.M_FOOT] * (x_swing + Pm[fk.X_FOOT])
+        x_a = (Pm[fk.M_TOT] * x_g - moment) / (Pm[fk.M_TOT] - feet * Pm[fk.M_FOOT])
+        return float(Pm[fk.MG] * x_a / (feet * Pm[fk.K_THETA] - Pm[fk.MG] * Pm[fk.ELL]))
 
     def update(self, t: float, V: np.ndarray, support: str, laser: np.ndarray,
                valid: np.ndarray, gyro: np.ndarray, gyro_ok: bool, accel: np.ndarray,
@@ -194,10 +217,10 @@ class DeflectionFusion:
                 (ẍ, ÿ) [m/s²] (support frame). calibrating: inside the zero-reference
                 window (standing still). double: both feet on the floor.
         """
-        if not calibrating and not self._cal_done and self.S[K.CAL_N] > 0:
+        if not calibrating and not self._cal_done and self.S[fk.CAL_N] > 0:
             self._solve_calibration()
         (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
-         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = K.fusion_step(
+         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = fk.fusion_step(
             self.S, self.H, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
             accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
         if calibrating:
@@ -208,11 +231,11 @@ class DeflectionFusion:
         φ_load) with the belief's free response (the mean if singular)."""
         self._cal_done = True
         S = self.S
-        AtA = S[K.CAL_ATA:K.CAL_ATA + 9].reshape(3, 3)
-        Atb = S[K.CAL_ATB:K.CAL_ATB + 6].reshape(3, 2)
+        AtA = S[fk.CAL_ATA:fk.CAL_ATA + 9].reshape(3, 3)
+        Atb = S[fk.CAL_ATB:fk.CAL_ATB + 6].reshape(3, 2)
         try:
             x = np.linalg.solve(AtA, Atb)
         except np.linalg.LinAlgError:
             return
         if np.all(np.isfinite(x[0])):
-            S[K.OFFSET], S[K.OFFSET + 1] = x[0, 0], x[0, 1]
+            S[fk.OFFSET], S[fk.OFFSET + 1] = x[0, 0], x[0, 1]
