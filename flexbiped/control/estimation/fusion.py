@@ -153,6 +153,7 @@ class DeflectionFusion:
         Pm[fk.Q_B] = (imu.gyro_bias_walk * s) ** 2 * dt
         Pm[fk.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
         Pm[fk.ACC_A], Pm[fk.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
+        Pm[fk.BIAS_VAR0] = (imu.gyro_bias_sigma * s) ** 2
         # the free response of the belief's plant on one / two springs (calibration fit)
         for feet, (i_s, i_w) in ((1, (fk.CAL_S1, fk.CAL_WD1)), (2, (fk.CAL_S2, fk.CAL_WD2))):
             stiff = max(feet * belief.k_theta - M * g * ell, 1e-9) / (ell * ell)  # N/m

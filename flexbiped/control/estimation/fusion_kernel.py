@@ -23,7 +23,12 @@ THETA_R, SUPPORT = 29, 30
 OFFSET = 31  # two
 CAL_N, CAL_SUM, CAL_T0, CAL_ATA, CAL_ATB = 33, 34, 36, 37, 46  # ATA 9, ATB 6 (3×2)
 INT_P, INT_R, COUNT = 52, 53, 54  # gyro-integrated pitch, roll [rad]; periods run
-STATE_SIZE = 55
+INNOV = 55  # two: the lasers' mean innovation of pitch and roll (bias-step monitor)
+STATE_SIZE = 57
+#: Time constant of the innovation mean [s] and its threshold in σ of that mean: a gyro bias
+#: step (the ``imu-bias`` fault, or a knock) makes the laser innovations one-signed; the
+#: bias's covariance is then re-opened to its start-up value, and the lasers re-learn it.
+INNOV_TAU, INNOV_SIGMAS = 0.1, 20.0
 #: A beam whose reading has repeated for ``STUCK_FUSED_T`` [s] while the lasers pulled the
 #: roll estimate more than ``STUCK_ROLL`` [rad] away from the gyro's integral is stuck (a
 #: frozen beam shows up as a roll the gyro does not see): with the gyro it is found in tens of
@@ -36,8 +41,8 @@ HISTORY = 512
 # -- parameter vector Pm ------------------------------------------------------------------
 (DT, SPACING, ELL, RHO, LOAD_PITCH, WEIGHT, HINGE_H, MG, K_THETA, M_TOT, M_FOOT, X_FOOT,
  VAR_D, HOLD, MIN_LEVER, GATE_W, V_MAX, STUCK_T, STUCK_M, Q_TH, Q_B, Q_FREE, ACC_A, CAL_S1,
- CAL_WD1, CAL_S2, CAL_WD2, ACC_VAR) = range(28)
-PARAM_SIZE = 28
+ CAL_WD1, CAL_S2, CAL_WD2, ACC_VAR, BIAS_VAR0) = range(29)
+PARAM_SIZE = 29
 
 
 def initial_state(bias_sigma: float) -> np.ndarray:
@@ -82,6 +87,34 @@ def _correct(S, b, z, r):  # pragma: no cover - compiled
     S[b + 3] = (1.0 - k0) * p00
     S[b + 4] = (1.0 - k0) * p01
     S[b + 5] = p11 - k1 * p01
+
+
+@njit(cache=True)
+def _correct_angle(S, b, z, r):  # pragma: no cover - compiled
+    """A reading of the angle that leaves the bias alone (a Schmidt "consider" update):
+    the accelerometer's tilt is too coarse to teach the gyro's bias."""
+    p00 = S[b + 3]
+    k0 = p00 / (p00 + r)
+    S[b] += k0 * (z - S[b])
+    S[b + 3] = (1.0 - k0) * p00
+    S[b + 4] = (1.0 - k0) * S[b + 4]
+
+
+@njit(cache=True)
+def _laser_correct(S, b, z, r, Pm, gyro_ok):  # pragma: no cover - compiled
+    """:func:`_correct` by a laser reading, with the bias-step monitor (:data:`INNOV`)."""
+    s = S[b + 3] + r
+    e = z - S[b]
+    _correct(S, b, z, r)
+    if not gyro_ok:
+        return
+    i = INNOV + (0 if b == P_TH else 1)
+    a = Pm[DT] / INNOV_TAU
+    S[i] += a * (e - S[i])
+    if abs(S[i]) > INNOV_SIGMAS * math.sqrt(s * a * 0.5):
+        S[b + 5] = max(S[b + 5], Pm[BIAS_VAR0])
+        S[b + 4] = 0.0
+        S[i] = 0.0
 
 
 @njit(cache=True)
@@ -209,11 +242,12 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     var_d = Pm[VAR_D]
     if n_now == 2:
         droll = (Dr - Dl) / L
-        _correct(S, R_TH, ph_r + droll, var_d * 2.0 / (L * L))
+        _laser_correct(S, R_TH, ph_r + droll, var_d * 2.0 / (L * L), Pm, g_ok)
         a0 = _tilt(pred0 - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll) / lever, h)
         a1 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr, (Dr - half * droll) / lever,
                    h)
-        _correct(S, P_TH, th_r + 0.5 * (a0 + a1), var_d / (2.0 * lever * lever))
+        _laser_correct(S, P_TH, th_r + 0.5 * (a0 + a1), var_d / (2.0 * lever * lever), Pm,
+                       g_ok)
     elif n_now == 1:
         droll = S[R_TH] - ph_r
         if use0:
@@ -222,7 +256,8 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
         else:
             a0 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr,
                        (Dr - half * droll) / lever, h)
-        _correct(S, P_TH, th_r + a0, (var_d + half * half * S[R_TH + 3]) / (lever * lever))
+        _laser_correct(S, P_TH, th_r + a0, (var_d + half * half * S[R_TH + 3]) /
+                       (lever * lever), Pm, g_ok)
     if accel_ok and accel[2] > 5.0 and math.isfinite(accel[0]) and math.isfinite(accel[1]):
         tilt0 = (ax - accel[0]) / accel[2]
         tilt1 = (accel[1] - ay) / accel[2]
@@ -230,8 +265,8 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
             S[ACC_OFF] += Pm[ACC_A] * (tilt0 - S[P_TH] - S[ACC_OFF])
             S[ACC_OFF + 1] += Pm[ACC_A] * (tilt1 - S[R_TH] - S[ACC_OFF + 1])
         else:
-            _correct(S, P_TH, tilt0 - S[ACC_OFF], Pm[ACC_VAR])
-            _correct(S, R_TH, tilt1 - S[ACC_OFF + 1], Pm[ACC_VAR])
+            _correct_angle(S, P_TH, tilt0 - S[ACC_OFF], Pm[ACC_VAR])
+            _correct_angle(S, R_TH, tilt1 - S[ACC_OFF + 1], Pm[ACC_VAR])
     k = 1.0 / (1.0 + Pm[RHO])
     ell = Pm[ELL]
     dq = k * (S[P_TH] - th_r - phi_load)
