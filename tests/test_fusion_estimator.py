@@ -158,3 +158,30 @@ def test_lasers_alone_without_the_imu():
     after = t >= 1.2
     assert not f.gyro_alive
     assert np.sqrt(np.mean((est[after, 0] - truth[after]) ** 2)) < 1.5e-4
+
+
+def test_a_gyro_bias_step_is_learnt_again():
+    """The ``imu-bias`` fault: +1 °/s (0.0175 rad/s) on a learnt bias at 3 s. The lasers'
+    mean innovation turns one-signed, the bias covariance re-opens, and 1.5 s later the
+    estimate is within 1e-3 rad/s of the new bias (the data sheet's bias walk alone would
+    take hours)."""
+    f = _fusion()
+    n = 4500
+    t = np.arange(n) * DT
+    truth = f.expected_static(0.0, None) + np.where(t < 1.0, 0.0, 0.004 * np.sin(6.3 * t))
+    rng = np.random.default_rng(3)
+    V = _geometry()
+    alpha = (1.0 + B.foot_rocking) * truth + B.foot_load_pitch * f.Pm[fk.WEIGHT]
+    rate = np.diff(np.r_[alpha, alpha[-1]]) / DT
+    sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
+    ok = np.ones(2, dtype=bool)
+    seen = []
+    for k in range(n):
+        bias = 0.005 + (0.0175 if t[k] >= 3.0 else 0.0)
+        d = np.round(_beams(alpha[k], 0.0) / 50e-6) * 50e-6
+        gyro = np.array([0.0, rate[k] + bias, 0.0]) + sg * rng.standard_normal(3)
+        f.update(t[k], V, "right", d, ok, gyro, True, np.array([0.0, 0.0, 9.81]), False,
+                 (0.0, 0.0), 0.3 <= t[k] < 1.0, False)
+        seen.append(f.gyro_bias)
+    assert seen[2999] == pytest.approx(0.005, abs=1e-3)
+    assert f.gyro_bias == pytest.approx(0.0225, abs=1e-3)
