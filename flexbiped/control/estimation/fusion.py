@@ -47,7 +47,13 @@ with Δφ from the roll filter.
   with f the specific force and a the commanded COG acceleration (the pelvis moves with the
   COG), minus an offset learnt (τ = 2 s) while the lasers were alive (the 20 mg zero-g offset
   would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does not
-  predict, ~0.5 m/s². It only bounds the gyro's slow drift.
+  predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
+  (a Schmidt "consider" update: too coarse to teach the gyro's bias; measured on
+  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update).
+* gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
+  hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
+  a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to
+  its start-up value and the lasers learn the bias again within ≈ 1 s.
 
 Without a valid gyro the filter is a random walk on the absolute readings (lasers alone: the
 paper's sensing). The rates: Δθ̇_L = (ω_y − b) − θ̇_r (θ̇_r from successive θ_r); Δẋ_g = ℓ Δθ̇.
