@@ -333,8 +333,10 @@ class Controller:
                  t0 <= t < t1, double)
         calibrated = t >= t1
         lad = self.ladder
-        # the safe stop only for a law that reads the deflection (robust: nothing to lose)
-        lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx, calibrated and self.lasers_used)
+        if f.n_lasers != 2 or lad.mode != "two-lasers":  # (the common case changes nothing)
+            # the safe stop only for a law that reads the deflection (robust: none to lose)
+            lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx,
+                       calibrated and self.lasers_used)
         valid = lad.trusted
         self.laser_ok = f.lasers_now == 2
         pend = self.pendulum
