@@ -3,7 +3,9 @@
 One period:
 1. encoders → joint velocities (filtered derivative); support-first order;
 2. rigid support-foot kinematics: p_g, J_g, p_f, J_f, laser geometry (eqs. 6–13);
-3. lasers → Δq_ankle, Δx_g (eqs. 1–4) with validity handling;
+3. Δq_ankle, Δx_g: the lasers alone (eqs. 1–4, ``controller.estimator = "lasers"``) or
+   fused with the IMU and the encoders (``"fusion"``, ``control.estimation.fusion``), the
+   degradation ladder's mode and the safe-stop request (``control.modes``);
 4. COG law (22) with the reaction force (21), swing law (23);
 5. workspace observers; joint accelerations by eq. (18) with the null space (19)–(20);
 6. joint DOBs → torques τ = J_n q̈ + τ̂_dis (+ the ankle-spring feed-forward), saturated.

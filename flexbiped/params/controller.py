@@ -100,7 +100,7 @@ class ControllerParams(StrictModel):
             degradation ladder down to a safe stop (``control.modes``). Fusion is the
             default because it is what a robot should run: a lost laser degrades it one
             rung instead of dropping the reaction-force law, and its estimate is the more
-            accurate one (identification 10.8 % → ≤ 3 % of the RMS).
+            accurate one (identification: 10.3 % → 0.9 % of the RMS).
     """
 
     K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])

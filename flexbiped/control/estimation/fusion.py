@@ -85,7 +85,7 @@ the filters then rewind to the period its reading froze, plus the gyro's increme
 Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
 RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
 reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded run replayed
-through both): 0.64 mm RMS (eqs. 1–4: 0.72 mm). The rest is the support foot's pitch on its
+through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's pitch on its
 bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
 torque nor by the load), which every sensor sees and the sole-frame truth excludes.
 """
