@@ -1,0 +1,248 @@
+"""One estimator of the ankle deflection from the encoders, the pelvis IMU and the two lasers.
+
+Beyond the paper (its Sec. II estimates Δx_g from the lasers alone; better sensing is its
+further work). Everything here runs on the controller's side: the Measurement, the rigid
+model's geometry (:class:`~flexbiped.control.kinematics.SupportKinematics`), the belief and
+the sensors' data-sheet figures (``params.sensors``).
+
+Angles (support-foot frame; pitch about +y, forward lean positive; roll about +x, left side
+up positive):
+
+* θ_r, φ_r — the pelvis pitch and roll the **rigid** kinematics predict from the encoders
+  (foot flat, hinges at zero); read off the rigid beam direction u (rows 4–5 of
+  ``SupportKinematics.vectors``, the design beam points straight down the pelvis −z):
+  θ_r = atan2(−u_x, −u_z), φ_r = atan2(u_y, −u_z).
+* Θ, Φ — the pelvis pitch and roll relative to the floor, the filter states. The gyro
+  measures their rates (ω_y, ω_x in the pelvis frame, + bias).
+* The laser deflection Δθ_L = Θ − θ_r is what the lasers and the IMU both see: the passive
+  hinge Δθ *and* the support foot pitching on its rubber bushes. Both turn under the same
+  ankle torque, so the foot's share is a fixed ratio ρ (``belief.foot_rocking``), plus the
+  static pitch of the load on a foot whose bushes are centred ahead of the hinge
+  (φ_load = ``belief.foot_load_pitch`` · W_root, W_root the root's share of the weight: all
+  of it in single support, in double support by where the COG lies between the soles):
+  Δθ_L = (1 + ρ) Δθ + φ_load. Eq. (4) needs the hinge alone:
+  **Δx_g = ℓ tan((Δθ_L − φ_load) / (1 + ρ))** (the truth, ``dx_g_true``, is measured in the
+  support sole's frame: the foot's own pitch is not a deflection). Identification: the
+  laser angle over the hinge angle is 1.048 — the 4.8 % scale error of eqs. (1)–(4).
+
+Per beam i (left at y = +L/2, right at −L/2) the rigid prediction d_i^des = −z_i/u_z,i (beam
+source height over the floor along its direction) and the difference D_i = d_i^des − d_i:
+
+    D_l = l Δθ_L − (L/2) Δφ + c_l,   D_r = l Δθ_L + (L/2) Δφ + c_r      (eqs. 1–3, linearised)
+
+with l the lever (x of the beam sources from the hinge axis), Δφ = Φ − φ_r the whole-body roll
+and c_i the zero reference. So two beams give Δθ_L = mean(D − c)/l and Δφ =
+((D_r − c_r) − (D_l − c_l))/L (eq. 1 relative to the rigid prediction); one beam gives Δθ_L
+with Δφ from the roll filter.
+
+**Filter** (per axis, :class:`~flexbiped.control.estimation.tilt_filter.TiltFilter`): state
+[Θ, b_gyro], Θ_{k+1} = Θ_k + dt (ω_k − b_k), b a random walk; Q = diag(σ_g² dt, σ_b² dt),
+σ_g = ``gyro_noise_density``·s [rad/s/√Hz], σ_b = ``gyro_bias_walk``·s [rad/s/√s], initial
+σ(b) = ``gyro_bias_sigma``·s (BMI088 figures, s = ``noise_scale``). Updates:
+
+* lasers: z = θ_r + Δθ_L(lasers), R = σ_D²/(n l²) for n beams, σ_D² = res²/12 + noise²
+  (50 µm quantisation: σ_D = 14.4 µm; at l = 0.44 m two beams give 2.3e-5 rad); one beam adds
+  the roll filter's variance (L/2)² P_Φ / l²;
+* accelerometer (only when no laser is alive): tilt z = (a_x − f_x)/f_z, roll (f_y − a_y)/f_z
+  with f the specific force and a the commanded COG acceleration (the pelvis moves with the
+  COG), minus an offset learnt (τ = 2 s) while the lasers were alive (the 20 mg zero-g offset
+  would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does not
+  predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
+  (a Schmidt "consider" update: too coarse to teach the gyro's bias; measured on
+  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update).
+* gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
+  hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
+  a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to
+  its start-up value and the lasers learn the bias again within ≈ 1 s.
+
+Without a valid gyro the filter is a random walk on the absolute readings (lasers alone: the
+paper's sensing). The rates: Δθ̇_L = (ω_y − b) − θ̇_r (θ̇_r from successive θ_r); Δẋ_g = ℓ Δθ̇.
+
+**Zero reference** (the laser calibration bias of issue 14): the paper takes c while standing
+still "with the spring unloaded". The stance is not unloaded: its COG target puts the whole
+robot's COG over the ankle, but the support foot (1.5 kg, its COM ≈ 25 mm ahead of the hinge)
+is below the spring, so the mass above the hinge sits ≈ 1.1 mm behind it and the spring holds
+Δθ ≈ −1 mrad, Δx_g ≈ −0.5 mm (measured in the identification: the true Δx_g over the window is
+−0.50 mm; the laser estimate was biased by +0.49 mm). Here each calibration sample subtracts
+the deflection the belief expects, from the rigid model's masses (design data):
+
+    x_a = (M_tot x_g − Σ m_f x_f) / (M_tot − Σ m_f)          (COG above the hinge(s))
+    Δθ_s = M_g g x_a / (n k_θ − M_g g ℓ),   k_θ = K_g ℓ² + M_g g ℓ   (n = feet on the floor)
+
+(single stance: Δx_s = M_g g x_a / (K_g ℓ), the static deflection of the pendulum plant of
+``control.feedforward``). The robot is not quite still in the window either: after the
+initial drop it rings on the spring(s) (the walk's 0.3–0.9 s window holds about one cycle of
+±0.5 mrad). So D_i − l((1 + ρ)Δθ_s + φ_load) is fitted by least squares with the belief's
+free response, c + e^{−σt}(A cos ω_d t + B sin ω_d t) (σ, ω_d from M_g, K_g, D_g on one
+spring, or from 2 k_θ on two), and c_i is the constant of the fit.
+
+**Stuck beams**: besides the jump and the rigid-motion tests of ``LaserGate``, a beam whose
+reading has stood still for 20 ms while the lasers pulled the roll more than 0.5 mrad away
+from the gyro's integral is stuck (a frozen beam shows up as a roll the gyro does not see);
+the filters then rewind to the period its reading froze, plus the gyro's increments since
+(a 512-period history), so the frozen beam's pull is undone.
+
+Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
+RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
+reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded run replayed
+through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's pitch on its
+bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
+torque nor by the load), which every sensor sees and the sole-frame truth excludes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from flexbiped.control.estimation import fusion_kernel as fk
+from flexbiped.model.names import SOLE_SITES
+
+#: Accelerometer tilt variance [rad²] (see the module note).
+ACCEL_TILT_VAR = 0.05 ** 2
+#: Time constant of the accelerometer-offset learning [s].
+ACCEL_OFFSET_TAU = 2.0
+_SUPPORT = {"right": 0, "left": 1}
+
+
+def foot_masses(model: mujoco.MjModel) -> tuple[float, float, float, float]:
+    """(robot mass [kg], one foot's mass below the hinge [kg], the foot COM's x ahead of its
+    sole point [m], the hinge axis's height above the sole [m]) from the controller's rigid
+    model (design data)."""
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[0])
+    foot = int(model.site_bodyid[site])
+    return (float(sum(model.body_mass)), float(model.body_mass[foot]),
+            float(model.body_ipos[foot][0] - model.site_pos[site][0]),
+            -float(model.site_pos[site][2]))
+
+
+class DeflectionFusion:
+    """Δθ, Δx_g (eq. 4), their rates and the body roll from encoders, IMU and lasers.
+
+    The arithmetic of a period runs compiled (``fusion_kernel``) on one state vector.
+
+    Args:
+        dt: control period [s]. spacing: L [m]. ell: ℓ [m]. belief: ``BeliefParams``.
+        imu: ``ImuParams`` (data-sheet figures). laser: ``LaserParams``.
+        model: the controller's rigid model (masses and hinge height: design data).
+        gate: laser plausibility gate [m] (as ``LaserGate``: jumps and stuck readings).
+        hold: a source counts as alive this long after its last accepted reading [s].
+        min_lever: |l| below this [m] refuses the lasers (ill-conditioned eq. 3).
+
+    Read after :meth:`update`: ``dq`` (hinge Δθ [rad]), ``dx`` (Δx_g [m]), ``dx_rate``
+    [m/s], ``roll`` (Δφ [rad]), ``sigma_dx`` [m], ``n_lasers`` (beams alive, 0–2),
+    ``lasers_now`` (beams used this period), ``gyro_alive``, ``switch_dtheta`` (the rigid
+    pelvis pitch's change at a support switch [rad]: the new root's hinge carries
+    Δθ_old + θ_r,old − θ_r,new), ``static_dq`` (the expected static Δθ_s of the last
+    calibration sample), ``gyro_bias`` [rad/s] and ``offset`` (c_l, c_r) [m].
+    """
+
+    def __init__(self, dt: float, spacing: float, ell: float, belief, imu, laser,
+                 model: mujoco.MjModel, gate: float, hold: float = 0.05,
+                 min_lever: float = 0.05):
+        self.dt, self.L, self.ell = dt, spacing, ell
+        s = imu.noise_scale
+        m_tot, m_foot, x_foot, h = foot_masses(model)
+        M, g = belief.mass, belief.gravity
+        Pm = np.zeros(fk.PARAM_SIZE)
+        Pm[fk.DT], Pm[fk.SPACING], Pm[fk.ELL] = dt, spacing, ell
+        Pm[fk.RHO], Pm[fk.LOAD_PITCH] = belief.foot_rocking, belief.foot_load_pitch
+        Pm[fk.WEIGHT], Pm[fk.HINGE_H] = m_tot * g, h
+        Pm[fk.MG], Pm[fk.K_THETA] = M * g, belief.k_theta
+        Pm[fk.M_TOT], Pm[fk.M_FOOT], Pm[fk.X_FOOT] = m_tot, m_foot, x_foot
+        Pm[fk.VAR_D] = laser.resolution ** 2 / 12.0 + laser.noise ** 2
+        Pm[fk.HOLD], Pm[fk.MIN_LEVER] = hold, min_lever
+        Pm[fk.GATE_W], Pm[fk.V_MAX], Pm[fk.STUCK_T], Pm[fk.STUCK_M] = gate, 0.2, 0.15, 1e-3
+        Pm[fk.Q_TH] = (imu.gyro_noise_density * s) ** 2 * dt
+        Pm[fk.Q_B] = (imu.gyro_bias_walk * s) ** 2 * dt
+        Pm[fk.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
+        Pm[fk.ACC_A], Pm[fk.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
+        Pm[fk.BIAS_VAR0] = (imu.gyro_bias_sigma * s) ** 2
+        # the free response of the belief's plant on one / two springs (calibration fit)
+        for feet, (i_s, i_w) in ((1, (fk.CAL_S1, fk.CAL_WD1)), (2, (fk.CAL_S2, fk.CAL_WD2))):
+            stiff = max(feet * belief.k_theta - M * g * ell, 1e-9) / (ell * ell)  # N/m
+            wn = math.sqrt(stiff / M)
+            zeta = min(0.9, feet * belief.damping / (2.0 * math.sqrt(stiff * M)))
+            Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
+        self.Pm = Pm
+        self.S = fk.initial_state(imu.gyro_bias_sigma * s)
+        self.H = np.zeros((fk.HISTORY, 4))
+        self._cal_done = False
+        self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
+        self.static_dq = 0.0
+        self.sigma_dx = math.inf
+        self.n_lasers = self.lasers_now = 0
+        self.gyro_alive = False
+        # compile (or load) now, not inside a 1 kHz period: one step on a copy
+        V = np.zeros((9, 3))
+        V[2:4, 2] = 0.6
+        V[4:6, 2] = -1.0
+        fk.fusion_step(self.S.copy(), self.H.copy(), Pm, 0.0, V, 0, np.full(2, 0.6),
+                       np.ones(2, dtype=bool), np.zeros(3), True, np.array([0.0, 0.0, 9.81]),
+                       True, 0.0, 0.0, True, False)
+
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The zero references (c_l, c_r) [m]."""
+        return float(self.S[fk.OFFSET]), float(self.S[fk.OFFSET + 1])
+
+    @property
+    def gyro_bias(self) -> float:
+        """The pitch gyro's bias estimate [rad/s]."""
+        return float(self.S[fk.P_B])
+
+    @property
+    def roll_bias(self) -> float:
+        """The roll gyro's bias estimate [rad/s]."""
+        return float(self.S[fk.R_TH + 1])
+
+    def expected_static(self, x_g: float, x_swing: float | None) -> float:
+        """Δθ_s [rad]: the hinge deflection the belief expects at rest with the rigid COG at
+        x_g [m] (support frame); ``x_swing``: the other sole's x [m] if it stands on the
+        floor too (double stance), else None (module note; the kernel's formula)."""
+        Pm = self.Pm
+        feet = 1 if x_swing is None else 2
+        moment = Pm[fk.M_FOOT] * Pm[fk.X_FOOT]
+        if x_swing is not None:
+            moment += Pm[fk.M_FOOT] * (x_swing + Pm[fk.X_FOOT])
+        x_a = (Pm[fk.M_TOT] * x_g - moment) / (Pm[fk.M_TOT] - feet * Pm[fk.M_FOOT])
+        return float(Pm[fk.MG] * x_a / (feet * Pm[fk.K_THETA] - Pm[fk.MG] * Pm[fk.ELL]))
+
+    def update(self, t: float, V: np.ndarray, support: str, laser: np.ndarray,
+               valid: np.ndarray, gyro: np.ndarray, gyro_ok: bool, accel: np.ndarray,
+               accel_ok: bool, a_cmd: tuple[float, float], calibrating: bool,
+               double: bool) -> None:
+        """One period.
+
+        Args:
+            t: time [s]. V: (9, 3) ``SupportKinematics.vectors`` (rigid geometry, support
+                frame). support: the root ("right"/"left").
+            laser: (2,) [d_l, d_r] [m]; valid: (2,) bool. gyro, accel: (3,) readings
+                (pelvis frame) [rad/s], [m/s²], and their validity. a_cmd: commanded COG
+                (ẍ, ÿ) [m/s²] (support frame). calibrating: inside the zero-reference
+                window (standing still). double: both feet on the floor.
+        """
+        if not calibrating and not self._cal_done and self.S[fk.CAL_N] > 0:
+            self._solve_calibration()
+        (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
+         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = fk.fusion_step(
+            self.S, self.H, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
+            accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
+        if calibrating:
+            self.static_dq = dqs
+
+    def _solve_calibration(self) -> None:
+        """At the end of the window: c_i the constant of the fit of D_i − l((1+ρ)Δθ_s +
+        φ_load) with the belief's free response (the mean if singular)."""
+        self._cal_done = True
+        S = self.S
+        AtA = S[fk.CAL_ATA:fk.CAL_ATA + 9].reshape(3, 3)
+        Atb = S[fk.CAL_ATB:fk.CAL_ATB + 6].reshape(3, 2)
+        try:
+            x = np.linalg.solve(AtA, Atb)
+        except np.linalg.LinAlgError:
+            return
+        if np.all(np.isfinite(x[0])):
+            S[fk.OFFSET], S[fk.OFFSET + 1] = x[0, 0], x[0, 1]
