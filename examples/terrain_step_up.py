@@ -57,7 +57,8 @@ def main() -> None:
     path = plot_step_estimate(runs, a.out / f"terrain_{name}.png",
                               [(te, label) for label, te in events.items()],
                               title=f"Δx_g across a step the controller is not told "
-                                    f"({a.terrain}, gravity-aware)")
+                                    f"({a.terrain}, gravity-aware)",
+                              scale_until=events.get("an ankle past the edge"))
     print(json.dumps({"figure": str(path), "runs": rows}, indent=2))
 
 

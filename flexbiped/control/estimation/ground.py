@@ -71,7 +71,18 @@ robot's own foot looks like a step up and back (``LaserGate`` and ``beam_hit_oth
 that); when the robot falls the lean no longer follows the spring and κ wanders.
 
 Tested in ``tests/test_ground_estimator.py`` on synthetic beams over known ramps, steps and
-bumps with a known lean.
+bumps with a known lean, and in the closed loop across a step.
+
+Measured in the closed loop (gravity-aware, the fusion estimator, the paper's gait, 8 steps;
+error RMS of the Δx_g estimate against the truth from the start of the walk until a foot
+reaches the terrain, i.e. while only the beams see it): ramps of ±3° and ±5° from x = 0.4 m:
+off 3.0–5.4 mm, ``torque`` 0.7–0.8 mm; a 2 cm step up / down at x = 0.765 m (the beams cross
+the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off 12.1 / 13.4 mm, ``edges`` 0.31 /
+0.39 mm, ``torque`` 1.3 / 1.4 mm; rough ±1 cm: off 0.95, ``torque`` 0.80 mm; the level floor:
+off 0.51, ``edges`` 0.39, ``torque`` 1.57 mm (Δx_g band RMS 5.52 / 5.44 / 5.85 mm, no fall).
+The robot still falls on every one of these terrains — as do the robust gains, which read no
+laser: the swing foot meets ground the pattern does not know (the walker's part:
+``estimation.touchdown``).
 """
 
 from __future__ import annotations
