@@ -382,6 +382,13 @@ class Controller:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
 
+    def swing_load_torques(self) -> np.ndarray:
+        """The non-root leg's joint load torques τ̂_load = J_n d̂ [N m] from the joint DOBs of
+        the last step, controller order (hip yaw … ankle roll; ``estimation.touchdown``)."""
+        if self._J_n is None:
+            return np.zeros(6)
+        return (self._J_n * self._d12)[self._perm[6:12]]
+
     def _ground_corrected(self, t: float, laser: list[float], pred: tuple[float, float],
                           u_z: tuple[float, float], lever: float,
                           zero: tuple[float, float] | None = None) -> list[float]:

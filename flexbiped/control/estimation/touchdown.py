@@ -19,17 +19,29 @@ T + ``late_margin`` is late (counted once per swing). The early margin is wide b
 level floor the swing polynomial's last millimetres take long: the bushes meet the floor
 ≈ 90–170 ms before T (measured below).
 
-Measured on the walk logs of ``sim.estimation_log`` (``tests/test_touchdown.py``, gravity-aware
-gains, 8 steps): on the flat floor the paper's pattern already lets the swing foot meet the
-floor ≈ 50–150 ms before T, lightly (20–90 N, bouncing); the detector with the defaults finds
-each first sustained contact within the delay the test states.
+Measured on the walk logs of ``sim.estimation_log`` (``analysis.terrain_metrics``; gravity-
+aware gains, 8 steps; the truth: the swing foot's bush forces > 20 N for 5 ms after it had left
+the floor): on the level floor the swing foot meets the floor 90–170 ms before T (the first
+step 87 ms), lightly (20–90 N, bouncing). Over ten logs (level, ±3°, ±5°, 2 cm steps up and
+down, rough ±1 cm; 33 true touchdowns) the detector found every one, 0–4 ms after the truth —
+two light contacts on the down slopes 24 and 76 ms before the truth's 20 N — and counted the
+late ones on the down slopes (+242, +286 ms); its other detections came while the robot was
+already falling. ``tests/test_touchdown.py`` checks this on a level walk and on synthetic
+torques.
 
-How a walker uses it (``Walker`` owns the swing): each period in single support call
-:meth:`TouchdownDetector.update` with t, the swing leg's τ̂_load (controller order 6–11:
-``(controller._J_n * controller._d12)[perm[6:12]]``, plus nothing: the spring feed-forward
-acts on the support ankle only), ``kin.J_f[:, 6:12]`` and the planned T; on a touchdown end
-the swing (hold the foot where it is, start double support); call :meth:`start_swing` at
-lift-off. ``counts()`` gives the JSON's ``touchdowns``.
+How a walker uses it (``Walker`` owns the swing; c its ``Controller``): at each lift-off (a
+single-support phase starts) ``start_swing(t)``; then every period until ``contact`` — on
+into the double support if the foot is late — ``update(t, c.swing_load_torques(),
+c.kin.J_f[:, 6:12], T)`` with T the planned touchdown (log time: ``ph.t1 + walker.start``).
+Once it is True, keep the swing target's z from going below the foot's measured height at the
+contact (``c.origin[2] + c.p_f[2]``; x, y as planned): do not press the foot into ground it
+has met. While late (t > T, no contact) lower the target (0.1 m/s, at most 5 cm). The JSON's
+``touchdowns`` is :meth:`counts`. Measured with that in a Walker subclass outside the
+repository (fusion estimator, gravity-aware, 8 steps): level floor 8/8, travel 97.9 % (97.3 %
+without), Δx_g band RMS 5.48 mm (5.52); a −3° ramp with ``ground_estimator = "torque"``: 8/8,
+102 % (falls at 7.4 s without); the ±5° ramps, the 2 cm steps and rough ground still fall (the
+foot lands toe-first or across an edge: the landing height and the footstep placement from
+the ground are missing too).
 """
 
 from __future__ import annotations
