@@ -21,10 +21,11 @@ K_HINGE = 650.0
 TAU = K_HINGE * LEAN  # the support ankle's load torque [N m]
 
 
-def _run(ground, tau=None, noise=25e-6, seed=0):
+def _run(ground, tau=None, noise=25e-6, seed=0, z_error=0.0, with_x=False):
     """Walk over ``ground(x)`` (world heights [m], one callable or one per beam): the beams
     read r_i = l Δq + ground(x_b) − ground(sole) (+ noise); at each re-rooting the estimator
-    is told the landed sole's height. Returns r − ĥ − l Δq per beam (the error left in
+    is told the landed sole's height (off by ``z_error``, as a lean would make the rigid
+    kinematics; with ``with_x`` also where it landed, so the map can be used). Returns r − ĥ − l Δq per beam (the error left in
     eqs. 3–4's numerator), the raw error and the estimator."""
     rng = np.random.default_rng(seed)
     est = GroundEstimator(DT, k_theta=447.0)
@@ -34,7 +35,7 @@ def _run(ground, tau=None, noise=25e-6, seed=0):
     out = np.empty((2, len(T)))
     for k, t in enumerate(T):
         if k and SOLE[k] != SOLE[k - 1]:
-            est.reroot(t, float(base[k] - base[k - 1]))
+            est.reroot(t, float(base[k] - base[k - 1]) + z_error, STEP if with_x else None)
         r = LEVER[k] * LEAN[k] + raw[:, k] + noise * rng.standard_normal(2)
         hl, hr = est.update(t, (r[0], r[1]), LEVER[k], None if tau is None else tau[k])
         out[:, k] = r - (hl, hr) - LEVER[k] * LEAN[k]
@@ -71,6 +72,24 @@ def test_re_rooting_onto_the_step_is_absorbed():
     assert est.edges == 2
     assert np.max(np.abs(raw[:, T > 4.81])) < 1e-12 and np.max(np.abs(raw)) == H
     assert np.max(np.abs(err)) < 3e-4
+
+
+def test_re_rooting_takes_the_landed_height_from_the_map():
+    """As above, but the rigid kinematics misplace every landed sole by 8 mm (a lean of
+    32 mrad over the 0.25 m step): told only that, the estimator reads 8 mm of false ground
+    after each re-rooting; told where the foot landed, it takes the height from what the beams
+    saw there (the step's 2 cm at the re-rooting onto it) and the error stays small — after the
+    first landing, which the beams (0.4 m ahead at the start) never saw: its 8 mm last one
+    step, the next re-rooting, from the map, takes them back."""
+    H = 0.02
+    err0, _, _ = _run(_step(H, 0.95), z_error=0.008)
+    assert np.max(np.abs(err0[:, T > 4.9])) > 0.03  # five re-rootings' worth of false ground
+    err, _, est = _run(_step(H, 0.95), z_error=0.008, with_x=True)
+    assert est.z_landed == pytest.approx(H, abs=1e-3)  # the last landing (4.8 s): onto the step
+    first = (T > 1.25) & (T < 2.4)
+    assert np.min(np.abs(err[:, first])) > 0.007
+    assert np.max(np.abs(err[:, T > 2.45])) < 1e-3
+    assert est.height_at(0.5) == pytest.approx(0.0, abs=1e-3)
 
 
 def test_ramp_needs_the_torque_reference():

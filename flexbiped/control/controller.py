@@ -483,7 +483,7 @@ class Controller:
             qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             if self.ground is not None and self.support is not None:  # the landed sole
-                self.ground.reroot(t, float(self.kin.p_f[2]))
+                self.ground.reroot(t, float(self.kin.p_f[2]), float(self.kin.p_f[0]))
             self._switch_support(ref, q_act, qd_act)
         kin = self.kin
         kin.update(q_act, self.support)

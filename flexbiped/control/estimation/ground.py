@@ -73,16 +73,24 @@ that); when the robot falls the lean no longer follows the spring and κ wanders
 Tested in ``tests/test_ground_estimator.py`` on synthetic beams over known ramps, steps and
 bumps with a known lean, and in the closed loop across a step.
 
+**The map.** Every ``MAP_STEP`` of the beams' travel the estimator keeps (spot, ground height)
+in the support frame, moved along at each re-rooting: :meth:`GroundEstimator.height_at` gives
+the ground a landing will meet (the beams passed over the next footprint during the previous
+step), and the re-rooting takes the landed sole's height from it rather than from the rigid
+kinematics (which misplace the landed sole by the old hinge's lean × the step length when the
+swing law does not press the foot to z = 0, e.g. when a walker holds it at its touchdown).
+
 Measured in the closed loop (gravity-aware, the fusion estimator, the paper's gait, 8 steps;
 error RMS of the Δx_g estimate against the truth from the start of the walk until a foot
 reaches the terrain, i.e. while only the beams see it): ramps of ±3° and ±5° from x = 0.4 m:
-off 3.0–5.4 mm, ``torque`` 0.7–0.8 mm; a 2 cm step up / down at x = 0.765 m (the beams cross
-the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off 12.1 / 13.4 mm, ``edges`` 0.31 /
-0.39 mm, ``torque`` 1.3 / 1.4 mm; rough ±1 cm: off 0.95, ``torque`` 0.80 mm; the level floor:
-off 0.51, ``edges`` 0.39, ``torque`` 1.57 mm (Δx_g band RMS 5.52 / 5.44 / 5.85 mm, no fall).
-The robot still falls on every one of these terrains — as do the robust gains, which read no
-laser: the swing foot meets ground the pattern does not know (the walker's part:
-``estimation.touchdown``).
+off 3.0–5.4 mm, ``edges`` the same, ``torque`` 0.7–0.8 mm; a 2 cm step up / down at
+x = 0.765 m (the beams cross the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off 12.1 /
+13.4 mm, ``edges`` 0.33 / 0.37 mm, ``torque`` 1.4 / 1.5 mm; rough ±1 cm: off 0.95, ``torque``
+0.80 mm; the level floor: off 0.51, ``edges`` 0.39, ``torque`` 1.79 mm (Δx_g band RMS 5.52 /
+5.38 / 5.88 mm, 8/8 steps, travel 97.3 / 97.6 / 97.6 %). The robot still falls on every one of
+these terrains — as do the robust gains, which read no laser: the swing foot meets ground the
+pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
+:meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
 """
 
 from __future__ import annotations
@@ -90,6 +98,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+#: The map of the ground along the beams' path: a sample every ``MAP_STEP`` of travel [m],
+#: the last ``MAP_SIZE`` kept (≈ 2 m), read within ``MAP_RADIUS`` [m].
+MAP_STEP = 0.005
+MAP_SIZE = 400
+MAP_RADIUS = 0.02
 
 
 class GroundEstimator:
@@ -126,6 +140,10 @@ class GroundEstimator:
         self._lever = math.nan
         #: Ground edges detected so far (telemetry).
         self.edges = 0
+        #: The landed sole's height used at the last re-rooting [m].
+        self.z_landed = 0.0
+        self._map_x: list[float] = []  # the map: beam spots (support frame) [m] ...
+        self._map_h: list[float] = []  # ... and the ground there above the sole [m]
 
     @property
     def stiffness(self) -> float:
@@ -137,14 +155,35 @@ class GroundEstimator:
         """σ: the ground's slope under the beams relative to the support sole [–]."""
         return float(self.x[2])
 
-    def reroot(self, t: float, z_landed: float) -> None:
-        """The support switches at t [s] to the foot that landed, whose sole the rigid
-        kinematics put ``z_landed`` [m] above the old support sole just before the switch
-        (``SupportKinematics.p_f[2]``; ±0.3 mm on the level floor, +H on a step of H): the
-        ground under the beams is that much lower relative to the new sole. The lean jumps
+    def height_at(self, x: float) -> float | None:
+        """The ground the beams saw at x [m] (support frame, along the sole's x), above the
+        support sole's plane [m]: the median of the map within ``MAP_RADIUS``; None if the
+        beams never passed there. A walker can take a landing's height from it."""
+        xs, hs = self._map_x, self._map_h
+        near = [h for xm, h in zip(xs, hs, strict=True) if abs(xm - x) <= MAP_RADIUS]
+        if not near:
+            return None
+        near.sort()
+        return near[len(near) // 2]
+
+    def reroot(self, t: float, z_landed: float, x_landed: float | None = None) -> None:
+        """The support switches at t [s] to the foot that landed at ``x_landed`` [m] (old
+        support frame; ``SupportKinematics.p_f[0]``), whose sole the rigid kinematics put
+        ``z_landed`` [m] above the old support sole (``p_f[2]``: ±0.3 mm on the level floor
+        while the swing law presses the foot to z = 0, +H on a step of H, but off by the old
+        hinge's lean × 0.25 m when it does not). The landed sole's height is taken from the
+        map where the beams passed over the landing (else ``z_landed``): the ground under
+        the beams, and the map, are that much lower relative to the new sole. The lean jumps
         too (another hinge carries the body): nothing is read for ``blank``."""
-        self.offset[0] -= z_landed
-        self.offset[1] -= z_landed
+        z = None if x_landed is None else self.height_at(x_landed)
+        if z is None:
+            z = z_landed
+        self.z_landed = z
+        self.offset[0] -= z
+        self.offset[1] -= z
+        if x_landed is not None:
+            self._map_x = [xm - x_landed for xm in self._map_x]
+            self._map_h = [h - z for h in self._map_h]
         self._blank_until = t + self.blank
         self._lever = math.nan
         self._e = [math.nan, math.nan]
@@ -188,6 +227,11 @@ class GroundEstimator:
             P -= np.outer(K, PH)
         h = x[1] if use else 0.0
         self.h = [self.offset[0] + h, self.offset[1] + h]
+        if m and not blank and (not self._map_x or abs(lever - self._map_x[-1]) >= MAP_STEP):
+            self._map_x.append(lever)  # the beams' spot ≈ the sources' x (beams near vertical)
+            self._map_h.append(0.5 * (self.h[0] + self.h[1]))
+            if len(self._map_x) > MAP_SIZE:
+                del self._map_x[0], self._map_h[0]
         return self.h[0], self.h[1]
 
     def corrected(self, d: tuple[float, float], u_z: tuple[float, float]) -> tuple[float, float]:
