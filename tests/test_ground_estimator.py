@@ -25,8 +25,9 @@ def _run(ground, tau=None, noise=25e-6, seed=0, z_error=0.0, with_x=False):
     """Walk over ``ground(x)`` (world heights [m], one callable or one per beam): the beams
     read r_i = l Δq + ground(x_b) − ground(sole) (+ noise); at each re-rooting the estimator
     is told the landed sole's height (off by ``z_error``, as a lean would make the rigid
-    kinematics; with ``with_x`` also where it landed, so the map can be used). Returns r − ĥ − l Δq per beam (the error left in
-    eqs. 3–4's numerator), the raw error and the estimator."""
+    kinematics; with ``with_x`` also where it landed, so the map can be used). Returns
+    r − ĥ − l Δq per beam (the error left in eqs. 3–4's numerator), the raw error and the
+    estimator."""
     rng = np.random.default_rng(seed)
     est = GroundEstimator(DT, k_theta=447.0)
     beams = ground if isinstance(ground, tuple) else (ground, ground)
