@@ -141,3 +141,11 @@ def test_cli_bad_terrain_exits_2_with_one_line(cli, command):
 def test_cli_terrain_reaches_the_config(cli):
     r = cli("walk", "--terrain", "slope:-3@0.6", "--print-config")
     assert r.returncode == 0 and 'terrain = "slope:-3@0.6"' in r.stdout
+
+
+def test_cli_ground_estimator_option(cli):
+    r = cli("walk", "--ground-estimator", "edges", "--terrain", "step:0.02@0.765",
+            "--print-config")
+    assert r.returncode == 0 and 'ground_estimator = "edges"' in r.stdout
+    bad = cli("walk", "--ground-estimator", "sonar")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "ground_estimator" in bad.stderr

@@ -71,6 +71,11 @@ Terrain = Annotated[str | None, typer.Option(
     help="The world's ground, unknown to the controller: flat, slope:DEG@X, step:HEIGHT@X or "
          "rough:AMPLITUDE@X (X ahead of the start \\[m], default 0.4; HEIGHT, AMPLITUDE "
          "\\[m]).")]
+GroundEstimator = Annotated[str | None, typer.Option(
+    "--ground-estimator",
+    help="The ground under the beams (controller.ground_estimator): off (eqs. 1-4 as the "
+         "paper), edges (step edges re-referenced) or torque (also slopes, from the ankle's "
+         "DOB torque).")]
 
 #: Largest laser mount error the robot parameters accept (``laser_mount_pitch_error``) [deg].
 MOUNT_ERROR_MAX_DEG = math.degrees(0.2)

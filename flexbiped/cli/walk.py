@@ -11,6 +11,7 @@ from flexbiped.cli.options import (
     ConfigFile,
     Controller,
     Faults,
+    GroundEstimator,
     HingeDampingScale,
     ImuNoiseScale,
     LaserDropout,
@@ -73,6 +74,7 @@ def register(app: typer.Typer) -> None:
         print_config: PrintConfig = False,
         mcap: Mcap = False,
         terrain: Terrain = None,
+        ground_estimator: GroundEstimator = None,
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
@@ -88,7 +90,7 @@ def register(app: typer.Typer) -> None:
             **world_overrides(ankle_stiffness_scale, hinge_damping_scale, payload,
                               laser_mount_error),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
-            "sim.terrain": terrain,
+            "sim.terrain": terrain, "controller.ground_estimator": ground_estimator,
         }, belief)
         if print_config:
             print_config_and_exit(cfg)
