@@ -62,8 +62,15 @@ def test_compiled_and_numpy_steps_give_the_same_torques_over_a_walk(walk_measure
     assert fast.beta == ref.beta == 1.0
 
 
+def _spd(rng):
+    """A random coupled nominal inertia (12, 12), symmetric positive definite [kg m²]."""
+    B = rng.normal(size=(12, 12)) * 0.1
+    return B @ B.T + np.diag(rng.uniform(0.1, 1, 12))
+
+
 def _random_args(rng, J, tau_max=100.0):
     perm = np.r_[np.arange(6, 12), np.arange(6)]
+    J_n = _spd(rng)
     return dict(
         J=J, p6=rng.normal(size=6), q_act=rng.normal(size=12) * 0.3,
         qd_act=rng.normal(size=12), perm=perm, task=rng.normal(size=18),
@@ -71,7 +78,7 @@ def _random_args(rng, J, tau_max=100.0):
         obs_alpha=np.full(18, 0.3), obs_c=np.full(18, 200.0), u18=rng.normal(size=18),
         v18=np.zeros(18), est=np.zeros(18), G=rng.normal(size=(12, 12)),
         Kv=rng.uniform(0, 5, 12), kp_pitch=10.0, kp_roll=10.0, q_pitch=0.01, q_roll=-0.02,
-        w_inv=rng.uniform(0.5, 2, 12), damping=0.0, J_n=rng.uniform(0.1, 1, 12), ankle=10,
+        w_inv=rng.uniform(0.5, 2, 12), damping=0.0, J_n=J_n, J_inv=np.linalg.inv(J_n), ankle=10,
         ff=1.5, tau_max=np.full(12, tau_max), tau_in=rng.normal(size=12), tau=np.zeros(12),
         work=np.zeros(WORK_SIZE))
 
@@ -84,7 +91,7 @@ def _expected_torques(args, solve):
     q, qd = a["q_act"][perm], a["qd_act"][perm]
     v6 = J @ qd
     v18 = np.r_[a["qd_act"], v6]
-    u18 = np.r_[a["tau_in"] / a["J_n"], a["u18"][12:]]
+    u18 = np.r_[np.linalg.solve(a["J_n"], a["tau_in"]), a["u18"][12:]]
     cv = a["obs_c"] * v18
     est = a["obs_y"] + a["obs_alpha"] * (u18 + cv - a["obs_y"]) - cv
     task, K = a["task"], a["K12"]
@@ -95,7 +102,7 @@ def _expected_torques(args, solve):
     phi[11] += a["kp_roll"] * a["q_roll"]
     qdd = np.empty(12)
     qdd[perm] = solve(J, a6, phi)
-    tau = (qdd + est[:12]) * a["J_n"]
+    tau = a["J_n"] @ (qdd + est[:12])
     tau[a["ankle"]] += a["ff"]
     return tau
 

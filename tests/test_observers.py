@@ -22,7 +22,7 @@ from flexbiped.params import Config
 DT = 1e-3
 CFG = Config().controller
 G_JOINT = CFG.joint_dob_cutoff  # 600 rad/s
-G_WS = CFG.workspace_observer_cutoff  # 100 rad/s (Table I)
+G_WS = 100.0  # rad/s, Table I (the controller's own comes from control.delay_design)
 G_VEL = CFG.velocity_filter_cutoff  # 500 rad/s
 J_N = 0.2  # nominal inertia [kg m²]
 LOAD = 2.0  # constant load torque [N m]

@@ -69,8 +69,8 @@ def dense_step(J: Array, p6: Array, q_act: Array, qd_act: Array, perm: Array, ta
                K12: Array, reaction: float, obs_y: Array, obs_alpha: Array, obs_c: Array,
                u18: Array, v18: Array, est: Array, G: Array, Kv: Array, kp_pitch: float,
                kp_roll: float, q_pitch: float, q_roll: float, w_inv: Array, damping: float,
-               J_n: Array, ankle: int, ff: float, tau_max: Array, tau_in: Array, tau: Array,
-               work: Array) -> int:  # pragma: no cover - compiled
+               J_n: Array, J_inv: Array, ankle: int, ff: float, tau_max: Array, tau_in: Array,
+               tau: Array, work: Array) -> int:  # pragma: no cover - compiled
     """One period's dense computation; writes ``tau`` (12,) [N m] and the states in place.
 
     Args (controller order = support leg first; actuator order = the robot's):
@@ -86,8 +86,10 @@ def dense_step(J: Array, p6: Array, q_act: Array, qd_act: Array, perm: Array, ta
         G (12, 12), Kv (12,), kp_pitch, kp_roll: ``PostureLaw``; q_pitch, q_roll: the
             swing-ankle angles [rad].
         w_inv (12,), damping: eq. (18)'s W⁻¹ and λ².
-        J_n (12,): nominal inertias, actuator order. ankle: actuator index of the support
-            ankle pitch; ff: its spring feed-forward torque [N m].
+        J_n (12, 12): the joint DOBs' nominal inertia matrix [kg m²], actuator order (a
+            diagonal one for per-joint nominal inertias); J_inv (12, 12): its inverse.
+            ankle: actuator index of the support ankle pitch; ff: its spring feed-forward
+            torque [N m].
         tau_max (12,): torque limits. tau_in (12,): written, the torque the DOB will see.
         tau (12,): written. work (WORK_SIZE,): scratch.
     Returns:
@@ -109,7 +111,10 @@ def dense_step(J: Array, p6: Array, q_act: Array, qd_act: Array, perm: Array, ta
         q[j] = q_act[perm[j]]
         qd[j] = qd_act[perm[j]]
         v18[j] = qd_act[j]
-        u18[j] = tau_in[j] * (1.0 / J_n[j])
+        s = 0.0
+        for k in range(12):  # u = J_n⁻¹ τ_applied
+            s += J_inv[j, k] * tau_in[k]
+        u18[j] = s
     for i in range(6):  # v6 = J q̇
         s = 0.0
         for j in range(12):
@@ -175,8 +180,12 @@ def finish_step(y: Array, perm: Array, J_n: Array, ankle: int, ff: float, tau_ma
         for i in range(6):
             s += JW[i, j] * y[i]
         qdd[perm[j]] = s
+    for j in range(12):  # q̈ + d̂, into q̈'s buffer
+        qdd[j] += est[j]
     for j in range(12):  # τ = J_n (q̈ + d̂) (+ the spring feed-forward), clipped
-        t = (qdd[j] + est[j]) * J_n[j]
+        t = 0.0
+        for k in range(12):
+            t += J_n[j, k] * qdd[k]
         if j == ankle:
             t += ff
         lim = tau_max[j]

@@ -19,6 +19,7 @@ runs on Python floats.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -35,12 +36,13 @@ from flexbiped.control.compiled_step import (
     singular_system,
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.nominal_inertia import effective_joint_inertia
+from flexbiped.control.nominal_inertia import coupled_inertia, effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
 from flexbiped.control.posture_constraints import PostureLaw, level_angles_from_row
 from flexbiped.control.whole_body import TaskSpaceSolver, least_squares_or_nan
@@ -111,12 +113,25 @@ class Controller:
         self._tau_lim = self.tau_max.tolist()
         self.k_theta = cfg.belief.k_theta  # from K_g through the geometry (BeliefParams)
         self.K_g = cfg.belief.stiffness
+        # Nominal inertias of both supports at construction (≈ 1 ms each: never inside a
+        # 1 kHz period), at the model's nominal keyframe posture (the design posture).
+        q_nominal = _nominal_encoder_angles(model)
+        if c.nominal_inertia == "coupled":  # one matrix for both supports (robot free)
+            J_c = coupled_inertia(model, q_nominal)
+            self._inertia = {side: J_c for side in ("right", "left")}
+        else:
+            self._inertia = {side: np.diag(effective_joint_inertia(model, q_nominal, side))
+                             for side in ("right", "left")}
+        self._inertia_inv = {side: np.linalg.inv(J) for side, J in self._inertia.items()}
+        #: The delay-aware design in force (``control.delay_design``, formula 5).
+        self.delay_design = design_for_delay(cfg, model, q_nominal, self._inertia["right"])
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
         self.dx_filter = ScalarLowPass(c.deflection_filter_cutoff, self.dt)
         # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
         # of the swing foot and the COG (12-17), one vectorised observer.
         self.observer = VelocityDisturbanceObserver(
-            np.r_[np.full(12, c.joint_dob_cutoff), np.full(6, c.workspace_observer_cutoff)],
+            np.r_[np.full(12, c.joint_dob_cutoff),
+                  np.full(6, self.delay_design.workspace_observer_cutoff)],
             self.dt, 18)
         self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
         self._v18 = v18 = np.zeros(18)  # velocities now [q̇; J q̇]
@@ -129,13 +144,9 @@ class Controller:
         self._u12, self._a6 = u18[0:12], u18[12:18]
         self._qd_act, self._v6 = v18[0:12], v18[12:18]
         self._d12, self._d6 = est[0:12], est[12:18]
-        self._J_n: np.ndarray | None = None
-        self._inv_J_n = np.ones(12)
-        # Nominal inertias of both supports at construction (≈ 1 ms each: never inside a
-        # 1 kHz period), at the model's nominal keyframe posture (the design posture).
-        q_nominal = _nominal_encoder_angles(model)
-        self._inertia = {side: effective_joint_inertia(model, q_nominal, side)
-                         for side in ("right", "left")}
+        self._J_n: np.ndarray | None = None  # (12, 12), actuator order
+        self._J_inv = np.eye(12)
+        self._acc12 = np.zeros(12)
         self.support: str | None = None
         #: World position of the root sole as the controller believes it [m]: the pattern's
         #: first footprint, then advanced at each re-rooting by the measured swing sole.
@@ -181,6 +192,8 @@ class Controller:
         self.beta = 0.0
         self._K_gp_fallback = np.array(c.K_gp_robust)
         self._K_gv_fallback = np.array(c.K_gv_robust)
+        if c.delay_aware_gains:
+            self._cap_gains(self.delay_design.omega_n)
         self._K_set: tuple[float, float] | None = None  # (β, K_r) the gains hold
         # Telemetry (read by loggers; support-foot frame).
         self.p_g = self.kin.p_g
@@ -212,8 +225,8 @@ class Controller:
         dense_step(np.zeros((6, 12)), np.zeros(6), z12, z12, self._perm, z18, self._K12, 0.0,
                    z18.copy(), self._obs_alpha, self._obs_c, z18.copy(), z18.copy(),
                    z18.copy(), self.posture.G, self.posture.Kv, 0.0, 0.0, 0.0, 0.0,
-                   self.w_inv, 1.0, np.ones(12), self._ankle, 0.0, self.tau_max, z12.copy(),
-                   z12.copy(), np.zeros(WORK_SIZE))
+                   self.w_inv, 1.0, np.eye(12), np.eye(12), self._ankle, 0.0, self.tau_max,
+                   z12.copy(), z12.copy(), np.zeros(WORK_SIZE))
 
     def options(self) -> dict:
         """The options in force for this controller, as every result must state them: the
@@ -237,6 +250,14 @@ class Controller:
         b = self.cfg.belief
         return {**b.model_dump(), "k_theta": b.k_theta, "c_theta": b.c_theta}
 
+    def _cap_gains(self, omega_n: float) -> None:
+        """Bound the COG gains (the set's and the fallback) by the delay design's ω_n."""
+        K_gp, K_gv = cap_pd_gains(self.gains.K_gp, self.gains.K_gv, omega_n)
+        if np.any(K_gp != self.gains.K_gp) or np.any(K_gv != self.gains.K_gv):
+            self.gains = dataclasses.replace(self.gains, K_gp=K_gp, K_gv=K_gv)
+        self._K_gp_fallback, self._K_gv_fallback = cap_pd_gains(
+            self._K_gp_fallback, self._K_gv_fallback, omega_n)
+
     # -- helpers -----------------------------------------------------------------------
     def _nominal_inertia(self, support: str) -> np.ndarray:
         return self._inertia[support]
@@ -252,13 +273,14 @@ class Controller:
         support = ref.support
         J_n = self._nominal_inertia(support)
         obs = self.observer
+        J_inv = self._inertia_inv[support]
         if self._J_n is None:
             obs.reset_channels(slice(0, 12), qd_act, 0.0)
         else:  # keep the torque estimate continuous across the new nominal inertias
-            tau_dis = self._J_n * self._d12
-            obs.reset_channels(slice(0, 12), qd_act, tau_dis / J_n)
+            tau_dis = self._J_n @ self._d12
+            obs.reset_channels(slice(0, 12), qd_act, J_inv @ tau_dis)
         self._J_n = J_n.copy()
-        self._inv_J_n = 1.0 / J_n
+        self._J_inv = J_inv.copy()
         # The swing-foot task changes feet: its workspace channels restart from rest.
         obs.reset_channels(slice(12, 15), np.zeros(3))
         self._applied_a6.clear(slice(0, 3), self._a6)
@@ -418,8 +440,8 @@ class Controller:
                 kin.J, kin.p6, q_act, qd_act, self._perm, task, self._K12, reaction,
                 self._obs_y, self._obs_alpha, self._obs_c, self._u18, self._v18,
                 self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,
-                q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._ankle, ff,
-                self.tau_max, self._tau_in, self.tau, self._work)
+                q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._J_inv, self._ankle,
+                ff, self.tau_max, self._tau_in, self.tau, self._work)
             if status == SINGULAR:  # eq. (18) by least squares, as TaskSpaceSolver
                 y = least_squares_or_nan(*singular_system(self._work))
                 status = finish_step(y, self._perm, self._J_n, self._ankle, ff, self.tau_max,
@@ -460,7 +482,7 @@ class Controller:
         J, v6 = kin.J, self._v6
         np.dot(J, qd, out=v6)  # [ṗ_f; ṗ_g]
         # Joint DOBs and workspace observers: the previous period's inputs, velocities now.
-        np.multiply(self._tau_in, self._inv_J_n, out=self._u12)
+        np.dot(self._J_inv, self._tau_in, out=self._u12)
         self.observer.update(self._u18, self._v18)
         err, a6 = self._err, self._a6  # a6: also the WOB input of the next period
         np.subtract(self._pos6, kin.p6, out=self._err_p)
@@ -473,9 +495,10 @@ class Controller:
         phi = self.posture(q, qd, q_pitch, q_roll)
         qdd_act = self._qdd_act
         qdd_act[perm] = self.solver(J, a6, phi)
+        acc = self._acc12
+        np.add(qdd_act, self._d12, out=acc)
         tau = self.tau
-        np.add(qdd_act, self._d12, out=tau)
-        tau *= self._J_n  # τ = J_n (q̈_ref + d̂) = J_n q̈_ref + τ̂_dis
+        np.dot(self._J_n, acc, out=tau)  # τ = J_n (q̈_ref + d̂) = J_n q̈_ref + τ̂_dis
         tau[self._ankle] += ff
         if not all(map(_within, tau.tolist(), self._tau_lim)):  # saturated, or a NaN
             np.clip(np.nan_to_num(tau, nan=0.0), -self.tau_max, self.tau_max, out=tau)

@@ -191,3 +191,135 @@ def pd_margin(Kp: float, Kv: float, T: float, w_v: float) -> tuple[float, float]
     s = 1j * w
     phase = np.angle((Kp + Kv * s * w_v / (s + w_v)) / s ** 2) - w * T
     return w, math.degrees(phase) + 180.0
+
+
+#: Natural frequency [rad/s] of Table I's task PD gains (K_p = 2500, K_v = 100 = 2·50).
+TABLE_I_OMEGA = 50.0
+
+
+def coupling_grid(mu_min: float, n: int = 7) -> np.ndarray:
+    """μ from ``mu_min`` to 1, geometric: the directions a stance task may load (formula 5)."""
+    return np.geomspace(mu_min, 1.0, n)
+
+
+def stance_damping(omega_n: float, delay: int, mu_min: float, joint_dob_cutoff: float,
+                   velocity_filter_cutoff: float, workspace_observer_cutoff: float,
+                   dt: float = 0.001) -> float:
+    """Worst damping ratio of the exact discrete axis loop (:func:`worst_mode`) with the PD
+    K_p = ω_n², K_v = 2ω_n, over μ ∈ [μ_min, 1] (:func:`coupling_grid`)."""
+    return min(worst_mode(AxisLoop(
+        delay=delay, mu=float(mu), joint_dob_cutoff=joint_dob_cutoff,
+        velocity_filter_cutoff=velocity_filter_cutoff,
+        workspace_observer_cutoff=workspace_observer_cutoff, Kp=omega_n ** 2,
+        Kv=2.0 * omega_n, dt=dt))[1] for mu in coupling_grid(mu_min))
+
+
+def stance_gain_bound(delay: int, mu_min: float, joint_dob_cutoff: float,
+                      velocity_filter_cutoff: float, workspace_observer_cutoff: float,
+                      dt: float = 0.001, zeta_min: float = 0.02,
+                      omega_max: float = TABLE_I_OMEGA) -> float:
+    """The largest ω_n ≤ ``omega_max`` [rad/s] whose PD (K_p = ω_n², K_v = 2ω_n) keeps every
+    mode of the exact discrete axis loop damped by at least ``zeta_min`` for all μ in
+    [μ_min, 1] at ``delay`` periods (formula 5); bisection, the damping falls with ω_n."""
+    args = (delay, mu_min, joint_dob_cutoff, velocity_filter_cutoff,
+            workspace_observer_cutoff, dt)
+    if stance_damping(omega_max, *args) >= zeta_min:
+        return omega_max
+    lo, hi = 1.0, omega_max
+    if stance_damping(lo, *args) < zeta_min:
+        return lo
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stance_damping(mid, *args) >= zeta_min else (lo, mid)
+    return lo
+
+
+#: Range of the designed workspace-observer cut-off [rad/s]: Table I's g_g down to the value
+#: formula 4 found best damped at 4 ms.
+WORKSPACE_OBSERVER_RANGE = (30.0, 100.0)
+
+
+def workspace_observer_design(delay: int, mu_min: float, joint_dob_cutoff: float,
+                              velocity_filter_cutoff: float, dt: float = 0.001,
+                              zeta_min: float = 0.02) -> float:
+    """g_w [rad/s] (formula 5): the largest cut-off in :data:`WORKSPACE_OBSERVER_RANGE` at
+    which Table I's task gains (ω_n = 50) keep every mode of the axis loop damped by
+    ``zeta_min`` for μ in [μ_min, 1]; where no cut-off in the range does (a delay), the
+    lowest, which leaves the most room for the task gains (the damping falls with g_w)."""
+    lo, hi = WORKSPACE_OBSERVER_RANGE
+
+    def ok(g_w: float) -> bool:
+        return stance_damping(TABLE_I_OMEGA, delay, mu_min, joint_dob_cutoff,
+                              velocity_filter_cutoff, g_w, dt) >= zeta_min
+
+    if ok(hi):
+        return hi
+    if not ok(lo):
+        return lo
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def cap_pd_gains(K_p: np.ndarray, K_v: np.ndarray, omega_n: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Elementwise K_p ≤ ω_n², K_v ≤ 2ω_n (formula 5): gains already below the bound (the
+    soft x gains of the paper and gravity-aware sets) are kept as designed."""
+    return (np.minimum(np.asarray(K_p, dtype=float), omega_n ** 2),
+            np.minimum(np.asarray(K_v, dtype=float), 2.0 * omega_n))
+
+
+@dataclass(frozen=True)
+class DelayDesign:
+    """What the controller was designed for and what the design gave (formula 5).
+
+    Attributes:
+        delay: d [control periods] the design is for (``controller.design_delay``, else the
+            loop's ``sim.sensor_delay``). loop_delay: T = (d + ½) dt [s].
+        mu_min: smallest coupling eigenvalue of the nominal inertia on the floor (either
+            sole, translation held: :func:`coupling_spectrum`), capped at 1.
+        workspace_observer_cutoff: g_w [rad/s]: ``controller.workspace_observer_cutoff``, or
+            when that is None the design's (:func:`workspace_observer_design`).
+        omega_n: the stance-task bound [rad/s] (:func:`stance_gain_bound`).
+        zeta: the axis loop's worst damping ratio at ``omega_n``.
+        acceleration_bandwidth: ω_a = μ_min g/(1 + gT) [rad/s] (formula 2).
+    """
+
+    delay: int
+    loop_delay: float
+    mu_min: float
+    workspace_observer_cutoff: float
+    omega_n: float
+    zeta: float
+    acceleration_bandwidth: float
+
+    def as_dict(self) -> dict:
+        return {k: float(v) if k != "delay" else int(v) for k, v in self.__dict__.items()}
+
+
+def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
+    """The delay design of ``cfg.controller`` on the controller's own rigid ``model``.
+
+    Args:
+        cfg: the Config (controller cut-offs, ``design_delay`` or ``sim.sensor_delay``).
+        model, q: the controller's rigid model and its design posture (actuator order) [rad].
+        J_n: (12, 12) or (12,) the joint DOBs' nominal inertia [kg m²].
+    """
+    from flexbiped.control.nominal_inertia import coupling_spectrum
+
+    c, dt = cfg.controller, cfg.sim.control_period
+    delay_s = cfg.sim.sensor_delay if c.design_delay is None else c.design_delay
+    d = int(round(delay_s / dt))
+    mu_min = min(1.0, min(float(coupling_spectrum(model, q, J_n, side, False)[0])
+                          for side in ("right", "left")))
+    g_w = c.workspace_observer_cutoff
+    if g_w is None:
+        g_w = workspace_observer_design(d, mu_min, c.joint_dob_cutoff, c.velocity_filter_cutoff,
+                                        dt)
+    args = (c.joint_dob_cutoff, c.velocity_filter_cutoff, g_w, dt)
+    omega = stance_gain_bound(d, mu_min, *args)
+    zeta = stance_damping(omega, d, mu_min, *args)
+    T = loop_delay(d, dt)
+    return DelayDesign(d, T, mu_min, g_w, omega, zeta,
+                       acceleration_source_bandwidth(mu_min, c.joint_dob_cutoff, T))

@@ -55,7 +55,7 @@ def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str,
 
 
 def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
-                      sole: str | None = None) -> np.ndarray:
+                      sole: str | None = None, rotations_held: bool = True) -> np.ndarray:
     """Sorted real eigenvalues μ of J_n (M⁻¹)_aa: the nominal inertias over what the motors
     really see together (``control.delay_design``: the joint DOB loop is stable for any delay
     iff all μ ≤ 1, and the DOB-closed joint is an acceleration source only below μ g/(1 + gT)).
@@ -66,6 +66,11 @@ def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
         sole: None: the robot free-floating (the high-frequency inertia, above the bushes'
             decoupling); ``"right"``/``"left"``: with that sole fixed to the floor (the
             low-frequency inertia of a stance).
+        rotations_held: with ``sole``: the floor holds the sole's rotation too (True) or
+            only its translation (False: the foot rocks on its bushes, as measured on the
+            walk — a linearisation of the simulated stance at 100–500 rad/s matches the
+            translation-held inertia in the knee direction, 2.6 vs 2.45 kg m², and is 20×
+            lighter than the rotation-held one in the ankle-roll direction).
     """
     d = mujoco.MjData(model)
     d.qpos[3] = 1.0
@@ -80,7 +85,7 @@ def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
         site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
         jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         mujoco.mj_jacSite(model, d, jp, jr, site)
-        Jc = np.vstack((jp, jr))
+        Jc = np.vstack((jp, jr)) if rotations_held else jp
         G = Minv @ Jc.T
         Minv = Minv - G @ np.linalg.solve(Jc @ G, G.T)
     dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])

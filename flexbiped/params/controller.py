@@ -100,7 +100,7 @@ class ControllerParams(StrictModel):
     K_fp: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
     K_fv: list[Finite] = Field(default_factory=lambda: [100.0, 100.0, 100.0])
     K_r: Finite | None = None
-    workspace_observer_cutoff: Positive = 100.0
+    workspace_observer_cutoff: Positive | None = None
     joint_dob_cutoff: Positive = 600.0
     null_Kp: list[NonNegative] = Field(
         default_factory=lambda: [400.0, 1600.0, 2500.0, 0, 0, 0, 400.0, 400.0, 0, 0, 1600.0, 4900.0]
@@ -127,6 +127,9 @@ class ControllerParams(StrictModel):
     K_fp_double_support: list[Finite] = Field(default_factory=lambda: [50.0, 50.0, 50.0])
     K_fv_double_support: list[Finite] = Field(default_factory=lambda: [14.1, 14.1, 14.1])
     encoder_hold_time: NonNegative = 0.02
+    nominal_inertia: Literal["coupled", "diagonal"] = "coupled"
+    design_delay: NonNegative | None = None
+    delay_aware_gains: bool = True
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv", "K_fp_double_support",
                           "K_fv_double_support")(_three)
