@@ -57,6 +57,10 @@ def main() -> None:
         cfg = cfg.model_copy(update={"belief": load_belief(args.belief)})
     z_g, w, lift = cfg.belief.z_g, cfg.robot.hip_width, cfg.push.swing_lift
     dt = cfg.sim.control_period
+    # The controller is told the driver's delay: its observers' command history and its
+    # delay design (control.delay_design) are made for it.
+    cfg = cfg.model_copy(update={"sim": cfg.sim.model_copy(
+        update={"sensor_delay": args.delay * dt})})
 
     # The "robot": MuJoCo's flexible model, from the MJCF file or built.
     if args.mjcf:
