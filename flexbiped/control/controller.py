@@ -131,7 +131,7 @@ class Controller:
         # of the swing foot and the COG (12-17), one vectorised observer.
         self.observer = VelocityDisturbanceObserver(
             np.r_[np.full(12, c.joint_dob_cutoff),
-                  np.full(6, self.delay_design.workspace_observer_cutoff)],
+                  self.delay_design.workspace_observer_cutoff],
             self.dt, 18)
         self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
         self._v18 = v18 = np.zeros(18)  # velocities now [q̇; J q̇]
@@ -194,6 +194,9 @@ class Controller:
         self._K_gv_fallback = np.array(c.K_gv_robust)
         if c.delay_aware_gains:
             self._cap_gains(self.delay_design.omega_n)
+            self.K_fp, self.K_fv = cap_pd_gains(self.K_fp, self.K_fv,
+                                                self.delay_design.omega_n[0:3])
+            self._K12[0:3], self._K12[6:9] = self.K_fp, self.K_fv
         self._K_set: tuple[float, float] | None = None  # (β, K_r) the gains hold
         # Telemetry (read by loggers; support-foot frame).
         self.p_g = self.kin.p_g
@@ -250,8 +253,10 @@ class Controller:
         b = self.cfg.belief
         return {**b.model_dump(), "k_theta": b.k_theta, "c_theta": b.c_theta}
 
-    def _cap_gains(self, omega_n: float) -> None:
-        """Bound the COG gains (the set's and the fallback) by the delay design's ω_n."""
+    def _cap_gains(self, omega_n: np.ndarray) -> None:
+        """Bound the COG gains (the set's and the fallback) by the delay design's ω_n (6,)
+        [swing; COG] rad/s."""
+        omega_n = omega_n[3:6]
         K_gp, K_gv = cap_pd_gains(self.gains.K_gp, self.gains.K_gv, omega_n)
         if np.any(K_gp != self.gains.K_gp) or np.any(K_gv != self.gains.K_gv):
             self.gains = dataclasses.replace(self.gains, K_gp=K_gp, K_gv=K_gv)

@@ -272,54 +272,68 @@ def cap_pd_gains(K_p: np.ndarray, K_v: np.ndarray, omega_n: float
 
 @dataclass(frozen=True)
 class DelayDesign:
-    """What the controller was designed for and what the design gave (formula 5).
+    """What the controller was designed for and what the design gave (formula 5), per task
+    direction [swing x, y, z; COG x, y, z].
 
     Attributes:
         delay: d [control periods] the design is for (``controller.design_delay``, else the
             loop's ``sim.sensor_delay``). loop_delay: T = (d + ½) dt [s].
-        mu_min: smallest coupling eigenvalue of the nominal inertia on the floor (either
-            sole, translation held: :func:`coupling_spectrum`), capped at 1.
-        workspace_observer_cutoff: g_w [rad/s]: ``controller.workspace_observer_cutoff``, or
-            when that is None the design's (:func:`workspace_observer_design`).
-        omega_n: the stance-task bound [rad/s] (:func:`stance_gain_bound`).
-        zeta: the axis loop's worst damping ratio at ``omega_n``.
-        acceleration_bandwidth: ω_a = μ_min g/(1 + gT) [rad/s] (formula 2).
+        mu: (6,) the task couplings μ_i (``nominal_inertia.task_coupling``, the smaller of
+            the two supports, at most 1).
+        workspace_observer_cutoff: (6,) g_w,i [rad/s]: ``controller.workspace_observer_cutoff``
+            or, when that is None, :func:`workspace_observer_design`.
+        omega_n: (6,) the task-gain bounds [rad/s] (:func:`stance_gain_bound`).
+        zeta: (6,) the axis loop's worst damping ratio at ``omega_n``.
+        acceleration_bandwidth: (6,) ω_a = μ g/(1 + gT) [rad/s] (formula 2).
     """
 
     delay: int
     loop_delay: float
-    mu_min: float
-    workspace_observer_cutoff: float
-    omega_n: float
-    zeta: float
-    acceleration_bandwidth: float
+    mu: np.ndarray
+    workspace_observer_cutoff: np.ndarray
+    omega_n: np.ndarray
+    zeta: np.ndarray
+    acceleration_bandwidth: np.ndarray
 
     def as_dict(self) -> dict:
-        return {k: float(v) if k != "delay" else int(v) for k, v in self.__dict__.items()}
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in self.__dict__.items()}
 
 
 def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
     """The delay design of ``cfg.controller`` on the controller's own rigid ``model``.
 
     Args:
-        cfg: the Config (controller cut-offs, ``design_delay`` or ``sim.sensor_delay``).
+        cfg: the Config (controller cut-offs and weights, ``design_delay`` or
+            ``sim.sensor_delay``).
         model, q: the controller's rigid model and its design posture (actuator order) [rad].
         J_n: (12, 12) or (12,) the joint DOBs' nominal inertia [kg m²].
+
+    Raises:
+        ConfigError: a design delay that is not a whole number of control periods.
     """
-    from flexbiped.control.nominal_inertia import coupling_spectrum
+    from flexbiped.control.nominal_inertia import task_coupling
+    from flexbiped.errors import ConfigError
 
     c, dt = cfg.controller, cfg.sim.control_period
     delay_s = cfg.sim.sensor_delay if c.design_delay is None else c.design_delay
     d = int(round(delay_s / dt))
-    mu_min = min(1.0, min(float(coupling_spectrum(model, q, J_n, side, False)[0])
-                          for side in ("right", "left")))
-    g_w = c.workspace_observer_cutoff
-    if g_w is None:
-        g_w = workspace_observer_design(d, mu_min, c.joint_dob_cutoff, c.velocity_filter_cutoff,
-                                        dt)
-    args = (c.joint_dob_cutoff, c.velocity_filter_cutoff, g_w, dt)
-    omega = stance_gain_bound(d, mu_min, *args)
-    zeta = stance_damping(omega, d, mu_min, *args)
+    if abs(delay_s / dt - d) > 1e-9:
+        raise ConfigError(f"controller.design_delay ({delay_s}) must be a multiple of the "
+                          f"control period ({dt})")
+    w_inv = 1.0 / np.asarray(c.weights, dtype=float)
+    mu = np.minimum(1.0, np.minimum(*(task_coupling(model, q, J_n, w_inv, side)
+                                      for side in ("right", "left"))))
+    mu = np.maximum(mu, 1e-3)
+    g, w_v = c.joint_dob_cutoff, c.velocity_filter_cutoff
+    if c.workspace_observer_cutoff is None:
+        g_w = np.array([workspace_observer_design(d, float(m), g, w_v, dt) for m in mu])
+    else:
+        g_w = np.full(6, float(c.workspace_observer_cutoff))
+    omega = np.array([stance_gain_bound(d, float(m), g, w_v, float(gw), dt)
+                      for m, gw in zip(mu, g_w)])
+    zeta = np.array([stance_damping(float(o), d, float(m), g, w_v, float(gw), dt)
+                     for o, m, gw in zip(omega, mu, g_w)])
     T = loop_delay(d, dt)
-    return DelayDesign(d, T, mu_min, g_w, omega, zeta,
-                       acceleration_source_bandwidth(mu_min, c.joint_dob_cutoff, T))
+    return DelayDesign(d, T, mu, g_w, omega, zeta,
+                       np.array([acceleration_source_bandwidth(float(m), g, T) for m in mu]))

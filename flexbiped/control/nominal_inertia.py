@@ -110,3 +110,46 @@ def coupled_inertia(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
            for n in ACTUATED_JOINTS]
     return np.linalg.inv(np.linalg.inv(M)[np.ix_(dof, dof)])
+
+
+def task_coupling(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray, w_inv: np.ndarray,
+                  sole: str) -> np.ndarray:
+    """(6,) μ per task direction [swing x, y, z; COG x, y, z]: the diagonal of
+    J Λ J_n J⁺, the task acceleration the robot really makes per commanded task acceleration
+    when eq. (18)'s q̈ = J⁺ a is turned into torques τ = J_n q̈ with ``sole`` on the floor
+    (its translation held, rotations free: ``coupling_spectrum``). J, J⁺ = W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹
+    at the encoder angles ``q`` (actuator order), ``w_inv`` W⁻¹'s diagonal (support leg
+    first, as Table I). On this robot with the coupled nominal inertia, rooted at the
+    nominal posture: swing 0.86, 0.59, 0.97; COG 1.00, 1.00, 0.16 — only the vertical COG
+    task meets the heavy support knee (``delay_design`` formula 5)."""
+    from flexbiped.control.joint_order import SUPPORT_FIRST
+    from flexbiped.control.kinematics import SupportKinematics
+
+    d = mujoco.MjData(model)
+    d.qpos[3] = 1.0
+    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+           for n in ACTUATED_JOINTS]
+    d.qpos[adr] = q
+    mujoco.mj_forward(model, d)
+    M = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, M)
+    Minv = np.linalg.inv(M)
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
+    jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    mujoco.mj_jacSite(model, d, jp, jr, site)
+    G = Minv @ jp.T
+    Minv = Minv - G @ np.linalg.solve(jp @ G, G.T)
+    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+           for n in ACTUATED_JOINTS]
+    Lam = Minv[np.ix_(dof, dof)]
+    kin = SupportKinematics(model)
+    kin.update(np.asarray(q, dtype=float), sole)
+    perm = SUPPORT_FIRST[sole]
+    J = np.zeros((6, 12))
+    J[:, perm] = kin.J  # columns in actuator order
+    W = np.zeros(12)
+    W[perm] = w_inv
+    JW = J * W
+    J_pinv = JW.T @ np.linalg.inv(JW @ J.T)
+    Jm = np.diag(J_n) if np.ndim(J_n) == 1 else np.asarray(J_n)
+    return np.diag(J @ Lam @ Jm @ J_pinv).copy()
