@@ -137,3 +137,115 @@ def test_coupling_spectrum_of_the_nominal_inertias():
     assert on_floor[-1] <= 1.0 + 1e-8
     # the support leg's constrained directions: ankle roll ≈ 0.015, knee ≈ 0.155
     assert on_floor[0] < 0.03 and 0.12 < on_floor[1] < 0.2
+
+
+# -- the delay design (formula 5) ------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def rigid():
+    from flexbiped.control.controller import _nominal_encoder_angles
+    from flexbiped.control.nominal_inertia import coupled_inertia
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+
+    cfg = Config()
+    _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g)
+    q = _nominal_encoder_angles(model)
+    return cfg, model, q, coupled_inertia(model, q)
+
+
+def _design(rigid, d):
+    from flexbiped.control.delay_design import design_for_delay
+    from flexbiped.params import with_overrides
+
+    cfg, model, q, J = rigid
+    return design_for_delay(with_overrides(cfg, {"sim.sensor_delay": d * 0.001}), model, q, J)
+
+
+def test_task_couplings_only_the_vertical_cog_meets_the_support_knee(rigid):
+    mu = _design(rigid, 0).mu
+    np.testing.assert_allclose(mu, [0.862, 0.589, 0.970, 1.0, 0.997, 0.159], atol=0.005)
+
+
+@pytest.mark.parametrize("d, g_w_z, omega_z, g_w_other", [
+    (0, 72.0, 50.0, 100.0), (1, 30.0, 42.6, 100.0), (2, 30.0, 27.9, 100.0),
+    (3, 30.0, 20.2, 88.1), (4, 30.0, 15.6, 64.1)])
+def test_the_design_table_of_the_docstring(rigid, d, g_w_z, omega_z, g_w_other):
+    D = _design(rigid, d)
+    assert D.delay == d and D.loop_delay == pytest.approx((d + 0.5) * 1e-3)
+    assert D.workspace_observer_cutoff[5] == pytest.approx(g_w_z, abs=0.1)
+    assert D.omega_n[5] == pytest.approx(omega_z, abs=0.1)
+    np.testing.assert_allclose(D.workspace_observer_cutoff[:5], g_w_other, atol=0.1)
+    np.testing.assert_allclose(D.omega_n[:5], 50.0)  # Table I everywhere else
+
+
+@pytest.mark.parametrize("d", [1, 2, 3, 4])
+def test_the_gain_bound_holds_and_is_tight_on_the_exact_discrete_loop(rigid, d):
+    """At the bound every mode is damped by ≥ 0.02 for every μ in [μ_z, 1] — checked on a
+    finer μ grid than the design's seven points — and 5 % above it some μ is not."""
+    D = _design(rigid, d)
+    mu_z, g_w, w = D.mu[5], D.workspace_observer_cutoff[5], D.omega_n[5]
+
+    def zeta(omega, mu):
+        return worst_mode(AxisLoop(delay=d, mu=float(mu), workspace_observer_cutoff=g_w,
+                                   Kp=omega ** 2, Kv=2 * omega))[1]
+
+    grid = np.linspace(mu_z, 1.0, 40)
+    assert min(zeta(w, m) for m in grid) >= 0.02 - 1e-3
+    assert min(zeta(1.05 * w, m) for m in grid) < 0.02
+
+
+def _python_control_poles(loop: AxisLoop) -> np.ndarray:
+    """Closed-loop poles of the axis loop from python-control's discrete transfer functions
+    (written from the block equations, not from :func:`period`): the zeros of
+    1 − F_d S − L, S = z^{−1−d} (the command history), F_d, F_w the observers' low-passes,
+    H_v the velocity filter, P the zero-order-hold double integrator."""
+    dt, d = loop.dt, loop.delay
+    z = control.tf([1, 0], [1], dt)
+    zinv = control.tf([1], [1, 0], dt)
+    av = -math.expm1(-loop.velocity_filter_cutoff * dt)
+    ag, cg = -math.expm1(-loop.joint_dob_cutoff * dt), math.expm1(loop.joint_dob_cutoff * dt) / dt
+    gw = loop.workspace_observer_cutoff
+    aw, cw = -math.expm1(-gw * dt), math.expm1(gw * dt) / dt
+    S = zinv ** (1 + d)
+    G_q = loop.mu * zinv ** d * dt ** 2 * (z + 1) / (2 * (z - 1) ** 2)
+    H_v = (av / dt) * (z - 1) / (z - 1 + av)
+    F_d, F_w = ag * z / (z - 1 + ag), aw * z / (z - 1 + aw)
+    L = G_q * ((-loop.Kp - loop.Kv * H_v + (F_w - 1) * cw * H_v) / (1 - F_w * S)
+               + (F_d - 1) * cg * H_v)
+    return np.asarray(control.minreal(1 - F_d * S - L, verbose=False).zeros())
+
+
+@pytest.mark.parametrize("d, mu, g_w, omega", [(4, 0.159, 30.0, 15.6), (1, 1.0, 100.0, 50.0),
+                                               (2, 0.5, 30.0, 27.9)])
+def test_exact_discrete_poles_match_python_control(d, mu, g_w, omega):
+    loop = AxisLoop(delay=d, mu=mu, workspace_observer_cutoff=g_w, Kp=omega ** 2,
+                    Kv=2 * omega)
+    ev = np.linalg.eigvals(closed_loop_matrix(loop))
+    ev = ev[np.abs(ev) > 1e-6]
+    ref = _python_control_poles(loop)
+    for e in ev:  # every mode of the matrix is a pole of the transfer-function loop
+        assert np.min(np.abs(ref - e)) < 1e-4
+    assert np.abs(ev).max() == pytest.approx(np.abs(ref).max(), abs=1e-5)
+
+
+def test_the_controller_runs_the_design_for_the_loops_delay():
+    from flexbiped.control.controller import Controller
+    from flexbiped.control.gain_sets import gain_set
+    from flexbiped.control.reference import StanceReference
+    from flexbiped.params import Config, with_overrides
+
+    ref = StanceReference("right", [0, -0.08, 0], [0, -0.08, 0.56], [0, 0.08, 0.02])
+    for delay, design_delay, z_gains in ((0.004, None, (15.6 ** 2, 31.2)),
+                                         (0.004, 0.0, (2500.0, 100.0)),
+                                         (0.0, None, (2500.0, 100.0))):
+        cfg = with_overrides(Config(), {"sim.sensor_delay": delay,
+                                        "controller.design_delay": design_delay})
+        for name in ("robust", "gravity-aware"):
+            c = Controller(cfg, gain_set(name, cfg), ref, compiled=False)
+            assert c.gains.K_gp[2] == pytest.approx(z_gains[0], rel=0.01)
+            assert c.gains.K_gv[2] == pytest.approx(z_gains[1], rel=0.01)
+            assert c.gains.K_gp[1] == 2500.0  # the lateral COG keeps Table I
+            np.testing.assert_allclose(c.observer.g[12:], c.delay_design.workspace_observer_cutoff)
+        if name == "gravity-aware":  # the soft x gains are kept as designed
+            assert c.gains.K_gp[0] == gain_set(name, cfg).K_gp[0]

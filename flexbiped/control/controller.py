@@ -8,6 +8,12 @@ One period:
 5. workspace observers; joint accelerations by eq. (18) with the null space (19)–(20);
 6. joint DOBs → torques τ = J_n q̈ + τ̂_dis (+ the ankle-spring feed-forward), saturated.
 
+Designed for a sensing-to-actuation delay (``control.delay_design``, at construction): the
+joint DOBs' nominal inertia J_n is the coupled 12×12 matrix, the workspace-observer cut-offs
+and a bound on each task direction's PD gains come from the exact discrete loop at the design
+delay (:attr:`delay_design`), and the observers are fed the torque really applied
+(``command_history``).
+
 The controller sees only :class:`Measurement`s and its own rigid copy of the robot model.
 
 Speed (issue 7): the step runs on preallocated buffers. The 12 joint DOBs (acceleration
@@ -246,6 +252,8 @@ class Controller:
             "reaction_in_double_support": bool(K_r > 0 and self.reaction_in_ds),
             "compliant_double_support": bool(self.compliant_ds),
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
+            "nominal_inertia": self.cfg.controller.nominal_inertia,
+            "delay_design": self.delay_design.as_dict(),
         }
 
     def belief(self) -> dict:

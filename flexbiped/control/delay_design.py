@@ -1,6 +1,7 @@
 """The controller's loops with the sensing-to-actuation delay in them: one axis, exact discrete.
 
-This module is the analysis the delay-tolerant design (issue 14) is to be derived from. It
+This module is the analysis the delay-tolerant design (issue 14) is derived from, and the
+design itself (formula 5, :func:`design_for_delay`, run by ``Controller`` at construction). It
 models one axis of the whole-body controller as the 1 kHz code runs it, with nothing
 approximated except the mechanics:
 
@@ -52,14 +53,53 @@ Formulas (continuous; T = (d + ½) periods, the delay plus half a period of hold
    same axis; with the delay it is the least damped element of the exact model at g_w = 100
    (at 4 ms, μ = 1: ζ = −0.02 with it, 0.10 at g_w = 30).
 
-What this does not yet give (measured on the 8-step gravity-aware walk): the coupled
-free-floating nominal inertia (μ ≤ 1 everywhere, rule 1) walks at zero delay (travel 1.713 m,
-band RMS 5.2 mm; main 1.703 m, 5.4 mm) and stands quietly at 4 ms, but still falls at 1–4 ms;
-a prediction of the task and posture states over the delay from the controller's own in-flight
-accelerations did not help; lowering the outer gains (ω_n 25–40) and g_w to 30 removes the
-saturation but the walk still falls at 3.7–4.9 s (2–4 ms). Rule 2 is the open problem: the
-support leg's low-frequency μ is small because the controller's nominal inertias do not know
-the floor.
+5. **The design (what the controller runs, :func:`design_for_delay`).** Three choices, each
+   stated for the design delay d (``controller.design_delay``, else the loop's
+   ``sim.sensor_delay``):
+
+   a. *Nominal inertia* J_n = ((M⁻¹)_aa)⁻¹, the coupled 12×12 inertia of the free-floating
+      rigid model (``nominal_inertia.coupled_inertia``). Every contact only adds inertia, so
+      μ ≤ 1 in every direction in every contact state (flat foot, a foot rocking on an
+      edge, a foot in the air): by formula 1 the joint DOBs are stable for any delay. A
+      floor-aware nominal (the sole's translation held) raises μ in the knee direction to
+      ≈ 1 but reaches μ = 1.6 (a lateral edge) to 4.7 (the heel line) when the foot rocks —
+      which the feet of this walk do, on two bushes for much of each step — and rang at
+      60–80 Hz at 4 ms; a frequency-split nominal (floor inertia below 30 rad/s, free above)
+      rang at 30 Hz in the first double stance. Measured, not adopted.
+   b. *Per task direction i* (swing x, y, z; COG x, y, z) the coupling
+      μ_i = (J Λ J_n J⁺)_ii (``nominal_inertia.task_coupling``: the task acceleration the robot
+      makes per commanded one, sole translation held, the smaller of the two supports):
+      swing 0.86, 0.59, 0.97; COG 1.00, 1.00, **0.16** — only the vertical COG task meets
+      the heavy support knee. The loop of direction i is the axis loop above with
+      μ ∈ [μ_i, 1] (1: the foot rocking or lifting, the truth tends to the free inertia).
+   c. *Workspace-observer cut-off* g_w,i (:func:`workspace_observer_design`): the largest in
+      [30, 100] rad/s (Table I's g_g down to formula 4's best at 4 ms) at which Table I's
+      gains (ω_n = 50) keep every mode of the exact discrete axis loop damped by ζ ≥ 0.02
+      for μ ∈ [μ_i, 1]; where none does, 30 rad/s. *Gain bound* ω_i
+      (:func:`stance_gain_bound`): the largest ω_n ≤ 50 rad/s with ζ ≥ 0.02 on that loop;
+      the direction's PD gains are capped elementwise at K_p ≤ ω_i², K_v ≤ 2ω_i
+      (:func:`cap_pd_gains`: the soft x gains of ``paper`` and ``gravity-aware`` stay as
+      designed). The null-space posture gains are not bounded (measured: not needed).
+
+   The numbers (g = 600, w_v = 500 rad/s; ``tests/test_delay_design.py`` recomputes them):
+
+   ====  ===============  ==============  ===========================
+   d     g_w  x, y (swing)  g_w  COG z       ω bound COG z (K_p, K_v)
+   ====  ===============  ==============  ===========================
+   0     100              72              50 (Table I: 2500, 100)
+   1     100              30              42.6 (1816, 85)
+   2     100              30              27.9 (779, 56)
+   3     88               30              20.2 (408, 40)
+   4     64               30              15.6 (243, 31)
+   ====  ===============  ==============  ===========================
+
+   Every other direction keeps Table I's gains at 0–4 ms. Measured on the gravity-aware
+   8-step walk (``flexbiped walk --controller gravity-aware --sensor-delay D``): no fall, no
+   saturated period, travel 1.708 / 1.714 / 1.709 / 1.698 / 1.720 m of 1.75 m for
+   D = 0 / 1 / 2 / 3 / 4 ms; main before this design: 1.703 m at 0, a fall at 1–4 ms. The
+   one-axis model is conservative by ≈ 1.3× in ω (the 4 ms walk also walked with ω = 17,
+   and ω = 20 before the pattern's lateral amplitude changed), and not a guarantee: at 4 ms
+   the walk no longer tolerates ankle stiffness ×0.8 or ×1.2, and 5 ms falls.
 """
 
 from __future__ import annotations
@@ -331,9 +371,9 @@ def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
     else:
         g_w = np.full(6, float(c.workspace_observer_cutoff))
     omega = np.array([stance_gain_bound(d, float(m), g, w_v, float(gw), dt)
-                      for m, gw in zip(mu, g_w)])
+                      for m, gw in zip(mu, g_w, strict=True)])
     zeta = np.array([stance_damping(float(o), d, float(m), g, w_v, float(gw), dt)
-                     for o, m, gw in zip(omega, mu, g_w)])
+                     for o, m, gw in zip(omega, mu, g_w, strict=True)])
     T = loop_delay(d, dt)
     return DelayDesign(d, T, mu, g_w, omega, zeta,
                        np.array([acceleration_source_bandwidth(float(m), g, T) for m in mu]))

@@ -14,6 +14,10 @@ a Schur complement of the mass matrix over the free degrees of freedom. With
 ``constrained=True`` the support sole's 6-D constraint J_c v = 0 is added (the low-frequency
 inertia, Λ = M_SS⁻¹ − M_SS⁻¹ J_cSᵀ (J_cS M_SS⁻¹ J_cSᵀ)⁻¹ J_cS M_SS⁻¹): measured on this robot
 it makes the support ankle-roll and knee DOBs chatter (J_n = 10 vs 0.2 kg m² for the roll).
+
+The controller's default since issue 14 is :func:`coupled_inertia` (``controller.nominal_inertia``):
+the 12×12 matrix of the free-floating robot, which never exceeds what the motors see together
+(``control.delay_design``); :func:`effective_joint_inertia` remains the ``diagonal`` option.
 """
 
 from __future__ import annotations

@@ -34,7 +34,10 @@ class ControllerParams(StrictModel):
         K_fp, K_fv: swing-foot PD gains [1/s², 1/s] (eq. 23, Table I).
         K_r: override of the reaction-force gain [1/kg] of the chosen set (``None``: the set's
             own value). The sweep's ``K_r``.
-        workspace_observer_cutoff: g_g [rad/s] of the COG and swing-foot workspace observers.
+        workspace_observer_cutoff: g_g [rad/s] of the COG and swing-foot workspace observers;
+            None (default): designed per task direction for the design delay
+            (``control.delay_design``: Table I's 100 rad/s where the delay allows, down to
+            30 rad/s; 72 rad/s for the vertical COG at zero delay).
         joint_dob_cutoff: cut-off of each joint disturbance observer [rad/s].
         null_Kp, null_Kv: K_p^null, K_v^null of eq. (19) [1/s², 1/s].
         weights: diagonal of W of the weighted pseudo-inverse (Table I lists 11; the 12th is 1).
@@ -91,6 +94,16 @@ class ControllerParams(StrictModel):
         encoder_hold_time: a non-finite encoder reading holds that joint's last good angle
             for at most this long [s] (counted); after it the joint's motor is left limp
             (zero torque) while the others go on. 20 ms: a few lost frames of a joint bus.
+        nominal_inertia: the joint DOBs' nominal inertia: ``coupled`` (default), the 12×12
+            inertia of the free-floating rigid model, ((M⁻¹)_aa)⁻¹ — never above what the
+            motors really see, in any contact state, so the DOBs are stable for any delay
+            (``control.delay_design`` formula 1); ``diagonal``: one inertia per joint with the
+            other joints locked (before issue 14; up to 3× too large on the hip pairs).
+        design_delay: the sensing-to-actuation delay [s] the controller is designed for
+            (``control.delay_design``); None (default): the loop's ``sim.sensor_delay``.
+        delay_aware_gains: bound each task direction's PD gains by the delay design
+            (formula 5; only the vertical COG is bounded at 1–4 ms). False: the gains as
+            configured, whatever the delay.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
     """

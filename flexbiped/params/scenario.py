@@ -17,15 +17,16 @@ class SimParams(StrictModel):
         sensor_delay: sensing-to-actuation delay [s], an integer multiple of
             ``control_period``: the torques computed from the measurement of period k reach
             the motors at period k + sensor_delay / control_period (``sim.loop``). A real
-            driver has at least one period (read, compute, write on the next tick); the
-            default stays 0 until the controller tolerates it (issue 14, see
-            ``control.command_history``).
+            driver has at least one period (read, compute, write on the next tick): the
+            default is one period, 0.001 s. The controller is designed for it
+            (``control.delay_design``; ``controller.design_delay`` overrides). The paper's
+            figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
     """
 
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
-    sensor_delay: NonNegative = Field(default=0.0, le=0.05)
+    sensor_delay: NonNegative = Field(default=0.001, le=0.05)
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":

@@ -27,6 +27,9 @@ SCHEMA_VERSION = 1
 
 #: What ``--quick`` shortens (for tests): a 3 s log after the push, 1.2 s settling, 2 steps.
 QUICK_OVERRIDES = {"push.duration": 3.0, "push.settle_time": 1.2, "gait.steps": 2}
+#: The paper's sensing for its figures: lasers and encoders read and torques applied in the
+#: same 1 ms period (zero sensing-to-actuation delay; the default loop has one period).
+PAPER_SENSING = {"sim.sensor_delay": 0.0}
 #: Clips: the whole run at 640×360 (quick: the first 2 s of each push at 384×216, no walk).
 FULL_CLIP = ClipSpec(None, 640, 360)
 QUICK_CLIP = ClipSpec(2.0, 384, 216)
@@ -206,7 +209,8 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     (:func:`belief_for_design`); ``params.toml`` holds that belief.
 
     Args:
-        cfg: the parameters (``--quick`` shortenings are applied here).
+        cfg: the parameters (the paper's sensing, :data:`PAPER_SENSING`, and the
+            ``--quick`` shortenings are applied here).
         folder: output folder (exists).
         quick: the short run for tests.
         workers: processes (default: the machine's cores).
@@ -224,6 +228,7 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
     from flexbiped.report.stages import overlay_figures
 
     t0 = time.perf_counter()
+    cfg = with_overrides(cfg, PAPER_SENSING)
     if quick:
         cfg = with_overrides(cfg, QUICK_OVERRIDES)
     render = _render_check()
