@@ -356,7 +356,7 @@ def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
     from flexbiped.errors import ConfigError
 
     c, dt = cfg.controller, cfg.sim.control_period
-    delay_s = cfg.sim.sensor_delay if c.design_delay is None else c.design_delay
+    delay_s = cfg.sim.delay_seconds if c.design_delay is None else c.design_delay
     d = int(round(delay_s / dt))
     if abs(delay_s / dt - d) > 1e-9:
         raise ConfigError(f"controller.design_delay ({delay_s}) must be a multiple of the "

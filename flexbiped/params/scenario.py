@@ -18,7 +18,8 @@ class SimParams(StrictModel):
             ``control_period``: the torques computed from the measurement of period k reach
             the motors at period k + sensor_delay / control_period (``sim.loop``). A real
             driver has at least one period (read, compute, write on the next tick): the
-            default is one period, 0.001 s. The controller is designed for it
+            default, None, is one control period (0.001 s at the default period), whatever
+            the period. The controller is designed for it
             (``control.delay_design``; ``controller.design_delay`` overrides). The paper's
             figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
     """
@@ -26,7 +27,7 @@ class SimParams(StrictModel):
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
-    sensor_delay: NonNegative = Field(default=0.001, le=0.05)
+    sensor_delay: NonNegative | None = Field(default=None, le=0.05)
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":
@@ -36,7 +37,7 @@ class SimParams(StrictModel):
                 f"control_period ({self.control_period}) must be an integer multiple of "
                 f"timestep ({self.timestep})"
             )
-        delay = self.sensor_delay / self.control_period
+        delay = self.delay_seconds / self.control_period
         if abs(delay - round(delay)) > 1e-9:
             raise ValueError(
                 f"sensor_delay ({self.sensor_delay}) must be an integer multiple of "
@@ -45,9 +46,14 @@ class SimParams(StrictModel):
         return self
 
     @property
+    def delay_seconds(self) -> float:
+        """Sensing-to-actuation delay [s] (``sensor_delay``; None: one control period)."""
+        return self.control_period if self.sensor_delay is None else self.sensor_delay
+
+    @property
     def delay_periods(self) -> int:
         """Sensing-to-actuation delay in control periods."""
-        return int(round(self.sensor_delay / self.control_period))
+        return int(round(self.delay_seconds / self.control_period))
 
     @property
     def substeps(self) -> int:
