@@ -19,11 +19,10 @@ residual disturbance is (1 − Q e^{−sT}) d). ``tests/test_delay.py`` shows bo
 at 3 ms, fed this history it is stable for 1–5 ms. The controller keeps one history for the 12
 joint torques and one for the 6 workspace-observer inputs (their task accelerations).
 
-Not enough on the whole robot yet (measured on the gravity-aware 8-step walk): with this
-history the walk falls at 1 ms (7.9 s), 2 ms (4.2 s) and 4 ms (2.8 s) — two loops remain that
-the delay destabilises: the workspace observers with the 500 rad/s velocity filter, and the
-joint DOBs' diagonal nominal inertias, whose coupled spectrum diag(J_n)(M⁻¹)_aa reaches μ ≈ 3
-on the hip pairs (the DOB loop gain |1 − μ| ≈ 2 > 1 wants no phase lag at all).
+Not enough on the whole robot alone (measured on the gravity-aware 8-step walk: with this
+history and main's diagonal nominal inertias the walk fell at 1, 2 and 4 ms); with the delay
+design of ``control.delay_design`` (coupled nominal inertia, workspace-observer cut-offs and
+the vertical-COG gain bound for the stated delay) it walks at 0–4 ms.
 
 Usage per period: :meth:`exchange` on the observer's input buffer before the observer update.
 With d = 0 it is the identity.
