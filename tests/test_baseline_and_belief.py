@@ -129,18 +129,14 @@ def test_feedforward_acceleration_has_no_spike(ga_walk):
 
 def test_final_stance_is_quiet(ga_walk):
     """With the front foot compliant in double support, the true COP over the walk's last
-    1 s moves ≤ 60 mm (it swung 290–320 mm at ≈ 5.8 Hz with eq. (23)'s stiff gains).
-
-    The bound was 20 mm at zero sensing-to-actuation delay (measured 12 mm there); with the
-    default one-period delay (issue 14) the load sways between the feet at ≈ 4 Hz and the
-    range is 45 mm — the physics changed, not the compliant law (2 ms: 240 mm)."""
+    1 s moves ≤ 20 mm (it swung 290–320 mm at ≈ 5.8 Hz with eq. (23)'s stiff gains)."""
     cols, _ = ga_walk
     t = cols["t"]
     last = t >= t[-1] - 1.0
     cop = cols["x_cop_true"][last]
     rng = float(np.nanmax(cop) - np.nanmin(cop))
     print(f"\nCOP x range over the last 1 s: {rng * 1e3:.1f} mm")
-    assert rng <= 0.060
+    assert rng <= 0.020
 
 
 def test_final_stance_chatters_with_the_papers_stiff_foot_law():

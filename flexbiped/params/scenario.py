@@ -17,17 +17,20 @@ class SimParams(StrictModel):
         sensor_delay: sensing-to-actuation delay [s], an integer multiple of
             ``control_period``: the torques computed from the measurement of period k reach
             the motors at period k + sensor_delay / control_period (``sim.loop``). A real
-            driver has at least one period (read, compute, write on the next tick): the
-            default, None, is one control period (0.001 s at the default period), whatever
-            the period. The controller is designed for it
-            (``control.delay_design``; ``controller.design_delay`` overrides). The paper's
-            figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
+            driver has at least one period (read, compute, write on the next tick); None
+            means one control period, whatever the period. The controller is designed for
+            the delay in force (``control.delay_design``; ``controller.design_delay``
+            overrides): the walk and the push work at 0–4 ms. The default stays 0 because
+            the final double stance is not quiet yet with a delay (the load sways between
+            the feet at ≈ 4 Hz: COP range over the last 1 s 16 mm at 0, 84 mm at 1 ms; after
+            the ladder's safe stop the COG moves 8.4 mm peak to peak at 1 ms, 0.3 mm at 0).
+            The paper's figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
     """
 
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
-    sensor_delay: NonNegative | None = Field(default=None, le=0.05)
+    sensor_delay: NonNegative | None = Field(default=0.0, le=0.05)
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":
