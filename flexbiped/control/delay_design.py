@@ -95,11 +95,15 @@ Formulas (continuous; T = (d + ½) periods, the delay plus half a period of hold
 
    Every other direction keeps Table I's gains at 0–4 ms. Measured on the gravity-aware
    8-step walk (``flexbiped walk --controller gravity-aware --sensor-delay D``): no fall, no
-   saturated period, travel 1.708 / 1.714 / 1.709 / 1.698 / 1.720 m of 1.75 m for
-   D = 0 / 1 / 2 / 3 / 4 ms; main before this design: 1.703 m at 0, a fall at 1–4 ms. The
+   saturated period, travel 1.710 / 1.708 / 1.714 / 1.725 m of 1.75 m, Δx_g band RMS
+   5.45 / 4.88 / 4.36 / 4.36 mm for D = 0 / 1 / 2 / 4 ms; main before this design: 1.703 m,
+   5.52 mm at 0, a fall at 1 (8.1 s), 2 (3.6 s) and 4 ms (3.0 s). The
    one-axis model is conservative by ≈ 1.3× in ω (the 4 ms walk also walked with ω = 17,
    and ω = 20 before the pattern's lateral amplitude changed), and not a guarantee: at 4 ms
-   the walk no longer tolerates ankle stiffness ×0.8 or ×1.2, and 5 ms falls.
+   the walk no longer tolerates ankle stiffness ×0.8 or ×1.2, and 5 ms falls; the final
+   double stance sways at ≈ 4 Hz with any delay (``params.scenario`` ``sensor_delay``) — the
+   closed chain through the floor (the front foot's y, z task couplings are 0 there) is
+   outside this one-axis model.
 """
 
 from __future__ import annotations
