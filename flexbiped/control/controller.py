@@ -417,12 +417,18 @@ class Controller:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
 
-    def swing_load_torques(self) -> np.ndarray:
-        """The non-root leg's joint load torques τ̂_load = J_n d̂ [N m] from the joint DOBs of
-        the last step, controller order (hip yaw … ankle roll; ``estimation.touchdown``)."""
+    def load_torques(self) -> np.ndarray:
+        """Each joint's load torque τ̂_load = J_n d̂ [N m] from the joint DOBs of the last step
+        (J_n the nominal inertia matrix), actuator order; the support ankle's spring
+        feed-forward, left out of its DOB input, is not in it."""
         if self._J_n is None:
-            return np.zeros(6)
-        return (self._J_n * self._d12)[self._perm[6:12]]
+            return np.zeros(12)
+        return self._J_n @ self._d12
+
+    def swing_load_torques(self) -> np.ndarray:
+        """The non-root leg's :meth:`load_torques`, controller order (hip yaw … ankle roll;
+        ``estimation.touchdown``)."""
+        return self.load_torques()[self._perm[6:12]]
 
     def _ground_corrected(self, t: float, laser: list[float], pred: tuple[float, float],
                           u_z: tuple[float, float], lever: float,
@@ -435,7 +441,7 @@ class Controller:
         tau = None
         if self._ground_torque and self._J_n is not None:
             a = self._ankle
-            tau = float(self._J_n[a] * self._d12[a] + self._ff_last)
+            tau = float(self._J_n[a] @ self._d12) + self._ff_last
         self.ground.update(t, (pred[0] - laser[0] - cl, pred[1] - laser[1] - cr), lever, tau)
         return list(self.ground.corrected((laser[0], laser[1]), u_z))
 

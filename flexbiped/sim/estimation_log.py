@@ -6,7 +6,8 @@ estimators that are not (yet) in the loop: touchdown from the joint DOBs
 Per period (after the controller's step; arrays of n rows, the walk's log length):
 
 * ``tau_load`` (n, 12) [N m], actuator order: each joint's load torque as its DOB sees it,
-  J_n d̂ (the disturbance observer's estimate times its nominal inertia), plus the spring
+  J_n d̂ (``Controller.load_torques``: the observers' estimates through the nominal inertia
+  matrix), plus the spring
   feed-forward the support ankle carried (it is left out of the DOB input, so the DOB
   estimates only what the feed-forward missed);
 * ``J_f`` (n, 3, 12): the swing sole's Jacobian in the support frame, controller order
@@ -38,8 +39,7 @@ def run_walk_logged(cfg: Config, controller: str) -> tuple[dict, dict, dict]:
     def observe(rig, k):
         c = rig.controller
         m = rig.loop.measurement
-        tau = c._J_n * c._d12 if c._J_n is not None else np.zeros(12)
-        tau = np.array(tau, dtype=float)
+        tau = np.array(c.load_torques(), dtype=float)
         if c.spring_ff and c.beta > 0.0:
             tau[c._ankle] += c.beta * c.k_theta * c.dq_ankle
         rows["tau_load"].append(tau)
