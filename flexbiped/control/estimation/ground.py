@@ -80,14 +80,14 @@ step), and the re-rooting takes the landed sole's height from it rather than fro
 kinematics (which misplace the landed sole by the old hinge's lean × the step length when the
 swing law does not press the foot to z = 0, e.g. when a walker holds it at its touchdown).
 
-Measured in the closed loop (gravity-aware, the fusion estimator, the paper's gait, 8 steps;
-error RMS of the Δx_g estimate against the truth from the start of the walk until a foot
-reaches the terrain, i.e. while only the beams see it): ramps of ±3° and ±5° from x = 0.4 m:
-off 3.0–5.4 mm, ``edges`` the same, ``torque`` 0.7–0.8 mm; a 2 cm step up / down at
-x = 0.765 m (the beams cross the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off 12.1 /
-13.4 mm, ``edges`` 0.33 / 0.37 mm, ``torque`` 1.4 / 1.5 mm; rough ±1 cm: off 0.95, ``torque``
-0.80 mm; the level floor: off 0.51, ``edges`` 0.39, ``torque`` 1.79 mm (Δx_g band RMS 5.52 /
-5.38 / 5.88 mm, 8/8 steps, travel 97.3 / 97.6 / 97.6 %). The robot still falls on every one of
+Measured in the closed loop (gravity-aware, the fusion estimator, the paper's gait, 8 steps,
+commit c9d37ca; error RMS of the Δx_g estimate against the truth from the start of the walk
+until a foot reaches the terrain, i.e. while only the beams see it): ramps of ±3° and ±5° from
+x = 0.4 m: off 3.0–5.4 mm, ``edges`` the same, ``torque`` 0.5–0.6 mm; a 2 cm step up / down
+at x = 0.765 m (the beams cross the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off
+11.9 / 13.2 mm, ``edges`` 0.40 / 0.38 mm, ``torque`` 1.2 / 1.3 mm; rough ±1 cm: off 0.98,
+``torque`` 0.88 mm; the level floor: off 0.46, ``edges`` 0.43, ``torque`` 1.61 mm (Δx_g band
+RMS 5.45 / 5.35 / 5.74 mm, 8/8 steps, travel 97.7 / 97.7 / 98.0 %). The robot still falls on every one of
 these terrains — as do the robust gains, which read no laser: the swing foot meets ground the
 pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
 :meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
