@@ -87,10 +87,11 @@ x = 0.4 m: off 3.0–5.4 mm, ``edges`` the same, ``torque`` 0.5–0.6 mm; a 2 cm
 at x = 0.765 m (the beams cross the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off
 11.9 / 13.2 mm, ``edges`` 0.40 / 0.38 mm, ``torque`` 1.2 / 1.3 mm; rough ±1 cm: off 0.98,
 ``torque`` 0.88 mm; the level floor: off 0.46, ``edges`` 0.43, ``torque`` 1.61 mm (Δx_g band
-RMS 5.45 / 5.35 / 5.74 mm, 8/8 steps, travel 97.7 / 97.7 / 98.0 %). The robot still falls on every one of
-these terrains — as do the robust gains, which read no laser: the swing foot meets ground the
-pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
-:meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
+RMS 5.45 / 5.35 / 5.74 mm, 8/8 steps, travel 97.7 / 97.7 / 98.0 %). The robot still falls on
+every one of these terrains, at or after the first landing on it, with the estimate right
+until then: the swing foot meets ground the pattern does not know (the walker's part:
+``estimation.touchdown``, landing heights from :meth:`~GroundEstimator.height_at`, footsteps
+clear of the edges).
 """
 
 from __future__ import annotations
