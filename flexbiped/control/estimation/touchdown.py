@@ -21,12 +21,13 @@ level floor the swing polynomial's last millimetres take long: the bushes meet t
 
 Measured on the walk logs of ``sim.estimation_log`` (``analysis.terrain_metrics``; gravity-
 aware gains, 8 steps; the truth: the swing foot's bush forces > 20 N for 5 ms after it had left
-the floor): on the level floor the swing foot meets the floor 90–170 ms before T (the first
-step 87 ms), lightly (20–90 N, bouncing). Over ten logs (level, ±3°, ±5°, 2 cm steps up and
-down, rough ±1 cm; 33 true touchdowns) the detector found every one, 0–4 ms after the truth —
-two light contacts on the down slopes 24 and 76 ms before the truth's 20 N — and counted the
-late ones on the down slopes (+242, +286 ms); its other detections came while the robot was
-already falling. ``tests/test_touchdown.py`` checks this on a level walk and on synthetic
+the floor): on the level floor the swing foot meets the floor 80–180 ms before T, lightly
+(20–90 N, bouncing). Over six logs on commit c9d37ca (level, −3°, +5°, a 2 cm step up and down
+at 0.765 m, rough ±1 cm; 25 true touchdowns) the detector found 24 within 1–4 ms after the
+truth and counted the late one on the down slope (+241 ms after T) as late; the 25th — the
+toe scuffing the step's riser 0.1 s into the swing, before the detector is armed — it found
+only at the landing 475 ms later. Other detections came while the robot was already falling.
+``tests/test_touchdown.py`` checks this on a level walk and on synthetic
 torques.
 
 How a walker uses it (``Walker`` owns the swing; c its ``Controller``): at each lift-off (a
