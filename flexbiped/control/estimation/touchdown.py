@@ -17,7 +17,7 @@ no contact). Early / late: against the pattern's planned touchdown time T (the e
 support), a touchdown before T − ``early_margin`` is early; a foot still free at
 T + ``late_margin`` is late (counted once per swing). The early margin is wide because on the
 level floor the swing polynomial's last millimetres take long: the bushes meet the floor
-≈ 90–170 ms before T (measured below).
+80–180 ms before T (measured below).
 
 Measured on the walk logs of ``sim.estimation_log`` (``analysis.terrain_metrics``; gravity-
 aware gains, 8 steps; the truth: the swing foot's bush forces > 20 N for 5 ms after it had left
