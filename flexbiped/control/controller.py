@@ -232,6 +232,12 @@ class Controller:
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
         }
 
+    @property
+    def dy_roll(self) -> float:
+        """Lateral COG shift of the measured whole-robot roll (eq. 1), unlimited [m] (the
+        last good laser estimate; ``dy_g`` is its limited, β-weighted command share)."""
+        return self._dy_held
+
     def belief(self) -> dict:
         """The belief the controller runs on (``cfg.belief``) with the k_θ, c_θ it derives."""
         b = self.cfg.belief

@@ -124,6 +124,9 @@ class Walker:
         self.dcm = [0.0, 0.0]
         self.dcm_ref = [0.0, 0.0]
         self.zmp_cmd = [0.0, 0.0]
+        self._held: tuple[float, float] | None = None
+        self._last_dev: tuple[float, float] | None = None
+        self._last_support: str | None = None
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -156,23 +159,55 @@ class Walker:
         self._fill(t, k, ph)
         return c.step(m)
 
+    def _measured_load(self, ph) -> tuple[float, float]:
+        """The load COG the stabilizer measures (world frame, last period) [m].
+
+        x: the encoder COG plus the laser deflection Δx_g (eq. 4) when the gain set reads the
+        lasers — live in single support, where the reaction-force loop damps the ankle
+        resonance; in double support held at its value at touchdown (the controller has no
+        reaction force there, and the live deflection fed back through the undamped spring
+        makes the DCM loop unstable: ``loop_model``, +2.8 ± 6.2j rad/s at k = 2). y: the
+        encoder COG plus the lateral shift of the measured roll (eq. 1), held alike.
+        """
+        c = self.controller
+        ox, oy, _ = c.origin.tolist()
+        gx, gy, _ = c.p_g.tolist()
+        lasers = c.lasers_used and self.bal.dcm_uses_lasers
+        dx = c.dx_g if lasers else 0.0
+        dy = c.beta * c.dy_roll if lasers else 0.0
+        if ph.kind == "double":
+            if self._held is None:
+                self._held = (dx, dy)
+            dx, dy = self._held
+        else:
+            self._held = None
+        return gx + ox + dx, gy + oy + dy
+
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
         prev = self._rows[k - 1 if k > 0 else 0]
-        ox, oy, _ = c.origin.tolist()
-        gx, gy, _ = c.p_g.tolist()
-        cx = gx + ox + (c.dx_g if c.lasers_used and self.bal.dcm_uses_lasers else 0.0)
-        cy = gy + oy + c.dy_g
+        cx, cy = self._measured_load(ph)
+        dev = (cx - prev[3], cy - prev[4])
+        st = self.stabilizer
+        if self._last_dev is not None and c.support != self._last_support:
+            # the root switched: the measurement changes frames (the new root's rigid frame is
+            # tilted by the hinge deflections: the encoder COG jumps by ≈ −19 mm at each
+            # lift-off of the paper's gait); a position jump of the belief: ξ_e jumps with it,
+            # its rate does not (no velocity spike). Absorbing the jump instead (a fading
+            # bias) let the offset drift back 4–6 cm and the walk fell (issue 15 note).
+            for i in (0, 1):
+                st.jump(i, dev[i] - self._last_dev[i])
+        self._last_dev, self._last_support = dev, c.support
         if ph.kind == "single":
+            ox, oy, _ = c.origin.tolist()
             soles = [(ox, oy)]
         else:
+            ox, oy, _ = c.origin.tolist()
             fx, fy, _ = c.p_f.tolist()
             soles = [(ox, oy), (ox + fx, oy + fy)]
         row = self._rows[k]
         box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
-        st = self.stabilizer
-        st.update((cx - prev[3], cy - prev[4]), (row[21], row[22]), box, active,
-                  (True, self.bal.dcm_lateral))
+        st.update(dev, (row[21], row[22]), box, active, (True, self.bal.dcm_lateral))
         w = self.omega
         self.dcm_ref = [prev[3] + prev[9] / w, prev[4] + prev[10] / w]
         self.dcm = [self.dcm_ref[0] + st.dcm_error[0], self.dcm_ref[1] + st.dcm_error[1]]

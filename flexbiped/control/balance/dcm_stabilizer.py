@@ -1,21 +1,27 @@
 """DCM (capture-point) feedback on the LIPM: the COG reference moved so that the ZMP it asks
-for brings the measured DCM back to the plan, within the support polygon.
+for brings the measured DCM of the load back to the plan, within the support polygon.
 
 Per horizontal axis, with ω = sqrt(g/z_g) and everything a deviation from the plan (the
 pattern's COG c_ref, its DCM ξ_ref = c_ref + ċ_ref/ω, its ZMP p_ref):
 
-* measured deviation of the load (true COG as the controller believes it: x_g + Δx_g, the
-  encoder COG plus the laser deflection of eq. 4): e_c = c − c_ref;
-* low-passed twice at ω_f (two real poles): ē, ē' and ē'' follow from the filter states, so
-  ξ_e = ē + ē'/ω and its rate ξ̇_e = ē' + ē''/ω need no differentiation of a noisy signal;
-* the DCM law (Englsberger et al. 2015; mc_rtc's lipm_walking_controller):
-  δp = (1 + k/ω) ξ_e, then clamped so that p_ref + δp stays in the support box;
-  with the ZMP free, ξ̇_e = ω (ξ_e − δp) = −k ξ_e: the error decays at k;
-* the COG reference offset δc is the LIPM driven by that ZMP offset, δc̈ = ω² (δc − δp)
-  (the reference the robot tracks then *has* the ZMP p_ref + δp); δc is bounded by
-  ``max_offset`` (anti-windup) and goes to the task vector with δċ, δc̈, the jerk
-  ω² (δċ − δṗ) and the snap ω² δc̈ (the pendulum-inverse feed-forward uses them; δṗ from
-  ξ̇_e while the ZMP is free, 0 when clamped).
+* measured deviation of the load e = x_l − c_ref, x_l = x_g + Δx_g (the encoder COG plus the
+  laser deflection of eq. 4; the walker chooses what is measured in each phase);
+* low-passed by three real poles at ω_f: ē and its derivatives ē', ē'', ē''' follow from the
+  filter states and the raw e (no differentiation of a noisy signal);
+* the DCM law (Englsberger et al. 2015; Caron's lipm_walking_controller stabilizer): the error
+  ξ_e = ē + ē'/ω obeys ξ̇_e = ω ξ_e − ω δp on the LIPM, and the ZMP offset
+  δp = (1 + k/ω) ξ_e, clamped so that p_ref + δp stays in the support box, gives ξ̇_e = −k ξ_e;
+* the controller realises a ZMP only through the COG acceleration task, so the ZMP offset
+  enters as the acceleration the LIPM has *at the measured state* with that ZMP,
+
+      δc̈ = ω² (ē − δp)      (free ZMP: δc̈ = −k ω ē − (ω + k) ē'),
+
+  integrated into a consistent reference offset (δc, δċ, δc̈) that the COG PD does not fight;
+  the jerk and snap are its derivatives, ω² (ē' − δṗ) and ω² (ē'' − δp̈) (δṗ, δp̈ from the
+  filter while the ZMP is free, 0 when clamped), for the pendulum-inverse feed-forward. If the
+  robot follows the reference (e = δc), the DCM loop is (s + k)(s + ω): stable by itself —
+  unlike integrating a free offset pendulum δc̈ = ω² (δc − δp) (the first design), whose +ω pole
+  is held only by the robot's tracking and which oscillated and grew at ≈ 0.75 Hz in the walk.
 
 The combined loop with the COG law and the flexible ankle: :mod:`.loop_model`.
 """
@@ -49,8 +55,7 @@ class DcmStabilizer:
 
     def reset(self, deviation: tuple[float, float] = (0.0, 0.0)) -> None:
         """Restart at rest with the filters at ``deviation`` (c − c_ref) [m] and no offset."""
-        self._f1 = list(deviation)
-        self._f2 = list(deviation)
+        self._f = [[d, d, d] for d in deviation]
         self.offset, self.offset_vel = [0.0, 0.0], [0.0, 0.0]
         self.offset_acc, self.offset_jerk, self.offset_snap = [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]
         self.dcm_error, self.zmp_offset = [0.0, 0.0], [0.0, 0.0]
@@ -61,8 +66,15 @@ class DcmStabilizer:
         reference (plan + offset) and the measured deviation continuous."""
         self.offset[axis] += dpos
         self.offset_vel[axis] += dvel
-        self._f1[axis] += dpos
-        self._f2[axis] += dpos
+        self.jump(axis, dpos)
+
+    def jump(self, axis: int, dpos: float) -> None:
+        """The measured deviation jumps by ``dpos`` [m] (a re-plan, or the measurement changes
+        its definition, e.g. the root foot switches): move the filter with it, so that ē jumps
+        and its derivatives do not (no velocity spike in ξ_e)."""
+        f = self._f[axis]
+        for i in range(3):
+            f[i] += dpos
 
     def update(self, deviation: tuple[float, float], p_ref: tuple[float, float],
                box: tuple[float, float, float, float], active: bool = True,
@@ -70,31 +82,41 @@ class DcmStabilizer:
         """One period: ``deviation`` c − c_ref of the load [m], the plan's ZMP ``p_ref`` and
         the support ``box`` (x_lo, x_hi, y_lo, y_hi) [m]. ``active`` False: the filters
         follow, the offset relaxes to rest (no feedback); ``axes`` does so per axis (x, y)."""
-        w, wf, a, dt = self.omega, self.wf, self._a, self.dt
-        on = (active and axes[0], active and axes[1])
+        w, wf, a, dt, cp, k = self.omega, self.wf, self._a, self.dt, self.cp, self.k
+        w2 = w * w
         for i in (0, 1):
-            active = on[i]
+            on = active and axes[i]
             e = deviation[i]
-            f1, f2 = self._f1[i], self._f2[i]
-            f1 += a * (e - f1)
-            f2 += a * (f1 - f2)
-            self._f1[i], self._f2[i] = f1, f2
-            d1 = wf * (f1 - f2)  # ē'
-            d2 = wf * (wf * (e - f1) - d1)  # ē'' = ω_f (ω_f (e − f1) − ē')
-            xi = f2 + d1 / w
-            xi_dot = d1 + d2 / w
+            f = self._f[i]
+            f[0] += a * (e - f[0])
+            f[1] += a * (f[0] - f[1])
+            f[2] += a * (f[1] - f[2])
+            f1, f2, f3 = f
+            # derivatives of f3 along the chain f_j' = ω_f (f_{j−1} − f_j), f_0 = e
+            d1_1, d1_2, d1_3 = wf * (e - f1), wf * (f1 - f2), wf * (f2 - f3)
+            d2_2, d2_3 = wf * (d1_1 - d1_2), wf * (d1_2 - d1_3)
+            d3_3 = wf * (d2_2 - d2_3)
+            eb, e1, e2, e3 = f3, d1_3, d2_3, d3_3
+            xi = eb + e1 / w
             self.dcm_error[i] = xi
             lo, hi = box[2 * i] - p_ref[i], box[2 * i + 1] - p_ref[i]
-            dp, dp_dot = (self.cp * xi, self.cp * xi_dot) if active else (0.0, 0.0)
+            dp = cp * xi
             clamped = False
             if lo > hi:  # the plan's own ZMP outside the box: keep the plan's
-                dp, dp_dot, clamped = 0.0, 0.0, True
+                dp, clamped = 0.0, True
             elif dp < lo or dp > hi:
-                dp, dp_dot, clamped = min(max(dp, lo), hi), 0.0, True
+                dp, clamped = min(max(dp, lo), hi), True
             self.zmp_offset[i], self.clamped[i] = dp, clamped
             c, v = self.offset[i], self.offset_vel[i]
-            # inactive: the offset relaxes (critically damped, 2 rad/s)
-            acc = w * w * (c - dp) if active else -4.0 * c - 4.0 * v
+            if on:
+                acc = w2 * (eb - dp)
+                if clamped:
+                    jerk, snap = w2 * e1, w2 * e2
+                else:  # δc̈ = −k ω ē − (ω + k) ē' and its derivatives
+                    jerk = -k * w * e1 - (w + k) * e2
+                    snap = -k * w * e2 - (w + k) * e3
+            else:  # no feedback: the offset relaxes (critically damped, 2 rad/s)
+                acc, jerk, snap = -4.0 * c - 4.0 * v, 0.0, 0.0
             v += acc * dt
             c += v * dt
             m = self.max_offset
@@ -102,5 +124,4 @@ class DcmStabilizer:
                 c = m if c > 0 else -m
                 v = 0.0
             self.offset[i], self.offset_vel[i], self.offset_acc[i] = c, v, acc
-            self.offset_jerk[i] = w * w * (v - dp_dot) if active else 0.0
-            self.offset_snap[i] = w * w * acc if active else 0.0
+            self.offset_jerk[i], self.offset_snap[i] = jerk, snap
