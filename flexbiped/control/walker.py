@@ -112,7 +112,17 @@ class Walker:
                                      calibrate=self.calibrate, compiled=compiled)
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
                                         b.max_offset)
+        #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
+        self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
+                                       b.max_offset)
         self.adapter = StepAdapter(b, self.omega)
+        self._box = (-1.0, 1.0, -1.0, 1.0)
+        #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
+        #: its start, which the estimator measures against until touchdown (index k1)
+        self._base: tuple | None = None
+        self._ell, self._z_g = cfg.belief.pendulum_length, cfg.belief.z_g
+        self._tilt_swing = bool(b.dcm_feedback and b.swing_tilt_compensation and
+                                self.controller.lasers_used)
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
@@ -127,6 +137,8 @@ class Walker:
         self._held: tuple[float, float] | None = None
         self._last_dev: tuple[float, float] | None = None
         self._last_support: str | None = None
+        self._last_enc = (0.0, 0.0)
+        self._last_dev_l = (0.0, 0.0)
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -135,6 +147,8 @@ class Walker:
         return {**self.controller.options(),
                 "dcm_feedback": b.dcm_feedback, "dcm_gain": b.dcm_gain,
                 "dcm_filter_cutoff": b.dcm_filter_cutoff, "dcm_lateral": b.dcm_lateral,
+                "dcm_phases": b.dcm_phases, "dcm_uses_lasers": b.dcm_uses_lasers,
+                "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
@@ -150,67 +164,107 @@ class Walker:
         k = 0 if k < 0 or not math.isfinite(t) else (self.n - 1 if k >= self.n else k)
         ph = self.pattern.phases[self._idx[k]]
         c = self.controller
-        active = self.bal.dcm_feedback and t >= self.calibrate[1] and c.support is not None
+        b = self.bal
+        ready = t >= self.calibrate[1] and c.support is not None
         if c.support is not None:
+            phases = b.dcm_phases
+            active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
             self._stabilize(k, ph, active)
-        if active and self.bal.step_adaptation and ph.kind == "single":
+        if b.dcm_feedback and ready and b.step_adaptation and ph.kind == "single" and \
+                c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
         self._fill(t, k, ph)
         return c.step(m)
 
-    def _measured_load(self, ph) -> tuple[float, float]:
-        """The load COG the stabilizer measures (world frame, last period) [m].
+    def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
+                                     tuple[float, float]]:
+        """The encoder COG, and the load COG the feedback and the adaptation measure (world
+        frame, last period) [m], each (x, y).
 
-        x: the encoder COG plus the laser deflection Δx_g (eq. 4) when the gain set reads the
-        lasers — live in single support, where the reaction-force loop damps the ankle
-        resonance; in double support held at its value at touchdown (the controller has no
-        reaction force there, and the live deflection fed back through the undamped spring
-        makes the DCM loop unstable: ``loop_model``, +2.8 ± 6.2j rad/s at k = 2). y: the
-        encoder COG plus the lateral shift of the measured roll (eq. 1), held alike.
+        The load: the encoder COG plus the laser deflection Δx_g (eq. 4) and the lateral shift
+        of the measured roll (eq. 1), when the gain set reads the lasers — live in single
+        support, where the reaction-force loop damps the ankle resonance; in double support
+        held at its value at touchdown (the controller has no reaction force there, and the
+        live deflection fed back through the undamped spring makes the DCM loop unstable:
+        ``loop_model``, +2.8 ± 6.2j rad/s at k = 2; in the walk, double-support feedback on
+        the live load raised the Δx_g band RMS to 9.4 mm, held 6.2 mm). The feedback measures
+        the load only with ``dcm_uses_lasers`` (measured in the walk: it falls, see
+        ``params.balance``); otherwise the encoder COG.
         """
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
-        lasers = c.lasers_used and self.bal.dcm_uses_lasers
-        dx = c.dx_g if lasers else 0.0
-        dy = c.beta * c.dy_roll if lasers else 0.0
+        enc = (gx + ox, gy + oy)
+        if not c.lasers_used:
+            return enc, enc, enc
+        dx, dy = c.dx_g, c.beta * c.dy_roll
+        live = (enc[0] + dx, enc[1] + dy)
+        if not self.bal.dcm_uses_lasers:
+            return enc, enc, live
         if ph.kind == "double":
             if self._held is None:
                 self._held = (dx, dy)
             dx, dy = self._held
         else:
             self._held = None
-        return gx + ox + dx, gy + oy + dy
+        return enc, (enc[0] + dx, enc[1] + dy), live
+
+    def _estimator_row(self, k: int) -> np.ndarray:
+        """The plan row the load's DCM is measured against: within a step that was adapted,
+        the plan as it stood at the step's start (until its touchdown), then the current one
+        (the estimator's filter moves by the difference: no spike)."""
+        base = self._base
+        if base is None:
+            return self._rows[k]
+        k0, rows, k1, _, _ = base
+        if k <= k1:
+            return rows[max(k - k0, 0)]
+        old, new = rows[-1], self._rows[k1]
+        for i in (0, 1):
+            self.estimator.jump(i, old[3 + i] - new[3 + i], old[9 + i] - new[9 + i])
+        self._base = None
+        return self._rows[k]
 
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
         prev = self._rows[k - 1 if k > 0 else 0]
-        cx, cy = self._measured_load(ph)
-        dev = (cx - prev[3], cy - prev[4])
-        st = self.stabilizer
+        enc, fb, load = self._measured(ph)
+        dev = (fb[0] - prev[3], fb[1] - prev[4])
+        st, est = self.stabilizer, self.estimator
+        prev_e = self._estimator_row(k - 1 if k > 0 else 0)
+        dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
         if self._last_dev is not None and c.support != self._last_support:
-            # the root switched: the measurement changes frames (the new root's rigid frame is
-            # tilted by the hinge deflections: the encoder COG jumps by ≈ −19 mm at each
-            # lift-off of the paper's gait); a position jump of the belief: ξ_e jumps with it,
-            # its rate does not (no velocity spike). Absorbing the jump instead (a fading
-            # bias) let the offset drift back 4–6 cm and the walk fell (issue 15 note).
+            # The root switched. The new root's rigid frame is tilted against the old one by
+            # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
+            # in x, ±9 mm in y at each lift-off of the paper's gait), the load (with the
+            # lasers) far less. (1) With the stabilizer on, the COG reference moves with the
+            # encoder COG so that the COG law's error stays continuous (no kick at lift-off);
+            # the offset then returns to the plan (feedback, or relaxing). (2) The measured
+            # deviation's jump is a position jump of the belief: ξ_e jumps with it, its rate
+            # does not.
             for i in (0, 1):
+                if self.bal.dcm_feedback and self.bal.switch_continuity:
+                    st.offset[i] += enc[i] - self._last_enc[i]
                 st.jump(i, dev[i] - self._last_dev[i])
-        self._last_dev, self._last_support = dev, c.support
+                est.jump(i, dev_l[i] - self._last_dev_l[i])
+        self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
+        self._last_support = c.support
+        ox, oy, _ = c.origin.tolist()
         if ph.kind == "single":
-            ox, oy, _ = c.origin.tolist()
             soles = [(ox, oy)]
         else:
-            ox, oy, _ = c.origin.tolist()
             fx, fy, _ = c.p_f.tolist()
             soles = [(ox, oy), (ox + fx, oy + fy)]
         row = self._rows[k]
         box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
-        st.update(dev, (row[21], row[22]), box, active, (True, self.bal.dcm_lateral))
+        self._box = box
+        p_ref = (row[21], row[22])
+        st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
+        est.update(dev_l, p_ref, box, False)
         w = self.omega
-        self.dcm_ref = [prev[3] + prev[9] / w, prev[4] + prev[10] / w]
-        self.dcm = [self.dcm_ref[0] + st.dcm_error[0], self.dcm_ref[1] + st.dcm_error[1]]
+        self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
+        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
         self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
 
     def _fill(self, t: float, k: int, ph) -> None:
@@ -238,6 +292,18 @@ class Walker:
                     buf[12 + i] += a
             else:
                 self._swing_fix = None
+        c = self.controller
+        if self._tilt_swing and ph.kind == "single" and c.support == ph.support:
+            # The whole robot tilts on the support hinge (and rolls on the sole's edge) by
+            # what the lasers see and the rigid model does not: a swing foot r ahead of the
+            # support sole, in the tilt's direction, is lower than the model believes by
+            # r · tilt (a forward push landed the swing foot early, 0.1 m short of its adapted
+            # target, and the robot fell back). The swing height follows the floor.
+            ox, oy, _ = c.origin.tolist()
+            tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
+            tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
+            dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
+            buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     # -- step adaptation ------------------------------------------------------------------
@@ -245,15 +311,29 @@ class Walker:
         j = ph.step
         if t - self._last_adapt < 0.05 or self._adapt_count.get(j, 0) >= 3:
             return
-        st = self.stabilizer
+        est = self.estimator
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         t1 = ph.t1 + self.start
-        new = self.adapter.propose(t1 - t, tuple(st.dcm_error), tuple(st.zmp_offset),
+        if t - (ph.t0 + self.start) < self.bal.adaptation_start:
+            return  # the lift-off transient of the load is no push
+        row = self._rows[k]
+        m = self.bal.zmp_margin
+        bx = self._box
+        f = self.bal.adaptation_zmp_fraction  # the share of the sole the ankle can use
+        room = (f * (bx[0] - m - row[21]), f * (bx[1] + m - row[21]),
+                f * (bx[2] - m - row[22]), f * (bx[3] + m - row[22]))
+        base = self._base[4] if self._base is not None and self._base[3] == j else \
+            self.landings[j - 1]
+        new = self.adapter.propose(t1 - t, tuple(est.dcm_error), room, base,
                                    self.landings[j - 1], self.original_landings[j - 1],
                                    (ox, oy), 1.0 if ph.swing == "left" else -1.0)
         if new is None:
             return
+        if self._base is None or self._base[3] != j:  # the estimator keeps this plan
+            k1 = min(round(t1 / self.dt), self.n - 1)
+            k0 = max(k - 1, 0)
+            self._base = (k0, self._rows[k0:k1 + 1].copy(), k1, j, self.landings[j - 1])
         self._replan(t, k, j, new, t1)
         self._last_adapt = t
         self._adapt_count[j] = self._adapt_count.get(j, 0) + 1
@@ -272,7 +352,8 @@ class Walker:
         old, nrow = self._rows[k], rows[0]
         st = self.stabilizer
         for i in (0, 1):
-            st.shift(i, old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i])
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            st.shift(i, dpos, dvel)
         # swing foot: the old total reference (with any earlier fix) minus the new, at t
         T = t1 - t
         fix = self._swing_fix

@@ -38,6 +38,8 @@ Attributes:
     max_step_length: [m]. min_step_width, max_step_width: [m]. max_adaptation: [m].
 """
 
+from typing import Literal
+
 from pydantic import Field
 
 from flexbiped.params.base import NonNegative, Positive, StrictModel
@@ -48,7 +50,10 @@ class BalanceParams(StrictModel):
 
     dcm_feedback: bool = False
     dcm_lateral: bool = False
-    dcm_uses_lasers: bool = True
+    dcm_uses_lasers: bool = False
+    dcm_phases: Literal["double", "single", "both"] = "double"
+    switch_continuity: bool = True
+    swing_tilt_compensation: bool = True
     dcm_gain: NonNegative = Field(default=2.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)
@@ -56,7 +61,10 @@ class BalanceParams(StrictModel):
     step_adaptation: bool = True
     adaptation_threshold: NonNegative = Field(default=0.02, le=0.5)
     adaptation_min_remaining: NonNegative = Field(default=0.12, le=2.0)
+    adaptation_start: NonNegative = Field(default=0.15, le=2.0)
+    adaptation_zmp_fraction: Positive = Field(default=0.5, le=1.0)
     max_step_length: Positive = Field(default=0.42, le=1.0)
+    max_step_back: NonNegative = Field(default=0.10, le=1.0)
     min_step_width: Positive = Field(default=0.12, le=1.0)
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)

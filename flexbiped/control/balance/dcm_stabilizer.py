@@ -66,15 +66,16 @@ class DcmStabilizer:
         reference (plan + offset) and the measured deviation continuous."""
         self.offset[axis] += dpos
         self.offset_vel[axis] += dvel
-        self.jump(axis, dpos)
+        self.jump(axis, dpos, dvel)
 
-    def jump(self, axis: int, dpos: float) -> None:
-        """The measured deviation jumps by ``dpos`` [m] (a re-plan, or the measurement changes
-        its definition, e.g. the root foot switches): move the filter with it, so that ē jumps
-        and its derivatives do not (no velocity spike in ξ_e)."""
+    def jump(self, axis: int, dpos: float, dvel: float = 0.0) -> None:
+        """The measured deviation jumps by ``dpos`` [m] and its rate by ``dvel`` [m/s] (a
+        re-plan, or the measurement changes its definition, e.g. the root foot switches):
+        move the filter with it — stage i of the chain lags a ramp by i/ω_f — so that ē and
+        ē' jump by exactly that and no spike follows."""
         f = self._f[axis]
         for i in range(3):
-            f[i] += dpos
+            f[i] += dpos - (i + 1) * dvel / self.wf
 
     def update(self, deviation: tuple[float, float], p_ref: tuple[float, float],
                box: tuple[float, float, float, float], active: bool = True,
