@@ -33,28 +33,79 @@ def _lipm_run(k, v0, box=BIG, T=2.0):
 
 
 def test_dcm_loop_matches_its_closed_form():
-    """The LIPM ξ̇ = ω (ξ − δp) with δp = (1 + k/ω) F(s) ξ, F the filter (ω_f/(s + ω_f))²:
-    characteristic polynomial (s − ω)(s + ω_f)² + (ω + k) ω_f²; for k = 2, ω_f = 25 its roots
-    are −34.9 and −5.44 ± 2.49j (so the filter, not k alone, sets the rate). The discrete
+    """The LIPM ξ̇ = ω (ξ − δp) with δp = (1 + k/ω) F(s) ξ, F the filter (ω_f/(s + ω_f))³:
+    characteristic polynomial (s − ω)(s + ω_f)³ + (ω + k) ω_f³; for k = 2, ω_f = 25 its
+    slowest roots are −2.52 ± 4.43j (the filter, not k alone, sets the rate). The discrete
     stabilizer on an ideal ZMP-controlled LIPM follows the continuous loop (expm)."""
     from scipy.linalg import expm
 
     k, wf, v0 = 2.0, 25.0, 0.2
-    roots = np.roots(np.polyadd(np.polymul([1, -W], [1, 2 * wf, wf * wf]),
-                                [(W + k) * wf * wf]))
-    assert sorted(roots.real)[-1] == pytest.approx(-5.437, abs=0.01)
+    roots = np.roots(np.polyadd(np.polymul([1, -W], np.poly([-wf] * 3)), [(W + k) * wf ** 3]))
+    slow = roots[np.argmax(roots.real)]
+    assert slow.real == pytest.approx(-2.52, abs=0.01)
+    assert abs(slow.imag) == pytest.approx(4.43, abs=0.01)
     cp = 1 + k / W
-    # states x, v, f1, f2; δp = cp (f2 + ω_f (f1 − f2)/ω)
-    A = np.array([[0, 1, 0, 0],
-                  [W * W, 0, -W * W * cp * wf / W, -W * W * cp * (1 - wf / W)],
-                  [wf, 0, -wf, 0],
-                  [0, 0, wf, -wf]])
+    # states x, v, f1, f2, f3; δp = cp (f3 + ω_f (f2 − f3)/ω)
+    A = np.array([[0, 1, 0, 0, 0],
+                  [W * W, 0, 0, -W * W * cp * wf / W, -W * W * cp * (1 - wf / W)],
+                  [wf, 0, -wf, 0, 0],
+                  [0, 0, wf, -wf, 0],
+                  [0, 0, 0, wf, -wf]])
     r = _lipm_run(k, v0)
     for t in (0.2, 0.5, 1.0, 1.5):
-        x = expm(A * t) @ np.array([0.0, v0, 0.0, 0.0])
+        x = expm(A * t) @ np.array([0.0, v0, 0.0, 0.0, 0.0])
         xi = x[0] + x[1] / W
         assert r[int(round(t / DT)) - 1, 1] == pytest.approx(xi, abs=1e-3)  # 2 % of peak
     assert abs(r[-1, 1]) < 0.01 * np.max(r[:, 1])
+
+
+def test_reference_offset_follows_the_measured_state():
+    """The reference offset is the LIPM *at the measured state* with the ZMP p_ref + δp:
+    δc̈ = ω² (ē − δp). A robot that follows the reference (its deviation = δc + d, d a
+    constant it cannot shake off, e.g. a push's displacement) then has the loop
+    (s + k)(s + ω) plus the filter: the deviation returns to the plan with no overshoot
+    beyond 5 %, decaying at k; the offset ends at −d."""
+    k, d = 2.0, 0.03
+    st = DcmStabilizer(W, k, 25.0, DT, 0.15)
+    st.reset((d, 0.0))
+    dev = []
+    for _ in range(int(4.0 / DT)):
+        e = st.offset[0] + d
+        st.update((e, 0.0), (0.0, 0.0), BIG)
+        dev.append(e)
+        # consistency of the reference offset: δc̈ = ω² (ē − δp)
+        assert st.offset_acc[0] == pytest.approx(W * W * (st._f[0][2] - st.zmp_offset[0]))
+    dev = np.array(dev)
+    assert dev.min() > -0.05 * d
+    # the slow pole: of s² (s + ω_f)³ + (k ω + (ω + k) s) ω_f³ (−k moved a little by the
+    # filter), against the log-decay rate between 1 s and 2 s
+    wf = 25.0
+    roots = np.roots(np.polyadd(np.polymul([1, 0, 0], np.poly([-wf] * 3)),
+                                [(W + k) * wf ** 3, k * W * wf ** 3]))
+    slow = roots[np.argmax(roots.real)]
+    assert abs(slow.imag) < 1e-9 and -2.0 < slow.real < -1.6
+    rate = math.log(dev[int(1.0 / DT)] / dev[int(2.0 / DT)]) / 1.0
+    assert rate == pytest.approx(-slow.real, rel=0.03)
+    assert st.offset[0] == pytest.approx(-d, abs=1e-4)
+
+
+def test_a_jump_moves_position_not_rate():
+    """A belief jump of the measured deviation (the root switch) moves ξ_e by the jump and
+    leaves its rate alone; a rate jump (a re-plan) moves ē' by exactly that."""
+    st = DcmStabilizer(W, 1.0, 25.0, DT, 0.15)
+    for _ in range(300):
+        st.update((0.01, 0.0), (0.0, 0.0), BIG, active=False)
+    xi0 = st.dcm_error[0]
+    st.jump(0, -0.027)
+    st.update((0.01 - 0.027, 0.0), (0.0, 0.0), BIG, active=False)
+    assert st.dcm_error[0] == pytest.approx(xi0 - 0.027, abs=2e-4)
+    st2 = DcmStabilizer(W, 1.0, 25.0, DT, 0.15)
+    v = 0.3
+    st2.jump(0, 0.0, v)  # the deviation now ramps at v from 0
+    for i in range(1, 4):
+        st2.update((v * i * DT, 0.0), (0.0, 0.0), BIG, active=False)
+    # ē lags the ramp by the filter (3/ω_f), ē' is the rate at once
+    assert st2.dcm_error[0] == pytest.approx(v * (3 * DT - 3 / 25.0) + v / W, rel=0.01)
 
 
 def test_without_feedback_the_dcm_diverges():
@@ -76,25 +127,54 @@ def test_support_box():
         (-0.09, 0.38, -0.14, 0.14))
 
 
+ROOM = (-0.07, 0.11, -0.04, 0.04)
+
+
+def test_step_adapter_prediction_under_the_ankle_law():
+    """Beyond the ZMP room r the error grows as r + (e − r) e^{ωT}; within r/c it decays at
+    k; in between the ZMP sits at the edge, the error falls (never reverses: the law frees
+    the ZMP at r/c) — continuous at both borders."""
+    p = BalanceParams()
+    a = StepAdapter(p, W)
+    T, r, c = 0.3, 0.11, 1 + p.dcm_gain / W
+    e = 0.13
+    assert a.predicted_error((e, 0.0), ROOM, T)[0] == pytest.approx(r + (e - r) * math.exp(W * T))
+    assert a.predicted_error((0.5 * r / c, 0.0), ROOM, T)[0] == pytest.approx(
+        0.5 * r / c * math.exp(-p.dcm_gain * T))
+    inner = [a.predicted_error((x, 0.0), ROOM, T)[0] for x in np.linspace(r / c, r, 50)]
+    assert min(inner) > 0 and all(np.diff(inner) >= -1e-12)
+    for edge in (r / c, r):
+        lo, hi = (a.predicted_error((edge + s, 0.0), ROOM, T)[0] for s in (-1e-7, 1e-7))
+        assert hi == pytest.approx(lo, abs=1e-5)
+    # backward (heel side, room 0.07) and sideways are symmetric in form
+    assert a.predicted_error((-0.09, 0.0), ROOM, T)[0] == pytest.approx(
+        -(0.07 + 0.02 * math.exp(W * T)))
+
+
 def test_step_adapter_moves_by_the_predicted_error_within_limits():
     p = BalanceParams()
     a = StepAdapter(p, W)
-    # clamped ZMP offset 0.1, error 0.12: ξ(T) = 0.1 + 0.02 e^{ω T}
     T = 0.3
-    e = 0.1 + 0.02 * math.exp(W * T)
-    assert a.predicted_error((0.12, 0.0), (0.1, 0.0), T)[0] == pytest.approx(e)
-    new = a.propose(T, (0.12, 0.0), (0.1, 0.0), (0.2, 0.08), (0.2, 0.08), (0.0, -0.08), 1.0)
-    assert new == pytest.approx((0.2 + e, 0.08))
-    # free ZMP: ξ(T) = ξ e^{−kT}, below the threshold: nothing moves
-    cp = 1 + p.dcm_gain / W
-    assert a.propose(T, (0.01, 0.0), (cp * 0.01, 0.0), (0.25, 0.08), (0.25, 0.08),
+    e = 0.11 + 0.02 * math.exp(W * T)
+    new = a.propose(T, (0.13, 0.0), ROOM, (0.2, 0.08), (0.2, 0.08), (0.2, 0.08), (0.0, -0.08),
+                    1.0)
+    assert new == pytest.approx((0.2 + e, 0.08))  # y below the threshold: unchanged
+    # the target is base + error: proposing again within the step does not add up
+    again = a.propose(T, (0.13, 0.0), ROOM, (0.2, 0.08), new, (0.2, 0.08), (0.0, -0.08), 1.0)
+    assert again is None
+    # within the room: the ankle suffices, nothing moves
+    assert a.propose(T, (0.05, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
                      (0.0, -0.08), 1.0) is None
     # too late in the swing
-    assert a.propose(0.05, (0.12, 0.0), (0.1, 0.0), (0.25, 0.08), (0.25, 0.08), (0.0, -0.08),
-                     1.0) is None
-    # kinematic limit fore/aft and the plan bound
-    x, _ = a.propose(T, (0.6, 0.0), (0.1, 0.0), (0.25, 0.08), (0.25, 0.08), (0.0, -0.08), 1.0)
+    assert a.propose(0.05, (0.13, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
+                     (0.0, -0.08), 1.0) is None
+    # kinematic limits fore/aft and the plan bound
+    x, _ = a.propose(T, (0.6, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
+                     (0.0, -0.08), 1.0)
     assert x == pytest.approx(min(0.25 + p.max_adaptation, p.max_step_length))
+    x, _ = a.propose(T, (-0.6, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
+                     (0.2, -0.08), 1.0)
+    assert x == pytest.approx(0.2 - p.max_step_back)
 
 
 def test_step_adapter_never_crosses_over():
@@ -102,30 +182,62 @@ def test_step_adapter_never_crosses_over():
     support foot's line: it lands min_step_width from it."""
     p = BalanceParams()
     a = StepAdapter(p, W)
-    new = a.propose(0.3, (0.0, -0.2), (0.0, -0.04), (0.25, 0.08), (0.25, 0.08),
+    new = a.propose(0.3, (0.0, -0.2), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
                     (0.0, -0.08), 1.0)
     assert new[1] == pytest.approx(-0.08 + p.min_step_width)
-    new = a.propose(0.3, (0.0, -0.3), (0.0, -0.04), (0.25, -0.08), (0.25, -0.08),
+    new = a.propose(0.3, (0.0, -0.3), ROOM, (0.25, -0.08), (0.25, -0.08), (0.25, -0.08),
                     (0.0, 0.08), -1.0)  # right swing foot, outward: max width
     assert new[1] == pytest.approx(0.08 - p.max_step_width)
 
 
-def test_combined_loop_poles():
+GA = gravity_aware_design(30.0, 1200.0, 0.5)
+PLANT = (30.0, 1200.0, 30.0, 0.5, 0.56)
+WA = math.sqrt(1200 / 30)
+
+
+def test_combined_loop_poles_single_support():
     """python-control poles of the DCM loop around the COG law on the pendulum plant (D_g =
-    30): gravity-aware and robust stable, the DCM pair slowest and below ω_a; the paper's set
-    keeps its own unstable real pole (eq. 29 on the pendulum plant, DESIGN.md)."""
-    ga = gravity_aware_design(30.0, 1200.0, 0.5)
-    wa = math.sqrt(1200 / 30)
-    p = combined_loop_poles(ga, 30.0, 1200.0, 30.0, 0.5, 0.56, 2.0, 25.0)
-    assert p.real.max() < -1.0
-    slow = p[np.argmax(p.real)]
-    assert abs(slow) < wa  # the DCM loop below the ankle resonance
-    assert min(-z.real / abs(z) for z in p) > 0.3
-    robust = combined_loop_poles(CogGains(2500.0, 100.0, 0.0), 30.0, 1200.0, 30.0, 0.5, 0.56,
-                                 2.0, 25.0)
+    30), single support: gravity-aware and robust stable, the DCM pole slowest and below
+    ω_a; the paper's set keeps its own unstable real pole (eq. 29 on the pendulum plant)."""
+    for measure in ("load", "motor"):
+        p = combined_loop_poles(GA, *PLANT, 1.0, 25.0, measure=measure)
+        p = p[np.abs(p) > 1e-9]  # h (the held deflection) is a pole at 0 by construction
+        assert p.real.max() < -0.9
+        assert abs(p[np.argmax(p.real)]) < WA  # the DCM loop below the ankle resonance
+    robust = combined_loop_poles(CogGains(2500.0, 100.0, 0.0), *PLANT, 1.0, 25.0)
+    robust = robust[np.abs(robust) > 1e-9]
     assert robust.real.max() < 0
     # robust keeps its own lightly damped spring mode at ω_a (no reaction-force feedback)
     assert np.min(np.abs(robust - complex(-0.5, 6.3))) < 0.1
-    paper = combined_loop_poles(paper_design(30.0, 1200.0).gains, 30.0, 1200.0, 30.0, 0.5,
-                                0.56, 2.0, 25.0)
-    assert paper.real.max() > 0.5
+    paper = combined_loop_poles(paper_design(30.0, 1200.0).gains, *PLANT, 1.0, 25.0)
+    assert paper.real.max() > 1.0
+
+
+def test_double_support_needs_the_encoder_measurement():
+    """Double support has no reaction force (nor feed-forward): the laser deflection fed back
+    live makes the spring mode unstable (+2.8 ± 6.2j at k = 2, as the walk's vibration
+    grew: band RMS 9.4 mm live vs 6.2 held), the encoder COG (or the deflection held at
+    touchdown) leaves it stable."""
+    live = combined_loop_poles(GA, *PLANT, 2.0, 25.0, phase="double", measure="load")
+    assert live.real.max() == pytest.approx(2.79, abs=0.05)
+    for measure in ("motor", "held"):
+        p = combined_loop_poles(GA, *PLANT, 2.0, 25.0, phase="double", measure=measure)
+        assert p[np.abs(p) > 1e-9].real.max() < -0.4
+
+
+def test_step_cycle_is_a_contraction():
+    """Floquet multipliers of single (0.8 s) + double (0.4 s) support for the walker's design
+    (encoder COG, feedback in double support only, the offset relaxing in single support)
+    and for the law acting in both phases: all inside the unit circle. Without any feedback
+    the offset's integrator and h are neutral (|λ| = 1)."""
+    from flexbiped.control.balance.loop_model import step_cycle_multipliers
+
+    design = step_cycle_multipliers(GA, *PLANT, 1.0, 25.0, 0.8, 0.4,
+                                    single={"law": "relax", "measure": "motor"},
+                                    double={"measure": "motor"})
+    assert np.abs(design).max() < 0.6
+    both = step_cycle_multipliers(GA, *PLANT, 1.0, 25.0, 0.8, 0.4)
+    assert np.abs(both).max() < 0.5
+    off = step_cycle_multipliers(GA, *PLANT, 1.0, 25.0, 0.8, 0.4, single={"law": "off"},
+                                 double={"law": "off"})
+    assert np.abs(off).max() == pytest.approx(1.0, abs=1e-6)

@@ -59,7 +59,7 @@ class BalanceParams(StrictModel):
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)
     max_offset: Positive = Field(default=0.15, le=1.0)
     step_adaptation: bool = True
-    adaptation_threshold: NonNegative = Field(default=0.02, le=0.5)
+    adaptation_threshold: NonNegative = Field(default=0.03, le=0.5)
     adaptation_min_remaining: NonNegative = Field(default=0.12, le=2.0)
     adaptation_start: NonNegative = Field(default=0.15, le=2.0)
     adaptation_zmp_fraction: Positive = Field(default=0.5, le=1.0)

@@ -1,10 +1,11 @@
 """Capture-point step adaptation: where the swing foot must land when the ZMP is not enough.
 
-The ankle (the DCM law, δp = (1 + k/ω) ξ_e) can hold the error while δp fits in the support
-box; then ξ_e(T) = ξ_e e^{−k T_r}. Beyond it the ZMP offset is held at the sole edge, the DCM
-error obeys ξ̇_e = ω (ξ_e − δp), and at touchdown, T_r from now,
+The ankle (the DCM law, δp = min((1 + k/ω) ξ_e, room)) brings the error back while it is
+within the ZMP room r the sole allows (ξ_e ≤ r: at first the ZMP sits at the edge, ξ̇_e =
+ω (ξ_e − r) < 0, then the law frees it and ξ_e decays at k). Beyond it the error grows, and at
+touchdown, T_r from now,
 
-    ξ_e(T) = δp + (ξ_e − δp) e^{ω T_r}.
+    ξ_e(T) = r + (ξ_e − r) e^{ω T_r}.
 
 Landing the foot ξ_e(T) further than planned puts the new support under the plan's DCM offset
 again: the next step starts with the error it would have had on the plan (capture-point
@@ -45,20 +46,17 @@ class StepAdapter:
     def predicted_error(self, dcm_error: tuple[float, float],
                         zmp_room: tuple[float, float, float, float], remaining: float
                         ) -> tuple[float, float]:
-        """ξ_e at touchdown [m] per axis (module docstring): the ankle asks δp = (1 + k/ω) ξ_e;
-        within ``zmp_room`` (lo_x, hi_x, lo_y, hi_y: the support box minus the plan's ZMP)
-        the error decays as e^{−k T_r}, beyond it the ZMP is held at the edge."""
+        """ξ_e at touchdown [m] per axis under the ankle's DCM law δp = min(c ξ_e, room),
+        c = 1 + k/ω, on ξ̇_e = ω (ξ_e − δp) (module docstring), in closed form.
+
+        ``zmp_room`` (lo_x, hi_x, lo_y, hi_y): the ZMP offsets the sole allows [m]."""
         w, k = self.omega, self.p.dcm_gain
-        cp = 1.0 + k / w
+        c = 1.0 + k / w
+        T = max(remaining, 0.0)
         out = []
         for i, e in enumerate(dcm_error):
-            lo, hi = zmp_room[2 * i], zmp_room[2 * i + 1]
-            dp = cp * e
-            if lo <= dp <= hi:
-                out.append(e * math.exp(-k * max(remaining, 0.0)))
-            else:
-                dp = min(max(dp, lo), hi) if lo <= hi else 0.0
-                out.append(dp + (e - dp) * math.exp(w * max(remaining, 0.0)))
+            r = zmp_room[2 * i + 1] if e >= 0.0 else -zmp_room[2 * i]
+            out.append(math.copysign(_ankle_law(abs(e), max(r, 0.0), c, w, k, T), e))
         return (out[0], out[1])
 
     def propose(self, remaining: float, dcm_error: tuple[float, float],
@@ -96,3 +94,17 @@ class StepAdapter:
         if max(abs(x - landing[0]), abs(y - landing[1])) < 0.5 * p.adaptation_threshold:
             return None
         return (x, y)
+
+
+def _ankle_law(e: float, room: float, c: float, w: float, k: float, T: float) -> float:
+    """|ξ_e|(T) from e ≥ 0 with δp = min(c ξ, room): below room/c the error decays at k;
+    between room/c and room the ZMP sits at the edge and the error falls (ω (ξ − room) < 0)
+    until the law frees the ZMP; above room it grows as room + (e − room) e^{ωT}."""
+    if e <= room / c:
+        return e * math.exp(-k * T)
+    if e >= room:
+        return room + (e - room) * math.exp(w * T)
+    t_free = math.log((room - room / c) / (room - e)) / w  # when ξ reaches room/c
+    if t_free >= T:
+        return room + (e - room) * math.exp(w * T)
+    return room / c * math.exp(-k * (T - t_free))
