@@ -9,15 +9,23 @@ eqs. 1–29), which tracks the reference the walker hands it. The paper-only pat
 One period, top to bottom (:meth:`Walker.step`):
 
 1. the plan's row at t (COG, swing foot, ZMP, jerk and snap; world frame);
-2. the measured load COG from the last period — encoder COG x_g plus the laser deflection
-   Δx_g of eq. (4) when the gain set reads the lasers, and the lateral tilt shift Δy_g the
-   controller believes — minus the plan: the deviation the stabilizer filters into ξ − ξ_ref;
-3. the support box from the measured soles (the controller's re-rooted origin and its swing
-   foot), the stabilizer's ZMP offset within it and the COG reference offset (pos … snap);
-4. in single support, step adaptation: a landing moved by the predicted DCM error re-plans the
-   pattern from the adapted steps; the reference stays continuous (the COG jump goes into the
-   stabilizer's offset, the swing-foot jump into a quintic that vanishes at touchdown);
+2. from the last period, the encoder COG x_g (world, through the controller's re-rooted
+   origin) and the load x_g + Δx_g (eq. 4) with the lateral shift of the measured roll
+   (eq. 1) where the gain set reads the lasers; at a root switch the encoder COG's jump (the
+   new root's rigid frame is tilted by the hinge deflections) goes into the COG reference
+   offset, so the COG law sees no kick;
+3. the DCM stabilizer (``control.balance``): its measured deviation (encoder COG by default)
+   filtered into ξ_e, the ZMP offset within the support box, and the COG reference offset
+   (position … snap), in the phases ``balance.dcm_phases`` (double support by default; else
+   the offset relaxes to the plan); beside it an estimator of the *load's* DCM (lasers);
+4. in single support, step adaptation from the load's DCM: a landing moved by the error
+   predicted at touchdown re-plans the pattern from the adapted steps; the reference stays
+   continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
+   vanishes at touchdown); the swing height follows the tilt the lasers see;
 5. the whole-body controller's step on the modified reference: torques.
+
+With ``balance.dcm_feedback`` false none of 2–4 touches the reference (the paper's path, bit
+for bit); the DCM telemetry is still computed.
 
 Nothing here reads the simulator: only the ``Measurement``, the belief (``cfg.belief``) and
 the robot's design data (foot size, via ``cfg.robot.as_designed()``).

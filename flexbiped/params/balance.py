@@ -1,41 +1,68 @@
 """Parameters of the walking stabilizer (issue 15): DCM feedback and step adaptation.
 
 Everything here is beyond the paper; each part is a named switch that travels into results
-(``Walker.options()``). Defaults and where they come from:
+(``Walker.options()``). ``dcm_feedback`` is the master switch (CLI ``walk --stabilizer``):
+off, the walker is the paper's controller on the fixed pattern, bit for bit.
 
-* ``dcm_gain`` k = 2 rad/s: the DCM error decays as e^{−kt} while the ZMP stays inside the
-  feet. It sets the DCM loop's slow pole at about −k, below the LIPM's ω = 4.19 rad/s and the
-  ankle resonance ω_a = 6.3 rad/s, where the reaction-force loop works. The combined loop
-  (``control.balance.loop_model``, tested with python-control) is stable for the
-  gravity-aware set (slowest pair −1.26 ± 1.76j, damping ≥ 0.32 at k = 2) and for robust.
-  **Measured in the simulation it is not**: the nominal gravity-aware walk with the feedback
-  on oscillated and grew at ≈ 0.75 Hz and fell for k ≥ 1 (k = 0.5 walked, Δx_g band RMS
-  12.6 mm against 5.4 mm without) — hence ``dcm_feedback`` defaults to false (see the issue
-  15 note: the linear model omits double support, the ZMP bound and the sole's roll).
-* ``dcm_filter_cutoff`` ω_f = 25 rad/s: the measured DCM is low-passed (second order, two
-  real poles at −ω_f) — above the DCM and reaction-force loops, so it barely shifts them,
-  and low enough that the 50 µm laser steps and encoder noise in ξ = x + ẋ/ω stay ≈ 1 mm.
-  The filter gives ξ̇ too, which the feed-forward through the flexible ankle needs (the
-  combined loop without it is unstable for the gravity-aware set: a pair at +0.6 rad/s).
+The DCM law (``control.balance.dcm_stabilizer``): the ZMP offset δp = (1 + k/ω) ξ_e, clamped
+to the support box, enters the COG reference as the LIPM acceleration at the *measured* state,
+δc̈ = ω² (ē − δp), integrated into a consistent (position, velocity, acceleration) offset the
+COG PD does not fight; the slow pole is −k (−1.8 with the filter at k = 2), below the LIPM's
+ω = 4.19 rad/s and the ankle resonance ω_a = 6.3 rad/s, where the reaction-force loop of the
+gravity-aware set works (``loop_model``: single support −0.95 at k = 1 against ≈ −3 ± 3j and
+faster for the reaction-force loop). Defaults and where they come from (the nominal 8-step
+gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test_dcm.py``):
+
+* ``dcm_phases`` "double": the feedback acts in double support only (in single support the
+  offset relaxes to the plan, the COG law alone balances, and the adaptation moves the step).
+  Measured, k = 1: double only 5.82 mm (+8 %); both phases 7.7 mm with the encoder COG, a fall
+  with the load (lasers); single only 7.2 mm. The nominal DCM error of the paper's gait is
+  ±30 mm at the step frequency (0.83 Hz, inside the 0.6–1.6 Hz band): correcting it in single
+  support moves the ZMP by ≈ 1.5× that, and the ZMP is the spring torque (p − x_ankle ≈
+  k_θ Δx_g / (M g ℓ) ≈ 3 Δx_g), so the correction is vibration by construction.
+* ``dcm_uses_lasers`` false: the feedback measures the encoder COG. With the load (x_g + Δx_g,
+  live in single support, held in double support) the walk fell at every k tried (0–3, also
+  with the deflection low-passed at 1–5 rad/s): the lift-off surge of the load (Δx_g +14 →
+  +33 mm in 40 ms, an ankle-resonance transient the reaction force handles) and the sole's
+  roll, which the lasers see as deflection, drive the ZMP to the sole edges and the DCM error
+  grows from step to step (+40, −60, +100 mm at 0.83 Hz). In double support the live
+  deflection is also unstable in the linear model (+2.8 ± 6.2j rad/s at k = 2: no reaction
+  force there). The load's DCM (lasers) serves the step adaptation.
+* ``dcm_gain`` k = 1 rad/s (k = 2: the same band RMS, one push case fewer of 24).
+* ``dcm_filter_cutoff`` ω_f = 25 rad/s, three real poles: ξ_e and its derivatives without
+  differentiation; lower cut-offs destabilise the loop (model: ω_f = 8 gives +0.2 ± 3.9j at
+  k = 2) because ξ needs the phase of ẋ.
+* ``dcm_lateral`` false: in y the feedback made the nominal walk fall (k = 1, double support).
+* ``switch_continuity``: at each lift-off the new root's rigid frame is tilted by the hinge
+  deflections, so the encoder COG jumps (−27 mm in x, ±9 mm in y on the paper's gait); the COG
+  reference moves with it and returns to the plan through the stabilizer (no kick).
+* ``swing_tilt_compensation``: the swing height follows the floor as the lasers see the
+  robot tilt (r · tilt, raised only): a 10 N s forward push had landed the swing foot 0.1 m
+  short of its adapted target (the foot 12–14 mm lower than the rigid model believed).
 * ``zmp_margin`` 0.02 m inside the sole edges for the stabilizer's ZMP.
-* Step adaptation: when the DCM error predicted at touchdown exceeds ``adaptation_threshold``
-  the swing foot's landing moves by it (capture-point stepping), within
-  ``max_step_length`` (fore/aft from the support foot), step widths in
-  [``min_step_width``, ``max_step_width``] (the lateral crossover constraint: the swing foot
-  never lands closer than ``min_step_width`` to the support foot's centre line, nor on its
-  other side) and at most ``max_adaptation`` from the plan; no adaptation in the last
-  ``adaptation_min_remaining`` of a swing.
+* Step adaptation (``control.balance.step_adaptation``): the load's DCM error predicted at
+  touchdown under the ankle's DCM law within ``adaptation_zmp_fraction`` of the sole (0.5:
+  the flexible ankle does not reach the edge quickly) moves the landing when it exceeds
+  ``adaptation_threshold`` (0.03 m: the nominal lateral error stays below), target = the
+  landing planned at the step's start + that error; not in the first ``adaptation_start`` of
+  a swing (the lift-off transient), not in the last ``adaptation_min_remaining``; within
+  ``max_step_length`` ahead of and ``max_step_back`` behind the support foot, step widths in
+  [``min_step_width``, ``max_step_width``] (the lateral crossover constraint), at most
+  ``max_adaptation`` from the plan.
 
 Attributes:
-    dcm_feedback: DCM (capture-point) feedback on (true) or the pattern tracked as the paper.
-    dcm_lateral: the DCM feedback in y too (default false: see below).
-    dcm_gain: k [rad/s].
-    dcm_filter_cutoff: ω_f [rad/s].
-    zmp_margin: [m].
-    max_offset: bound of the COG reference offset [m] (anti-windup of the offset pendulum).
+    dcm_feedback: the stabilizer (DCM feedback, continuity, adaptation) on, or the paper's path.
+    dcm_lateral: the DCM feedback in y too.
+    dcm_uses_lasers: the feedback measures the load (lasers) instead of the encoder COG.
+    dcm_phases: where the feedback acts: "double", "single" or "both".
+    switch_continuity, swing_tilt_compensation: see above.
+    dcm_gain: k [rad/s]. dcm_filter_cutoff: ω_f [rad/s]. zmp_margin: [m].
+    max_offset: bound of the COG reference offset [m] (anti-windup).
     step_adaptation: move footsteps (true) or keep the plan's.
-    adaptation_threshold: [m]. adaptation_min_remaining: [s].
-    max_step_length: [m]. min_step_width, max_step_width: [m]. max_adaptation: [m].
+    adaptation_threshold: [m]. adaptation_min_remaining, adaptation_start: [s].
+    adaptation_zmp_fraction: share of the sole the prediction lets the ankle use.
+    max_step_length, max_step_back: [m]. min_step_width, max_step_width: [m].
+    max_adaptation: [m].
 """
 
 from typing import Literal
@@ -54,7 +81,7 @@ class BalanceParams(StrictModel):
     dcm_phases: Literal["double", "single", "both"] = "double"
     switch_continuity: bool = True
     swing_tilt_compensation: bool = True
-    dcm_gain: NonNegative = Field(default=2.0, le=50.0)
+    dcm_gain: NonNegative = Field(default=1.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)
     max_offset: Positive = Field(default=0.15, le=1.0)

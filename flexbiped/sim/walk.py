@@ -11,9 +11,10 @@ builds). With ``balance.dcm_feedback`` false (default) it is the paper-only path
 the ``Controller`` tracking the fixed pattern (the reproduction's figures); with it true, the
 DCM stabilizer and step adaptation act around it and the pattern is re-planned from adapted
 steps. The walker adds the columns
-``xi_x, xi_y`` (measured DCM of the load), ``xi_ref_x, xi_ref_y`` (the plan's),
-``zmp_cmd_x, zmp_cmd_y`` (the stabilizer's ZMP) and ``offset_x, offset_y`` (its COG offset),
-world frame [m], and the summary the planned and adapted landings.
+``xi_x, xi_y`` (measured DCM of the load, lasers where the set reads them), ``xi_ref_x,
+xi_ref_y`` (the plan's), ``zmp_cmd_x, zmp_cmd_y`` (the plan's ZMP plus the stabilizer's
+offset) and ``offset_x, offset_y`` (its COG reference offset), world frame [m], and the
+summary the planned and adapted landings and the adaptations.
 
 Double support (the closed chain through the floor): the kinematic root stays the rear foot
 until it lifts off (DESIGN.md); the front foot — the one that just landed — is held by the
