@@ -162,9 +162,13 @@ def test_step_adapter_moves_by_the_predicted_error_within_limits():
     # the target is base + error: proposing again within the step does not add up
     again = a.propose(T, (0.13, 0.0), ROOM, (0.2, 0.08), new, (0.2, 0.08), (0.0, -0.08), 1.0)
     assert again is None
-    # within the room: the ankle suffices, nothing moves
-    assert a.propose(T, (0.05, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
+    # within the room the error decays at k: 0.02 m → 0.015 m at touchdown, below the
+    # threshold: nothing moves; 0.05 m → 0.037 m is still moved by
+    assert a.propose(T, (0.02, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
                      (0.0, -0.08), 1.0) is None
+    x, _ = a.propose(T, (0.05, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
+                     (0.0, -0.08), 1.0)
+    assert x == pytest.approx(0.25 + 0.05 * math.exp(-p.dcm_gain * T))
     # too late in the swing
     assert a.propose(0.05, (0.13, 0.0), ROOM, (0.25, 0.08), (0.25, 0.08), (0.25, 0.08),
                      (0.0, -0.08), 1.0) is None

@@ -70,3 +70,41 @@ def test_controller_api_unchanged():
     w = Walker(cfg, gain_set("robust", cfg), start=SETTLE, compiled=False)
     assert isinstance(w.controller, Controller)
     assert w.options()["dcm_feedback"] is False
+
+
+def _walk(over: dict):
+    from flexbiped.sim.walk import run_walk
+
+    return run_walk(with_overrides(Config(), over), "gravity-aware")
+
+
+def test_stabilizer_keeps_the_paper_gaits_vibration():
+    """Issue 15's criterion: the nominal 8-step gravity-aware walk with the stabilizer on walks
+    with the Δx_g band RMS within 10 % of off (measured 5.82 vs 5.37 mm), no adaptation, and
+    every result states the options in force."""
+    _, off, _ = _walk({})
+    _, on, _ = _walk({"dcm_feedback": True})
+    assert not off["fell"] and not on["fell"]
+    band_off = off["metrics"]["dx_g_true_band_rms_m"]
+    band_on = on["metrics"]["dx_g_true_band_rms_m"]
+    assert band_on < 1.10 * band_off
+    assert on["travelled_distance"] > 0.95 * on["planned_distance"]
+    assert on["adaptations"] == []
+    o = on["options"]
+    assert o["dcm_feedback"] and o["dcm_phases"] == "double" and o["step_adaptation"]
+    assert off["options"]["dcm_feedback"] is False
+
+
+def test_a_sideways_push_is_caught_by_an_adapted_step():
+    """6 N s sideways (30 N × 0.2 s to the left) early in single support on the left foot:
+    without the stabilizer the robot falls; with it the next steps move and it walks on."""
+    push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
+            "walk_push_force": 30.0, "walk_push_direction": "y"}
+    _, off, _ = _walk(push)
+    _, on, _ = _walk({**push, "dcm_feedback": True})
+    assert off["fell"]
+    assert not on["fell"]
+    assert on["adaptations"]
+    moved = [np.subtract(a, p) for a, p in zip(on["landings"], on["landings_planned"],
+                                                strict=True)]
+    assert max(abs(m[1]) for m in moved) > 0.02  # a step moved sideways

@@ -36,7 +36,7 @@ def push_walk_figure(cols: dict, summary: dict, path: str | Path, heel: float, t
     plt = pyplot()
     t = np.asarray(cols["t"])
     walking = t >= float(summary.get("settle_time", 0.0))
-    fig, ax = plt.subplots(figsize=(9.5, 4.6))
+    fig, ax = plt.subplots(figsize=(9.5, 5.0))
     first = summary.get("landings_planned", [])
     adapted = summary.get("landings", [])
     start = [(0.0, 0.08), (0.0, -0.08)]  # the initial stance (pattern's first footprints)
@@ -61,8 +61,8 @@ def push_walk_figure(cols: dict, summary: dict, path: str | Path, heel: float, t
                 label="DCM of the load (measured)")
         ax.plot(cols["zmp_cmd_x"][w], cols["zmp_cmd_y"][w], color="k", lw=0.8, ls=":",
                 label="ZMP asked (plan + stabilizer)")
-    ax.plot(cols["x_cop_true"][w], cols["y_cop_true"][w], color="tab:red", lw=0.5,
-            alpha=0.6, label="centre of pressure (true)")
+    ax.plot(cols["x_cop_true"][w], cols["y_cop_true"][w], color="tab:red", lw=0.4,
+            alpha=0.35, label="centre of pressure (true)")
     push = summary.get("push", {})
     if push.get("impulse"):
         k = int(np.searchsorted(t, push["at"]))
@@ -85,6 +85,8 @@ def push_walk_figure(cols: dict, summary: dict, path: str | Path, heel: float, t
                 ", walked on")
         title = f"{summary.get('controller')}: push while walking, from above{fell}"
     ax.set_title(title, fontsize=10)
-    ax.legend(loc="upper left", fontsize=7, ncol=2, framealpha=0.9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7, ncol=4,
+              framealpha=0.9)
     ax.grid(alpha=0.3)
+    fig.tight_layout()
     return save(fig, path)
