@@ -3,7 +3,9 @@
 One period:
 1. encoders → joint velocities (filtered derivative); support-first order;
 2. rigid support-foot kinematics: p_g, J_g, p_f, J_f, laser geometry (eqs. 6–13);
-3. lasers → Δq_ankle, Δx_g (eqs. 1–4) with validity handling;
+3. Δq_ankle, Δx_g: the lasers alone (eqs. 1–4, ``controller.estimator = "lasers"``) or
+   fused with the IMU and the encoders (``"fusion"``, ``control.estimation.fusion``), the
+   degradation ladder's mode and the safe-stop request (``control.modes``);
 4. COG law (22) with the reaction force (21), swing law (23);
 5. workspace observers; joint accelerations by eq. (18) with the null space (19)–(20);
 6. joint DOBs → torques τ = J_n q̈ + τ̂_dis (+ the ankle-spring feed-forward), saturated.
@@ -35,11 +37,14 @@ from flexbiped.control.compiled_step import (
     singular_system,
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
+from flexbiped.control.estimation.fusion import DeflectionFusion
+from flexbiped.control.estimation.pendulum_model import PendulumPrediction
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
+from flexbiped.control.modes import Ladder
 from flexbiped.control.nominal_inertia import effective_joint_inertia
 from flexbiped.control.observers import VelocityDisturbanceObserver
 from flexbiped.control.posture_constraints import PostureLaw, level_angles_from_row
@@ -95,6 +100,18 @@ class Controller:
                                               cfg.belief.pendulum_length)
         self.calibrate = calibrate
         self.gate = LaserGate(c.laser_gate)
+        #: ``cfg.controller.estimator``: "lasers" (eqs. 1–4, the paper) or "fusion".
+        self.estimator = c.estimator
+        self.fusion = (DeflectionFusion(self.dt, cfg.sensors.laser.spacing,
+                                        cfg.belief.pendulum_length, cfg.belief, cfg.sensors.imu,
+                                        cfg.sensors.laser, model, c.laser_gate,
+                                        c.laser_hold_time)
+                       if c.estimator == "fusion" else None)
+        #: The encoders-only rung's deflection: the belief's plant (``pendulum_model``).
+        self.pendulum = PendulumPrediction(self.dt, cfg.belief)
+        self._dx_prev = 0.0
+        #: The degradation ladder (``control.modes``): mode, timeline, safe-stop latch.
+        self.ladder = Ladder()
         cm = cfg.belief
         self.inverse = PendulumInverse(cm.mass, cm.stiffness, cm.pendulum_length, cm.gravity)
         self.feedforward = bool(c.pattern_feedforward and gains.K_r > 0)
@@ -230,6 +247,7 @@ class Controller:
             "reaction_in_double_support": bool(K_r > 0 and self.reaction_in_ds),
             "compliant_double_support": bool(self.compliant_ds),
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
+            "estimator": self.estimator,
         }
 
     @property
@@ -301,6 +319,54 @@ class Controller:
                 self._last_good_t = t
         self.laser_ok = valid
         calibrated = t >= self.calibrate[1]
+        self.ladder.update(t, 2 if t - self._last_good_t <= self._hold_time else 0, False,
+                           math.inf, False)  # the paper's sensing: lasers or nothing
+        if valid and calibrated:
+            self.beta = min(1.0, self.beta + self._blend_rate)
+        elif not calibrated or t - self._last_good_t > self._hold_time:
+            self.beta = max(0.0, self.beta - self._blend_rate)
+        return self._dx_held if calibrated else 0.0
+
+    def _fused(self, t: float, m: Measurement, ok_l: bool, ok_r: bool,
+               geometry: list[list[float]], ref) -> float:
+        """Δx_g [m] from the fusion of encoders, IMU and lasers, the ladder's mode and the
+        trust weight β (as :meth:`_deflection`: β rises while the mode is above
+        ``encoders``, falls once it has been there longer than the hold time)."""
+        f = self.fusion
+        t0, t1 = self.calibrate
+        double = ref.phase != "single"
+        task = ref.task
+        f.update(t, self.kin.vectors, self.support, m.laser, m.laser_valid, m.gyro,
+                 m.gyro_valid, m.accel, m.accel_valid, (task[15].item(), task[16].item()),
+                 t0 <= t < t1, double)
+        calibrated = t >= t1
+        lad = self.ladder
+        if f.n_lasers != 2 or lad.mode != "two-lasers":  # (the common case changes nothing)
+            # the safe stop only for a law that reads the deflection (robust: none to lose)
+            lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx,
+                       calibrated and self.lasers_used)
+        valid = lad.trusted
+        self.laser_ok = f.lasers_now == 2
+        pend = self.pendulum
+        if valid:
+            self.dq_ankle = f.dq
+            # no extra low-pass: the filter already weighs the lasers against the gyro, and
+            # a lag would smear the step of Δx_g at a support switch (the new root's)
+            self._dx_held = self.dx_filter.y = f.dx
+            self._dy_held = -self._z_g * math.tan(f.roll)
+            self._last_good_t = t
+            rate = f.dx_rate if f.gyro_alive else (f.dx - self._dx_prev) / self.dt
+            pend.follow(f.dx, rate)
+            self._dx_prev = f.dx
+        elif calibrated and lad.stop:
+            # encoders only: the belief's plant from the last trusted state, for the stop
+            pend.dx += self.cfg.belief.pendulum_length * f.switch_dtheta
+            dx = pend.predict(geometry[1][0], float(self._a6[3]), double)
+            self._dx_held = self.dx_filter.y = dx
+            self.dq_ankle = math.atan(dx / self.cfg.belief.pendulum_length)
+            self._dy_held *= 1.0 - self._blend_rate  # no roll estimate: Δy_g fades out
+            self._last_good_t = t
+            valid = True
         if valid and calibrated:
             self.beta = min(1.0, self.beta + self._blend_rate)
         elif not calibrated or t - self._last_good_t > self._hold_time:
@@ -391,7 +457,10 @@ class Controller:
 
         geometry = kin.vectors.tolist()
         ok_l, ok_r = m.laser_valid.tolist()
-        dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
+        if self.fusion is None:
+            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
+        else:
+            dx = self._fused(t, m, ok_l, ok_r, geometry, ref)
         self.dx_g = dx
         K_r = self._cog_gains()
         if self.compliant_ds:
@@ -436,7 +505,8 @@ class Controller:
         if self._limp is not None:  # joints whose encoder is lost beyond the hold time
             self.tau[self._limp] = 0.0
             self._tau_in[self._limp] = 0.0
-        return Command(tau=self.tau.copy())
+        lad = self.ladder
+        return Command(tau=self.tau.copy(), mode=lad.mode, stop=lad.stop)
 
     def _hold_encoders(self, t: float, q: np.ndarray) -> np.ndarray:
         """A non-finite encoder angle holds that joint's last good value for at most
