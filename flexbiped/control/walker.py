@@ -337,9 +337,11 @@ class Walker:
                 f * (bx[2] - m - row[22]), f * (bx[3] + m - row[22]))
         base = self._base[4] if self._base is not None and self._base[3] == j else \
             self.landings[j - 1]
+        b = self.bal
+        w_min = None if b.allow_narrowing else max(b.min_step_width, self.gait.step_width)
         new = self.adapter.propose(t1 - t, tuple(est.dcm_error), room, base,
                                    self.landings[j - 1], self.original_landings[j - 1],
-                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0)
+                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0, w_min)
         if new is None:
             return
         if self._base is None or self._base[3] != j:  # the estimator keeps this plan

@@ -48,7 +48,11 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   a swing (the lift-off transient), not in the last ``adaptation_min_remaining``; within
   ``max_step_length`` ahead of and ``max_step_back`` behind the support foot, step widths in
   [``min_step_width``, ``max_step_width``] (the lateral crossover constraint), at most
-  ``max_adaptation`` from the plan.
+  ``max_adaptation`` from the plan; and no narrower than the plan's ``gait.step_width``
+  unless ``allow_narrowing`` (measured after the merge of the fault ladder: a 6 N s sideways
+  push early in single support, caught with the plan's width as the floor; with steps
+  narrowed to 0.12 m the COG rolled over the narrow foot's outer edge, and so did a 6 N s
+  backward push in early double support).
 
 Attributes:
     dcm_feedback: the stabilizer (DCM feedback, continuity, adaptation) on, or the paper's path.
@@ -62,6 +66,7 @@ Attributes:
     adaptation_threshold: [m]. adaptation_min_remaining, adaptation_start: [s].
     adaptation_zmp_fraction: share of the sole the prediction lets the ankle use.
     max_step_length, max_step_back: [m]. min_step_width, max_step_width: [m].
+    allow_narrowing: adapted steps may be narrower than the plan's width (to min_step_width).
     max_adaptation: [m].
 """
 
@@ -93,5 +98,6 @@ class BalanceParams(StrictModel):
     max_step_length: Positive = Field(default=0.42, le=1.0)
     max_step_back: NonNegative = Field(default=0.10, le=1.0)
     min_step_width: Positive = Field(default=0.12, le=1.0)
+    allow_narrowing: bool = False
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)

@@ -62,7 +62,8 @@ class StepAdapter:
     def propose(self, remaining: float, dcm_error: tuple[float, float],
                 zmp_room: tuple[float, float, float, float], base: tuple[float, float],
                 landing: tuple[float, float], original: tuple[float, float],
-                support: tuple[float, float], side: float) -> tuple[float, float] | None:
+                support: tuple[float, float], side: float, min_width: float | None = None
+                ) -> tuple[float, float] | None:
         """The adapted landing, or None (no change).
 
         Args:
@@ -75,8 +76,10 @@ class StepAdapter:
                 original: the plan's before any adaptation.
             support: the support sole (x, y) [m]. side: +1 the swing foot is the left one,
                 −1 the right one.
+            min_width: the narrowest step width allowed [m] (default ``min_step_width``).
         """
         p = self.p
+        w_min = p.min_step_width if min_width is None else min_width
         if remaining < p.adaptation_min_remaining:
             return None
         if zmp_room[0] > zmp_room[1] or zmp_room[2] > zmp_room[3]:
@@ -90,7 +93,7 @@ class StepAdapter:
         y = min(max(y, original[1] - m), original[1] + m)
         x = min(max(x, support[0] - p.max_step_back), support[0] + p.max_step_length)
         lateral = side * (y - support[1])  # the crossover constraint
-        y = support[1] + side * min(max(lateral, p.min_step_width), p.max_step_width)
+        y = support[1] + side * min(max(lateral, w_min), p.max_step_width)
         if max(abs(x - landing[0]), abs(y - landing[1])) < 0.5 * p.adaptation_threshold:
             return None
         return (x, y)
