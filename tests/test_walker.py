@@ -91,20 +91,38 @@ def test_stabilizer_keeps_the_paper_gaits_vibration():
     assert on["travelled_distance"] > 0.95 * on["planned_distance"]
     assert on["adaptations"] == []
     o = on["options"]
-    assert o["dcm_feedback"] and o["dcm_phases"] == "double" and o["step_adaptation"]
+    assert o["dcm_feedback"] and o["dcm_phases"] == "double"
     assert off["options"]["dcm_feedback"] is False
 
 
-def test_a_sideways_push_is_caught_by_an_adapted_step():
+def test_a_sideways_push_is_caught_with_the_stabilizer():
     """6 N s sideways (30 N × 0.2 s to the left) early in single support on the left foot:
-    without the stabilizer the robot falls; with it the next steps move and it walks on."""
+    without the stabilizer the robot falls; with it (double-support DCM feedback, continuity
+    at the root switch, swing height from the measured tilt) it walks on."""
     push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
             "walk_push_force": 30.0, "walk_push_direction": "y"}
     _, off, _ = _walk(push)
     _, on, _ = _walk({**push, "dcm_feedback": True})
     assert off["fell"]
     assert not on["fell"]
+    assert on["travelled_distance"] > 0.95 * on["planned_distance"]
+
+
+def test_step_adaptation_moves_the_steps_of_a_pushed_walk():
+    """With adaptation on, a 10 N s forward push early in single support moves the next
+    landing forward (capture-point stepping), within the limits, and the swing foot is
+    re-targeted; the landings after it translate with it."""
+    push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
+            "walk_push_force": 50.0, "walk_push_direction": "x", "dcm_feedback": True,
+            "step_adaptation": True}
+    _, on, _ = _walk(push)
     assert on["adaptations"]
-    moved = [np.subtract(a, p) for a, p in zip(on["landings"], on["landings_planned"],
-                                                strict=True)]
-    assert max(abs(m[1]) for m in moved) > 0.02  # a step moved sideways
+    first = on["adaptations"][0]
+    j = first["step"]
+    planned = on["landings_planned"][j - 1]
+    assert first["landing"][0] > planned[0] + 0.02  # forward
+    p = Config().balance
+    for a in on["adaptations"]:
+        dx = a["landing"][0] - on["landings_planned"][a["step"] - 1][0]
+        assert abs(dx) <= p.max_adaptation + 1e-9
+    assert on["options"]["step_adaptation"] is True

@@ -128,6 +128,9 @@ class Walker:
         #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
         #: its start, which the estimator measures against until touchdown (index k1)
         self._base: tuple | None = None
+        self._step_landing: tuple | None = None  # (step, its landing at the step's start)
+        self._pending: tuple | None = None  # (touchdown index, the unadapted plan's row)
+        self._pending_offset_done = False
         self._ell, self._z_g = cfg.belief.pendulum_length, cfg.belief.z_g
         self._tilt_swing = bool(b.dcm_feedback and b.swing_tilt_compensation and
                                 self.controller.lasers_used)
@@ -160,6 +163,7 @@ class Walker:
                 "dcm_phases": b.dcm_phases, "dcm_uses_lasers": b.dcm_uses_lasers,
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
+                "replan_at_touchdown": b.replan_at_touchdown,
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
     @property
@@ -177,6 +181,8 @@ class Walker:
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
         b = self.bal
+        if self._pending is not None:
+            self._apply_pending(k)
         ready = t >= self.calibrate[1] and c.support is not None
         if c.support is not None:
             phases = b.dcm_phases
@@ -335,8 +341,9 @@ class Walker:
         f = self.bal.adaptation_zmp_fraction  # the share of the sole the ankle can use
         room = (f * (bx[0] - m - row[21]), f * (bx[1] + m - row[21]),
                 f * (bx[2] - m - row[22]), f * (bx[3] + m - row[22]))
-        base = self._base[4] if self._base is not None and self._base[3] == j else \
-            self.landings[j - 1]
+        if self._step_landing is None or self._step_landing[0] != j:
+            self._step_landing = (j, self.landings[j - 1])  # the plan at the step's start
+        base = self._step_landing[1]
         b = self.bal
         w_min = None if b.allow_narrowing else max(b.min_step_width, self.gait.step_width)
         new = self.adapter.propose(t1 - t, tuple(est.dcm_error), room, base,
@@ -344,7 +351,8 @@ class Walker:
                                    (ox, oy), 1.0 if ph.swing == "left" else -1.0, w_min)
         if new is None:
             return
-        if self._base is None or self._base[3] != j:  # the estimator keeps this plan
+        if not self.bal.replan_at_touchdown and (self._base is None or self._base[3] != j):
+            # the estimator keeps this step's plan while the new one replaces it now
             k1 = min(round(t1 / self.dt), self.n - 1)
             k0 = max(k - 1, 0)
             self._base = (k0, self._rows[k0:k1 + 1].copy(), k1, j, self.landings[j - 1])
@@ -375,6 +383,73 @@ class Walker:
         self._idx[k:] = idx
         self.pattern = pattern
 
+    def _replan_now(self, t: float, k: int, pattern: WalkingPattern, t1: float) -> None:
+        """The new pattern replaces the plan from now: its COG jump goes into the offset."""
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        st = self.stabilizer
+        for i in (0, 1):
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            st.shift(i, dpos, dvel)
+        self._swing_to(t, t1, [old[i] - nrow[i] for i in (0, 1)],
+                       [old[6 + i] - nrow[6 + i] for i in (0, 1)],
+                       [old[12 + i] - nrow[12 + i] for i in (0, 1)], (0.0, 0.0))
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+
+    def _replan_at_touchdown(self, t: float, k: int, pattern: WalkingPattern,
+                             t1: float) -> None:
+        """The current single support keeps its plan (COG and ZMP: the robot is on its way);
+        the new pattern takes over at touchdown, where its COG jump goes into the offset
+        (:meth:`_apply_pending`); the swing foot reaches the adapted landing by a quintic
+        from now to touchdown."""
+        k1 = min(round(t1 / self.dt), self.n - 1)
+        if self._pending is None or self._pending[0] != k1:
+            self._pending = (k1, self._rows[k1].copy())  # the plan's row there, unadapted
+        rows, idx = pattern.sample_many(self._times[k1:])
+        orig = self._pending[1]
+        self._swing_to(t, t1, [0.0, 0.0], [0.0, 0.0], [0.0, 0.0],
+                       (rows[0][0] - orig[0], rows[0][1] - orig[1]))
+        self._rows[k1:] = rows
+        self._idx[k1:] = idx
+
+    def _apply_pending(self, k: int) -> None:
+        """At the touchdown of an adapted step the plan jumps to the re-planned one: the
+        commanded reference stays continuous (the offset takes the jump at the touchdown
+        index k1) and so do the measured deviations (their filters, one period later: they
+        compare the last period's measurement with the plan's row of that period)."""
+        k1, orig = self._pending
+        if k < k1:
+            return
+        new = self._rows[k1]
+        for i in (0, 1):
+            dpos, dvel = orig[3 + i] - new[3 + i], orig[9 + i] - new[9 + i]
+            if k == k1 or not self._pending_offset_done:
+                self.stabilizer.offset[i] += dpos
+                self.stabilizer.offset_vel[i] += dvel
+            if k > k1:
+                self.stabilizer.jump(i, dpos, dvel)
+                self.estimator.jump(i, dpos, dvel)
+        self._pending_offset_done = True
+        if k > k1:
+            self._pending = None
+            self._pending_offset_done = False
+
+    def _swing_to(self, t: float, t1: float, p0: list, v0: list, a0: list,
+                  target: tuple[float, float]) -> None:
+        """The swing-foot correction: a quintic from (the earlier correction +) p0, v0, a0 at
+        t to ``target`` at rest at touchdown t1 (x, y)."""
+        T = t1 - t
+        fix = self._swing_fix
+        coeffs = []
+        for i in (0, 1):
+            p, v, a = p0[i], v0[i], a0[i]
+            if fix is not None and t < fix[1]:
+                fp, fv, fa = poly_eval(fix[2 + i], t - fix[0])
+                p, v, a = p + fp, v + fv, a + fa
+            coeffs.append(quintic(T, (p, v, a), (target[i], 0.0, 0.0)))
+        self._swing_fix = (t, t1, coeffs[0], coeffs[1])
+
     def _replan(self, t: float, k: int, j: int, new: tuple[float, float], t1: float) -> None:
         """Re-plan from the adapted landing of step ``j`` (later steps translate with it)."""
         t_wall = time.perf_counter()
@@ -384,24 +459,9 @@ class Walker:
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
         pattern = WalkingPattern(self.gait, self.g, self.landings)
-        rows, idx = pattern.sample_many(self._times[k:])
-        old, nrow = self._rows[k], rows[0]
-        st = self.stabilizer
-        for i in (0, 1):
-            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
-            st.shift(i, dpos, dvel)
-        # swing foot: the old total reference (with any earlier fix) minus the new, at t
-        T = t1 - t
-        fix = self._swing_fix
-        coeffs = []
-        for i in (0, 1):
-            p, v, a = old[i] - nrow[i], old[6 + i] - nrow[6 + i], old[12 + i] - nrow[12 + i]
-            if fix is not None and t < fix[1]:
-                fp, fv, fa = poly_eval(fix[2 + i], t - fix[0])
-                p, v, a = p + fp, v + fv, a + fa
-            coeffs.append(quintic(T, (p, v, a), (0.0, 0.0, 0.0)))
-        self._swing_fix = (t, t1, coeffs[0], coeffs[1])
-        self._rows[k:] = rows
-        self._idx[k:] = idx
+        if self.bal.replan_at_touchdown:
+            self._replan_at_touchdown(t, k, pattern, t1)
+        else:
+            self._replan_now(t, k, pattern, t1)
         self.pattern = pattern
         self.replan_time_max = max(self.replan_time_max, time.perf_counter() - t_wall)

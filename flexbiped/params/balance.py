@@ -40,6 +40,11 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   robot tilt (r · tilt, raised only): a 10 N s forward push had landed the swing foot 0.1 m
   short of its adapted target (the foot 12–14 mm lower than the rigid model believed).
 * ``zmp_margin`` 0.02 m inside the sole edges for the stabilizer's ZMP.
+* ``step_adaptation`` false: measured on 24 pushes (6 and 10 N s, 4 phases, 3 directions,
+  gravity-aware, after the merge of the fault ladder), the stabilizer survived 14 without
+  adaptation, 13 with it (re-planning at once), 12 re-planning at touchdown
+  (``replan_at_touchdown``): the adapted steps move (see ``docs/fig_push_walk.png``) but do
+  not yet catch more pushes than the ankle and the COG law.
 * Step adaptation (``control.balance.step_adaptation``): the load's DCM error predicted at
   touchdown under the ankle's DCM law within ``adaptation_zmp_fraction`` of the sole (0.5:
   the flexible ankle does not reach the edge quickly) moves the landing when it exceeds
@@ -67,6 +72,8 @@ Attributes:
     adaptation_zmp_fraction: share of the sole the prediction lets the ankle use.
     max_step_length, max_step_back: [m]. min_step_width, max_step_width: [m].
     allow_narrowing: adapted steps may be narrower than the plan's width (to min_step_width).
+    replan_at_touchdown: an adapted step keeps the current single support's plan and the
+        re-planned pattern takes over at touchdown (false: at once).
     max_adaptation: [m].
 """
 
@@ -90,7 +97,7 @@ class BalanceParams(StrictModel):
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)
     max_offset: Positive = Field(default=0.15, le=1.0)
-    step_adaptation: bool = True
+    step_adaptation: bool = False
     adaptation_threshold: NonNegative = Field(default=0.03, le=0.5)
     adaptation_min_remaining: NonNegative = Field(default=0.12, le=2.0)
     adaptation_start: NonNegative = Field(default=0.15, le=2.0)
@@ -99,5 +106,6 @@ class BalanceParams(StrictModel):
     max_step_back: NonNegative = Field(default=0.10, le=1.0)
     min_step_width: Positive = Field(default=0.12, le=1.0)
     allow_narrowing: bool = False
+    replan_at_touchdown: bool = False
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
