@@ -85,7 +85,7 @@ def push_walk_figure(cols: dict, summary: dict, path: str | Path, heel: float, t
                 ", walked on")
         title = f"{summary.get('controller')}: push while walking, from above{fell}"
     ax.set_title(title, fontsize=10)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7, ncol=4,
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.28), fontsize=7, ncol=4,
               framealpha=0.9)
     ax.grid(alpha=0.3)
     fig.tight_layout()
