@@ -31,8 +31,7 @@ def _torques(cfg, walker: bool, n: int) -> np.ndarray:
 
 def test_walker_without_stabilizer_is_the_paper_path():
     """2.8 s: standing, the initial double support and the first single support."""
-    cfg = Config()
-    assert not cfg.balance.dcm_feedback
+    cfg = with_overrides(Config(), {"dcm_feedback": False})
     a, b = _torques(cfg, True, 2800), _torques(cfg, False, 2800)
     np.testing.assert_array_equal(a, b)
 
@@ -69,7 +68,8 @@ def test_controller_api_unchanged():
     cfg = Config()
     w = Walker(cfg, gain_set("robust", cfg), start=SETTLE, compiled=False)
     assert isinstance(w.controller, Controller)
-    assert w.options()["dcm_feedback"] is False
+    assert w.options()["dcm_feedback"] is True  # the default (issue 15's decision)
+    assert w.options()["step_adaptation"] is False
 
 
 def _walk(over: dict):
@@ -80,10 +80,10 @@ def _walk(over: dict):
 
 def test_stabilizer_keeps_the_paper_gaits_vibration():
     """Issue 15's criterion: the nominal 8-step gravity-aware walk with the stabilizer on walks
-    with the Δx_g band RMS within 10 % of off (measured 5.82 vs 5.37 mm), no adaptation, and
+    with the Δx_g band RMS within 10 % of off (measured 5.71 vs 5.52 mm), no adaptation, and
     every result states the options in force."""
-    _, off, _ = _walk({})
-    _, on, _ = _walk({"dcm_feedback": True})
+    _, off, _ = _walk({"dcm_feedback": False})
+    _, on, _ = _walk({})  # the default: on
     assert not off["fell"] and not on["fell"]
     band_off = off["metrics"]["dx_g_true_band_rms_m"]
     band_on = on["metrics"]["dx_g_true_band_rms_m"]
@@ -101,7 +101,7 @@ def test_a_sideways_push_is_caught_with_the_stabilizer():
     at the root switch, swing height from the measured tilt) it walks on."""
     push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
             "walk_push_force": 30.0, "walk_push_direction": "y"}
-    _, off, _ = _walk(push)
+    _, off, _ = _walk({**push, "dcm_feedback": False})
     _, on, _ = _walk({**push, "dcm_feedback": True})
     assert off["fell"]
     assert not on["fell"]

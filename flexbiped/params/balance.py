@@ -2,7 +2,13 @@
 
 Everything here is beyond the paper; each part is a named switch that travels into results
 (``Walker.options()``). ``dcm_feedback`` is the master switch (CLI ``walk --stabilizer``):
-off, the walker is the paper's controller on the fixed pattern, bit for bit.
+off, the walker is the paper's controller on the fixed pattern, bit for bit. It is on by
+default (issue 15): measured after the merge of the fault ladder (largest 0.2 s push survived,
+4-step gravity-aware walk, off → on, N s): forward 6 → 12 early and 5.5 → 12 late in single
+support, 22 → 22 and 18.5 → 16.5 in double support; sideways 3 → 6, 8.5 → 7, 11 → 13.5,
+10.5 → 9; backward 9.5 → 8.5, 5 → 3.5, 3.5 → 3, 5 → 4.5; nominal 8-step Δx_g band RMS
+5.52 → 5.71 mm (+3.4 %), travel 0.973 → 0.981. Robust and paper fall in the nominal walk
+either way (robust at 6.9 / 6.6 s, paper at 9.4 / 9.3 s).
 
 The DCM law (``control.balance.dcm_stabilizer``): the ZMP offset δp = (1 + k/ω) ξ_e, clamped
 to the support box, enters the COG reference as the LIPM acceleration at the *measured* state,
@@ -87,7 +93,7 @@ from flexbiped.params.base import NonNegative, Positive, StrictModel
 class BalanceParams(StrictModel):
     """See the module docstring."""
 
-    dcm_feedback: bool = False
+    dcm_feedback: bool = True
     dcm_lateral: bool = False
     dcm_uses_lasers: bool = False
     dcm_phases: Literal["double", "single", "both"] = "double"

@@ -7,10 +7,11 @@ state) stops the run and is reported. An optional push acts on the pelvis during
 (``walk.push_at``, ``walk_push_force``, ``walk_push_duration``, ``walk_push_direction`` x|y).
 
 The robot walks with the :class:`~flexbiped.control.walker.Walker` (the object a robot driver
-builds). With ``balance.dcm_feedback`` false (default) it is the paper-only path, bit for bit:
-the ``Controller`` tracking the fixed pattern (the reproduction's figures); with it true, the
-DCM stabilizer and step adaptation act around it and the pattern is re-planned from adapted
-steps. The walker adds the columns
+builds). With ``balance.dcm_feedback`` false it is the paper-only path, bit for bit:
+the ``Controller`` tracking the fixed pattern; with it true (the default since issue 15: it
+catches forward pushes of 12 N s in single support where the paper's path falls at 6), the
+DCM stabilizer acts around it (and, with ``balance.step_adaptation``, the pattern is
+re-planned from adapted steps). The walker adds the columns
 ``xi_x, xi_y`` (measured DCM of the load, lasers where the set reads them), ``xi_ref_x,
 xi_ref_y`` (the plan's), ``zmp_cmd_x, zmp_cmd_y`` (the plan's ZMP plus the stabilizer's
 offset) and ``offset_x, offset_y`` (its COG reference offset), world frame [m], and the
