@@ -1,6 +1,7 @@
 """The controller's loops with the sensing-to-actuation delay in them: one axis, exact discrete.
 
-This module is the analysis the delay-tolerant design (issue 14) is to be derived from. It
+This module is the analysis the delay-tolerant design (issue 14) is derived from, and the
+design itself (formula 5, :func:`design_for_delay`, run by ``Controller`` at construction). It
 models one axis of the whole-body controller as the 1 kHz code runs it, with nothing
 approximated except the mechanics:
 
@@ -52,14 +53,57 @@ Formulas (continuous; T = (d + ½) periods, the delay plus half a period of hold
    same axis; with the delay it is the least damped element of the exact model at g_w = 100
    (at 4 ms, μ = 1: ζ = −0.02 with it, 0.10 at g_w = 30).
 
-What this does not yet give (measured on the 8-step gravity-aware walk): the coupled
-free-floating nominal inertia (μ ≤ 1 everywhere, rule 1) walks at zero delay (travel 1.713 m,
-band RMS 5.2 mm; main 1.703 m, 5.4 mm) and stands quietly at 4 ms, but still falls at 1–4 ms;
-a prediction of the task and posture states over the delay from the controller's own in-flight
-accelerations did not help; lowering the outer gains (ω_n 25–40) and g_w to 30 removes the
-saturation but the walk still falls at 3.7–4.9 s (2–4 ms). Rule 2 is the open problem: the
-support leg's low-frequency μ is small because the controller's nominal inertias do not know
-the floor.
+5. **The design (what the controller runs, :func:`design_for_delay`).** Three choices, each
+   stated for the design delay d (``controller.design_delay``, else the loop's
+   ``sim.sensor_delay``):
+
+   a. *Nominal inertia* J_n = ((M⁻¹)_aa)⁻¹, the coupled 12×12 inertia of the free-floating
+      rigid model (``nominal_inertia.coupled_inertia``). Every contact only adds inertia, so
+      μ ≤ 1 in every direction in every contact state (flat foot, a foot rocking on an
+      edge, a foot in the air): by formula 1 the joint DOBs are stable for any delay. A
+      floor-aware nominal (the sole's translation held) raises μ in the knee direction to
+      ≈ 1 but reaches μ = 1.6 (a lateral edge) to 4.7 (the heel line) when the foot rocks —
+      which the feet of this walk do, on two bushes for much of each step — and rang at
+      60–80 Hz at 4 ms; a frequency-split nominal (floor inertia below 30 rad/s, free above)
+      rang at 30 Hz in the first double stance. Measured, not adopted.
+   b. *Per task direction i* (swing x, y, z; COG x, y, z) the coupling
+      μ_i = (J Λ J_n J⁺)_ii (``nominal_inertia.task_coupling``: the task acceleration the robot
+      makes per commanded one, sole translation held, the smaller of the two supports):
+      swing 0.86, 0.59, 0.97; COG 1.00, 1.00, **0.16** — only the vertical COG task meets
+      the heavy support knee. The loop of direction i is the axis loop above with
+      μ ∈ [μ_i, 1] (1: the foot rocking or lifting, the truth tends to the free inertia).
+   c. *Workspace-observer cut-off* g_w,i (:func:`workspace_observer_design`): the largest in
+      [30, 100] rad/s (Table I's g_g down to formula 4's best at 4 ms) at which Table I's
+      gains (ω_n = 50) keep every mode of the exact discrete axis loop damped by ζ ≥ 0.02
+      for μ ∈ [μ_i, 1]; where none does, 30 rad/s. *Gain bound* ω_i
+      (:func:`stance_gain_bound`): the largest ω_n ≤ 50 rad/s with ζ ≥ 0.02 on that loop;
+      the direction's PD gains are capped elementwise at K_p ≤ ω_i², K_v ≤ 2ω_i
+      (:func:`cap_pd_gains`: the soft x gains of ``paper`` and ``gravity-aware`` stay as
+      designed). The null-space posture gains are not bounded (measured: not needed).
+
+   The numbers (g = 600, w_v = 500 rad/s; ``tests/test_delay_design.py`` recomputes them):
+
+   ====  ===============  ==============  ===========================
+   d     g_w  x, y (swing)  g_w  COG z       ω bound COG z (K_p, K_v)
+   ====  ===============  ==============  ===========================
+   0     100              72              50 (Table I: 2500, 100)
+   1     100              30              42.6 (1816, 85)
+   2     100              30              27.9 (779, 56)
+   3     88               30              20.2 (408, 40)
+   4     64               30              15.6 (243, 31)
+   ====  ===============  ==============  ===========================
+
+   Every other direction keeps Table I's gains at 0–4 ms. Measured on the gravity-aware
+   8-step walk (``flexbiped walk --controller gravity-aware --sensor-delay D``): no fall, no
+   saturated period, travel 1.710 / 1.708 / 1.714 / 1.725 m of 1.75 m, Δx_g band RMS
+   5.45 / 4.88 / 4.36 / 4.36 mm for D = 0 / 1 / 2 / 4 ms; main before this design: 1.703 m,
+   5.52 mm at 0, a fall at 1 (8.1 s), 2 (3.6 s) and 4 ms (3.0 s). The
+   one-axis model is conservative by ≈ 1.3× in ω (the 4 ms walk also walked with ω = 17,
+   and ω = 20 before the pattern's lateral amplitude changed), and not a guarantee: at 4 ms
+   the walk no longer tolerates ankle stiffness ×0.8 or ×1.2, and 5 ms falls; the final
+   double stance sways at ≈ 4 Hz with any delay (``params.scenario`` ``sensor_delay``) — the
+   closed chain through the floor (the front foot's y, z task couplings are 0 there) is
+   outside this one-axis model.
 """
 
 from __future__ import annotations
@@ -191,3 +235,149 @@ def pd_margin(Kp: float, Kv: float, T: float, w_v: float) -> tuple[float, float]
     s = 1j * w
     phase = np.angle((Kp + Kv * s * w_v / (s + w_v)) / s ** 2) - w * T
     return w, math.degrees(phase) + 180.0
+
+
+#: Natural frequency [rad/s] of Table I's task PD gains (K_p = 2500, K_v = 100 = 2·50).
+TABLE_I_OMEGA = 50.0
+
+
+def coupling_grid(mu_min: float, n: int = 7) -> np.ndarray:
+    """μ from ``mu_min`` to 1, geometric: the directions a stance task may load (formula 5)."""
+    return np.geomspace(mu_min, 1.0, n)
+
+
+def stance_damping(omega_n: float, delay: int, mu_min: float, joint_dob_cutoff: float,
+                   velocity_filter_cutoff: float, workspace_observer_cutoff: float,
+                   dt: float = 0.001) -> float:
+    """Worst damping ratio of the exact discrete axis loop (:func:`worst_mode`) with the PD
+    K_p = ω_n², K_v = 2ω_n, over μ ∈ [μ_min, 1] (:func:`coupling_grid`)."""
+    return min(worst_mode(AxisLoop(
+        delay=delay, mu=float(mu), joint_dob_cutoff=joint_dob_cutoff,
+        velocity_filter_cutoff=velocity_filter_cutoff,
+        workspace_observer_cutoff=workspace_observer_cutoff, Kp=omega_n ** 2,
+        Kv=2.0 * omega_n, dt=dt))[1] for mu in coupling_grid(mu_min))
+
+
+def stance_gain_bound(delay: int, mu_min: float, joint_dob_cutoff: float,
+                      velocity_filter_cutoff: float, workspace_observer_cutoff: float,
+                      dt: float = 0.001, zeta_min: float = 0.02,
+                      omega_max: float = TABLE_I_OMEGA) -> float:
+    """The largest ω_n ≤ ``omega_max`` [rad/s] whose PD (K_p = ω_n², K_v = 2ω_n) keeps every
+    mode of the exact discrete axis loop damped by at least ``zeta_min`` for all μ in
+    [μ_min, 1] at ``delay`` periods (formula 5); bisection, the damping falls with ω_n."""
+    args = (delay, mu_min, joint_dob_cutoff, velocity_filter_cutoff,
+            workspace_observer_cutoff, dt)
+    if stance_damping(omega_max, *args) >= zeta_min:
+        return omega_max
+    lo, hi = 1.0, omega_max
+    if stance_damping(lo, *args) < zeta_min:
+        return lo
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stance_damping(mid, *args) >= zeta_min else (lo, mid)
+    return lo
+
+
+#: Range of the designed workspace-observer cut-off [rad/s]: Table I's g_g down to the value
+#: formula 4 found best damped at 4 ms.
+WORKSPACE_OBSERVER_RANGE = (30.0, 100.0)
+
+
+def workspace_observer_design(delay: int, mu_min: float, joint_dob_cutoff: float,
+                              velocity_filter_cutoff: float, dt: float = 0.001,
+                              zeta_min: float = 0.02) -> float:
+    """g_w [rad/s] (formula 5): the largest cut-off in :data:`WORKSPACE_OBSERVER_RANGE` at
+    which Table I's task gains (ω_n = 50) keep every mode of the axis loop damped by
+    ``zeta_min`` for μ in [μ_min, 1]; where no cut-off in the range does (a delay), the
+    lowest, which leaves the most room for the task gains (the damping falls with g_w)."""
+    lo, hi = WORKSPACE_OBSERVER_RANGE
+
+    def ok(g_w: float) -> bool:
+        return stance_damping(TABLE_I_OMEGA, delay, mu_min, joint_dob_cutoff,
+                              velocity_filter_cutoff, g_w, dt) >= zeta_min
+
+    if ok(hi):
+        return hi
+    if not ok(lo):
+        return lo
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def cap_pd_gains(K_p: np.ndarray, K_v: np.ndarray, omega_n: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Elementwise K_p ≤ ω_n², K_v ≤ 2ω_n (formula 5): gains already below the bound (the
+    soft x gains of the paper and gravity-aware sets) are kept as designed."""
+    return (np.minimum(np.asarray(K_p, dtype=float), omega_n ** 2),
+            np.minimum(np.asarray(K_v, dtype=float), 2.0 * omega_n))
+
+
+@dataclass(frozen=True)
+class DelayDesign:
+    """What the controller was designed for and what the design gave (formula 5), per task
+    direction [swing x, y, z; COG x, y, z].
+
+    Attributes:
+        delay: d [control periods] the design is for (``controller.design_delay``, else the
+            loop's ``sim.sensor_delay``). loop_delay: T = (d + ½) dt [s].
+        mu: (6,) the task couplings μ_i (``nominal_inertia.task_coupling``, the smaller of
+            the two supports, at most 1).
+        workspace_observer_cutoff: (6,) g_w,i [rad/s]: ``controller.workspace_observer_cutoff``
+            or, when that is None, :func:`workspace_observer_design`.
+        omega_n: (6,) the task-gain bounds [rad/s] (:func:`stance_gain_bound`).
+        zeta: (6,) the axis loop's worst damping ratio at ``omega_n``.
+        acceleration_bandwidth: (6,) ω_a = μ g/(1 + gT) [rad/s] (formula 2).
+    """
+
+    delay: int
+    loop_delay: float
+    mu: np.ndarray
+    workspace_observer_cutoff: np.ndarray
+    omega_n: np.ndarray
+    zeta: np.ndarray
+    acceleration_bandwidth: np.ndarray
+
+    def as_dict(self) -> dict:
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in self.__dict__.items()}
+
+
+def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
+    """The delay design of ``cfg.controller`` on the controller's own rigid ``model``.
+
+    Args:
+        cfg: the Config (controller cut-offs and weights, ``design_delay`` or
+            ``sim.sensor_delay``).
+        model, q: the controller's rigid model and its design posture (actuator order) [rad].
+        J_n: (12, 12) or (12,) the joint DOBs' nominal inertia [kg m²].
+
+    Raises:
+        ConfigError: a design delay that is not a whole number of control periods.
+    """
+    from flexbiped.control.nominal_inertia import task_coupling
+    from flexbiped.errors import ConfigError
+
+    c, dt = cfg.controller, cfg.sim.control_period
+    delay_s = cfg.sim.delay_seconds if c.design_delay is None else c.design_delay
+    d = int(round(delay_s / dt))
+    if abs(delay_s / dt - d) > 1e-9:
+        raise ConfigError(f"controller.design_delay ({delay_s}) must be a multiple of the "
+                          f"control period ({dt})")
+    w_inv = 1.0 / np.asarray(c.weights, dtype=float)
+    mu = np.minimum(1.0, np.minimum(*(task_coupling(model, q, J_n, w_inv, side)
+                                      for side in ("right", "left"))))
+    mu = np.maximum(mu, 1e-3)
+    g, w_v = c.joint_dob_cutoff, c.velocity_filter_cutoff
+    if c.workspace_observer_cutoff is None:
+        g_w = np.array([workspace_observer_design(d, float(m), g, w_v, dt) for m in mu])
+    else:
+        g_w = np.full(6, float(c.workspace_observer_cutoff))
+    omega = np.array([stance_gain_bound(d, float(m), g, w_v, float(gw), dt)
+                      for m, gw in zip(mu, g_w, strict=True)])
+    zeta = np.array([stance_damping(float(o), d, float(m), g, w_v, float(gw), dt)
+                     for o, m, gw in zip(omega, mu, g_w, strict=True)])
+    T = loop_delay(d, dt)
+    return DelayDesign(d, T, mu, g_w, omega, zeta,
+                       np.array([acceleration_source_bandwidth(float(m), g, T) for m in mu]))

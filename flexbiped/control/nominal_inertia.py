@@ -14,6 +14,10 @@ a Schur complement of the mass matrix over the free degrees of freedom. With
 ``constrained=True`` the support sole's 6-D constraint J_c v = 0 is added (the low-frequency
 inertia, Λ = M_SS⁻¹ − M_SS⁻¹ J_cSᵀ (J_cS M_SS⁻¹ J_cSᵀ)⁻¹ J_cS M_SS⁻¹): measured on this robot
 it makes the support ankle-roll and knee DOBs chatter (J_n = 10 vs 0.2 kg m² for the roll).
+
+The controller's default since issue 14 is :func:`coupled_inertia` (``controller.nominal_inertia``):
+the 12×12 matrix of the free-floating robot, which never exceeds what the motors see together
+(``control.delay_design``); :func:`effective_joint_inertia` remains the ``diagonal`` option.
 """
 
 from __future__ import annotations
@@ -55,7 +59,7 @@ def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str,
 
 
 def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
-                      sole: str | None = None) -> np.ndarray:
+                      sole: str | None = None, rotations_held: bool = True) -> np.ndarray:
     """Sorted real eigenvalues μ of J_n (M⁻¹)_aa: the nominal inertias over what the motors
     really see together (``control.delay_design``: the joint DOB loop is stable for any delay
     iff all μ ≤ 1, and the DOB-closed joint is an acceleration source only below μ g/(1 + gT)).
@@ -66,6 +70,11 @@ def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
         sole: None: the robot free-floating (the high-frequency inertia, above the bushes'
             decoupling); ``"right"``/``"left"``: with that sole fixed to the floor (the
             low-frequency inertia of a stance).
+        rotations_held: with ``sole``: the floor holds the sole's rotation too (True) or
+            only its translation (False: the foot rocks on its bushes, as measured on the
+            walk — a linearisation of the simulated stance at 100–500 rad/s matches the
+            translation-held inertia in the knee direction, 2.6 vs 2.45 kg m², and is 20×
+            lighter than the rotation-held one in the ankle-roll direction).
     """
     d = mujoco.MjData(model)
     d.qpos[3] = 1.0
@@ -80,7 +89,7 @@ def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
         site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
         jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         mujoco.mj_jacSite(model, d, jp, jr, site)
-        Jc = np.vstack((jp, jr))
+        Jc = np.vstack((jp, jr)) if rotations_held else jp
         G = Minv @ Jc.T
         Minv = Minv - G @ np.linalg.solve(Jc @ G, G.T)
     dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
@@ -105,3 +114,46 @@ def coupled_inertia(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
            for n in ACTUATED_JOINTS]
     return np.linalg.inv(np.linalg.inv(M)[np.ix_(dof, dof)])
+
+
+def task_coupling(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray, w_inv: np.ndarray,
+                  sole: str) -> np.ndarray:
+    """(6,) μ per task direction [swing x, y, z; COG x, y, z]: the diagonal of
+    J Λ J_n J⁺, the task acceleration the robot really makes per commanded task acceleration
+    when eq. (18)'s q̈ = J⁺ a is turned into torques τ = J_n q̈ with ``sole`` on the floor
+    (its translation held, rotations free: ``coupling_spectrum``). J, J⁺ = W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹
+    at the encoder angles ``q`` (actuator order), ``w_inv`` W⁻¹'s diagonal (support leg
+    first, as Table I). On this robot with the coupled nominal inertia, rooted at the
+    nominal posture: swing 0.86, 0.59, 0.97; COG 1.00, 1.00, 0.16 — only the vertical COG
+    task meets the heavy support knee (``delay_design`` formula 5)."""
+    from flexbiped.control.joint_order import SUPPORT_FIRST
+    from flexbiped.control.kinematics import SupportKinematics
+
+    d = mujoco.MjData(model)
+    d.qpos[3] = 1.0
+    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+           for n in ACTUATED_JOINTS]
+    d.qpos[adr] = q
+    mujoco.mj_forward(model, d)
+    M = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, M)
+    Minv = np.linalg.inv(M)
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
+    jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    mujoco.mj_jacSite(model, d, jp, jr, site)
+    G = Minv @ jp.T
+    Minv = Minv - G @ np.linalg.solve(jp @ G, G.T)
+    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+           for n in ACTUATED_JOINTS]
+    Lam = Minv[np.ix_(dof, dof)]
+    kin = SupportKinematics(model)
+    kin.update(np.asarray(q, dtype=float), sole)
+    perm = SUPPORT_FIRST[sole]
+    J = np.zeros((6, 12))
+    J[:, perm] = kin.J  # columns in actuator order
+    W = np.zeros(12)
+    W[perm] = w_inv
+    JW = J * W
+    J_pinv = JW.T @ np.linalg.inv(JW @ J.T)
+    Jm = np.diag(J_n) if np.ndim(J_n) == 1 else np.asarray(J_n)
+    return np.diag(J @ Lam @ Jm @ J_pinv).copy()

@@ -17,15 +17,20 @@ class SimParams(StrictModel):
         sensor_delay: sensing-to-actuation delay [s], an integer multiple of
             ``control_period``: the torques computed from the measurement of period k reach
             the motors at period k + sensor_delay / control_period (``sim.loop``). A real
-            driver has at least one period (read, compute, write on the next tick); the
-            default stays 0 until the controller tolerates it (issue 14, see
-            ``control.command_history``).
+            driver has at least one period (read, compute, write on the next tick); None
+            means one control period, whatever the period. The controller is designed for
+            the delay in force (``control.delay_design``; ``controller.design_delay``
+            overrides): the walk and the push work at 0–4 ms. The default stays 0 because
+            the final double stance is not quiet yet with a delay (the load sways between
+            the feet at ≈ 4 Hz: COP range over the last 1 s 16 mm at 0, 84 mm at 1 ms; after
+            the ladder's safe stop the COG moves 8.4 mm peak to peak at 1 ms, 0.3 mm at 0).
+            The paper's figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
     """
 
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
-    sensor_delay: NonNegative = Field(default=0.0, le=0.05)
+    sensor_delay: NonNegative | None = Field(default=0.0, le=0.05)
 
     @model_validator(mode="after")
     def _check(self) -> "SimParams":
@@ -35,7 +40,7 @@ class SimParams(StrictModel):
                 f"control_period ({self.control_period}) must be an integer multiple of "
                 f"timestep ({self.timestep})"
             )
-        delay = self.sensor_delay / self.control_period
+        delay = self.delay_seconds / self.control_period
         if abs(delay - round(delay)) > 1e-9:
             raise ValueError(
                 f"sensor_delay ({self.sensor_delay}) must be an integer multiple of "
@@ -44,9 +49,14 @@ class SimParams(StrictModel):
         return self
 
     @property
+    def delay_seconds(self) -> float:
+        """Sensing-to-actuation delay [s] (``sensor_delay``; None: one control period)."""
+        return self.control_period if self.sensor_delay is None else self.sensor_delay
+
+    @property
     def delay_periods(self) -> int:
         """Sensing-to-actuation delay in control periods."""
-        return int(round(self.sensor_delay / self.control_period))
+        return int(round(self.delay_seconds / self.control_period))
 
     @property
     def substeps(self) -> int:
