@@ -80,7 +80,7 @@ def _walk(over: dict):
 
 def test_stabilizer_keeps_the_paper_gaits_vibration():
     """Issue 15's criterion: the nominal 8-step gravity-aware walk with the stabilizer on walks
-    with the Δx_g band RMS within 10 % of off (measured 5.71 vs 5.52 mm), no adaptation, and
+    with the Δx_g band RMS within 10 % of off (measured 5.85 vs 5.45 mm), no adaptation, and
     every result states the options in force."""
     _, off, _ = _walk({"dcm_feedback": False})
     _, on, _ = _walk({})  # the default: on

@@ -3,12 +3,16 @@
 Everything here is beyond the paper; each part is a named switch that travels into results
 (``Walker.options()``). ``dcm_feedback`` is the master switch (CLI ``walk --stabilizer``):
 off, the walker is the paper's controller on the fixed pattern, bit for bit. It is on by
-default (issue 15): measured after the merge of the fault ladder (largest 0.2 s push survived,
-4-step gravity-aware walk, off → on, N s): forward 6 → 12 early and 5.5 → 12 late in single
-support, 22 → 22 and 18.5 → 16.5 in double support; sideways 3 → 6, 8.5 → 7, 11 → 13.5,
-10.5 → 9; backward 9.5 → 8.5, 5 → 3.5, 3.5 → 3, 5 → 4.5; nominal 8-step Δx_g band RMS
-5.52 → 5.71 mm (+3.4 %), travel 0.973 → 0.981. Robust and paper fall in the nominal walk
-either way (robust at 6.9 / 6.6 s, paper at 9.4 / 9.3 s).
+default (issue 15). Measured on main 4bde574 (largest 0.2 s push survived by a 4-step
+gravity-aware walk, ``examples/push_table.py``, off → on, N s, forward/backward/sideways):
+early single support 6/9/3.5 → 10.5/8.5/6; late single support 3/5/8 → 3/3.5/7 (there
+survival is not monotonic: 4 N s falls either way, on survives 6–10, off only 6); early
+double support 22/3.5/11 → 22/3/14; late double support 18.5/5.5/10.5 → 16.5/4.5/9. Paper
+set: 5.5/0/2.5 → 13/7/6, 2.5/0/4 → 11/5.5/8.5, 17.5/2/7.5 → 23.5/0/12.5,
+19.5/0/8.5 → 17.5/0/12.5. Nominal 8-step gravity-aware walk: Δx_g band RMS 5.45 → 5.85 mm
+(+7.4 %), travel 0.977 → 0.980. Robust falls in the nominal walk either way. Most falls left
+are lateral: the lateral DCM error grows from step to step and the robot rolls over a sole's
+outer edge.
 
 The DCM law (``control.balance.dcm_stabilizer``): the ZMP offset δp = (1 + k/ω) ξ_e, clamped
 to the support box, enters the COG reference as the LIPM acceleration at the *measured* state,

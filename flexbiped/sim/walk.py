@@ -8,8 +8,8 @@ state) stops the run and is reported. An optional push acts on the pelvis during
 
 The robot walks with the :class:`~flexbiped.control.walker.Walker` (the object a robot driver
 builds). With ``balance.dcm_feedback`` false it is the paper-only path, bit for bit:
-the ``Controller`` tracking the fixed pattern; with it true (the default since issue 15: it
-catches forward pushes of 12 N s in single support where the paper's path falls at 6), the
+the ``Controller`` tracking the fixed pattern; with it true (the default since issue 15: early
+in single support it catches 10.5 N s forward where the paper's path falls beyond 6), the
 DCM stabilizer acts around it (and, with ``balance.step_adaptation``, the pattern is
 re-planned from adapted steps). The walker adds the columns
 ``xi_x, xi_y`` (measured DCM of the load, lasers where the set reads them), ``xi_ref_x,
