@@ -31,8 +31,7 @@ def _torques(cfg, walker: bool, n: int) -> np.ndarray:
 
 def test_walker_without_stabilizer_is_the_paper_path():
     """2.8 s: standing, the initial double support and the first single support."""
-    cfg = Config()
-    assert not cfg.balance.dcm_feedback
+    cfg = with_overrides(Config(), {"dcm_feedback": False})
     a, b = _torques(cfg, True, 2800), _torques(cfg, False, 2800)
     np.testing.assert_array_equal(a, b)
 
@@ -69,4 +68,61 @@ def test_controller_api_unchanged():
     cfg = Config()
     w = Walker(cfg, gain_set("robust", cfg), start=SETTLE, compiled=False)
     assert isinstance(w.controller, Controller)
-    assert w.options()["dcm_feedback"] is False
+    assert w.options()["dcm_feedback"] is True  # the default (issue 15's decision)
+    assert w.options()["step_adaptation"] is False
+
+
+def _walk(over: dict):
+    from flexbiped.sim.walk import run_walk
+
+    return run_walk(with_overrides(Config(), over), "gravity-aware")
+
+
+def test_stabilizer_keeps_the_paper_gaits_vibration():
+    """Issue 15's criterion: the nominal 8-step gravity-aware walk with the stabilizer on walks
+    with the Δx_g band RMS within 10 % of off (measured 5.85 vs 5.45 mm), no adaptation, and
+    every result states the options in force."""
+    _, off, _ = _walk({"dcm_feedback": False})
+    _, on, _ = _walk({})  # the default: on
+    assert not off["fell"] and not on["fell"]
+    band_off = off["metrics"]["dx_g_true_band_rms_m"]
+    band_on = on["metrics"]["dx_g_true_band_rms_m"]
+    assert band_on < 1.10 * band_off
+    assert on["travelled_distance"] > 0.95 * on["planned_distance"]
+    assert on["adaptations"] == []
+    o = on["options"]
+    assert o["dcm_feedback"] and o["dcm_phases"] == "double"
+    assert off["options"]["dcm_feedback"] is False
+
+
+def test_a_sideways_push_is_caught_with_the_stabilizer():
+    """6 N s sideways (30 N × 0.2 s to the left) early in single support on the left foot:
+    without the stabilizer the robot falls; with it (double-support DCM feedback, continuity
+    at the root switch, swing height from the measured tilt) it walks on."""
+    push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
+            "walk_push_force": 30.0, "walk_push_direction": "y"}
+    _, off, _ = _walk({**push, "dcm_feedback": False})
+    _, on, _ = _walk({**push, "dcm_feedback": True})
+    assert off["fell"]
+    assert not on["fell"]
+    assert on["travelled_distance"] > 0.95 * on["planned_distance"]
+
+
+def test_step_adaptation_moves_the_steps_of_a_pushed_walk():
+    """With adaptation on, a 10 N s forward push early in single support moves the next
+    landing forward (capture-point stepping), within the limits, and the swing foot is
+    re-targeted; the landings after it translate with it."""
+    push = {"gait.steps": 4, "push_at": 3.5, "walk_push_duration": 0.2,
+            "walk_push_force": 50.0, "walk_push_direction": "x", "dcm_feedback": True,
+            "step_adaptation": True}
+    _, on, _ = _walk(push)
+    assert on["adaptations"]
+    first = on["adaptations"][0]
+    j = first["step"]
+    planned = on["landings_planned"][j - 1]
+    assert first["landing"][0] > planned[0] + 0.02  # forward
+    p = Config().balance
+    for a in on["adaptations"]:
+        dx = a["landing"][0] - on["landings_planned"][a["step"] - 1][0]
+        assert abs(dx) <= p.max_adaptation + 1e-9
+    assert on["options"]["step_adaptation"] is True

@@ -9,15 +9,23 @@ eqs. 1–29), which tracks the reference the walker hands it. The paper-only pat
 One period, top to bottom (:meth:`Walker.step`):
 
 1. the plan's row at t (COG, swing foot, ZMP, jerk and snap; world frame);
-2. the measured load COG from the last period — encoder COG x_g plus the laser deflection
-   Δx_g of eq. (4) when the gain set reads the lasers, and the lateral tilt shift Δy_g the
-   controller believes — minus the plan: the deviation the stabilizer filters into ξ − ξ_ref;
-3. the support box from the measured soles (the controller's re-rooted origin and its swing
-   foot), the stabilizer's ZMP offset within it and the COG reference offset (pos … snap);
-4. in single support, step adaptation: a landing moved by the predicted DCM error re-plans the
-   pattern from the adapted steps; the reference stays continuous (the COG jump goes into the
-   stabilizer's offset, the swing-foot jump into a quintic that vanishes at touchdown);
+2. from the last period, the encoder COG x_g (world, through the controller's re-rooted
+   origin) and the load x_g + Δx_g (eq. 4) with the lateral shift of the measured roll
+   (eq. 1) where the gain set reads the lasers; at a root switch the encoder COG's jump (the
+   new root's rigid frame is tilted by the hinge deflections) goes into the COG reference
+   offset, so the COG law sees no kick;
+3. the DCM stabilizer (``control.balance``): its measured deviation (encoder COG by default)
+   filtered into ξ_e, the ZMP offset within the support box, and the COG reference offset
+   (position … snap), in the phases ``balance.dcm_phases`` (double support by default; else
+   the offset relaxes to the plan); beside it an estimator of the *load's* DCM (lasers);
+4. in single support, step adaptation from the load's DCM: a landing moved by the error
+   predicted at touchdown re-plans the pattern from the adapted steps; the reference stays
+   continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
+   vanishes at touchdown); the swing height follows the tilt the lasers see;
 5. the whole-body controller's step on the modified reference: torques.
+
+With ``balance.dcm_feedback`` false none of 2–4 touches the reference (the paper's path, bit
+for bit); the DCM telemetry is still computed.
 
 Nothing here reads the simulator: only the ``Measurement``, the belief (``cfg.belief``) and
 the robot's design data (foot size, via ``cfg.robot.as_designed()``).
@@ -112,7 +120,20 @@ class Walker:
                                      calibrate=self.calibrate, compiled=compiled)
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
                                         b.max_offset)
+        #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
+        self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
+                                       b.max_offset)
         self.adapter = StepAdapter(b, self.omega)
+        self._box = (-1.0, 1.0, -1.0, 1.0)
+        #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
+        #: its start, which the estimator measures against until touchdown (index k1)
+        self._base: tuple | None = None
+        self._step_landing: tuple | None = None  # (step, its landing at the step's start)
+        self._pending: tuple | None = None  # (touchdown index, the unadapted plan's row)
+        self._pending_offset_done = False
+        self._ell, self._z_g = cfg.belief.pendulum_length, cfg.belief.z_g
+        self._tilt_swing = bool(b.dcm_feedback and b.swing_tilt_compensation and
+                                self.controller.lasers_used)
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
@@ -124,6 +145,11 @@ class Walker:
         self.dcm = [0.0, 0.0]
         self.dcm_ref = [0.0, 0.0]
         self.zmp_cmd = [0.0, 0.0]
+        self._held: tuple[float, float] | None = None
+        self._last_dev: tuple[float, float] | None = None
+        self._last_support: str | None = None
+        self._last_enc = (0.0, 0.0)
+        self._last_dev_l = (0.0, 0.0)
         #: When the safe stop re-planned the walk to end after the current step [s].
         self.stopped_at: float | None = None
 
@@ -134,7 +160,10 @@ class Walker:
         return {**self.controller.options(),
                 "dcm_feedback": b.dcm_feedback, "dcm_gain": b.dcm_gain,
                 "dcm_filter_cutoff": b.dcm_filter_cutoff, "dcm_lateral": b.dcm_lateral,
+                "dcm_phases": b.dcm_phases, "dcm_uses_lasers": b.dcm_uses_lasers,
+                "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
+                "replan_at_touchdown": b.replan_at_touchdown,
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
     @property
@@ -151,22 +180,95 @@ class Walker:
         c = self.controller
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
-        active = self.bal.dcm_feedback and t >= self.calibrate[1] and c.support is not None
+        b = self.bal
+        if self._pending is not None:
+            self._apply_pending(k)
+        ready = t >= self.calibrate[1] and c.support is not None
         if c.support is not None:
+            phases = b.dcm_phases
+            active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
             self._stabilize(k, ph, active)
-        if active and self.bal.step_adaptation and ph.kind == "single":
+        if b.dcm_feedback and ready and b.step_adaptation and ph.kind == "single" and \
+                c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
         self._fill(t, k, ph)
         return c.step(m)
 
+    def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
+                                     tuple[float, float]]:
+        """The encoder COG, and the load COG the feedback and the adaptation measure (world
+        frame, last period) [m], each (x, y).
+
+        The load: the encoder COG plus the laser deflection Δx_g (eq. 4) and the lateral shift
+        of the measured roll (eq. 1), when the gain set reads the lasers — live in single
+        support, where the reaction-force loop damps the ankle resonance; in double support
+        held at its value at touchdown (the controller has no reaction force there, and the
+        live deflection fed back through the undamped spring makes the DCM loop unstable:
+        ``loop_model``, +2.8 ± 6.2j rad/s at k = 2; in the walk, double-support feedback on
+        the live load raised the Δx_g band RMS to 9.4 mm, held 6.2 mm). The feedback measures
+        the load only with ``dcm_uses_lasers`` (measured in the walk: it falls, see
+        ``params.balance``); otherwise the encoder COG.
+        """
+        c = self.controller
+        ox, oy, _ = c.origin.tolist()
+        gx, gy, _ = c.p_g.tolist()
+        enc = (gx + ox, gy + oy)
+        if not c.lasers_used:
+            return enc, enc, enc
+        dx, dy = c.dx_g, c.beta * c.dy_roll
+        live = (enc[0] + dx, enc[1] + dy)
+        if not self.bal.dcm_uses_lasers:
+            return enc, enc, live
+        if ph.kind == "double":
+            if self._held is None:
+                self._held = (dx, dy)
+            dx, dy = self._held
+        else:
+            self._held = None
+        return enc, (enc[0] + dx, enc[1] + dy), live
+
+    def _estimator_row(self, k: int) -> np.ndarray:
+        """The plan row the load's DCM is measured against: within a step that was adapted,
+        the plan as it stood at the step's start (until its touchdown), then the current one
+        (the estimator's filter moves by the difference: no spike)."""
+        base = self._base
+        if base is None:
+            return self._rows[k]
+        k0, rows, k1, _, _ = base
+        if k <= k1:
+            return rows[max(k - k0, 0)]
+        old, new = rows[-1], self._rows[k1]
+        for i in (0, 1):
+            self.estimator.jump(i, old[3 + i] - new[3 + i], old[9 + i] - new[9 + i])
+        self._base = None
+        return self._rows[k]
+
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
         prev = self._rows[k - 1 if k > 0 else 0]
+        enc, fb, load = self._measured(ph)
+        dev = (fb[0] - prev[3], fb[1] - prev[4])
+        st, est = self.stabilizer, self.estimator
+        prev_e = self._estimator_row(k - 1 if k > 0 else 0)
+        dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
+        if self._last_dev is not None and c.support != self._last_support:
+            # The root switched. The new root's rigid frame is tilted against the old one by
+            # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
+            # in x, ±9 mm in y at each lift-off of the paper's gait), the load (with the
+            # lasers) far less. (1) With the stabilizer on, the COG reference moves with the
+            # encoder COG so that the COG law's error stays continuous (no kick at lift-off);
+            # the offset then returns to the plan (feedback, or relaxing). (2) The measured
+            # deviation's jump is a position jump of the belief: ξ_e jumps with it, its rate
+            # does not.
+            for i in (0, 1):
+                if self.bal.dcm_feedback and self.bal.switch_continuity:
+                    st.offset[i] += enc[i] - self._last_enc[i]
+                st.jump(i, dev[i] - self._last_dev[i])
+                est.jump(i, dev_l[i] - self._last_dev_l[i])
+        self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
+        self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
-        gx, gy, _ = c.p_g.tolist()
-        cx = gx + ox + (c.dx_g if c.lasers_used and self.bal.dcm_uses_lasers else 0.0)
-        cy = gy + oy + c.dy_g
         if ph.kind == "single":
             soles = [(ox, oy)]
         else:
@@ -174,12 +276,13 @@ class Walker:
             soles = [(ox, oy), (ox + fx, oy + fy)]
         row = self._rows[k]
         box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
-        st = self.stabilizer
-        st.update((cx - prev[3], cy - prev[4]), (row[21], row[22]), box, active,
-                  (True, self.bal.dcm_lateral))
+        self._box = box
+        p_ref = (row[21], row[22])
+        st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
+        est.update(dev_l, p_ref, box, False)
         w = self.omega
-        self.dcm_ref = [prev[3] + prev[9] / w, prev[4] + prev[10] / w]
-        self.dcm = [self.dcm_ref[0] + st.dcm_error[0], self.dcm_ref[1] + st.dcm_error[1]]
+        self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
+        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
         self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
 
     def _fill(self, t: float, k: int, ph) -> None:
@@ -207,6 +310,18 @@ class Walker:
                     buf[12 + i] += a
             else:
                 self._swing_fix = None
+        c = self.controller
+        if self._tilt_swing and ph.kind == "single" and c.support == ph.support:
+            # The whole robot tilts on the support hinge (and rolls on the sole's edge) by
+            # what the lasers see and the rigid model does not: a swing foot r ahead of the
+            # support sole, in the tilt's direction, is lower than the model believes by
+            # r · tilt (a forward push landed the swing foot early, 0.1 m short of its adapted
+            # target, and the robot fell back). The swing height follows the floor.
+            ox, oy, _ = c.origin.tolist()
+            tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
+            tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
+            dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
+            buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     # -- step adaptation ------------------------------------------------------------------
@@ -214,15 +329,33 @@ class Walker:
         j = ph.step
         if t - self._last_adapt < 0.05 or self._adapt_count.get(j, 0) >= 3:
             return
-        st = self.stabilizer
+        est = self.estimator
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         t1 = ph.t1 + self.start
-        new = self.adapter.propose(t1 - t, tuple(st.dcm_error), tuple(st.zmp_offset),
+        if t - (ph.t0 + self.start) < self.bal.adaptation_start:
+            return  # the lift-off transient of the load is no push
+        row = self._rows[k]
+        m = self.bal.zmp_margin
+        bx = self._box
+        f = self.bal.adaptation_zmp_fraction  # the share of the sole the ankle can use
+        room = (f * (bx[0] - m - row[21]), f * (bx[1] + m - row[21]),
+                f * (bx[2] - m - row[22]), f * (bx[3] + m - row[22]))
+        if self._step_landing is None or self._step_landing[0] != j:
+            self._step_landing = (j, self.landings[j - 1])  # the plan at the step's start
+        base = self._step_landing[1]
+        b = self.bal
+        w_min = None if b.allow_narrowing else max(b.min_step_width, self.gait.step_width)
+        new = self.adapter.propose(t1 - t, tuple(est.dcm_error), room, base,
                                    self.landings[j - 1], self.original_landings[j - 1],
-                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0)
+                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0, w_min)
         if new is None:
             return
+        if not self.bal.replan_at_touchdown and (self._base is None or self._base[3] != j):
+            # the estimator keeps this step's plan while the new one replaces it now
+            k1 = min(round(t1 / self.dt), self.n - 1)
+            k0 = max(k - 1, 0)
+            self._base = (k0, self._rows[k0:k1 + 1].copy(), k1, j, self.landings[j - 1])
         self._replan(t, k, j, new, t1)
         self._last_adapt = t
         self._adapt_count[j] = self._adapt_count.get(j, 0) + 1
@@ -242,10 +375,80 @@ class Walker:
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
-            self.stabilizer.shift(i, old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i])
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            self.stabilizer.shift(i, dpos, dvel)
+            if self._base is None:
+                self.estimator.jump(i, dpos, dvel)
         self._rows[k:] = rows
         self._idx[k:] = idx
         self.pattern = pattern
+
+    def _replan_now(self, t: float, k: int, pattern: WalkingPattern, t1: float) -> None:
+        """The new pattern replaces the plan from now: its COG jump goes into the offset."""
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        st = self.stabilizer
+        for i in (0, 1):
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            st.shift(i, dpos, dvel)
+        self._swing_to(t, t1, [old[i] - nrow[i] for i in (0, 1)],
+                       [old[6 + i] - nrow[6 + i] for i in (0, 1)],
+                       [old[12 + i] - nrow[12 + i] for i in (0, 1)], (0.0, 0.0))
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+
+    def _replan_at_touchdown(self, t: float, k: int, pattern: WalkingPattern,
+                             t1: float) -> None:
+        """The current single support keeps its plan (COG and ZMP: the robot is on its way);
+        the new pattern takes over at touchdown, where its COG jump goes into the offset
+        (:meth:`_apply_pending`); the swing foot reaches the adapted landing by a quintic
+        from now to touchdown."""
+        k1 = min(round(t1 / self.dt), self.n - 1)
+        if self._pending is None or self._pending[0] != k1:
+            self._pending = (k1, self._rows[k1].copy())  # the plan's row there, unadapted
+        rows, idx = pattern.sample_many(self._times[k1:])
+        orig = self._pending[1]
+        self._swing_to(t, t1, [0.0, 0.0], [0.0, 0.0], [0.0, 0.0],
+                       (rows[0][0] - orig[0], rows[0][1] - orig[1]))
+        self._rows[k1:] = rows
+        self._idx[k1:] = idx
+
+    def _apply_pending(self, k: int) -> None:
+        """At the touchdown of an adapted step the plan jumps to the re-planned one: the
+        commanded reference stays continuous (the offset takes the jump at the touchdown
+        index k1) and so do the measured deviations (their filters, one period later: they
+        compare the last period's measurement with the plan's row of that period)."""
+        k1, orig = self._pending
+        if k < k1:
+            return
+        new = self._rows[k1]
+        for i in (0, 1):
+            dpos, dvel = orig[3 + i] - new[3 + i], orig[9 + i] - new[9 + i]
+            if k == k1 or not self._pending_offset_done:
+                self.stabilizer.offset[i] += dpos
+                self.stabilizer.offset_vel[i] += dvel
+            if k > k1:
+                self.stabilizer.jump(i, dpos, dvel)
+                self.estimator.jump(i, dpos, dvel)
+        self._pending_offset_done = True
+        if k > k1:
+            self._pending = None
+            self._pending_offset_done = False
+
+    def _swing_to(self, t: float, t1: float, p0: list, v0: list, a0: list,
+                  target: tuple[float, float]) -> None:
+        """The swing-foot correction: a quintic from (the earlier correction +) p0, v0, a0 at
+        t to ``target`` at rest at touchdown t1 (x, y)."""
+        T = t1 - t
+        fix = self._swing_fix
+        coeffs = []
+        for i in (0, 1):
+            p, v, a = p0[i], v0[i], a0[i]
+            if fix is not None and t < fix[1]:
+                fp, fv, fa = poly_eval(fix[2 + i], t - fix[0])
+                p, v, a = p + fp, v + fv, a + fa
+            coeffs.append(quintic(T, (p, v, a), (target[i], 0.0, 0.0)))
+        self._swing_fix = (t, t1, coeffs[0], coeffs[1])
 
     def _replan(self, t: float, k: int, j: int, new: tuple[float, float], t1: float) -> None:
         """Re-plan from the adapted landing of step ``j`` (later steps translate with it)."""
@@ -256,23 +459,9 @@ class Walker:
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
         pattern = WalkingPattern(self.gait, self.g, self.landings)
-        rows, idx = pattern.sample_many(self._times[k:])
-        old, nrow = self._rows[k], rows[0]
-        st = self.stabilizer
-        for i in (0, 1):
-            st.shift(i, old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i])
-        # swing foot: the old total reference (with any earlier fix) minus the new, at t
-        T = t1 - t
-        fix = self._swing_fix
-        coeffs = []
-        for i in (0, 1):
-            p, v, a = old[i] - nrow[i], old[6 + i] - nrow[6 + i], old[12 + i] - nrow[12 + i]
-            if fix is not None and t < fix[1]:
-                fp, fv, fa = poly_eval(fix[2 + i], t - fix[0])
-                p, v, a = p + fp, v + fv, a + fa
-            coeffs.append(quintic(T, (p, v, a), (0.0, 0.0, 0.0)))
-        self._swing_fix = (t, t1, coeffs[0], coeffs[1])
-        self._rows[k:] = rows
-        self._idx[k:] = idx
+        if self.bal.replan_at_touchdown:
+            self._replan_at_touchdown(t, k, pattern, t1)
+        else:
+            self._replan_now(t, k, pattern, t1)
         self.pattern = pattern
         self.replan_time_max = max(self.replan_time_max, time.perf_counter() - t_wall)
