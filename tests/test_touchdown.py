@@ -57,8 +57,8 @@ def flat_walk():
 
 def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
     """Every true touchdown (the swing foot's bush forces > 20 N for 5 ms, after it had left
-    the floor) is found within 0–8 ms, none before it; on the level floor all land within the
-    on-time band (measured: 1–4 ms after the truth, 90–170 ms before the plan's T)."""
+    the floor) is found within 0–8 ms, none before it, and each is counted early / late /
+    on time as its true time is (measured: 1–4 ms after the truth)."""
     cols, summary, internals = flat_walk
     assert not summary["fell"]
     planned = internals["t_touchdown_planned"]
@@ -69,7 +69,13 @@ def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
     for a, b in pairs:
         assert 0.0 <= b - a <= 0.008, (a, b)
     assert all(math.isnan(b) for a, b in zip(truth, found, strict=True) if math.isnan(a))
-    assert det.counts()["late"] == 0 and det.counts()["early"] == 0
-    assert det.counts()["on_time"] == len(pairs)
-    assert summary["touchdowns"]["on_time"] == len(pairs)  # what the JSON states
+    # the counts classify as the truth does (with the stabilizer on, main's default since
+    # a3572e7, the second touchdown of this walk comes 143 ms after the plan: late)
+    expect = {"early": 0, "late": 0, "on_time": 0}
+    for T, a in zip(planned, truth, strict=True):
+        if math.isfinite(a):
+            expect["early" if a < T - det.early_margin else
+                   "late" if a > T + det.late_margin else "on_time"] += 1
+    assert det.counts() == expect
+    assert {k: summary["touchdowns"][k] for k in expect} == expect  # what the JSON states
     assert summary["touchdowns"]["true_found"] == len(pairs)
