@@ -80,18 +80,19 @@ step), and the re-rooting takes the landed sole's height from it rather than fro
 kinematics (which misplace the landed sole by the old hinge's lean × the step length when the
 swing law does not press the foot to z = 0, e.g. when a walker holds it at its touchdown).
 
-Measured in the closed loop (gravity-aware, the fusion estimator, the paper's gait, 8 steps,
-commit c9d37ca; error RMS of the Δx_g estimate against the truth from the start of the walk
-until a foot reaches the terrain, i.e. while only the beams see it): ramps of ±3° and ±5° from
-x = 0.4 m: off 3.0–5.4 mm, ``edges`` the same, ``torque`` 0.5–0.6 mm; a 2 cm step up / down
-at x = 0.765 m (the beams cross the edge at t ≈ 4.7 s, ``docs/terrain_step_up.png``): off
-11.9 / 13.2 mm, ``edges`` 0.40 / 0.38 mm, ``torque`` 1.2 / 1.3 mm; rough ±1 cm: off 0.98,
-``torque`` 0.88 mm; the level floor: off 0.46, ``edges`` 0.43, ``torque`` 1.61 mm (Δx_g band
-RMS 5.45 / 5.35 / 5.74 mm, 8/8 steps, travel 97.7 / 97.7 / 98.0 %). The robot still falls on
-every one of these terrains, at or after the first landing on it, with the estimate right
-until then: the swing foot meets ground the pattern does not know (the walker's part:
-``estimation.touchdown``, landing heights from :meth:`~GroundEstimator.height_at`, footsteps
-clear of the edges).
+Measured in the closed loop (gravity-aware, the fusion estimator and main's DCM stabilizer,
+the paper's gait, 8 steps, commit dc70880; error RMS of the Δx_g estimate against the truth from
+the start of the walk until a foot reaches the terrain, i.e. while only the beams see it):
+ramps of ±3° and ±5° from x = 0.4 m: off 3.2–5.4 mm, ``edges`` the same, ``torque`` 0.5–0.6 mm;
+a 2 cm step up / down at x = 0.765 m (the beams cross the edge at t ≈ 4.7 s,
+``docs/terrain_step_up.png``): off 11.1 / 22.6 mm, ``edges`` 0.47 / 2.7 mm, ``torque`` 1.3 /
+1.4 mm; rough ±1 cm: off 0.91, ``torque`` 0.88 mm; the level floor: off 0.63, ``edges`` 0.61,
+``torque`` 1.80 mm (Δx_g band RMS 5.85 / 5.76 / 6.25 mm, 8/8 steps, travel 98.0 / 98.3 /
+98.2 %). Walks: −3° with every mode (8/8, 101 %), −5° only with ``torque`` (8/8, 103 %; off
+falls at 5.7 s). The robot still falls on +3°, +5°, the steps and rough ground, at or after
+the first landing on them, with the estimate right until then: the swing foot meets ground
+the pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
+:meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
 """
 
 from __future__ import annotations
