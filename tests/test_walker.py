@@ -68,7 +68,7 @@ def test_controller_api_unchanged():
     cfg = Config()
     w = Walker(cfg, gain_set("robust", cfg), start=SETTLE, compiled=False)
     assert isinstance(w.controller, Controller)
-    assert w.options()["dcm_feedback"] is True  # the default (issue 15's decision)
+    assert w.options()["dcm_feedback"] is False  # the default: the paper's path
     assert w.options()["step_adaptation"] is False
 
 
@@ -83,7 +83,7 @@ def test_stabilizer_keeps_the_paper_gaits_vibration():
     with the Δx_g band RMS within 10 % of off (measured 5.85 vs 5.45 mm), no adaptation, and
     every result states the options in force."""
     _, off, _ = _walk({"dcm_feedback": False})
-    _, on, _ = _walk({})  # the default: on
+    _, on, _ = _walk({"dcm_feedback": True})
     assert not off["fell"] and not on["fell"]
     band_off = off["metrics"]["dx_g_true_band_rms_m"]
     band_on = on["metrics"]["dx_g_true_band_rms_m"]

@@ -2,9 +2,12 @@
 
 Everything here is beyond the paper; each part is a named switch that travels into results
 (``Walker.options()``). ``dcm_feedback`` is the master switch (CLI ``walk --stabilizer``):
-off, the walker is the paper's controller on the fixed pattern, bit for bit. It is on by
-default (issue 15). Measured on main 4bde574 (largest 0.2 s push survived by a 4-step
-gravity-aware walk, ``examples/push_table.py``, off → on, N s, forward/backward/sideways):
+off, the walker is the paper's controller on the fixed pattern, bit for bit. It is **off by
+default**: the baselines and the reproduction stay the paper's path, and issue 15's targets
+are not all met yet (backward pushes, the fast cadences); it costs +7.4 % of Δx_g band RMS on
+the paper's gait and helps against pushes (below). Measured on main 4bde574 (largest 0.2 s
+push survived by a 4-step gravity-aware walk, ``examples/push_table.py``, off → on, N s,
+forward/backward/sideways):
 early single support 6/9/3.5 → 10.5/8.5/6; late single support 3/5/8 → 3/3.5/7 (there
 survival is not monotonic: 4 N s falls either way, on survives 6–10, off only 6); early
 double support 22/3.5/11 → 22/3/14; late double support 18.5/5.5/10.5 → 16.5/4.5/9. Paper
@@ -97,7 +100,7 @@ from flexbiped.params.base import NonNegative, Positive, StrictModel
 class BalanceParams(StrictModel):
     """See the module docstring."""
 
-    dcm_feedback: bool = True
+    dcm_feedback: bool = False
     dcm_lateral: bool = False
     dcm_uses_lasers: bool = False
     dcm_phases: Literal["double", "single", "both"] = "double"
