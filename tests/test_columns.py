@@ -45,6 +45,22 @@ def test_walk_identify_linear_pattern_columns_have_entries():
     _assert_all_described("pattern.csv", table)
 
 
+def test_state_log_columns_have_entries():
+    """The replay state log (qpos names of the simulated robot) is described column by column;
+    a name that is no coordinate of the robot is not."""
+    from flexbiped.log.state_log import qpos_names
+    from flexbiped.model.biped import build_model
+
+    cfg = Config()
+    _, model = build_model(cfg.robot, cfg.sensors.laser)
+    names = ["t", *qpos_names(model)]
+    assert len(names) == model.nq + 1
+    _assert_all_described("walk_gravity-aware_state.csv", names)
+    assert describe("push_robust_state.csv", "root_qw").unit == "–"
+    assert describe("walk_paper_state.csv", "right_knee").unit == "rad"
+    assert describe("walk_paper_state.csv", "x_cmd") is None
+
+
 def test_units_are_si_and_every_entry_is_rendered():
     text = markdown()
     for kind, cols in COLUMNS.items():
@@ -58,6 +74,7 @@ def test_units_are_si_and_every_entry_is_rendered():
 @pytest.mark.parametrize("name,kind", [("walk_gravity-aware.csv", "walk"),
                                        ("out/push_paper.csv", "push"),
                                        ("pattern.csv", "pattern"), ("linear_robust.csv",
-                                                                    "linear")])
+                                                                    "linear"),
+                                       ("walk_paper_state.csv", "state")])
 def test_kind_of(name, kind):
     assert kind_of(name) == kind

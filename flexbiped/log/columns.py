@@ -34,7 +34,8 @@ _LOOP = {  # push and walk logs (sim.recorder), one row per control period
     "ax_cmd": Column("m/s²", "x COG acceleration command p̈_g^cmd of eq. (22): the pattern's, "
                              "after the pendulum-inverse feed-forward (x_cmd is its position)"),
     "ax_ref": Column("m/s²", "x COG acceleration p̈_g^ref handed to eq. (18): ax_cmd + the PD "
-                             "feedback + the reaction-force term of eq. (22)"),
+                             "feedback + the reaction-force term of eq. (22) + the workspace "
+                             "observer's estimate"),
     "x_g": Column("m", "COG x from the encoders (rigid model, the paper's p_g), world"),
     "y_g": Column("m", "COG y from the encoders, world"),
     "dx_g_est": Column("m", "Δx_g estimated from the lasers, eq. (4)"),
@@ -109,11 +110,21 @@ _PATTERN = {  # pattern.walking_pattern.WalkingPattern.table()
     "phase": Column("–", "single or double support"),
 }
 
+#: The state logs for ``flexbiped replay`` (``log.state_log``): ``t`` and one column per
+#: MuJoCo position coordinate, named after its joint; described by the name's pattern.
+_STATE = {
+    "t": Column("s", "MuJoCo's clock: the time this qpos belongs to (the end of the period)"),
+    "<joint>": Column("rad", "angle of a hinge joint (the 12 actuated joints and the two "
+                             "passive ankle hinges)"),
+    "<joint>_x, _y, _z": Column("m", "position of a free joint (the pelvis), world"),
+    "<joint>_qw, _qx, _qy, _qz": Column("–", "orientation quaternion of a free joint"),
+}
+
 #: ``{csv kind: {column: Column}}``; a CSV's kind is its file name up to the first ``_`` or
-#: ``.`` (``walk_paper.csv`` → ``walk``).
+#: ``.`` (``walk_paper.csv`` → ``walk``), or ``state`` for ``*_state.csv``.
 COLUMNS: dict[str, dict[str, Column]] = {
     "push": _LOOP, "walk": _LOOP, "identify": _IDENTIFY, "linear": _LINEAR,
-    "pattern": _PATTERN,
+    "pattern": _PATTERN, "state": _STATE,
 }
 
 TITLES = {
@@ -121,18 +132,39 @@ TITLES = {
     "identify": "identify.csv — the Fig. 3 identification run",
     "linear": "linear_C.csv — the Fig. 6 linear loop on the walking command (Fig. 9)",
     "pattern": "pattern.csv — the walking pattern of Fig. 8",
+    "state": "push_C_state.csv and walk_C_state.csv — the simulated pose per period, for "
+             "flexbiped replay",
 }
 
 
 def kind_of(filename: str) -> str:
     """The CSV kind of a file name: ``"walk_gravity-aware.csv"`` → ``"walk"``."""
     stem = filename.rsplit("/", 1)[-1]
+    if stem.endswith("_state.csv"):
+        return "state"
     return stem.split(".")[0].split("_")[0]
 
 
 def describe(filename: str, column: str) -> Column | None:
     """The entry of ``column`` of the CSV ``filename``, or ``None`` if it has none."""
-    return COLUMNS.get(kind_of(filename), {}).get(column)
+    kind = kind_of(filename)
+    if kind == "state" and column != "t":
+        return _state_column(column)
+    return COLUMNS.get(kind, {}).get(column)
+
+
+def _state_column(column: str) -> Column | None:
+    """A state log's coordinate column by its name's pattern (``log.state_log.qpos_names``)."""
+    from flexbiped.model.names import ACTUATED_JOINTS, FLEX_JOINTS
+
+    if column in ACTUATED_JOINTS or column in FLEX_JOINTS:
+        return _STATE["<joint>"]
+    base, _, part = column.rpartition("_")
+    if base and part in ("x", "y", "z"):
+        return _STATE["<joint>_x, _y, _z"]
+    if base and part in ("qw", "qx", "qy", "qz"):
+        return _STATE["<joint>_qw, _qx, _qy, _qz"]
+    return None
 
 
 def markdown() -> str:
