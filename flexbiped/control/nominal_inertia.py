@@ -32,28 +32,15 @@ def effective_joint_inertia(model: mujoco.MjModel, q: np.ndarray, support: str,
                             constrained: bool = False) -> np.ndarray:
     """(12,) nominal inertias [kg m²] in actuator order for encoder angles ``q`` (actuator
     order); ``constrained``: with the ``support`` sole fixed to the floor."""
-    d = mujoco.MjData(model)
-    d.qpos[3] = 1.0
-    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-           for n in ACTUATED_JOINTS]
-    d.qpos[adr] = q
-    mujoco.mj_forward(model, d)
-    M = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, d, M)
-    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{support}_sole")
-    jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-    mujoco.mj_jacSite(model, d, jp, jr, site)
-    Jc = np.vstack((jp, jr))
-    dof = lambda n: int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])  # noqa: E731
-    base = list(range(6)) + [dof(n) for n in FLEX_JOINTS]
+    d, M = _posed(model, q)
+    Jc = np.vstack(_sole_jacobian(model, d, support))
+    base = list(range(6)) + [_dof(model, n) for n in FLEX_JOINTS]
     out = np.empty(12)
     for i, name in enumerate(ACTUATED_JOINTS):
-        S = base + [dof(name)]
+        S = base + [_dof(model, name)]
         Lam = np.linalg.inv(M[np.ix_(S, S)])
         if constrained:
-            A = Jc[:, S]
-            G = Lam @ A.T
-            Lam = Lam - G @ np.linalg.solve(A @ G, G.T)
+            Lam = _constrained(Lam, Jc[:, S])
         out[i] = 1.0 / Lam[-1, -1]
     return out
 
@@ -76,24 +63,12 @@ def coupling_spectrum(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray,
             translation-held inertia in the knee direction, 2.6 vs 2.45 kg m², and is 20×
             lighter than the rotation-held one in the ankle-roll direction).
     """
-    d = mujoco.MjData(model)
-    d.qpos[3] = 1.0
-    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-           for n in ACTUATED_JOINTS]
-    d.qpos[adr] = q
-    mujoco.mj_forward(model, d)
-    M = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, d, M)
+    d, M = _posed(model, q)
     Minv = np.linalg.inv(M)
     if sole is not None:
-        site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
-        jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-        mujoco.mj_jacSite(model, d, jp, jr, site)
-        Jc = np.vstack((jp, jr)) if rotations_held else jp
-        G = Minv @ Jc.T
-        Minv = Minv - G @ np.linalg.solve(Jc @ G, G.T)
-    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
-           for n in ACTUATED_JOINTS]
+        jp, jr = _sole_jacobian(model, d, sole)
+        Minv = _constrained(Minv, np.vstack((jp, jr)) if rotations_held else jp)
+    dof = _actuated_dofs(model)
     Lam = Minv[np.ix_(dof, dof)]
     Jm = np.diag(J_n) if np.ndim(J_n) == 1 else np.asarray(J_n)
     return np.sort(np.linalg.eigvals(Jm @ Lam).real)
@@ -103,16 +78,8 @@ def coupled_inertia(model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     """(12, 12) ((M⁻¹)_aa)⁻¹ [kg m²], actuator order, robot free-floating: the joint-space
     inertia all 12 motors see together above the contact decoupling. As a matrix nominal
     inertia its :func:`coupling_spectrum` is exactly 1 free and ≤ 1 on the floor."""
-    d = mujoco.MjData(model)
-    d.qpos[3] = 1.0
-    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-           for n in ACTUATED_JOINTS]
-    d.qpos[adr] = q
-    mujoco.mj_forward(model, d)
-    M = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, d, M)
-    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
-           for n in ACTUATED_JOINTS]
+    _, M = _posed(model, q)
+    dof = _actuated_dofs(model)
     return np.linalg.inv(np.linalg.inv(M)[np.ix_(dof, dof)])
 
 
@@ -129,22 +96,10 @@ def task_coupling(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray, w_inv: 
     from flexbiped.control.joint_order import SUPPORT_FIRST
     from flexbiped.control.kinematics import SupportKinematics
 
-    d = mujoco.MjData(model)
-    d.qpos[3] = 1.0
-    adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-           for n in ACTUATED_JOINTS]
-    d.qpos[adr] = q
-    mujoco.mj_forward(model, d)
-    M = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, d, M)
-    Minv = np.linalg.inv(M)
-    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
-    jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-    mujoco.mj_jacSite(model, d, jp, jr, site)
-    G = Minv @ jp.T
-    Minv = Minv - G @ np.linalg.solve(jp @ G, G.T)
-    dof = [int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
-           for n in ACTUATED_JOINTS]
+    d, M = _posed(model, q)
+    jp, _ = _sole_jacobian(model, d, sole)
+    Minv = _constrained(np.linalg.inv(M), jp)
+    dof = _actuated_dofs(model)
     Lam = Minv[np.ix_(dof, dof)]
     kin = SupportKinematics(model)
     kin.update(np.asarray(q, dtype=float), sole)
@@ -157,3 +112,44 @@ def task_coupling(model: mujoco.MjModel, q: np.ndarray, J_n: np.ndarray, w_inv: 
     J_pinv = JW.T @ np.linalg.inv(JW @ J.T)
     Jm = np.diag(J_n) if np.ndim(J_n) == 1 else np.asarray(J_n)
     return np.diag(J @ Lam @ Jm @ J_pinv).copy()
+
+
+def _posed(model: mujoco.MjModel, q: np.ndarray) -> tuple[mujoco.MjData, np.ndarray]:
+    """MjData at encoder angles ``q`` (actuator order, base at the origin, upright) and the
+    full mass matrix M (nv, nv) there."""
+    d = mujoco.MjData(model)
+    d.qpos[3] = 1.0
+    d.qpos[_qpos_addresses(model)] = q
+    mujoco.mj_forward(model, d)
+    M = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, d, M)
+    return d, M
+
+
+def _qpos_addresses(model: mujoco.MjModel) -> list[int]:
+    return [int(model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+            for n in ACTUATED_JOINTS]
+
+
+def _dof(model: mujoco.MjModel, name: str) -> int:
+    return int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)])
+
+
+def _actuated_dofs(model: mujoco.MjModel) -> list[int]:
+    return [_dof(model, n) for n in ACTUATED_JOINTS]
+
+
+def _sole_jacobian(model: mujoco.MjModel, d: mujoco.MjData, sole: str
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(translational, rotational) Jacobians (3, nv) of the ``sole`` site."""
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{sole}_sole")
+    jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    mujoco.mj_jacSite(model, d, jp, jr, site)
+    return jp, jr
+
+
+def _constrained(Minv: np.ndarray, Jc: np.ndarray) -> np.ndarray:
+    """The inverse inertia with the constraint Jc v = 0:
+    Λ = M⁻¹ − M⁻¹Jcᵀ (Jc M⁻¹ Jcᵀ)⁻¹ Jc M⁻¹."""
+    G = Minv @ Jc.T
+    return Minv - G @ np.linalg.solve(Jc @ G, G.T)
