@@ -2,7 +2,11 @@
 support 2/3, double support 1/3 of it) and the 0.6 s + 0.2 s gait, step lengths 0.10–0.35 m;
 per cell: fell, steps completed, travel / plan, Δx_g band RMS. Two processes at most.
 
-    PYTHONPATH=. python examples/cadence_grid.py gravity-aware '{"dcm_feedback": true}' out.json
+    PYTHONPATH=. python examples/cadence_grid.py gravity-aware '{"balance.dcm_feedback": true}' \
+        out.json [PERIODS]
+
+The overrides are dotted ``Config`` keys (``params.with_overrides``); PERIODS (optional, e.g.
+``1.2,0.8``) keeps only those step periods (0.8 is the 0.6 s + 0.2 s gait).
 """
 
 import json
@@ -28,7 +32,10 @@ def cell(args: tuple) -> tuple:
 
 if __name__ == "__main__":
     ctrl, over, out = sys.argv[1], json.loads(sys.argv[2]), sys.argv[3]
-    tasks = [(ctrl, round(ss, 4), round(ds, 4), L, over) for ss, ds in CELLS for L in LENGTHS]
+    keep = ({round(float(p), 4) for p in sys.argv[4].split(",")} if len(sys.argv) > 4
+            else None)
+    tasks = [(ctrl, round(ss, 4), round(ds, 4), L, over) for ss, ds in CELLS for L in LENGTHS
+             if keep is None or round(ss + ds, 4) in keep]
     rows = []
     with ProcessPoolExecutor(2) as ex:
         for (_, ss, ds, L, _), r in ex.map(cell, tasks):

@@ -84,4 +84,66 @@ def test_pattern_zmp_on_the_feet_over_the_grid(period, length):
     the pattern's ZMP stays ≥ 3 cm inside the support polygon (box per phase)."""
     gait = GaitParams(steps=10, single_support=0.75 * period, double_support=0.25 * period,
                       step_length=length, first_step_length=length / 2)
+    assert _zmp_margins(gait) >= HALF_W - inset - 1e-6  # never further in than the inset
+
+
+# -- the lateral ZMP inset (gait.lateral_zmp_inset) ----------------------------------------
+
+@pytest.mark.parametrize("inset", [0.02, 0.03])
+def test_inset_puts_the_single_support_zmp_inside_the_ankle(inset):
+    """Regular single supports: the pattern's ZMP (eq. 30 on its COG) sits ``inset`` inside
+    the support ankle, and the COG swing is the periodic one of the narrower ZMP width."""
+    gait = GaitParams(steps=6, single_support=0.6, double_support=0.2,
+                      lateral_zmp_inset=inset)
+    p = WalkingPattern(gait)
+    assert p.lateral_zmp_inset == inset
+    assert p.lateral_amplitude == pytest.approx(
+        periodic_lateral_amplitude(0.16 - 2 * inset, 0.6, 0.2, W))
+    tab = p.table(0.002)
+    for ph in p.phases[3:-3]:  # regular steps only (the first and last are free)
+        if ph.kind != "single":
+            continue
+        sel = (tab["t"] > ph.t0 + 0.01) & (tab["t"] < ph.t1 - 0.01)
+        want = ph.support_xy[1] - math.copysign(inset, ph.support_xy[1])
+        np.testing.assert_allclose(tab["y_zmp"][sel], want, atol=1e-6)
+        # the COG's peak distance from the midline is the amplitude
+        assert np.max(np.abs(tab["y_g"][sel])) == pytest.approx(p.lateral_amplitude, abs=2e-4)
     assert _zmp_margins(gait) > 0.03
+
+
+def test_inset_gait_is_periodic():
+    """The narrower ZMP width's amplitude closes the LIPM cycle (the same check as above)."""
+    A = periodic_lateral_amplitude(0.16 - 0.06, 0.6, 0.2, W)
+    y, v = _periodic_cycle(0.10, 0.6, 0.2, A)
+    assert y == pytest.approx(-A, abs=2e-4)
+    assert abs(v) < 2e-3
+
+
+# -- walking cells of the grid (examples/cadence_grid.py runs all of them) -------------------
+
+def _walk(ss, ds, length, steps=10, **over):
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+    o = {"gait.steps": steps, "gait.single_support": ss, "gait.double_support": ds,
+         "gait.step_length": length, **over}
+    _, s, _ = run_walk(with_overrides(Config(), o), "gravity-aware")
+    return s
+
+
+def test_slow_cadence_cell_walks():
+    """1.2 s steps (0.8 + 0.4) × 0.20 m, 10 steps, gravity-aware: no fall, travel ≥ 90 % of
+    the plan (measured 0.975, band RMS 4.05 mm)."""
+    s = _walk(0.8, 0.4, 0.20)
+    assert not s["fell"]
+    assert s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+@pytest.mark.xfail(strict=True, reason="issue 15 item 3 not met: the 0.6 s + 0.2 s gait falls "
+                   "sideways (lateral DCM error built in double support; pattern.lateral)")
+def test_fast_cadence_cell_walks():
+    """The must-show at 0.6 s + 0.2 s × 0.25 m: today it falls at step 3 (stabilizer off) —
+    strict xfail, so the day it walks this test reports it."""
+    s = _walk(0.6, 0.2, 0.25)
+    assert not s["fell"]
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]

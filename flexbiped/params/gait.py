@@ -39,6 +39,7 @@ class GaitParams(StrictModel):
     foot_height: NonNegative = Field(default=0.045, le=0.3)
     step_width: Positive = Field(default=0.16, le=0.6)
     lateral_amplitude: NonNegative | None = Field(default=None, le=0.3)
+    lateral_zmp_inset: NonNegative | None = Field(default=None, le=0.1)
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

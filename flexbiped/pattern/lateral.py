@@ -43,3 +43,8 @@ def periodic_lateral_amplitude(step_width: float, single_support: float,
     hs, hd = 0.5 * omega * single_support, 0.5 * omega * double_support
     c = -2.0 * b / (double_support * omega * (math.sinh(hs) + math.cosh(hs) / math.tanh(hd)))
     return b + c
+
+
+def lateral_zmp_inset(gait) -> float:
+    """The single-support ZMP's distance inside the support ankle toward the midline [m]."""
+    return 0.0 if gait.lateral_zmp_inset is None else gait.lateral_zmp_inset

@@ -56,7 +56,7 @@ import numpy as np
 
 from flexbiped.control.reference import GridReference
 from flexbiped.params import GaitParams
-from flexbiped.pattern.lateral import periodic_lateral_amplitude
+from flexbiped.pattern.lateral import lateral_zmp_inset, periodic_lateral_amplitude
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
 
@@ -279,9 +279,13 @@ class WalkingPattern:
 
         cd_x, q_x = _plan_axis(self.phases, self.omega, [ph.support_xy[0] for ph in singles],
                                [None] * len(singles), 0.0, self._end[0])
+        inset = lateral_zmp_inset(gait)
+        #: The lateral ZMP inset in force [m]: the single-support ZMP sits that far inside
+        #: the support ankle, toward the step's midline (``pattern.lateral``).
+        self.lateral_zmp_inset = inset
         A = gait.lateral_amplitude
         if A is None:  # derived from the width and the timing (pattern.lateral)
-            A = periodic_lateral_amplitude(gait.step_width, gait.single_support,
+            A = periodic_lateral_amplitude(gait.step_width - 2.0 * inset, gait.single_support,
                                            gait.double_support, self.omega)
         #: The lateral amplitude in force [m] (given, or derived).
         self.lateral_amplitude = A
@@ -289,12 +293,15 @@ class WalkingPattern:
             y_ankle = [0.0] * len(singles)
             y_fixed: list[tuple[float, float] | None] = [(0.0, 0.0)] * len(singles)
         else:
-            y_ankle = [ph.support_xy[1] for ph in singles]
+            mids = self._midlines(singles)
+            # the single-support ZMP: ``inset`` inside the support ankle, toward the midline
+            y_ankle = [ph.support_xy[1] - math.copysign(inset, ph.support_xy[1] - mid)
+                       for ph, mid in zip(singles, mids, strict=True)]
             # regular steps: peak distance A from the midline between the feet (the nominal
-            # width w: the peak sits w/2 − A inside the support ankle), toward the support foot
-            inset = 0.5 * gait.step_width - A
-            y_fixed = [(-math.copysign(inset, ys - mid), 0.0)
-                       for ys, mid in zip(y_ankle, self._midlines(singles), strict=True)]
+            # width w: the peak sits w/2 − inset − A inside the ZMP), toward the support foot
+            depth = 0.5 * gait.step_width - inset - A
+            y_fixed = [(-math.copysign(depth, ys - mid), 0.0)
+                       for ys, mid in zip(y_ankle, mids, strict=True)]
             y_fixed[0] = y_fixed[-1] = None
         cd_y, q_y = _plan_axis(self.phases, self.omega, y_ankle, y_fixed, 0.0, self._end[1])
 
