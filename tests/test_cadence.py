@@ -84,7 +84,7 @@ def test_pattern_zmp_on_the_feet_over_the_grid(period, length):
     the pattern's ZMP stays ≥ 3 cm inside the support polygon (box per phase)."""
     gait = GaitParams(steps=10, single_support=0.75 * period, double_support=0.25 * period,
                       step_length=length, first_step_length=length / 2)
-    assert _zmp_margins(gait) >= HALF_W - inset - 1e-6  # never further in than the inset
+    assert _zmp_margins(gait) > 0.03
 
 
 # -- the lateral ZMP inset (gait.lateral_zmp_inset) ----------------------------------------
@@ -108,7 +108,7 @@ def test_inset_puts_the_single_support_zmp_inside_the_ankle(inset):
         np.testing.assert_allclose(tab["y_zmp"][sel], want, atol=1e-6)
         # the COG's peak distance from the midline is the amplitude
         assert np.max(np.abs(tab["y_g"][sel])) == pytest.approx(p.lateral_amplitude, abs=2e-4)
-    assert _zmp_margins(gait) > 0.03
+    assert _zmp_margins(gait) >= HALF_W - inset - 1e-6  # never further in than the inset
 
 
 def test_inset_gait_is_periodic():
