@@ -21,11 +21,17 @@ OMEGA = math.sqrt(9.81 / 0.56)
 
 
 def load(path: str) -> dict:
+    """The log's columns: numbers as float arrays, the rest (phase, support) as strings."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    text = ("phase", "support")
-    return {k: (np.array([r[k] for r in rows]) if k in text else
-                np.array([float(r[k]) for r in rows])) for k in rows[0]}
+    out = {}
+    for k in rows[0]:
+        col = [r[k] for r in rows]
+        try:
+            out[k] = np.array([float(v) for v in col])
+        except ValueError:
+            out[k] = np.array(col)
+    return out
 
 
 def events(d: dict) -> list[tuple[int, str]]:

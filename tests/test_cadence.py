@@ -147,3 +147,81 @@ def test_fast_cadence_cell_walks():
     s = _walk(0.6, 0.2, 0.25)
     assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+# -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------
+
+def _design_model():
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+    c = Config()
+    return build_model(c.robot.as_designed(), c.sensors.laser, c.belief.z_g, c.sim.timestep)[1]
+
+
+def test_swing_momentum_coefficients_match_a_body_by_body_sum():
+    """A_x, A_z from ``mj_subtreeVel`` against an independent sum over the bodies of
+    m (p − c) × v + R I Rᵀ ω (``mj_objectVelocity`` at each body's COM)."""
+    import mujoco
+
+    from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
+    m = _design_model()
+    sm = swing_momentum_coefficients(m)
+    assert sm.mass == pytest.approx(35.0, rel=1e-6)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "left_sole")
+    jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jp, jr, site)
+    from flexbiped.model.names import LEG_JOINTS
+    dofs = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"left_{j}")]
+            for j in LEG_JOINTS]
+    J = np.vstack([jp[:, dofs], jr[:, dofs]])
+    for axis, want in ((0, sm.a_x), (2, sm.a_z)):
+        v = np.zeros(6)
+        v[axis] = 1.0
+        d.qvel[:] = 0.0
+        d.qvel[dofs] = np.linalg.solve(J, v)
+        mujoco.mj_forward(m, d)
+        c = d.subtree_com[1]
+        L = np.zeros(3)
+        vel = np.zeros(6)
+        for b in range(1, m.nbody):
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, b, vel, 0)
+            w, v_com = vel[:3], vel[3:]  # world orientation, at the body's COM (xipos)
+            R = d.ximat[b].reshape(3, 3)
+            L += m.body_mass[b] * np.cross(d.xipos[b] - c, v_com) + R @ (
+                m.body_inertia[b] * (R.T @ w))
+        assert L[1] == pytest.approx(want, abs=1e-6)
+    assert -2.5 < sm.a_x < -1.0  # a 7 kg leg swinging below a 0.56 m COM
+
+
+def test_particular_solution_solves_the_forced_lipm():
+    """c_p − c̈_p/ω² = d for a degree-6 d (the lift's z̈ has that degree)."""
+    from flexbiped.pattern.swing_momentum import particular_solution
+    P = np.polynomial.polynomial
+    d = np.array([0.01, -0.2, 0.5, 1.0, -3.0, 2.0, 0.7])
+    cp = particular_solution(tuple(d), W)
+    np.testing.assert_allclose(P.polysub(cp, P.polyder(cp, 2) / W**2)[:len(d)], d,
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize("ss,ds,length", [(0.8, 0.4, 0.25), (0.6, 0.2, 0.35)])
+def test_swing_momentum_pattern_keeps_the_total_zmp_on_the_ankle(ss, ds, length):
+    """With the model, the COG's LIPM ZMP (eq. 30) sits d = L̇_y/(M g) off the ankle (the
+    swing leg's share) and the pattern's total ZMP (its ``zmp``) on it; C² throughout."""
+    from flexbiped.pattern.swing_momentum import SwingMomentum
+    sm = SwingMomentum(-1.776, -0.542, 35.0)
+    gait = GaitParams(steps=6, single_support=ss, double_support=ds, step_length=length)
+    p = WalkingPattern(gait, swing_momentum=sm)
+    t = np.arange(0.0, p.duration, 0.0005)
+    rows, idx = p.sample_many(t)
+    single = np.array([p.phases[i].kind == "single" for i in idx])
+    np.testing.assert_allclose(rows[single, 21], rows[single, 18], atol=1e-9)
+    cog_zmp = rows[:, 3] - 0.56 / 9.81 * rows[:, 15]
+    shift = np.abs(cog_zmp[single] - rows[single, 18]).max()
+    # the peak of |A_x ẍ_f| / (M g), ẍ_f of the 2L rest-to-rest swing (5.77·2L/T_s²)
+    assert shift == pytest.approx(1.776 * 5.7735 * 2 * length / ss**2 / (35 * 9.81), rel=0.3)
+    assert np.abs(np.diff(rows[:, 15])).max() < 0.02  # no acceleration jump (C²)
+    plain = WalkingPattern(gait)
+    assert plain.duration == p.duration and plain.planned_distance == p.planned_distance

@@ -45,6 +45,7 @@ from flexbiped.control.controller import Controller
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.polynomials import poly_eval, quintic
+from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
@@ -107,7 +108,14 @@ class Walker:
         self.start = start
         self.bal = b = cfg.balance
         self.g = cfg.belief.gravity
-        self.pattern = WalkingPattern(self.gait, self.g)
+        if model is None:  # the controller's rigid model (design data), built once here
+            from flexbiped.model.biped import build_model
+            _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
+                                   cfg.sim.timestep)
+        #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
+        self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
+                               else None)
+        self.pattern = self._make_pattern()
         self.omega = self.pattern.omega
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
@@ -153,6 +161,10 @@ class Walker:
         #: When the safe stop re-planned the walk to end after the current step [s].
         self.stopped_at: float | None = None
 
+    def _make_pattern(self, landings: list[tuple[float, float]] | None = None
+                      ) -> WalkingPattern:
+        return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
+
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
         """The controller's options plus the stabilizer's, as they act."""
@@ -164,7 +176,8 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
-                "lateral_amplitude": self.pattern.lateral_amplitude}
+                "lateral_amplitude": self.pattern.lateral_amplitude,
+                "swing_momentum": self.swing_momentum is not None}
 
     @property
     def phases(self):
@@ -371,7 +384,7 @@ class Walker:
             return  # the plan ends after this step anyway
         self.gait = self.gait.model_copy(update={"steps": j})
         self.landings = self.landings[:j]
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
@@ -458,7 +471,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         if self.bal.replan_at_touchdown:
             self._replan_at_touchdown(t, k, pattern, t1)
         else:

@@ -40,6 +40,7 @@ class GaitParams(StrictModel):
     step_width: Positive = Field(default=0.16, le=0.6)
     lateral_amplitude: NonNegative | None = Field(default=None, le=0.3)
     lateral_zmp_inset: NonNegative | None = Field(default=None, le=0.1)
+    swing_momentum: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

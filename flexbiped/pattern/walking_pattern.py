@@ -59,6 +59,7 @@ from flexbiped.params import GaitParams
 from flexbiped.pattern.lateral import lateral_zmp_inset, periodic_lateral_amplitude
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
+from flexbiped.pattern.swing_momentum import SwingMomentum, particular_solution
 
 _OTHER = {"right": "left", "left": "right"}
 _GAUSS = np.polynomial.legendre.leggauss(12)
@@ -185,13 +186,16 @@ def _timeline(gait: GaitParams, landings: list[tuple[float, float]] | None = Non
 
 
 def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
-               fixed: list[tuple[float, float] | None], start: float, end: float
+               fixed: list[tuple[float, float] | None], start: float, end: float,
+               particular: list[np.ndarray] | None = None
                ) -> tuple[list[tuple[float, float]], list[tuple[float, ...]]]:
     """LIPM constants (c, d) of each single support and quintics of each double support.
 
     The free (c, d) (``fixed[j] is None``) minimise the jerk ∫ (d³q/dt³)² dt over the walk
     (Gauss-Legendre quadrature, exact for the quintics); the COG starts at rest at ``start`` and
-    ends at rest at ``end``.
+    ends at rest at ``end``. ``particular[j]``: ascending coefficients (in the time from the
+    start of single support j) of a particular solution added to that phase's COG
+    (``pattern.swing_momentum``); None: none.
 
     Returns:
         ([(c, d) per single support], [ascending quintic coefficients per double support]).
@@ -199,12 +203,24 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
     free = [j for j, f in enumerate(fixed) if f is None]
     n = 2 * len(free)
     col = {j: 2 * i for i, j in enumerate(free)}
+    half = [(ph.t1 - ph.t0) / 2 for ph in phases if ph.kind == "single"]
+    P = np.polynomial.polynomial
+    part = [None if particular is None else particular[j] for j in range(len(fixed))]
+
+    def part_eval(j: int, tau: float, order: int = 4) -> list[float]:
+        """The particular solution of single support j and its derivatives at τ from the
+        phase's middle."""
+        c = part[j]
+        if c is None:
+            return [0.0] * (order + 1)
+        return [float(P.polyval(tau + half[j], P.polyder(c, k) if k else c))
+                for k in range(order + 1)]
 
     def ss_state(j: int, tau: float) -> tuple[np.ndarray, np.ndarray]:
         """(pos, vel, acc) of single support j at τ from its middle: E @ θ + e."""
         ch, sh = math.cosh(omega * tau), math.sinh(omega * tau)
         basis = np.array([[ch, sh / omega], [omega * sh, ch], [omega**2 * ch, omega * sh]])
-        E, e = np.zeros((3, n)), np.array([ankle[j], 0.0, 0.0])
+        E, e = np.zeros((3, n)), np.array([ankle[j], 0.0, 0.0]) + part_eval(j, tau, 2)
         if fixed[j] is None:
             E[:, col[j]:col[j] + 2] = basis
         else:
@@ -214,7 +230,6 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
     def rest(q: float) -> tuple[np.ndarray, np.ndarray]:
         return np.zeros((3, n)), np.array([q, 0.0, 0.0])
 
-    half = [(ph.t1 - ph.t0) / 2 for ph in phases if ph.kind == "single"]
     nodes, weights = _GAUSS
     rows, consts, ds_maps = [], [], []
     j = -1  # index of the last single support seen
@@ -225,8 +240,10 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
             j += 1
             for tau, w in zip(taus, wts, strict=True):
                 E, e = ss_state(j, tau - T / 2)
-                rows.append(math.sqrt(w) * omega**2 * E[1])  # jerk = ω² q̇
-                consts.append(math.sqrt(w) * omega**2 * e[1])
+                pe = part_eval(j, tau - T / 2, 3)
+                # jerk = ω² q̇ of the cosh/sinh part, plus the particular solution's own
+                rows.append(math.sqrt(w) * omega**2 * E[1])
+                consts.append(math.sqrt(w) * (omega**2 * (e[1] - pe[1]) + pe[3]))
         else:
             E0, e0 = rest(start) if j < 0 else ss_state(j, half[j])
             E1, e1 = rest(end) if j + 1 == len(fixed) else ss_state(j + 1, -half[j + 1])
@@ -263,7 +280,8 @@ class WalkingPattern:
     """
 
     def __init__(self, gait: GaitParams, gravity: float = GRAVITY,
-                 landings: list[tuple[float, float]] | None = None) -> None:
+                 landings: list[tuple[float, float]] | None = None,
+                 swing_momentum: SwingMomentum | None = None) -> None:
         self.gait = gait
         self.gravity = gravity
         self.omega = lipm_omega(gait.z_g, gravity)
@@ -277,8 +295,26 @@ class WalkingPattern:
         self._end = (0.5 * (xa + xb), 0.5 * (ya + yb))
         self.planned_distance = self._end[0]
 
+        #: The swing-leg momentum model in force (``pattern.swing_momentum``), or None.
+        self.swing_momentum = swing_momentum
+        # per single support: the virtual-ZMP offset d (the swing's L̇_y / M g) and the COG's
+        # particular solution for it, ascending in the time from the phase's start
+        self._zmp_shift: list[np.ndarray | None] = [None] * len(singles)
+        self._part_x: list[np.ndarray | None] = [None] * len(singles)
+        if swing_momentum is not None:
+            P = np.polynomial.polynomial
+            for j, ph in enumerate(singles):
+                T = ph.t1 - ph.t0
+                ax = P.polyder(rest_to_rest(T, ph.swing_from[0], ph.swing_to[0]), 2)
+                az = P.polyder(lift(T, gait.foot_height), 2)
+                n = max(len(ax), len(az))
+                d = swing_momentum.zmp_offset(np.pad(ax, (0, n - len(ax))),
+                                              np.pad(az, (0, n - len(az))), gravity)
+                self._zmp_shift[j] = d
+                self._part_x[j] = particular_solution(tuple(d), self.omega)
         cd_x, q_x = _plan_axis(self.phases, self.omega, [ph.support_xy[0] for ph in singles],
-                               [None] * len(singles), 0.0, self._end[0])
+                               [None] * len(singles), 0.0, self._end[0],
+                               None if swing_momentum is None else self._part_x)
         inset = lateral_zmp_inset(gait)
         #: The lateral ZMP inset in force [m]: the single-support ZMP sits that far inside
         #: the support ankle, toward the step's midline (``pattern.lateral``).
@@ -308,17 +344,26 @@ class WalkingPattern:
         self._starts = [ph.t0 for ph in self.phases]
         # per phase: (single?, phase, reference time, x constants, y constants, swing polys)
         self._compiled: list[tuple] = []
-        singles_xy = iter(zip(cd_x, y_ankle, cd_y, strict=True))
+        singles_xy = iter(zip(cd_x, y_ankle, cd_y, self._part_x, self._zmp_shift,
+                              strict=True))
         doubles_xy = iter(zip(q_x, q_y, strict=True))
         for ph in self.phases:
             T = ph.t1 - ph.t0
             if ph.kind == "single":
-                (cx, dx), py, (cy, dy) = next(singles_xy)
+                (cx, dx), py, (cy, dy), part, shift = next(singles_xy)
                 swing = (rest_to_rest(T, ph.swing_from[0], ph.swing_to[0]),
                          rest_to_rest(T, ph.swing_from[1], ph.swing_to[1]),
                          lift(T, gait.foot_height))
+                # x: the particular solution (and its derivatives up to the 4th) and the ZMP
+                # shift d, as tuples for poly_eval-style evaluation; None without the model
+                extra = None
+                if part is not None:
+                    P = np.polynomial.polynomial
+                    extra = (tuple(float(c) for c in part),
+                             tuple(float(c) for c in P.polyder(part, 2)),
+                             tuple(float(c) for c in shift))
                 self._compiled.append((True, ph, ph.t0 + T / 2, (ph.support_xy[0], cx, dx),
-                                       (py, cy, dy), swing))
+                                       (py, cy, dy), (swing, extra)))
             else:
                 qx, qy = next(doubles_xy)
                 self._compiled.append((False, ph, ph.t0, qx, qy, None))
@@ -337,7 +382,9 @@ class WalkingPattern:
         single, ph, t_ref, ax, ay, swing = self._compiled[i]
         tau = t - t_ref
         w = self.omega
+        zshift = 0.0
         if single:
+            swing, extra = swing
             ch, sh = math.cosh(w * tau), math.sinh(w * tau)
             tau = t - ph.t0
             px, cx, dx = ax
@@ -349,6 +396,12 @@ class WalkingPattern:
             fx, fy, fz = (poly_eval(c, tau) for c in swing)
             # LIPM: x⁽³⁾ = ω² ẋ, x⁽⁴⁾ = ω² ẍ
             jx, jy, sx, sy = w * w * vx, w * w * vy, w * w * accx, w * w * accy
+            if extra is not None:  # the swing-momentum particular solution (x)
+                p0, p1, p2 = poly_eval(extra[0], tau)
+                _, p3, p4 = poly_eval(extra[1], tau)
+                x, vx, accx = x + p0, vx + p1, accx + p2
+                jx, sx = jx + p3, sx + p4
+                zshift = poly_eval(extra[2], tau)[0]
         else:
             x, vx, accx = poly_eval(ax, tau)
             y, vy, accy = poly_eval(ay, tau)
@@ -361,7 +414,8 @@ class WalkingPattern:
         k = self.gait.z_g / self.gravity
         b = np.array((fx[0], fy[0], fz[0], x, y, self.gait.z_g, fx[1], fy[1], fz[1],
                       vx, vy, 0.0, fx[2], fy[2], fz[2], accx, accy, 0.0,
-                      ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx, y - k * accy,
+                      ph.support_xy[0], ph.support_xy[1], 0.0, x - k * accx - zshift,
+                      y - k * accy,
                       jx, jy, sx, sy))
         return PatternSample(t, ph.kind, ph.support, b[3:6], b[9:12], b[15:18], b[0:3],
                              b[6:9], b[12:15], b[18:21], b[21:23], b[0:18], b[23:25], b[25:27])
@@ -387,7 +441,9 @@ class WalkingPattern:
                 continue
             tau = t[sel] - t_ref
             r = np.zeros((len(tau), 27))
+            shift = 0.0
             if single:
+                swing, extra = swing
                 ch, sh = np.cosh(w * tau), np.sinh(w * tau)
                 for col, (p0, c, d) in ((3, ax), (4, ay)):
                     r[:, col] = p0 + c * ch + d / w * sh
@@ -397,6 +453,16 @@ class WalkingPattern:
                     r[:, col + 22] = w * w * r[:, col + 12]  # snap = ω² ẍ (cols 25, 26)
                 for col, coef in enumerate(swing):
                     r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, t[sel] - ph.t0)
+                if extra is not None:  # the swing-momentum particular solution (x)
+                    tl = t[sel] - ph.t0
+                    p0, p1, p2 = _poly3(extra[0], tl)
+                    _, p3, p4 = _poly3(extra[1], tl)
+                    r[:, 3] += p0
+                    r[:, 9] += p1
+                    r[:, 15] += p2
+                    r[:, 23] += p3
+                    r[:, 25] += p4
+                    shift = _poly3(extra[2], tl)[0]
             else:
                 for col, coef in ((3, ax), (4, ay)):
                     r[:, col], r[:, col + 6], r[:, col + 12] = _poly3(coef, tau)
@@ -404,7 +470,7 @@ class WalkingPattern:
                 r[:, 0], r[:, 1] = ph.swing_to
             r[:, 5] = self.gait.z_g
             r[:, 18], r[:, 19] = ph.support_xy
-            r[:, 21] = r[:, 3] - k * r[:, 15]
+            r[:, 21] = r[:, 3] - k * r[:, 15] - shift
             r[:, 22] = r[:, 4] - k * r[:, 16]
             rows[sel] = r
         rows[(t_raw < 0.0) | (t_raw > self.duration), 23:27] = 0.0  # at rest outside the walk
