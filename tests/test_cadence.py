@@ -225,3 +225,20 @@ def test_swing_momentum_pattern_keeps_the_total_zmp_on_the_ankle(ss, ds, length)
     assert np.abs(np.diff(rows[:, 15])).max() < 0.02  # no acceleration jump (C²)
     plain = WalkingPattern(gait)
     assert plain.duration == p.duration and plain.planned_distance == p.planned_distance
+
+
+def test_closing_step_ends_with_the_feet_side_by_side():
+    """``gait.closing_step``: the last landing beside the previous footprint; the walk ends at
+    rest midway between them (same x), the other landings as the regular gait."""
+    from flexbiped.pattern.walking_pattern import regular_landings
+    plain = GaitParams(steps=5, step_length=0.3)
+    close = GaitParams(steps=5, step_length=0.3, closing_step=True)
+    a, b = regular_landings(plain), regular_landings(close)
+    assert a[:-1] == b[:-1]
+    assert b[-1] == (b[-2][0], -b[-2][1])
+    p = WalkingPattern(close)
+    assert p.planned_distance == pytest.approx(b[-2][0])
+    end = p.sample(p.duration)
+    assert end.com_pos[0] == pytest.approx(b[-2][0], abs=1e-9)
+    assert abs(end.com_vel[0]) < 1e-9 and abs(end.com_pos[1]) < 1e-9
+    assert _zmp_margins(close) > 0.03

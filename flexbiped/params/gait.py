@@ -25,6 +25,15 @@ class GaitParams(StrictModel):
             (``pattern.lateral.periodic_lateral_amplitude``: 0.0656 m for the paper's gait,
             0.050 m for 0.6 s + 0.2 s). A fixed 0.065 m — the hand-tuned value of the paper's
             gait — made the 0.6 s + 0.2 s pattern's lateral ZMP reach 0.71 m (issue 15).
+        lateral_zmp_inset: the single-support ZMP's distance inside the support ankle toward
+            the midline [m] (``pattern.lateral``); None or 0: on the ankle, as the paper.
+            Measured there: helps some fast cadences, breaks the paper's timing; off.
+        swing_momentum: the COG pattern corrected for the swing leg's angular momentum so
+            that the total ZMP stays on the ankle (``pattern.swing_momentum``; coefficients
+            from the controller's rigid model). Off: the paper's LIPM pattern.
+        closing_step: the last step lands beside the previous footprint (the feet end side
+            by side) instead of ``step_length`` ahead of it (the paper's: the walk ends
+            midway between two footprints ``step_length`` apart).
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -41,6 +50,7 @@ class GaitParams(StrictModel):
     lateral_amplitude: NonNegative | None = Field(default=None, le=0.3)
     lateral_zmp_inset: NonNegative | None = Field(default=None, le=0.1)
     swing_momentum: bool = False
+    closing_step: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

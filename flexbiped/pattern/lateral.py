@@ -23,6 +23,67 @@ so  c = −2b / (T_d ω [sinh(ωT_s/2) + cosh(ωT_s/2) coth(ωT_d/2)]),  and the
 the COG from the midline is A = b + c. For the paper's gait (w = 0.16 m, z_g = 0.56 m, 0.8 s +
 0.4 s) A = 0.0656 m — the 0.065 m that was found by hand (DESIGN/params history); for 0.6 s +
 0.2 s A = 0.0502 m; for 1.0 s + 0.2 s A = 0.0667 m.
+
+**The lateral ZMP inset** (``gait.lateral_zmp_inset`` d, default 0): the single-support ZMP
+sits d inside the support ankle, toward the step's midline; the amplitude is then that of a
+gait of ZMP width w − 2d (the same derivation with b − d), the double support carries the ZMP
+2(b − d) across, and the ZMP keeps d more room toward the sole's outer edge for a lateral DCM
+error. Measured (gravity-aware, 10 steps, ``examples/cadence_grid.py``): it helps some fast
+cells (0.6 s + 0.2 s × 0.25 m: falls at step 3 → 10 steps, fell in the final stance, travel
+0.69; 0.533 + 0.267 s × 0.10 m walks) but breaks the paper's timing (1.2 s × 0.20/0.25 m fall
+at step 5 with d = 0.03 m): not a default, not the fix.
+
+Why the fast cadences fall (issue 15, measured on main 8875dc9 + this branch; gravity-aware,
+stabilizer off unless said; ``examples/cadence_diagnose.py`` prints the lateral state at each
+lift-off from a walk log; sole heights, foot loads and angular momentum from the simulator):
+
+1. *The lateral DCM error is made in double support.* Lift-off lateral DCM error of the true
+   COG ξ_e = (y − y_cmd) + (ẏ − ẏ_cmd)/ω: paper's gait +0.01…0.035 m; 1.0 s × 0.25 m
+   +0.027, then −0.065 m; 0.6 s + 0.2 s × 0.25 m +0.027 (the true lateral velocity 0.30 m/s
+   against the plan's 0.20 at lift-off; the encoder COG 0.24: the rest is the feet rolling
+   on their bushes, κ ≈ 0.03–0.07 m of COG per m of COP shift). In single support the COP then
+   sits on the sole's outer bush line (±0.05 m from the ankle) for the whole phase
+   (``cop_on_edge_fraction`` 0.23 on the paper's gait, 0.47–0.68 at 0.6 s), the foot tips
+   (roll 4–6° at 0.6 s + 0.2 s × 0.10 m), the encoder COG is held 0.02 m off the plan
+   (``controller.lateral_tilt_limit``) while the true COG rolls out over the edge two or
+   three steps later. The pattern itself is feasible: its ZMP stays ≥ 50 mm inside the
+   support hull (bush points) in every cell of the grid.
+2. *The load does not cross in double support.* The rear foot leaves the floor still
+   carrying 31–190 N on the paper's gait, 75–150 N at 1.0 s, 170–560 N at 0.6 s + 0.2 s (the
+   whole weight): the front foot takes load late — at the planned touchdown its sole is
+   +5…9 mm above the floor for 0.25 m steps and +16…23 mm for 0.35 m (0.8 s + 0.4 s), loads
+   > 30 N 120–250 ms after it (of a 200–400 ms double support), after a light heel bounce
+   170 ms early. Cause of the height: the body leans back on the support hinge at touchdown
+   (Δx_g −12 mm for 0.25 m, −13…−17 mm for 0.35 m, −3 mm for 0.10 m: the front foot is lifted
+   by ≈ L Δx_g / ℓ) and the foot rolls; the step-length dependence of the grid (1.0 s: 0.10 m
+   walks, 0.20 m falls) follows it.
+3. *The double-support foot law.* With ``controller.compliant_double_support`` (the front
+   foot's gains 50/14.1 in double support: ω = 7 rad/s) the front foot cannot pick the load
+   up within 0.2–0.33 s. Off (the paper's K_fp = 2500 there), the 1.0 s row walks up to
+   0.25 m (travel 0.95–0.97) and the paper's gait improves (10 steps: band RMS 5.59 → 4.73 mm,
+   travel 0.976 → 0.988) — but the final stance chatters (COP range over the last second 16 →
+   285 mm, the reason the option exists); stiff in the walking double supports and compliant
+   only in the final one gives the same walking results without the chatter. That is a
+   controller change (``control.controller``), not made here.
+4. *The swing leg's angular momentum* (``pattern.swing_momentum``): the true COP minus the
+   LIPM ZMP of the true COM equals −L̇_y/(M g) within ~2 mm; the 7 kg swing leg's
+   deceleration puts the real ZMP ≈ 20 mm behind the ankle late in single support (paper's
+   gait; ∝ L/T_s²). Correcting the COG pattern for it (``gait.swing_momentum``) keeps the
+   pattern's total ZMP on the ankle, but measured it does not reduce the lean at touchdown
+   (Δx_g −12.8 mm against −12.3) and changes little in the grid: kept as an option, off.
+5. *The root switch.* At each lift-off the encoder COG jumps by ≈ −10 mm in y (the new root
+   foot's roll on its bushes, unseen); with the stabilizer off the stiff y law (2500/100)
+   answers with an outward kick that puts the COP on the edge within 40 ms.
+   ``balance.switch_continuity`` (stabilizer on) removes the kick, but the stabilizer does not
+   make the fast cells walk (grid below, ``examples/cadence_grid.py``).
+6. *Slip.* At 0.6 s + 0.2 s the feet slide back 2–3 cm and yaw 3–7° in each double support
+   (travel 0.69–0.78 of the plan even when no fall).
+
+The swing's timing and height, the ankle resonance (ω_a = 6.3 rad/s, 1.0 Hz: the lean at
+touchdown is its ringing after the lift-off surge) and the hip-roll torque (≤ 97 N m of 200)
+were checked as well; the torque limits are not reached. Lateral DCM feedback
+(``balance.dcm_lateral``, any phase, encoder or laser measure, with or without the tilt
+compensation) made every cell tried fall earlier, the paper's gait included.
 """
 
 from __future__ import annotations
@@ -46,5 +107,6 @@ def periodic_lateral_amplitude(step_width: float, single_support: float,
 
 
 def lateral_zmp_inset(gait) -> float:
-    """The single-support ZMP's distance inside the support ankle toward the midline [m]."""
+    """The single-support ZMP's distance inside the support ankle toward the midline [m]
+    (``gait.lateral_zmp_inset``; None: 0, the ZMP on the ankle as the paper)."""
     return 0.0 if gait.lateral_zmp_inset is None else gait.lateral_zmp_inset

@@ -35,6 +35,13 @@ COG (world frame, z = z_g constant):
     is then about 0.07 m from the midline for the defaults). With
     ``lateral_amplitude = 0`` the COG stays at y = 0 and the lateral ZMP with it.
 
+Beyond the paper, off by default (issue 15, measured in ``pattern.lateral``):
+``gait.lateral_zmp_inset`` puts the single-support ZMP inside the ankle;
+``gait.swing_momentum`` corrects the x pattern for the swing leg's angular momentum
+(``pattern.swing_momentum``: the COG's own LIPM ZMP moves by d = L̇_y/(M g), the total ZMP stays
+on the ankle; the ``zmp`` output is the total); ``gait.closing_step`` lands the last step
+beside the previous footprint.
+
 Swing foot (the sole point below the ankle; z = 0 on the floor): x, y by fifth-order
 rest-to-rest polynomials, z by the eighth-order lift 256 h s⁴(1 - s)⁴ (peak ``foot_height`` at
 mid-swing).
@@ -147,12 +154,16 @@ def _side_y(gait: GaitParams, side: str) -> float:
 
 def regular_landings(gait: GaitParams) -> list[tuple[float, float]]:
     """The landing (x, y) [m] of each step of the regular gait: x = first_step_length +
-    (k − 1) step_length, y = ±step_width/2 on the swing foot's side."""
+    (k − 1) step_length, y = ±step_width/2 on the swing foot's side; with
+    ``gait.closing_step`` (and at least two steps) the last one lands beside the previous
+    footprint (same x), so the walk ends with the feet side by side."""
     out = []
     for k in range(1, gait.steps + 1):
         sup = gait.first_support if k % 2 == 1 else _OTHER[gait.first_support]
-        out.append((gait.first_step_length + (k - 1) * gait.step_length,
-                    _side_y(gait, _OTHER[sup])))
+        x = gait.first_step_length + (k - 1) * gait.step_length
+        if gait.closing_step and k == gait.steps and k >= 2:
+            x = out[-1][0]
+        out.append((x, _side_y(gait, _OTHER[sup])))
     return out
 
 
