@@ -139,3 +139,22 @@ def replay_ground(cols: dict, internals: dict, spacing: float, ell: float, k_the
             defl.add_calibration_sample(diff)
         out[k] = defl.estimate(diff)[1]
     return out
+
+
+def walk_case(cfg, controller: str = "gravity-aware") -> dict:
+    """One walk on ``cfg.sim.terrain`` (``sim.walk.run_walk``) as a row of the terrain table:
+    the terrain named, fell / fall_time, steps (completed, planned), the travel's fraction of
+    the plan, the Δx_g estimate's error against the truth over the walk (from the pattern's
+    start to its end or 0.5 s before the fall; :func:`estimate_error`) and the walker's
+    touchdown counts (``touchdowns``: early / late / on time)."""
+    from flexbiped.sim.walk import run_walk
+
+    cols, s, _ = run_walk(cfg, controller)
+    t_end = s["fall_time"] - 0.5 if s["fell"] else s["settle_time"] + s["pattern_duration"]
+    return {"terrain": s["terrain"], "fell": s["fell"], "fall_time": s["fall_time"],
+            "steps": s["steps_completed"], "steps_planned": s["steps"],
+            "travel_fraction": s["travelled_distance"] / s["planned_distance"],
+            **estimate_error(cols, s["settle_time"], t_end),
+            "touchdowns": s.get("touchdowns", {}),
+            "sensor_delay": cfg.sim.sensor_delay, "stabilizer": cfg.balance.dcm_feedback,
+            "ground_estimator": cfg.controller.ground_estimator}

@@ -248,6 +248,9 @@ class Controller:
             if c.ground_estimator != "off" else None
         self._ground_torque = c.ground_estimator == "torque"
         self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
+        #: The swing sole's pitch relative to the support sole that the walker asks [rad]
+        #: (toe up +; ``control.swing``: the ground's slope at the landing). 0: parallel.
+        self.swing_pitch = 0.0
         if compiled:
             self._warm_up()
 
@@ -561,6 +564,7 @@ class Controller:
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
         q_pitch, q_roll = level_angles_from_row(geometry[6][2], geometry[7][2],
                                                 geometry[8][2])
+        q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.

@@ -43,6 +43,7 @@ from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.measurement import Command, Measurement
+from flexbiped.control.swing import TerrainSwing
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.polynomials import poly_eval, quintic
 from flexbiped.pattern.walking_pattern import WalkingPattern
@@ -152,6 +153,10 @@ class Walker:
         self._last_dev_l = (0.0, 0.0)
         #: When the safe stop re-planned the walk to end after the current step [s].
         self.stopped_at: float | None = None
+        #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
+        self.terrain = TerrainSwing(dt) if b.terrain_swing else None
+        self._terrain_heights = False  # the swing's heights still to be read (new frame)
+        self._terrain_replanned = False  # this swing's landing re-planned (double support)
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -164,6 +169,7 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
+                "terrain_swing": b.terrain_swing,
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
     @property
@@ -192,8 +198,83 @@ class Walker:
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
+        if self.terrain is not None:
+            ph = self._terrain_swing(t, k, ph)
         self._fill(t, k, ph)
+        if self.terrain is not None:
+            self._terrain_fill(t, ph)
         return c.step(m)
+
+    # -- the swing on unknown ground (control.swing) --------------------------------------
+    def _terrain_swing(self, t: float, k: int, ph):
+        """Lift-off, the landing's height and pitch from the ground estimate, touchdown;
+        an actual landing off the plan re-plans the pattern. Returns the phase in force."""
+        ts, c = self.terrain, self.controller
+        if ph.kind == "single" and ph.step != ts.step:
+            # this period the root switches to the front foot (in c.step): the rear foot
+            # starts from the height the front foot landed on, negated (and the ground's pitch)
+            z0, prev = (-ts.landing[2], ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
+                        pitch0=-prev)
+            self._terrain_heights = True
+            self._terrain_replanned = False
+            return ph
+        if ts.step == 0 or ph.step != ts.step or c.support != ph.support:
+            return ph
+        if self._terrain_heights:  # the new root is in place: its frame's ground map
+            self._terrain_heights = False
+            g = c.ground
+            if g is not None:
+                x = self.landings[ts.step - 1][0] - float(c.origin[0])
+                h = g.height_at(x)
+                ts.h = 0.0 if h is None else h
+                ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
+                if ahead is not None and behind is not None:
+                    ts.pitch = math.atan((ahead - behind) / 0.14)
+        if ph.kind == "double" and ts.landed and not self._terrain_replanned:
+            # the first period of the double support: re-plan from where the foot is
+            self._terrain_replanned = True
+            new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
+            old = self.landings[ts.step - 1]
+            if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
+                self._replan_landing(k, ts.step, new)
+                ph = self.pattern.phases[self._idx[k]]
+        ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], tuple(c.p_f.tolist()))
+        return ph
+
+    def _terrain_fill(self, t: float, ph) -> None:
+        """The swing reference reshaped for the ground, the swing pitch, the COG height."""
+        ts, c = self.terrain, self.controller
+        if ts.step == 0 or ph.step != ts.step:
+            return
+        buf = self.sample._buf
+        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])))
+        c.swing_pitch = ts.pitch_offset(t)
+        if ph.kind == "double":
+            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0, float(c.p_f[2]))
+            buf[5] += z
+            buf[11] += vz
+            buf[17] += az
+
+    def _replan_landing(self, k: int, j: int, new: tuple[float, float]) -> None:
+        """The pattern re-planned from now with step ``j`` landed at ``new`` (x, y) [m]
+        (world; later steps translate with it); the COG jump goes into the offset."""
+        lx, ly = self.landings[j - 1]
+        dx, dy = new[0] - lx, new[1] - ly
+        for i in range(j - 1, len(self.landings)):
+            x, y = self.landings[i]
+            self.landings[i] = (x + dx, y + dy)
+        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        for i in (0, 1):
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            self.stabilizer.shift(i, dpos, dvel)
+            if self._base is None:
+                self.estimator.jump(i, dpos, dvel)
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+        self.pattern = pattern
 
     def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
                                      tuple[float, float]]:

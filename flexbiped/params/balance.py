@@ -88,6 +88,9 @@ Attributes:
     replan_at_touchdown: an adapted step keeps the current single support's plan and the
         re-planned pattern takes over at touchdown (false: at once).
     max_adaptation: [m].
+    terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
+        does not know (``control.swing``: DOB touchdown, landing height and pitch from the
+        ground estimate, the COG height following the landed foot).
 """
 
 from typing import Literal
@@ -122,3 +125,4 @@ class BalanceParams(StrictModel):
     replan_at_touchdown: bool = False
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
+    terrain_swing: bool = False

@@ -137,6 +137,8 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
                                   for a, j, p in walker.adaptations]
         summary["replan_time_max_s"] = walker.replan_time_max
         summary["safe_stop_time"] = walker.stopped_at
+        if walker.terrain is not None:  # control.swing: the walker's DOB touchdowns
+            summary["touchdowns"] = {**walker.terrain.counts(), "source": "walker (in the loop)"}
     lad = rig.controller.ladder  # control.modes
     summary["mode_timeline"] = [[t, mode] for t, mode in lad.timeline]
     summary["final_mode"] = lad.mode

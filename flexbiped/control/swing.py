@@ -1,0 +1,189 @@
+"""The swing foot on ground the pattern does not know: touchdown-ended swings (issue 16).
+
+The pattern (``pattern.walking_pattern``) plans every swing from z = 0 to z = 0 of the support
+sole's plane: a flat floor. On other ground the swing meets it early (a step up, an up-ramp:
+the foot jams, the swing law presses it into the ground) or late (a step down: the foot is
+dropped from the height the ground falls away). :class:`TerrainSwing` reshapes the swing-foot
+reference the walker hands the whole-body controller, in the support-foot frame (whose z the
+walker's world reference shares: the controller's origin stays at z = 0):
+
+1. **Lift-off at the foot's height, landing at the ground's.** The swing starts at z₀ (the
+   rear foot's height in the new support frame: minus the height it was landed on) and ends at
+   the landing height h (the ground estimate at the landing, ``GroundEstimator.height_at``;
+   0 without one): z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss; b
+   has zero rate and acceleration at both ends, as the lift); the foot's pitch target follows
+   the ground's slope at the landing in the same way (``pitch``, :attr:`pitch_offset`).
+2. **Early touchdown** (the DOB's reaction-force estimate rises, ``estimation.touchdown``):
+   the swing ends there. The foot is held where it touched (x, y, z at rest); the walker
+   re-plans the COG/ZMP from the actual landing.
+3. **Late touchdown** (no contact at the planned touchdown T): the swing goes on downward at
+   ``descend_speed`` (at most ``max_extension`` below the planned landing, for at most
+   ``late_limit``) until the contact, then as 2. After the limit the foot is held where it is.
+4. **The COG height follows the terrain**: during the double support after a landing at
+   height h_c (support frame), the COG reference rises by h_c b(σ) (σ over the double
+   support), so that at the root switch (the landed foot becomes the root, its sole the new
+   z = 0) the COG reference z stays continuous (:meth:`cog_height`).
+
+All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from flexbiped.control.estimation.touchdown import TouchdownDetector
+
+
+def blend(s: float) -> tuple[float, float, float]:
+    """b(s) = 10s³ − 15s⁴ + 6s⁵ on [0, 1] (clamped) and its first two derivatives in s."""
+    if s <= 0.0:
+        return 0.0, 0.0, 0.0
+    if s >= 1.0:
+        return 1.0, 0.0, 0.0
+    s2 = s * s
+    return (s2 * s * (10.0 - 15.0 * s + 6.0 * s2), 30.0 * s2 * (1.0 - s) ** 2,
+            60.0 * s * (1.0 - s) * (1.0 - 2.0 * s))
+
+
+class TerrainSwing:
+    """One swing at a time: its start and landing heights, touchdown, and the late extension.
+
+    Args:
+        dt: control period [s].
+        descend_speed: the late swing's downward speed [m/s].
+        max_extension: how far below the planned landing it may go [m].
+        late_limit: how long after the planned touchdown it may search [s].
+        detector: the touchdown detector (default ``TouchdownDetector(dt)``).
+
+    State (read by the walker and loggers): ``step`` the swing's step index (0: none yet),
+    ``contact`` and ``landing`` (x, y, z) where the foot touched (support frame of the swing),
+    ``z0``, ``h`` the start and landing heights, ``events`` [(t, step, kind)] with kind
+    ``early``, ``on_time``, ``late`` or ``lost`` (the late limit ran out).
+    """
+
+    def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
+                 late_limit: float = 0.3, detector: TouchdownDetector | None = None):
+        self.dt = dt
+        self.descend_speed = descend_speed
+        self.max_extension = max_extension
+        self.late_limit = late_limit
+        self.detector = detector if detector is not None else TouchdownDetector(dt)
+        self.step = 0
+        self.events: list[tuple[float, int, str]] = []
+        self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
+
+    def _reset(self, t0: float, z0: float, h: float, pitch: float, T: float, T_ss: float,
+               pitch0: float) -> None:
+        self.t0, self.z0, self.h, self.pitch, self.pitch0 = t0, z0, h, pitch, pitch0
+        self.T, self.T_ss = T, T_ss
+        self.contact = False
+        self.landed = False  # contact, or the late search gave up
+        self.landing: tuple[float, float, float] | None = None
+        self.hold_xy = False
+        self._late_z = h
+        self.z_extension = 0.0
+
+    # -- the walker's calls ------------------------------------------------------------------
+    def lift_off(self, t: float, step: int, z0: float, h: float, T: float, T_ss: float,
+                 pitch: float = 0.0, pitch0: float = 0.0) -> None:
+        """Swing ``step`` starts at t [s] from height z₀ [m] toward a landing h [m] at the
+        planned touchdown T [s] after a single support of T_ss [s]; ``pitch``, ``pitch0``: the
+        ground's pitch at the landing and under the lifted foot, relative to the support
+        sole [rad] (+: the ground rises forward)."""
+        self.step = step
+        self._reset(t, z0, h, pitch, T, T_ss, pitch0)
+        self.detector.start_swing(t)
+
+    def update(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
+               foot: tuple[float, float, float]) -> str | None:
+        """One period from lift-off until the foot has landed: the swing leg's DOB load
+        torques (6,) [N m] and its sole's Jacobian over them (3, 6), and the swing sole's
+        measured position ``foot`` (support frame) [m]. Returns the touchdown's kind the
+        period it is declared (``early`` / ``on_time`` / ``late`` / ``lost``), else None."""
+        if self.landed or self.step == 0:
+            return None
+        det = self.detector
+        before = det.counts()
+        if det.update(t, tau_swing, J_swing, self.T):
+            self.contact = self.landed = True
+            self.landing = tuple(float(v) for v in foot)
+            after = det.counts()
+            kind = next(k for k in ("early", "late", "on_time") if after[k] != before[k]) \
+                if after != before else "late"
+            self.hold_xy = kind == "early"
+            self.events.append((t, self.step, kind))
+            return kind
+        if t > self.T + self.late_limit:
+            self.landed = self.hold_xy = True  # give up the search: hold the foot there
+            self.landing = tuple(float(v) for v in foot)
+            self.events.append((t, self.step, "lost"))
+            return "lost"
+        return None
+
+    # -- the reference ------------------------------------------------------------------------
+    def shape(self, t: float, buf: np.ndarray, single: bool,
+              origin: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Reshape the swing entries of the walker's reference buffer (``LiveSample._buf``:
+        pos 0–2, vel 6–8, acc 12–14, world frame: the support frame shifted by ``origin``
+        (x, y) [m]; the pattern's flat-floor swing in it) for the current swing at t [s]: in
+        single support (``single``) and in the double support after it while the foot is not
+        yet the root. Heights are the rigid model's (the encoders'), as the swing law
+        measures the foot; the walker adds the lean the lasers see (``Walker._fill``)."""
+        if self.step == 0:
+            return
+        if self.landing is not None:  # held where it touched (or where the search ended)
+            x, y, z = self.landing
+            if self.hold_xy:  # an early touchdown: all of the foot stays where it touched
+                buf[0], buf[1] = x + origin[0], y + origin[1]
+                buf[6:8] = 0.0
+                buf[12:14] = 0.0
+            elif single:  # near the plan's touchdown: x, y finish the plan's last millimetres
+                pass
+            buf[2], buf[8], buf[14] = z, 0.0, 0.0
+            return
+        if single and t < self.T:
+            s = (t - self.t0) / self.T_ss
+            b, db, ddb = blend(s)
+            dz = self.h - self.z0
+            buf[2] += self.z0 + dz * b
+            buf[8] += dz * db / self.T_ss
+            buf[14] += dz * ddb / self.T_ss ** 2
+            return
+        # late: past the planned touchdown without contact, search downward
+        ext = min(self.descend_speed * max(t - self.T, 0.0), self.max_extension)
+        self.z_extension = ext
+        buf[2] = self.h - ext
+        buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
+        buf[14] = 0.0
+
+    def pitch_offset(self, t: float) -> float:
+        """The swing sole's pitch target relative to the support sole [rad] (+: toe up,
+        following ground that rises forward): from the lifted foot's ground to the landing's,
+        by b(s); held once landed."""
+        if self.step == 0:
+            return 0.0
+        if self.landed or t >= self.T:
+            return self.pitch
+        b = blend((t - self.t0) / self.T_ss)[0]
+        return self.pitch0 + (self.pitch - self.pitch0) * b
+
+    def cog_height(self, t: float, t_ds0: float, T_ds: float, z_front: float
+                   ) -> tuple[float, float, float]:
+        """The COG reference's rise (z, ż, z̈) [m, m/s, m/s²] at t [s] in the double support
+        from t_ds0 lasting T_ds [s] toward the landed foot's height ``z_front`` [m] (its sole
+        as the encoders measure it now, support frame: at the root switch the COG reference
+        z relative to the new root is then continuous); 0 before a landing."""
+        if self.landing is None:
+            return 0.0, 0.0, 0.0
+        b, db, ddb = blend((t - t_ds0) / T_ds)
+        h = z_front
+        return h * b, h * db / T_ds, h * ddb / T_ds ** 2
+
+    def counts(self) -> dict[str, int]:
+        """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
+        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0}
+        for _, _, kind in self.events:
+            out[kind] += 1
+        return out
