@@ -79,3 +79,125 @@ def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
     assert det.counts() == expect
     assert {k: summary["touchdowns"][k] for k in expect} == expect  # what the JSON states
     assert summary["touchdowns"]["true_found"] == len(pairs)
+
+
+# -- the touchdown-ended swing (control.swing) ------------------------------------------------
+from flexbiped.control.swing import RISE, TerrainSwing, blend  # noqa: E402
+
+
+def test_blend_ends_and_derivatives_by_finite_differences():
+    assert blend(0.0) == (0.0, 0.0, 0.0) and blend(1.0) == (1.0, 0.0, 0.0)
+    assert blend(-1.0)[0] == 0.0 and blend(2.0)[0] == 1.0 and blend(0.5)[0] == 0.5
+    h = 1e-6
+    for s in (0.1, 0.37, 0.8):
+        b, db, ddb = blend(s)
+        assert db == pytest.approx((blend(s + h)[0] - blend(s - h)[0]) / (2 * h), rel=1e-6)
+        assert ddb == pytest.approx((blend(s + h)[1] - blend(s - h)[1]) / (2 * h), rel=1e-5)
+
+
+def _buf_at(ts, t, single=True, origin=(0.0, 0.0), move=((0.0, 0.0), (0.5, 0.0))):
+    """The reshaped reference at t over a flat-floor pattern of zero height (x, y as the
+    pattern's rest-to-rest move would give them)."""
+    buf = np.zeros(25)
+    s = min(max((t - ts.t0) / ts.T_ss, 0.0), 1.0)
+    b = blend(s)[0]
+    buf[0] = move[0][0] + (move[1][0] - move[0][0]) * b
+    ts.shape(t, buf, single, origin)
+    return buf
+
+
+@pytest.mark.parametrize(("z0", "h"), [(0.0, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.02, -0.01)])
+def test_swing_starts_at_the_foot_and_lands_on_the_ground(z0, h):
+    """z_ref = z₀ at lift-off, h at the planned touchdown, its rate the derivative of its
+    position (central differences), whatever the direction."""
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, z0, h, T=0.8, T_ss=0.8, move=((0.0, 0.0), (0.5, 0.0)))
+    assert _buf_at(ts, 0.0)[2] == pytest.approx(z0, abs=1e-12)
+    assert _buf_at(ts, 0.8 - 1e-9)[2] == pytest.approx(h, abs=1e-9)
+    for t in (0.1, 0.3, 0.55):
+        d = 1e-5
+        v = (_buf_at(ts, t + d)[2] - _buf_at(ts, t - d)[2]) / (2 * d)
+        assert _buf_at(ts, t)[8] == pytest.approx(v, rel=1e-4, abs=1e-9)
+
+
+def test_a_swing_up_rises_before_it_moves():
+    """Onto ground ≥ 1 cm higher the foot reaches the landing height by RISE of the swing and
+    only then leaves its start in x (its toe clears the riser)."""
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, -0.02, 0.0, T=0.8, T_ss=0.8, move=((0.0, 0.0), (0.5, 0.0)))
+    b = _buf_at(ts, RISE * 0.8)
+    assert b[2] == pytest.approx(0.0, abs=1e-12) and b[0] == pytest.approx(0.0, abs=1e-12)
+    assert _buf_at(ts, 0.8 - 1e-9)[0] == pytest.approx(0.5, abs=1e-9)
+
+
+def _contact_swing(t_contact, t_end=1.3, descend=0.1):
+    """A TerrainSwing fed the synthetic torques of ``_synthetic`` (contact at t_contact),
+    the foot measured at the reference it is given (a perfect swing law) until it touches."""
+    rng = np.random.default_rng(0)
+    J = rng.normal(0.0, 0.3, (3, 6))
+    ts = TerrainSwing(DT, descend_speed=descend)
+    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
+    trace = []
+    for t in np.arange(0.0, t_end, DT):
+        buf = _buf_at(ts, float(t), single=t < 0.8, origin=(1.0, 0.0))
+        F = np.array([0.0, 0.0, -50.0])
+        if t >= t_contact:
+            F[2] += 200.0 * min(1.0, (t - t_contact) / 0.02)
+        ts.update(float(t), -J.T @ F, J, (buf[0] - 1.0, buf[1], buf[2]))
+        trace.append((float(t), buf[0], buf[2], buf[8]))
+    return ts, np.array(trace)
+
+
+def test_early_touchdown_holds_the_foot_where_it_touched():
+    ts, tr = _contact_swing(0.45)
+    assert ts.counts()["early"] == 1 and ts.landed and ts.hold_xy
+    t_c = ts.events[0][0]
+    after = tr[tr[:, 0] > t_c + 0.002]
+    # held: x (world = support + origin) and z constant from the contact on, at rest
+    assert np.ptp(after[:, 1]) == 0.0 and np.ptp(after[:, 2]) == 0.0
+    assert after[0, 1] == pytest.approx(ts.landing[0] + 1.0)
+    before = tr[tr[:, 0] < t_c]
+    # where it was at the contact (the plan goes on to x = 0.5): 10 cm short
+    assert after[0, 1] == pytest.approx(before[-1, 1], abs=3e-3) and after[0, 1] < 0.4
+
+
+def test_late_touchdown_searches_down_at_bounded_speed_until_contact():
+    ts, tr = _contact_swing(0.95)
+    t_c = ts.events[0][0]
+    # declared 20 N up the 200 N / 20 ms ramp (2 ms) plus the detector's 5 ms hold later
+    assert ts.events[0][2] == "late" and t_c == pytest.approx(0.957, abs=0.002)
+    # below the planned landing by descend_speed × (t_contact − T), then held
+    assert ts.landing[2] == pytest.approx(-0.1 * (t_c - 0.8), abs=2e-3)
+    search = tr[(tr[:, 0] > 0.8) & (tr[:, 0] < t_c)]
+    assert np.all(np.diff(search[:, 2]) <= 0.0) and np.all(search[:, 3] >= -0.1 - 1e-12)
+    assert np.ptp(tr[tr[:, 0] > t_c + 0.002][:, 2]) == 0.0
+
+
+def test_no_ground_within_the_limits_holds_the_foot_and_says_lost():
+    ts, tr = _contact_swing(9.0, t_end=1.3, descend=0.5)
+    assert ts.counts()["lost"] == 1
+    assert tr[:, 2].min() == pytest.approx(-ts.max_extension, abs=1e-12)
+
+
+def test_cog_height_reaches_the_landed_foot_continuously():
+    ts = TerrainSwing(DT)
+    assert ts.cog_height(0.5, 0.0, 0.4, 0.02) == (0.0, 0.0, 0.0)  # nothing landed yet
+    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
+    ts.landing, ts.landed = (0.25, 0.16, 0.02), True
+    assert ts.cog_height(0.8, 0.8, 0.4, 0.02) == (0.0, 0.0, 0.0)
+    assert ts.cog_height(1.2 - 1e-12, 0.8, 0.4, 0.02) == pytest.approx((0.02, 0.0, 0.0), abs=1e-9)
+
+
+def test_walker_with_touchdown_ended_swings_walks_the_level_floor():
+    """balance.terrain_swing on the level floor (stabilizer on, no ground estimator): 8/8
+    steps, ≥ 90 % of the plan, every touchdown detected and in the JSON (measured on this
+    commit: 8/8, 98.3 %, 8 on time)."""
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    cfg = with_overrides(Config(), {"dcm_feedback": True, "balance.terrain_swing": True})
+    _, s, _ = run_walk(cfg, "gravity-aware")
+    assert not s["fell"] and s["steps_completed"] == 8
+    assert s["travelled_distance"] / s["planned_distance"] >= 0.9
+    td = s["touchdowns"]
+    assert td["early"] + td["late"] + td["on_time"] == 8 and td["lost"] == 0

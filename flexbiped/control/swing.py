@@ -35,6 +35,11 @@ import numpy as np
 
 from flexbiped.control.estimation.touchdown import TouchdownDetector
 
+#: A swing rising more than ``RISE_MIN`` [m] (start to landing) rises within the first
+#: ``RISE`` of the single support, before it moves forward.
+RISE_MIN = 0.01
+RISE = 0.3
+
 
 def blend(s: float) -> tuple[float, float, float]:
     """b(s) = 10s³ − 15s⁴ + 6s⁵ on [0, 1] (clamped) and its first two derivatives in s."""
@@ -82,18 +87,22 @@ class TerrainSwing:
         self.landed = False  # contact, or the late search gave up
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
+        self.x_move = None
         self._late_z = h
         self.z_extension = 0.0
 
     # -- the walker's calls ------------------------------------------------------------------
     def lift_off(self, t: float, step: int, z0: float, h: float, T: float, T_ss: float,
-                 pitch: float = 0.0, pitch0: float = 0.0) -> None:
+                 pitch: float = 0.0, pitch0: float = 0.0,
+                 move: tuple[tuple[float, float], tuple[float, float]] | None = None) -> None:
         """Swing ``step`` starts at t [s] from height z₀ [m] toward a landing h [m] at the
         planned touchdown T [s] after a single support of T_ss [s]; ``pitch``, ``pitch0``: the
         ground's pitch at the landing and under the lifted foot, relative to the support
-        sole [rad] (+: the ground rises forward)."""
+        sole [rad] (+: the ground rises forward); ``move``: the swing's (x, y) from and to,
+        world frame [m] (a swing onto higher ground then rises before it moves)."""
         self.step = step
         self._reset(t, z0, h, pitch, T, T_ss, pitch0)
+        self.x_move = move
         self.detector.start_swing(t)
 
     def update(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
@@ -145,11 +154,25 @@ class TerrainSwing:
             return
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
-            b, db, ddb = blend(s)
             dz = self.h - self.z0
+            if dz > RISE_MIN and self.x_move is not None:
+                # up onto higher ground: rise first (b over the first RISE of the swing),
+                # move forward after (x, y by b over the rest): the toe clears the riser
+                b, db, ddb = blend(s / RISE)
+                r = 1.0 / (RISE * self.T_ss)
+                (x0, y0), (x1, y1) = self.x_move
+                m, dm, ddm = blend((s - RISE) / (1.0 - RISE))
+                q = 1.0 / ((1.0 - RISE) * self.T_ss)
+                buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
+                    (x1 - x0) * ddm * q * q
+                buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
+                    (y1 - y0) * ddm * q * q
+            else:
+                b, db, ddb = blend(s)
+                r = 1.0 / self.T_ss
             buf[2] += self.z0 + dz * b
-            buf[8] += dz * db / self.T_ss
-            buf[14] += dz * ddb / self.T_ss ** 2
+            buf[8] += dz * db * r
+            buf[14] += dz * ddb * r * r
             return
         # late: past the planned touchdown without contact, search downward
         ext = min(self.descend_speed * max(t - self.T, 0.0), self.max_extension)

@@ -215,7 +215,7 @@ class Walker:
             # starts from the height the front foot landed on, negated (and the ground's pitch)
             z0, prev = (-ts.landing[2], ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
-                        pitch0=-prev)
+                        pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
             self._terrain_replanned = False
             return ph
