@@ -181,11 +181,11 @@ def test_no_ground_within_the_limits_holds_the_foot_and_says_lost():
 
 def test_cog_height_reaches_the_landed_foot_continuously():
     ts = TerrainSwing(DT)
-    assert ts.cog_height(0.5, 0.0, 0.4, 0.02) == (0.0, 0.0, 0.0)  # nothing landed yet
+    assert ts.cog_height(0.5, 0.0, 0.4) == (0.0, 0.0, 0.0)  # nothing landed yet
     ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
     ts.landing, ts.landed = (0.25, 0.16, 0.02), True
-    assert ts.cog_height(0.8, 0.8, 0.4, 0.02) == (0.0, 0.0, 0.0)
-    assert ts.cog_height(1.2 - 1e-12, 0.8, 0.4, 0.02) == pytest.approx((0.02, 0.0, 0.0), abs=1e-9)
+    assert ts.cog_height(0.8, 0.8, 0.4) == (0.0, 0.0, 0.0)
+    assert ts.cog_height(1.2 - 1e-12, 0.8, 0.4) == pytest.approx((0.02, 0.0, 0.0), abs=1e-9)
 
 
 def test_walker_with_touchdown_ended_swings_walks_the_level_floor():

@@ -46,7 +46,7 @@ from flexbiped.control.compiled_step import (
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
 from flexbiped.control.estimation.fusion import DeflectionFusion
-from flexbiped.control.estimation.ground import GroundEstimator
+from flexbiped.control.estimation.ground import GroundEstimator, sole_lean
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
@@ -533,7 +533,10 @@ class Controller:
             qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             if self.ground is not None and self.support is not None:  # the landed sole
-                self.ground.reroot(t, float(self.kin.p_f[2]), float(self.kin.p_f[0]))
+                fx, fy, fz = self.kin.p_f.tolist()  # its true height: less the lean's share
+                self.ground.reroot(t, fz - sole_lean(self.dx_g, self.beta * self.dy_roll,
+                                                     self.cfg.belief.pendulum_length,
+                                                     self._z_g, fx, fy), fx)
             self._switch_support(ref, q_act, qd_act)
         kin = self.kin
         kin.update(q_act, self.support)

@@ -88,6 +88,7 @@ class TerrainSwing:
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
         self.x_move = None
+        self.lean_at_landing = 0.0
         self._late_z = h
         self.z_extension = 0.0
 
@@ -106,11 +107,13 @@ class TerrainSwing:
         self.detector.start_swing(t)
 
     def update(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
-               foot: tuple[float, float, float]) -> str | None:
+               foot: tuple[float, float, float], lean: float = 0.0) -> str | None:
         """One period from lift-off until the foot has landed: the swing leg's DOB load
         torques (6,) [N m] and its sole's Jacobian over them (3, 6), and the swing sole's
-        measured position ``foot`` (support frame) [m]. Returns the touchdown's kind the
-        period it is declared (``early`` / ``on_time`` / ``late`` / ``lost``), else None."""
+        measured position ``foot`` (support frame, the encoders') [m] and ``lean`` [m], how
+        much higher the rigid model puts it than it is (``estimation.ground.sole_lean``;
+        see :meth:`shape`). Returns the touchdown's kind the period it is declared
+        (``early`` / ``on_time`` / ``late`` / ``lost``), else None."""
         if self.landed or self.step == 0:
             return None
         det = self.detector
@@ -118,6 +121,7 @@ class TerrainSwing:
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
             self.landing = tuple(float(v) for v in foot)
+            self.lean_at_landing = lean
             after = det.counts()
             kind = next(k for k in ("early", "late", "on_time") if after[k] != before[k]) \
                 if after != before else "late"
@@ -127,19 +131,25 @@ class TerrainSwing:
         if t > self.T + self.late_limit:
             self.landed = self.hold_xy = True  # give up the search: hold the foot there
             self.landing = tuple(float(v) for v in foot)
+            self.lean_at_landing = lean
             self.events.append((t, self.step, "lost"))
             return "lost"
         return None
 
     # -- the reference ------------------------------------------------------------------------
     def shape(self, t: float, buf: np.ndarray, single: bool,
-              origin: tuple[float, float] = (0.0, 0.0)) -> None:
+              origin: tuple[float, float] = (0.0, 0.0), lean: float = 0.0) -> None:
         """Reshape the swing entries of the walker's reference buffer (``LiveSample._buf``:
         pos 0–2, vel 6–8, acc 12–14, world frame: the support frame shifted by ``origin``
         (x, y) [m]; the pattern's flat-floor swing in it) for the current swing at t [s]: in
         single support (``single``) and in the double support after it while the foot is not
         yet the root. Heights are the rigid model's (the encoders'), as the swing law
-        measures the foot; the walker adds the lean the lasers see (``Walker._fill``)."""
+        measures the foot; in the air the walker adds the lean the lasers see (its
+        ``_fill``, raising the foot only). A landed foot is held at the model's height of its
+        landing (``lean`` unused there: following the lean's change while both feet stand
+        — the model sees the landed foot move by it — closed a loop through the COG height
+        that lifted the front foot 5 cm in the final double support of a level walk and
+        tipped the robot; the compliant double-support gains take the difference)."""
         if self.step == 0:
             return
         if self.landing is not None:  # held where it touched (or where the search ended)
@@ -192,16 +202,17 @@ class TerrainSwing:
         b = blend((t - self.t0) / self.T_ss)[0]
         return self.pitch0 + (self.pitch - self.pitch0) * b
 
-    def cog_height(self, t: float, t_ds0: float, T_ds: float, z_front: float
+    def cog_height(self, t: float, t_ds0: float, T_ds: float, z_front: float | None = None
                    ) -> tuple[float, float, float]:
         """The COG reference's rise (z, ż, z̈) [m, m/s, m/s²] at t [s] in the double support
-        from t_ds0 lasting T_ds [s] toward the landed foot's height ``z_front`` [m] (its sole
-        as the encoders measure it now, support frame: at the root switch the COG reference
-        z relative to the new root is then continuous); 0 before a landing."""
+        from t_ds0 lasting T_ds [s] toward the landed foot's height [m] (support frame, the
+        encoders' at its landing, where it is held; ``z_front`` instead if given): at the
+        root switch the COG reference z relative to the new root is then continuous (to the
+        few millimetres the held foot moves); 0 before a landing."""
         if self.landing is None:
             return 0.0, 0.0, 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = z_front
+        h = self.landing[2] if z_front is None else z_front
         return h * b, h * db / T_ds, h * ddb / T_ds ** 2
 
     def counts(self) -> dict[str, int]:

@@ -42,6 +42,7 @@ from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
+from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import TerrainSwing
 from flexbiped.params import Config, GaitParams
@@ -239,7 +240,9 @@ class Walker:
             if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
                 self._replan_landing(k, ts.step, new)
                 ph = self.pattern.phases[self._idx[k]]
-        ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], tuple(c.p_f.tolist()))
+        fx, fy, fz = c.p_f.tolist()
+        ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
+                  self._swing_lean(fx, fy))
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:
@@ -248,13 +251,22 @@ class Walker:
         if ts.step == 0 or ph.step != ts.step:
             return
         buf = self.sample._buf
-        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])))
+        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
+                 self._swing_lean(float(c.p_f[0]), float(c.p_f[1])))
         c.swing_pitch = ts.pitch_offset(t)
         if ph.kind == "double":
-            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0, float(c.p_f[2]))
+            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z
             buf[11] += vz
             buf[17] += az
+
+    def _swing_lean(self, x: float, y: float) -> float:
+        """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the
+        set reads no laser): ``estimation.ground.sole_lean``."""
+        c = self.controller
+        if not c.lasers_used:
+            return 0.0
+        return sole_lean(c.dx_g, c.beta * c.dy_roll, self._ell, self._z_g, x, y)
 
     def _replan_landing(self, k: int, j: int, new: tuple[float, float]) -> None:
         """The pattern re-planned from now with step ``j`` landed at ``new`` (x, y) [m]

@@ -108,6 +108,21 @@ MAP_SIZE = 400
 MAP_RADIUS = 0.02
 
 
+def sole_lean(dx_g: float, dy_g: float, ell: float, z_g: float, x: float, y: float) -> float:
+    """How much higher the rigid (encoder) model puts a sole at (x, y) [m] of the support
+    frame than it is [m]: the whole robot tilts on the support hinge by Δx_g/ℓ (eq. 4) and
+    rolls on the sole's edge by Δy_g/z_g (eq. 1's roll as a lateral lean), which the encoders
+    do not see: x Δx_g/ℓ + y Δy_g/z_g, bounded ±5 cm.
+
+    Measured on a level walk (gravity-aware, 8 steps, stabilizer on, commit 973114a; the
+    swing sole's true height from the simulator): true minus model fits
+    −1.13 x Δx_g/ℓ − 1.23 y Δy_g/z_g with 0.26 mm RMS residual (of 4.3 mm); at the root
+    switches of a level walk with touchdown-ended swings the model put the landed sole
+    +1.5…+12 mm high, this correction left +0.2…+2.0 mm."""
+    dz = dx_g / ell * x + dy_g / z_g * y
+    return min(max(dz, -0.05), 0.05)
+
+
 class GroundEstimator:
     """ĥ_l, ĥ_r [m]: the floor under each beam above the support sole's plane.
 
