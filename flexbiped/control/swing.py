@@ -180,7 +180,10 @@ class TerrainSwing:
             else:
                 b, db, ddb = blend(s)
                 r = 1.0 / self.T_ss
-            buf[2] += self.z0 + dz * b
+            # the walker's _fill raised the foot by the lean where the model puts it too low;
+            # where it puts it too high, lower it over the descent (its second half)
+            w = blend(2.0 * s - 1.0)[0]
+            buf[2] += self.z0 + dz * b + w * min(lean, 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
             return

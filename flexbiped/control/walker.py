@@ -51,6 +51,9 @@ from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
+#: A swing that touches down farther than this from its planned landing [m] is held where it
+#: touched (``control.swing``), not finished along the plan on the ground.
+HOLD_DISTANCE = 0.02
 
 
 class LiveSample:
@@ -241,8 +244,12 @@ class Walker:
                 self._replan_landing(k, ts.step, new)
                 ph = self.pattern.phases[self._idx[k]]
         fx, fy, fz = c.p_f.tolist()
-        ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
-                  self._swing_lean(fx, fy))
+        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
+                         self._swing_lean(fx, fy))
+        if kind is not None:  # touched away from the planned landing: no dragging it there
+            lx, ly = self.landings[ts.step - 1]
+            far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
+            ts.hold_xy = ts.hold_xy or far > HOLD_DISTANCE
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:
