@@ -155,3 +155,20 @@ def test_closed_loop_edges_mode_across_a_step():
         errors[mode] = float(np.sqrt(np.mean((cols["dx_g_est"][w] - cols["dx_g_true"][w]) ** 2)))
     assert errors["off"] > 0.012
     assert errors["edges"] < 0.003
+
+
+def test_touchdown_re_references_ground_the_zero_absorbed():
+    """The beams stood on a 2 cm step while the zero was taken (the map reads it as 0); a
+    foot landing there at its true +2 cm moves every height the beams hold by +2 cm; a
+    landing within ``reref_min`` of the map, or where the beams never were, moves nothing."""
+    est = GroundEstimator(DT, k_theta=447.0)
+    for k in range(200):  # the beams advance from 0.40 to 0.60 m over ground they read as 0
+        est.update(k * DT, (0.0, 0.0), 0.40 + 0.001 * k, None)
+    assert est.height_at(0.5) == pytest.approx(0.0, abs=1e-12)
+    assert est.touchdown(0.5, 0.003) == 0.0 and est.touchdown(0.9, 0.02) == 0.0
+    assert est.touchdown(0.5, 0.02) == pytest.approx(0.02)
+    assert est.height_at(0.45) == pytest.approx(0.02) and est.h == pytest.approx([0.02, 0.02])
+    assert est.rereferences == 1
+    # what the beams read next is now 2 cm of ground, not a lean
+    hl, hr = est.update(0.2, (0.0, 0.0), 0.6, None)
+    assert (hl, hr) == pytest.approx((0.02, 0.02))

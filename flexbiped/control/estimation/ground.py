@@ -136,11 +136,15 @@ class GroundEstimator:
             [s] (the lean jumps there: another hinge carries the body; its DOB settles).
         height_walk, slope_walk: σ of n_h [m] and n_σ [–] per period.
         residual: √R [m].
+        reref_min: smallest touchdown-found map error taken as a re-reference [m]
+            (:meth:`touchdown`; above the ≈ 2 mm of the landed height's kinematics).
+        reref_at_reroot: re-reference at each re-rooting to the landed sole's height.
     """
 
     def __init__(self, dt: float, k_theta: float = 447.0, jump: float = 0.004,
                  v_max: float = 0.2, blank: float = 0.03, height_walk: float = 2e-6,
-                 slope_walk: float = 1e-3, residual: float = 2e-3):
+                 slope_walk: float = 1e-3, residual: float = 2e-3, reref_min: float = 0.005,
+                 reref_at_reroot: bool = False):
         self.dt = dt
         self.jump = jump
         self.v_max = v_max
@@ -155,8 +159,13 @@ class GroundEstimator:
         self._e = [math.nan, math.nan]
         self._t = [-math.inf, -math.inf]
         self._lever = math.nan
-        #: Ground edges detected so far (telemetry).
+        #: Ground edges detected so far, and touchdown re-references (telemetry).
         self.edges = 0
+        self.rereferences = 0
+        self.reref_min = reref_min
+        #: Re-reference the map to the landed sole at each re-rooting (:meth:`touchdown`
+        #: with ``z_landed``; the controller hands the true height, ``sole_lean``).
+        self.reref_at_reroot = reref_at_reroot
         #: The landed sole's height used at the last re-rooting [m].
         self.z_landed = 0.0
         self._map_x: list[float] = []  # the map: beam spots (support frame) [m] ...
@@ -192,6 +201,8 @@ class GroundEstimator:
         map where the beams passed over the landing (else ``z_landed``): the ground under
         the beams, and the map, are that much lower relative to the new sole. The lean jumps
         too (another hinge carries the body): nothing is read for ``blank``."""
+        if x_landed is not None and self.reref_at_reroot:
+            self.touchdown(x_landed, z_landed)  # the map re-referenced to the landed sole
         z = None if x_landed is None else self.height_at(x_landed)
         if z is None:
             z = z_landed
@@ -205,6 +216,29 @@ class GroundEstimator:
         self._lever = math.nan
         self._e = [math.nan, math.nan]
         self.h = [self.offset[0] + self.x[1], self.offset[1] + self.x[1]]
+
+    def touchdown(self, x: float, z: float) -> float:
+        """Re-reference at a touchdown: the swing foot met the ground at x [m] (support frame)
+        with its sole z [m] above the support sole's plane (the encoders' height less the
+        lean the lasers see, ``sole_lean``: within ≈ 2 mm on a level walk). The map says
+        :meth:`height_at` there; a difference larger than ``reref_min`` is ground the
+        beams' zero reference absorbed (they stood on terrain while eq. 3's zero was taken,
+        or crossed an edge unseen: in a blank, or while a beam was invalid) — every height
+        the beams hold (per-beam offsets and the map) moves by it. Returns the shift [m]
+        (0: none, or the beams never passed over x)."""
+        h = self.height_at(x)
+        if h is None:
+            return 0.0
+        d = z - h
+        if abs(d) < self.reref_min:
+            return 0.0
+        self.offset[0] += d
+        self.offset[1] += d
+        self._map_h = [v + d for v in self._map_h]
+        self.h = [self.h[0] + d, self.h[1] + d]
+        self._e = [e - d for e in self._e]  # the same readings: no edge to find next
+        self.rereferences += 1
+        return d
 
     def update(self, t: float, r: tuple[float, float], lever: float,
                tau: float | None = None) -> tuple[float, float]:
