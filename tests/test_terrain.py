@@ -149,3 +149,30 @@ def test_cli_ground_estimator_option(cli):
     assert r.returncode == 0 and 'ground_estimator = "edges"' in r.stdout
     bad = cli("walk", "--ground-estimator", "sonar")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "ground_estimator" in bad.stderr
+
+
+# -- issue 16's terrain must-show (examples/terrain_cases.py runs the full table) -------------
+MUST_SHOW = ("slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4", "rough:0.01@0.4")
+
+
+def _terrain_walk(spec: str) -> dict:
+    from flexbiped.analysis.terrain_metrics import walk_case
+
+    cfg = with_overrides(CFG, {"terrain": spec, "dcm_feedback": True,
+                               "controller.ground_estimator": "edges",
+                               "balance.terrain_swing": True})
+    return walk_case(cfg, "gravity-aware")
+
+
+@pytest.mark.xfail(strict=True, reason="issue 16 open: every terrain from x = 0.4 m falls at "
+                   "or after the third landing (the second straddles the terrain's start, "
+                   "which the beams never see: they stand beyond it while the zero is taken)")
+@pytest.mark.parametrize("spec", MUST_SHOW)
+def test_must_show_8_steps_no_fall_90_percent_travel(spec):
+    """Gravity-aware, stabilizer, ``edges`` ground estimator, touchdown-ended swings: 8/8
+    steps, no fall, travel ≥ 90 % of the plan, and the Δx_g estimate within 5 mm RMS of the
+    truth. Measured on this branch (examples/terrain_cases.py): falls at 5.4–7.1 s."""
+    r = _terrain_walk(spec)
+    assert r["terrain"] == spec
+    assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
+    assert r["dx_g_error_rms_m"] <= 0.005
