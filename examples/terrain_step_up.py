@@ -8,6 +8,10 @@ beams reach the edge and the moment the first ankle passes it (the foot then lan
 step: the touchdown the walker does not yet handle, see ``estimation.touchdown``). Usage::
 
     python examples/terrain_step_up.py [--terrain step:0.02@0.765] [--out DIR]
+        [--stabilizer] [--terrain-swing] [--modes off,edges,torque]
+
+``docs/terrain_step_up.png``: ``--stabilizer --terrain-swing`` (touchdown-ended swings), the
+three modes.
 """
 
 from __future__ import annotations
@@ -30,13 +34,19 @@ def main() -> None:
     ap.add_argument("--terrain", default="step:0.02@0.765")
     ap.add_argument("--modes", default="off,edges,torque")
     ap.add_argument("--out", type=Path, default=Path("."))
+    ap.add_argument("--stabilizer", action=argparse.BooleanOptionalAction, default=None,
+                    help="balance.dcm_feedback (default: the config's)")
+    ap.add_argument("--terrain-swing", action=argparse.BooleanOptionalAction, default=None,
+                    help="balance.terrain_swing: touchdown-ended swings (control.swing)")
     a = ap.parse_args()
     edge = parse_terrain(a.terrain).start
     a.out.mkdir(parents=True, exist_ok=True)
     runs, rows, events = {}, [], {}
     for mode in a.modes.split(","):
         cfg = with_overrides(Config(), {"terrain": a.terrain,
-                                        "controller.ground_estimator": mode})
+                                        "controller.ground_estimator": mode,
+                                        "dcm_feedback": a.stabilizer,
+                                        "balance.terrain_swing": a.terrain_swing})
         cols, summary, internals = run_walk_logged(cfg, "gravity-aware")
         runs[mode] = (cols, summary)
         t = np.asarray(cols["t"])
@@ -49,7 +59,9 @@ def main() -> None:
             ta = float(t[on[0]])
             events["an ankle past the edge"] = min(ta, events.get("an ankle past the edge", ta))
         t_end = (summary["fall_time"] or summary["settle_time"] + summary["pattern_duration"])
-        rows.append({"mode": mode, "fell": summary["fell"], "fall_time": summary["fall_time"],
+        rows.append({"mode": mode, "terrain_swing": cfg.balance.terrain_swing,
+                     "stabilizer": cfg.balance.dcm_feedback,
+                     "fell": summary["fell"], "fall_time": summary["fall_time"],
                      "steps": summary["steps_completed"],
                      "travel": summary["travelled_distance"] / summary["planned_distance"],
                      **estimate_error(cols, summary["settle_time"], t_end - 0.5)})

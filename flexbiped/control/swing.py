@@ -4,18 +4,27 @@ The pattern (``pattern.walking_pattern``) plans every swing from z = 0 to z = 0 
 sole's plane: a flat floor. On other ground the swing meets it early (a step up, an up-ramp:
 the foot jams, the swing law presses it into the ground) or late (a step down: the foot is
 dropped from the height the ground falls away). :class:`TerrainSwing` reshapes the swing-foot
-reference the walker hands the whole-body controller, in the support-foot frame (whose z the
-walker's world reference shares: the controller's origin stays at z = 0):
+reference the walker hands the whole-body controller (``balance.terrain_swing``), support-foot
+frame heights (the walker's world reference shares them: the controller's origin stays at
+z = 0), as the encoders measure the foot:
 
 1. **Lift-off at the foot's height, landing at the ground's.** The swing starts at z₀ (the
    rear foot's height in the new support frame: minus the height it was landed on) and ends at
    the landing height h (the ground estimate at the landing, ``GroundEstimator.height_at``;
    0 without one): z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss; b
-   has zero rate and acceleration at both ends, as the lift); the foot's pitch target follows
-   the ground's slope at the landing in the same way (``pitch``, :attr:`pitch_offset`).
-2. **Early touchdown** (the DOB's reaction-force estimate rises, ``estimation.touchdown``):
-   the swing ends there. The foot is held where it touched (x, y, z at rest); the walker
-   re-plans the COG/ZMP from the actual landing.
+   has zero rate and acceleration at both ends, as the lift). Onto ground ≥ ``RISE_MIN``
+   higher the foot rises within the first ``RISE`` of the swing and moves forward after it
+   (the toe clears the riser). The walker's ``_fill`` raises the foot by the lean the lasers
+   see where the rigid model puts it too low (``estimation.ground.sole_lean``); where the
+   model puts it too high the descent (second half) is lowered by it. The pitch target
+   follows the ground's slope at the landing (``pitch``, :meth:`pitch_offset`; from the map
+   of the ``torque`` ground estimator).
+2. **Touchdown** (the DOB's reaction-force estimate rises, ``estimation.touchdown``): the
+   swing ends there. The foot is held at the height it touched (at rest); early (before
+   T − 0.25 s) or farther than ``walker.HOLD_DISTANCE`` from the planned landing it is held
+   in x, y too (no dragging it along the ground), else it finishes the plan's last
+   millimetres in x, y. At the double support's start the walker re-plans the COG/ZMP from
+   the actual landing when it is > 5 mm off the plan.
 3. **Late touchdown** (no contact at the planned touchdown T): the swing goes on downward at
    ``descend_speed`` (at most ``max_extension`` below the planned landing, for at most
    ``late_limit``) until the contact, then as 2. After the limit the foot is held where it is.
@@ -23,6 +32,16 @@ walker's world reference shares: the controller's origin stays at z = 0):
    height h_c (support frame), the COG reference rises by h_c b(σ) (σ over the double
    support), so that at the root switch (the landed foot becomes the root, its sole the new
    z = 0) the COG reference z stays continuous (:meth:`cog_height`).
+
+Measured (``examples/terrain_cases.py``; gravity-aware, stabilizer, ``edges`` ground
+estimator, 8 steps, sensor delay 0): the level floor 8/8, 95.0 % of the plan, 8/8 touchdowns
+on time (without ``terrain_swing``: 98.2 %); ``--sensor-delay 0.001``: 8/8 but 83.3 %. Every
+terrain of the must-show still falls (5.4–7.1 s from x = 0.4 m; 7.5–9.5 s for 2 cm steps at
+0.765 m, where the beams see the edge and no footprint straddles it): see the report table.
+Tried and dropped (each tipped the level walk): the full (unclipped) lean in the swing height
+(a loop through the swing leg), holding the landed foot at the lean's change in the double
+support (lifted the front foot 5 cm in the final stance), a compliant landing turning the
+sole by the ankle's DOB load torque (the double support's load transfer turns it too).
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """

@@ -159,9 +159,6 @@ class Walker:
         self.stopped_at: float | None = None
         #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
-        if self.terrain is not None and self.controller.ground is not None:
-            # the feet hold where they touch: their landed height re-references the beams
-            self.controller.ground.reref_at_reroot = True
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
 

@@ -164,7 +164,11 @@ class GroundEstimator:
         self.rereferences = 0
         self.reref_min = reref_min
         #: Re-reference the map to the landed sole at each re-rooting (:meth:`touchdown`
-        #: with ``z_landed``; the controller hands the true height, ``sole_lean``).
+        #: with ``z_landed``; the controller hands the true height, ``sole_lean``). Off by
+        #: default: measured with touchdown-ended swings on a 2 cm step at 0.765 m (edges,
+        #: 8 steps) the landed height from the encoders less the lean was 4–13 mm off the
+        #: truth once the walk was disturbed (the map: < 1 mm), and re-referencing to it
+        #: moved the Δx_g estimate 15–40 mm off after the landing on the step.
         self.reref_at_reroot = reref_at_reroot
         #: The landed sole's height used at the last re-rooting [m].
         self.z_landed = 0.0

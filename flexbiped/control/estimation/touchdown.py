@@ -30,19 +30,13 @@ only at the landing 475 ms later. Other detections came while the robot was alre
 ``tests/test_touchdown.py`` checks this on a level walk and on synthetic
 torques.
 
-How a walker uses it (``Walker`` owns the swing; c its ``Controller``): at each lift-off (a
-single-support phase starts) ``start_swing(t)``; then every period until ``contact`` — on
-into the double support if the foot is late — ``update(t, c.swing_load_torques(),
+How the walker uses it: ``control.swing.TerrainSwing`` (``balance.terrain_swing``) owns one
+detector; at each lift-off ``start_swing(t)``, then every period until ``contact`` — on into
+the double support if the foot is late — ``update(t, c.swing_load_torques(),
 c.kin.J_f[:, 6:12], T)`` with T the planned touchdown (log time: ``ph.t1 + walker.start``).
-Once it is True, keep the swing target's z from going below the foot's measured height at the
-contact (``c.origin[2] + c.p_f[2]``; x, y as planned): do not press the foot into ground it
-has met. While late (t > T, no contact) lower the target (0.1 m/s, at most 5 cm). The JSON's
-``touchdowns`` is :meth:`counts`. Measured with that in a Walker subclass outside the
-repository (fusion estimator, gravity-aware, 8 steps): level floor 8/8, travel 97.9 % (97.3 %
-without), Δx_g band RMS 5.48 mm (5.52); a −3° ramp with ``ground_estimator = "torque"``: 8/8,
-102 % (falls at 7.4 s without); the ±5° ramps, the 2 cm steps and rough ground still fall (the
-foot lands toe-first or across an edge: the landing height and the footstep placement from
-the ground are missing too).
+The swing then ends where the foot touched (see ``control.swing``); the JSON's
+``touchdowns`` counts the walker's detections (source "walker (in the loop)"), else this
+detector replayed on the log (``sim.estimation_log``).
 """
 
 from __future__ import annotations
