@@ -176,3 +176,8 @@ def test_must_show_8_steps_no_fall_90_percent_travel(spec):
     assert r["terrain"] == spec
     assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
     assert r["dx_g_error_rms_m"] <= 0.005
+
+
+def test_cli_terrain_swing_option(cli):
+    r = cli("walk", "--terrain-swing", "--terrain", "step:0.02@0.765", "--print-config")
+    assert r.returncode == 0 and "terrain_swing = true" in r.stdout

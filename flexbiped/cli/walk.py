@@ -75,6 +75,9 @@ def register(app: typer.Typer) -> None:
         mcap: Mcap = False,
         terrain: Terrain = None,
         ground_estimator: GroundEstimator = None,
+        terrain_swing: bool = typer.Option(
+            None, "--terrain-swing/--no-terrain-swing",
+            help="Touchdown-ended swings on unknown ground (balance.terrain_swing; default off)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
@@ -91,6 +94,7 @@ def register(app: typer.Typer) -> None:
                               laser_mount_error),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
             "sim.terrain": terrain, "controller.ground_estimator": ground_estimator,
+            "balance.terrain_swing": terrain_swing,
         }, belief)
         if print_config:
             print_config_and_exit(cfg)
