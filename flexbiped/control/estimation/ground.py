@@ -93,6 +93,18 @@ falls at 5.7 s). The robot still falls on +3°, +5°, the steps and rough ground
 the first landing on them, with the estimate right until then: the swing foot meets ground
 the pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
 :meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
+
+**The landed sole's height (issue 16, touchdown-ended swings).** With the walker holding the
+foot where it touched (``control.swing``) the rigid kinematics put the landed sole
++1.5…+12 mm high on a level walk (the support hinge's lean and the roll on the sole's edge,
+which the encoders miss, times the foot's lever); the controller hands :meth:`reroot` the
+encoders' height less :func:`sole_lean` (+0.2…+2.0 mm left). **A zero taken on terrain**: the
+beams stand ≈ 0.5 m ahead of the ankles, so terrain from x = 0.4 m is under them while eq. 3's
+zero is taken: the zero absorbs its height (a 2 cm step reads as level ground; the edge itself,
+between the toes and the beams, is never under a beam). Only a foot can tell: :meth:`touchdown`
+re-references every height the beams hold to a landed sole. It is off at the re-rooting by
+default (``reref_at_reroot``): once a walk on terrain is disturbed the landed height from the
+encoders was 4–13 mm off, worse than the map it would correct.
 """
 
 from __future__ import annotations
