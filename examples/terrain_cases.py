@@ -4,11 +4,12 @@ For each case (±5° ramps, a 2 cm step up and down, rough ±1 cm, each from x =
 level floor as the reference) one walk of the paper's gait with the gravity-aware set, and a
 table: fell (and when), steps completed, travel / plan, the Δx_g estimate's error against the
 truth (RMS and max over the walk), the touchdowns the walker's DOB detector counted
-(early / late / on time). ``tests/test_terrain_walks.py`` runs a subset of these (the slow
-ones marked). Usage::
+(early / late / on time). ``tests/test_terrain.py`` runs the must-show cases (strict xfail
+while issue 16 is open). The Δx_g error is over the whole walk, or until 0.5 s before a fall
+(``analysis.terrain_metrics.walk_case``). Usage::
 
     python examples/terrain_cases.py [--cases slope:5@0.4,step:0.02@0.4] [--sensor-delay 0.001]
-        [--no-stabilizer] [--ground-estimator torque] [--json]
+        [--stabilizer] [--ground-estimator edges] [--set balance.terrain_swing=true] [--json]
 """
 
 from __future__ import annotations
