@@ -93,6 +93,18 @@ falls at 5.7 s). The robot still falls on +3°, +5°, the steps and rough ground
 the first landing on them, with the estimate right until then: the swing foot meets ground
 the pattern does not know (the walker's part: ``estimation.touchdown``, landing heights from
 :meth:`~GroundEstimator.height_at`, footsteps clear of the edges).
+
+**The landed sole's height (issue 16, touchdown-ended swings).** With the walker holding the
+foot where it touched (``control.swing``) the rigid kinematics put the landed sole
++1.5…+12 mm high on a level walk (the support hinge's lean and the roll on the sole's edge,
+which the encoders miss, times the foot's lever); the controller hands :meth:`reroot` the
+encoders' height less :func:`sole_lean` (+0.2…+2.0 mm left). **A zero taken on terrain**: the
+beams stand ≈ 0.5 m ahead of the ankles, so terrain from x = 0.4 m is under them while eq. 3's
+zero is taken: the zero absorbs its height (a 2 cm step reads as level ground; the edge itself,
+between the toes and the beams, is never under a beam). Only a foot can tell: :meth:`touchdown`
+re-references every height the beams hold to a landed sole. It is off at the re-rooting by
+default (``reref_at_reroot``): once a walk on terrain is disturbed the landed height from the
+encoders was 4–13 mm off, worse than the map it would correct.
 """
 
 from __future__ import annotations
@@ -108,6 +120,21 @@ MAP_SIZE = 400
 MAP_RADIUS = 0.02
 
 
+def sole_lean(dx_g: float, dy_g: float, ell: float, z_g: float, x: float, y: float) -> float:
+    """How much higher the rigid (encoder) model puts a sole at (x, y) [m] of the support
+    frame than it is [m]: the whole robot tilts on the support hinge by Δx_g/ℓ (eq. 4) and
+    rolls on the sole's edge by Δy_g/z_g (eq. 1's roll as a lateral lean), which the encoders
+    do not see: x Δx_g/ℓ + y Δy_g/z_g, bounded ±5 cm.
+
+    Measured on a level walk (gravity-aware, 8 steps, stabilizer on, commit 973114a; the
+    swing sole's true height from the simulator): true minus model fits
+    −1.13 x Δx_g/ℓ − 1.23 y Δy_g/z_g with 0.26 mm RMS residual (of 4.3 mm); at the root
+    switches of a level walk with touchdown-ended swings the model put the landed sole
+    +1.5…+12 mm high, this correction left +0.2…+2.0 mm."""
+    dz = dx_g / ell * x + dy_g / z_g * y
+    return min(max(dz, -0.05), 0.05)
+
+
 class GroundEstimator:
     """ĥ_l, ĥ_r [m]: the floor under each beam above the support sole's plane.
 
@@ -121,11 +148,15 @@ class GroundEstimator:
             [s] (the lean jumps there: another hinge carries the body; its DOB settles).
         height_walk, slope_walk: σ of n_h [m] and n_σ [–] per period.
         residual: √R [m].
+        reref_min: smallest touchdown-found map error taken as a re-reference [m]
+            (:meth:`touchdown`; above the ≈ 2 mm of the landed height's kinematics).
+        reref_at_reroot: re-reference at each re-rooting to the landed sole's height.
     """
 
     def __init__(self, dt: float, k_theta: float = 447.0, jump: float = 0.004,
                  v_max: float = 0.2, blank: float = 0.03, height_walk: float = 2e-6,
-                 slope_walk: float = 1e-3, residual: float = 2e-3):
+                 slope_walk: float = 1e-3, residual: float = 2e-3, reref_min: float = 0.005,
+                 reref_at_reroot: bool = False):
         self.dt = dt
         self.jump = jump
         self.v_max = v_max
@@ -140,8 +171,17 @@ class GroundEstimator:
         self._e = [math.nan, math.nan]
         self._t = [-math.inf, -math.inf]
         self._lever = math.nan
-        #: Ground edges detected so far (telemetry).
+        #: Ground edges detected so far, and touchdown re-references (telemetry).
         self.edges = 0
+        self.rereferences = 0
+        self.reref_min = reref_min
+        #: Re-reference the map to the landed sole at each re-rooting (:meth:`touchdown`
+        #: with ``z_landed``; the controller hands the true height, ``sole_lean``). Off by
+        #: default: measured with touchdown-ended swings on a 2 cm step at 0.765 m (edges,
+        #: 8 steps) the landed height from the encoders less the lean was 4–13 mm off the
+        #: truth once the walk was disturbed (the map: < 1 mm), and re-referencing to it
+        #: moved the Δx_g estimate 15–40 mm off after the landing on the step.
+        self.reref_at_reroot = reref_at_reroot
         #: The landed sole's height used at the last re-rooting [m].
         self.z_landed = 0.0
         self._map_x: list[float] = []  # the map: beam spots (support frame) [m] ...
@@ -177,6 +217,8 @@ class GroundEstimator:
         map where the beams passed over the landing (else ``z_landed``): the ground under
         the beams, and the map, are that much lower relative to the new sole. The lean jumps
         too (another hinge carries the body): nothing is read for ``blank``."""
+        if x_landed is not None and self.reref_at_reroot:
+            self.touchdown(x_landed, z_landed)  # the map re-referenced to the landed sole
         z = None if x_landed is None else self.height_at(x_landed)
         if z is None:
             z = z_landed
@@ -190,6 +232,29 @@ class GroundEstimator:
         self._lever = math.nan
         self._e = [math.nan, math.nan]
         self.h = [self.offset[0] + self.x[1], self.offset[1] + self.x[1]]
+
+    def touchdown(self, x: float, z: float) -> float:
+        """Re-reference at a touchdown: the swing foot met the ground at x [m] (support frame)
+        with its sole z [m] above the support sole's plane (the encoders' height less the
+        lean the lasers see, ``sole_lean``: within ≈ 2 mm on a level walk). The map says
+        :meth:`height_at` there; a difference larger than ``reref_min`` is ground the
+        beams' zero reference absorbed (they stood on terrain while eq. 3's zero was taken,
+        or crossed an edge unseen: in a blank, or while a beam was invalid) — every height
+        the beams hold (per-beam offsets and the map) moves by it. Returns the shift [m]
+        (0: none, or the beams never passed over x)."""
+        h = self.height_at(x)
+        if h is None:
+            return 0.0
+        d = z - h
+        if abs(d) < self.reref_min:
+            return 0.0
+        self.offset[0] += d
+        self.offset[1] += d
+        self._map_h = [v + d for v in self._map_h]
+        self.h = [self.h[0] + d, self.h[1] + d]
+        self._e = [e - d for e in self._e]  # the same readings: no edge to find next
+        self.rereferences += 1
+        return d
 
     def update(self, t: float, r: tuple[float, float], lever: float,
                tau: float | None = None) -> tuple[float, float]:
