@@ -17,6 +17,13 @@ set: 5.5/0/2.5 → 13/7/6, 2.5/0/4 → 11/5.5/8.5, 17.5/2/7.5 → 23.5/0/12.5,
 are lateral: the lateral DCM error grows from step to step and the robot rolls over a sole's
 outer edge.
 
+Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
+that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
+4 cells walk with it off and 4 with it on (3 and 3 at a 1 ms sensor delay); the causes of the
+fast-cadence falls (the load not crossing in double support, the front foot's soft
+double-support law, the lean at touchdown) and the table are in ``pattern.lateral`` and
+``examples/cadence_grid.py``. It stays off by default.
+
 The DCM law (``control.balance.dcm_stabilizer``): the ZMP offset δp = (1 + k/ω) ξ_e, clamped
 to the support box, enters the COG reference as the LIPM acceleration at the *measured* state,
 δc̈ = ω² (ē − δp), integrated into a consistent (position, velocity, acceleration) offset the

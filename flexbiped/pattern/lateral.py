@@ -81,7 +81,13 @@ lift-off from a walk log; sole heights, foot loads and angular momentum from the
 
 The swing's timing and height, the ankle resonance (ω_a = 6.3 rad/s, 1.0 Hz: the lean at
 touchdown is its ringing after the lift-off surge) and the hip-roll torque (≤ 97 N m of 200)
-were checked as well; the torque limits are not reached. Lateral DCM feedback
+were checked as well; the torque limits are not reached. Stiffer bushes (solref 0.002 s
+instead of 0.005 s) change nothing at 0.6 s + 0.2 s; neither do the touchdown-ended swings of
+``balance.terrain_swing`` (main 7745899). With ``gait.closing_step`` (the last step beside the
+previous footprint) the long steps no longer fall in the final stance (1.2 s × 0.30 m walks);
+with it and the stiff walking double support of 3. the grid has 8 of 25 cells walking (every
+cell of 1.0 s and 1.2 s up to 0.30 m); the 0.6–0.8 s periods still fall after 3–6 steps
+(``examples/cadence_grid.py`` has the table). Lateral DCM feedback
 (``balance.dcm_lateral``, any phase, encoder or laser measure, with or without the tilt
 compensation) made every cell tried fall earlier, the paper's gait included.
 """
