@@ -192,6 +192,10 @@ class Controller:
         self._K_fv_ds = np.array(c.K_fv_double_support)
         self._foot_stiff = ScalarLowPass(1.0 / 0.02, self.dt, 1.0)  # 1: K_fp; 0: the DS gains
         self._foot_w = 1.0  # the weight the gains hold
+        #: before this time [s] a double support is a walking one: the non-root foot keeps
+        #: K_fp, K_fv (the walker sets it to the final double support's start with
+        #: ``gait.stiff_walking_double_support``); −inf: compliant in every double support
+        self.stiff_double_support_until = -math.inf
         self._perm = SUPPORT_FIRST["right"]
         self._ankle = int(self._perm[ANKLE_PITCH])  # actuator index of the support ankle
         self._qdd_act = np.zeros(12)
@@ -469,8 +473,10 @@ class Controller:
 
     def _foot_gains(self, ref) -> None:
         """With ``compliant_double_support``: the non-root foot's gains blend (20 ms) to the
-        double-support gains while it stands on the floor, and back at lift-off."""
-        w = self._foot_stiff(1.0 if ref.phase == "single" else 0.0)
+        double-support gains while it stands on the floor, and back at lift-off; stiff in the
+        double supports before ``stiff_double_support_until``."""
+        stiff = ref.phase == "single" or ref.t < self.stiff_double_support_until
+        w = self._foot_stiff(1.0 if stiff else 0.0)
         if abs(w - self._foot_w) > 1e-4:  # only while the blend moves
             K = self._K12
             K[0:3] = self._K_fp_ds + w * (self.K_fp - self._K_fp_ds)

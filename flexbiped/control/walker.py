@@ -150,6 +150,16 @@ class Walker:
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
+        #: the swing height follows the measured lean (``gait.landing_lean``, see ``_fill``)
+        self._lean_landing = bool(self.gait.landing_lean != "off" and
+                                  self.controller.lasers_used)
+        self._lean_swing = self.gait.landing_lean == "swing"
+        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
+        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059);
+        #: beyond it the "lean" the lasers see is the sole rolling
+        bel = cfg.belief
+        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
+        self._stiff_ds = bool(self.gait.stiff_walking_double_support)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -186,6 +196,8 @@ class Walker:
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "terrain_swing": b.terrain_swing,
+                "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
+                "stiff_walking_double_support": self._stiff_ds,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
 
@@ -217,6 +229,8 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
+        if self._stiff_ds:  # walking double supports stiff, the final one compliant
+            c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
         if self.terrain is not None:
             self._terrain_fill(t, ph)
@@ -424,7 +438,9 @@ class Walker:
             else:
                 self._swing_fix = None
         c = self.controller
-        if self._tilt_swing and ph.kind == "single" and c.support == ph.support:
+        if self._lean_landing and ph.step > 0 and c.support == ph.support:
+            buf[2] += self._lean_dz(t, ph, buf[0], buf[1])
+        elif self._tilt_swing and ph.kind == "single" and c.support == ph.support:
             # The whole robot tilts on the support hinge (and rolls on the sole's edge) by
             # what the lasers see and the rigid model does not: a swing foot r ahead of the
             # support sole, in the tilt's direction, is lower than the model believes by
@@ -436,6 +452,38 @@ class Walker:
             dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
             buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _lean_dz(self, t: float, ph, x: float, y: float) -> float:
+        """The non-root sole's height correction [m] for the lean (``gait.landing_lean``).
+
+        The whole robot above the support sole tilts by what the lasers see and the rigid
+        model does not: pitch Δx_g / ℓ (eq. 4), roll β Δy / z_g (eq. 1). A sole at (x, y)
+        [m, world], r = (x, y) − the support sole, is then r · tilt *higher* than the model
+        believes when the body leans back or rolls away from it. Measured (gravity-aware,
+        0.35 m steps at 0.8 s + 0.4 s, third touchdown): the front sole 23 mm above the floor
+        at the planned touchdown, the model's 0 mm; the hinge lean −26 mrad (0.35 m × 26 mrad
+        = 9 mm) and the rear sole rolled on its outer edge by 63 mrad (0.16 m × 63 mrad =
+        10 mm; the lasers' roll: 63 mrad). The target moves down by r · tilt (the pitch
+        bounded by the lean the heel can carry, ``_tilt_min``; at most 30 mm), never up: the
+        lasers' deflection jumps by +15 mm when the front foot nears a beam at 0.35 m steps
+        (the true lean does not), and up would unload a foot on the floor. In double support
+        always (the front foot follows the floor down); with ``"swing"`` also ramped in over
+        the swing's second half (a quintic smoothstep, full at touchdown, zero at lift-off).
+        """
+        c = self.controller
+        ox, oy, _ = c.origin.tolist()
+        tilt_x = max(c.dx_g / self._ell, self._tilt_min)
+        tilt_y = c.beta * c.dy_roll / self._z_g
+        dz = min(max(tilt_x * (x - ox) + tilt_y * (y - oy), -0.03), 0.0)
+        if ph.kind == "double":
+            return dz
+        if not self._lean_swing:
+            return 0.0
+        tau = 2.0 * (t - self.start - ph.t0) / (ph.t1 - ph.t0) - 1.0  # 0 … 1: second half
+        if tau <= 0.0:
+            return 0.0
+        tau = min(tau, 1.0)
+        return dz * tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
 
     # -- step adaptation ------------------------------------------------------------------
     def _adapt(self, t: float, k: int, ph) -> None:

@@ -1,5 +1,7 @@
 """Walking pattern parameters (Sec. IV-C, Fig. 8)."""
 
+from typing import Literal
+
 from pydantic import Field, model_validator
 
 from flexbiped.params.base import Finite, NonNegative, Positive, StrictModel
@@ -34,6 +36,17 @@ class GaitParams(StrictModel):
         closing_step: the last step lands beside the previous footprint (the feet end side
             by side) instead of ``step_length`` ahead of it (the paper's: the walk ends
             midway between two footprints ``step_length`` apart).
+        landing_lean: the non-root sole's height follows the lean the lasers measure
+            (``control.walker``, ``Walker._lean_dz``): the rigid model ignores the support
+            hinge's deflection and the sole's roll on its edge, so the front foot hovers
+            5–25 mm above the floor at the planned touchdown (measured) and the load crosses
+            late. ``"double_support"``: in double support the front foot follows the floor
+            down; ``"swing"``: also over the swing's second half. ``"off"`` (default): the
+            paper's path, bit for bit.
+        stiff_walking_double_support: the front foot keeps the stiff swing gains K_fp, K_fv
+            in the walking double supports and becomes compliant
+            (``controller.compliant_double_support``) only in the final one; off: compliant
+            in every double support.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -51,6 +64,8 @@ class GaitParams(StrictModel):
     lateral_zmp_inset: NonNegative | None = Field(default=None, le=0.1)
     swing_momentum: bool = False
     closing_step: bool = False
+    landing_lean: Literal["off", "double_support", "swing"] = "off"
+    stiff_walking_double_support: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 
