@@ -55,6 +55,9 @@ START = 1.0
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
+#: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
+#: error moves the front foot by 50 mm/s.
+LOAD_DAMPING = 2000.0
 
 
 class LiveSample:
@@ -160,6 +163,14 @@ class Walker:
         bel = cfg.belief
         self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
         self._stiff_ds = bool(self.gait.stiff_walking_double_support)
+        #: the front foot's height follows the planned load share (``gait.double_support_load``)
+        self._load_ds = bool(self.gait.double_support_load)
+        self._weight = float(np.sum(model.body_mass)) * self.g  # design data [N]
+        self._fz_base = None  # the free swing leg's own F̂_z [N] (low-passed in single support)
+        self._fz = 0.0  # the front sole's measured load F̂_z − base [N] (low-passed)
+        self._z_load = 0.0  # the front foot's height offset of the load law [m]
+        self._alpha_base = -math.expm1(-10.0 * dt)
+        self._alpha_fz = -math.expm1(-50.0 * dt)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -198,6 +209,7 @@ class Walker:
                 "terrain_swing": b.terrain_swing,
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
+                "double_support_load": self._load_ds,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
 
@@ -438,6 +450,8 @@ class Walker:
             else:
                 self._swing_fix = None
         c = self.controller
+        if self._load_ds and ph.step > 0 and c.support == ph.support:
+            buf[2] += self._load_dz(t, k, ph, buf)
         if self._lean_landing and ph.step > 0 and c.support == ph.support:
             buf[2] += self._lean_dz(t, ph, buf[0], buf[1])
         elif self._tilt_swing and ph.kind == "single" and c.support == ph.support:
@@ -452,6 +466,47 @@ class Walker:
             dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
             buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
+        """The front foot's height offset [m] that makes it carry the plan's share of the
+        weight in double support (``gait.double_support_load``).
+
+        The plan's ZMP moves from the rear ankle to the front one over the double support;
+        the front sole should carry the share s = (p − r)·(f − r)/|f − r|² ∈ [0, 1] of the
+        weight W (r, f the rear and front soles, p the plan's ZMP; W from the design
+        masses). Measured without it (gravity-aware, 0.6 s + 0.2 s): the front foot stays in
+        the air the whole double support and the rear foot lifts off still carrying
+        170–560 N, which the swing law then drags (the feet slide). Its load is the DOB
+        estimate F̂_z = −(J_fᵀ)⁺ τ̂_load (``estimation.touchdown``) minus the free leg's own
+        (low-passed at 10 rad/s over the swing's middle), low-passed at 50 rad/s; the offset
+        integrates the load error, ż = (F̂_z − s W) / b, b = 2000 N s/m, within
+        [−30, +5] mm; it is reset at each touchdown (the rigid model's floor).
+        """
+        c = self.controller
+        tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
+        if ph.kind == "single":
+            self._z_load = 0.0
+            if 0.3 <= tau <= 0.8:
+                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
+                                     rcond=None)[0][2]
+                self._fz_base = f if self._fz_base is None else \
+                    self._fz_base + self._alpha_base * (f - self._fz_base)
+                self._fz = 0.0
+            return 0.0
+        if self._fz_base is None:
+            return 0.0
+        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
+        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
+        ox, oy, _ = c.origin.tolist()
+        fx, fy = float(c.p_f[0]) + ox, float(c.p_f[1]) + oy
+        row = self._rows[k]
+        ux, uy = fx - ox, fy - oy
+        d2 = ux * ux + uy * uy
+        share = 0.0 if d2 < 1e-6 else min(max(((row[21] - ox) * ux + (row[22] - oy) * uy)
+                                                / d2, 0.0), 1.0)
+        self._z_load += self.dt * (self._fz - share * self._weight) / LOAD_DAMPING
+        self._z_load = min(max(self._z_load, -0.03), 0.005)
+        return self._z_load
 
     def _lean_dz(self, t: float, ph, x: float, y: float) -> float:
         """The non-root sole's height correction [m] for the lean (``gait.landing_lean``).

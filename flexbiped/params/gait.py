@@ -47,6 +47,9 @@ class GaitParams(StrictModel):
             in the walking double supports and becomes compliant
             (``controller.compliant_double_support``) only in the final one; off: compliant
             in every double support.
+        double_support_load: the front foot's height in double support follows the plan's
+            share of the weight (its DOB load estimate against the plan's ZMP;
+            ``Walker._load_dz``); off: the swing law holds the landing height.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -66,6 +69,7 @@ class GaitParams(StrictModel):
     closing_step: bool = False
     landing_lean: Literal["off", "double_support", "swing"] = "off"
     stiff_walking_double_support: bool = False
+    double_support_load: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 
