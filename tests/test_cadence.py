@@ -149,6 +149,71 @@ def test_fast_cadence_cell_walks():
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
 
 
+#: The best options of issue 15 item 3 (``examples/cadence_grid.py``), at the 1 ms delay.
+LOAD_LAW = {"gait.double_support_load": True, "gait.stiff_walking_double_support": True,
+            "sim.sensor_delay": 0.001}
+
+
+def _double_supports(cols):
+    """(touchdown index, lift-off index, rear side, front side) of each walking double
+    support of a walk log (the root is the rear foot until lift-off)."""
+    ph, sup = cols["phase"], cols["support"]
+    out, k0 = [], None
+    for k in range(1, len(ph)):
+        if ph[k] == "double" and ph[k - 1] == "single":
+            k0 = k
+        elif ph[k] == "single" and ph[k - 1] == "double" and k0 is not None:
+            rear = sup[k - 1]
+            out.append((k0, k, rear, "left" if rear == "right" else "right"))
+    return out
+
+
+def test_load_law_moves_the_weight_onto_the_front_foot():
+    """At 0.6 s + 0.2 s × 0.25 m the front foot hovers through the double support by default
+    (the rigid model puts it on the floor; the body leans back on the rear hinge and rolls on
+    the rear sole), and the rear foot lifts off carrying the weight. With the load law
+    (``Walker._load_dz``) the front foot carries most of it by the lift-off. The truth is the
+    simulator's bush forces (``right_fz``, ``left_fz``): the front foot's share of the two
+    feet's load over the last 20 ms of each double support after the first step. Measured
+    (1 ms delay): default 0.00, 0.08, then the fall at step 3; with the load law and the stiff
+    walking double supports 0.55, 1.00, 1.00, 0.99."""
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    def shares(over):
+        o = {"gait.steps": 6, "gait.single_support": 0.6, "gait.double_support": 0.2,
+             "gait.step_length": 0.25, "sim.sensor_delay": 0.001, **over}
+        cols, s, _ = run_walk(with_overrides(Config(), o), "gravity-aware")
+        out = []
+        for _, k1, rear, front in _double_supports(cols)[1:]:
+            f = float(np.mean(cols[front + "_fz"][k1 - 20:k1]))
+            r = float(np.mean(cols[rear + "_fz"][k1 - 20:k1]))
+            out.append(f / (f + r))
+        return s, out
+
+    s, off = shares({})
+    assert s["fell"] and len(off) >= 2 and max(off) < 0.1
+    s, on = shares(LOAD_LAW)
+    assert not s["fell"] and len(on) == 4
+    assert min(on) > 0.45 and float(np.mean(on)) > 0.75
+
+
+def test_fast_cadence_cell_walks_with_the_load_law():
+    """The must-show cell 0.6 s + 0.2 s × 0.25 m walks with the load law and stiff walking
+    double supports (measured: travel 0.94, band RMS 6.0 mm; default options fall at
+    step 3, ``test_fast_cadence_cell_walks``)."""
+    s = _walk(0.6, 0.2, 0.25, **LOAD_LAW)
+    assert not s["fell"]
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+def test_cadence_options_are_off_by_default_and_reported():
+    from flexbiped.params import Config
+    g = Config().gait
+    assert g.landing_lean == "off" and not g.double_support_load
+    assert not g.stiff_walking_double_support
+
+
 # -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------
 
 def _design_model():

@@ -58,6 +58,8 @@ HOLD_DISTANCE = 0.02
 #: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
 #: error moves the front foot by 50 mm/s.
 LOAD_DAMPING = 2000.0
+#: The least load [N] the law asks of the front foot in double support (contact at once).
+LOAD_MIN = 0.0
 
 
 class LiveSample:
@@ -504,7 +506,7 @@ class Walker:
         d2 = ux * ux + uy * uy
         share = 0.0 if d2 < 1e-6 else min(max(((row[21] - ox) * ux + (row[22] - oy) * uy)
                                                 / d2, 0.0), 1.0)
-        self._z_load += self.dt * (self._fz - share * self._weight) / LOAD_DAMPING
+        self._z_load += self.dt * (self._fz - max(share * self._weight, LOAD_MIN)) / LOAD_DAMPING
         self._z_load = min(max(self._z_load, -0.03), 0.005)
         return self._z_load
 
