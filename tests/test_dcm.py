@@ -245,3 +245,37 @@ def test_step_cycle_is_a_contraction():
     off = step_cycle_multipliers(GA, *PLANT, 1.0, 25.0, 0.8, 0.4, single={"law": "off"},
                                  double={"law": "off"})
     assert np.abs(off).max() == pytest.approx(1.0, abs=1e-6)
+
+
+def test_compiled_update_equals_the_reference():
+    """The compiled twin (``dcm_kernel``) and the Python reference give the same state on
+    the same random inputs — free, clamped, inactive, one axis off, jumps and shifts —
+    and the walker's reference fill adds the offsets where ``LiveSample`` keeps them."""
+    from flexbiped.control.balance.dcm_kernel import fill_reference
+
+    rng = np.random.default_rng(3)
+    clamps = 0
+    a = DcmStabilizer(W, 1.0, 25.0, DT, 0.15, compiled=True)
+    b = DcmStabilizer(W, 1.0, 25.0, DT, 0.15, compiled=False)
+    for i in range(3000):
+        dev = tuple(rng.normal(0.0, 0.05, 2))
+        p_ref = tuple(rng.normal(0.0, 0.05, 2))
+        box = (-0.06, 0.08, -0.04, 0.04) if i % 3 else (0.1, -0.1, -0.04, 0.04)
+        active, axes = bool(i % 5), (True, bool(i % 2))
+        a.update(dev, p_ref, box, active, axes)
+        b.update(dev, p_ref, box, active, axes)
+        np.testing.assert_allclose(a._s, b._s, rtol=0, atol=1e-12)
+        clamps += int(a.clamped.sum())
+        if i % 500 == 7:
+            for s in (a, b):
+                s.jump(0, 0.01, -0.02)
+                s.shift(1, -0.005, 0.03)
+    np.testing.assert_allclose(a._s, b._s, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a._f, b._f, rtol=0, atol=1e-12)
+    assert 0 < clamps < 2 * 3000
+    buf, row = np.zeros(25), rng.normal(size=27)
+    fill_reference(buf, row, a._s)
+    want = np.concatenate([row[0:21], row[23:27]])
+    for r, cols in enumerate(((3, 4), (9, 10), (15, 16), (21, 22), (23, 24))):
+        want[list(cols)] += a._s[r]
+    np.testing.assert_array_equal(buf, want)

@@ -1,4 +1,6 @@
-"""The timings of ``flexbiped bench``: controller step, bare mj_step, closed loop, real-time
+"""The timings of ``flexbiped bench``: controller step (the bare ``Controller`` on the fixed
+pattern, and the ``Walker`` a driver builds, with the DCM stabilizer where
+``balance.dcm_feedback`` is on), bare mj_step, closed loop, real-time
 factor, Gymnasium env steps per second (:func:`env_steps`, once; skipped with a note without
 gymnasium) — all on the robot and gait of the given Config, in microseconds unless named.
 
@@ -57,21 +59,30 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
 
 
 def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
-                    compiled: bool = True) -> list[float]:
+                    compiled: bool = True, walker: bool = False) -> list[float]:
     """Replay recorded measurements through a fresh controller (built, its compiled kernels
-    loaded, before the first period); seconds per ``step``, every period of the walk."""
+    loaded, before the first period); seconds per ``step``, every period of the walk.
+
+    ``walker``: time the :class:`~flexbiped.control.walker.Walker` a driver builds (the
+    controller plus the plan and, with ``balance.dcm_feedback``, the DCM stabilizer and the
+    load's DCM estimator) instead of the bare ``Controller`` on the fixed pattern."""
     from flexbiped.control.controller import Controller
     from flexbiped.control.gain_sets import gain_set
+    from flexbiped.control.walker import Walker
     from flexbiped.model.biped import build_model
     from flexbiped.pattern.walking_pattern import WalkingPattern
     from flexbiped.sim.walk import SETTLE, walk_reference
 
     _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
                            cfg.sim.timestep)
-    ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
-                         cfg.sim.control_period, len(measurements))
-    ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
-                      calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
+    if walker:
+        ctrl = Walker(cfg, gain_set(controller, cfg), cfg.gait, start=SETTLE, model=model,
+                      compiled=compiled)
+    else:
+        ref = walk_reference(WalkingPattern(cfg.gait, cfg.belief.gravity),
+                             cfg.sim.control_period, len(measurements))
+        ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
+                          calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
     times = []
     pc = time.perf_counter
     # As a real-time driver does after its set-up: move every object alive now out of the
@@ -149,8 +160,9 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, rtf, runs, longest = [], [], [], [], [], []
-    per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": []}
+    mj, loop, ctrl, rtf, runs, longest, walk = [], [], [], [], [], [], []
+    per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": [],
+                                       "walker": []}
     for _ in range(repeat):
         s = bare_mj_step(cfg)
         mj += s
@@ -165,6 +177,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
+        w = controller_step(cfg, r["_measurements"], controller, walker=True)[100:]
+        walk += w
+        per_run["walker"].append(_stats(w)[0])
     # the NumPy reference path, for comparison: one run only
     numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)[100:]
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
@@ -172,6 +187,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     out["realtime_factor"] = float(np.median(rtf))
     out["controller_step_us"], out["controller_step_p99_us"] = _stats(ctrl)
     out["controller_steps_timed"] = len(ctrl)
+    # the walker (what a driver calls; the stabilizer on with ``balance.dcm_feedback``)
+    out["walker_step_us"], out["walker_step_p99_us"] = _stats(walk)
+    out["walker_dcm_feedback"] = cfg.balance.dcm_feedback
     # The longest single step of each walk, its first period and every support switch
     # included: a robot's period is 1 ms, so this must stay below 1000 µs.
     out["controller_step_max_us"] = 1e6 * max(longest)

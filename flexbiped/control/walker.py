@@ -38,9 +38,9 @@ import time
 
 import numpy as np
 
+from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.step_adaptation import StepAdapter
-from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.params import Config, GaitParams
@@ -137,6 +137,14 @@ class Walker:
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
+        self._lateral = b.dcm_lateral
+        #: front foot follows the floor down in double support (see ``_fill``)
+        self._lower_front = bool(b.dcm_feedback and b.front_foot_follows_lean and
+                                 self.controller.lasers_used)
+        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
+        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
+        bel = cfg.belief
+        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -246,12 +254,14 @@ class Walker:
 
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
-        prev = self._rows[k - 1 if k > 0 else 0]
+        kp = k - 1 if k > 0 else 0
+        px, py = self._rows[kp, 3:5].tolist()
         enc, fb, load = self._measured(ph)
-        dev = (fb[0] - prev[3], fb[1] - prev[4])
+        dev = (fb[0] - px, fb[1] - py)
         st, est = self.stabilizer, self.estimator
-        prev_e = self._estimator_row(k - 1 if k > 0 else 0)
-        dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
+        prev_e = self._estimator_row(kp) if self._base is not None else self._rows[kp]
+        ex, ey, evx, evy = prev_e[3:5].tolist() + prev_e[9:11].tolist()
+        dev_l = (load[0] - ex, load[1] - ey)
         if self._last_dev is not None and c.support != self._last_support:
             # The root switched. The new root's rigid frame is tilted against the old one by
             # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
@@ -269,35 +279,34 @@ class Walker:
         self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
         self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
+        # the support box (``support_polygon.support_box``, written out: one sole, or both)
+        m, heel, toe, hw = self.bal.zmp_margin, self._heel, self._toe, self._half_w
         if ph.kind == "single":
-            soles = [(ox, oy)]
+            x0 = x1 = ox
+            y0 = y1 = oy
         else:
             fx, fy, _ = c.p_f.tolist()
-            soles = [(ox, oy), (ox + fx, oy + fy)]
-        row = self._rows[k]
-        box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+            fx, fy = ox + fx, oy + fy
+            x0, x1 = (ox, fx) if ox <= fx else (fx, ox)
+            y0, y1 = (oy, fy) if oy <= fy else (fy, oy)
+        box = (x0 - heel + m, x1 + toe - m, y0 - hw + m, y1 + hw - m)
         self._box = box
-        p_ref = (row[21], row[22])
-        st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
+        p_ref = self._rows[k, 21:23].tolist()
+        st.update(dev, p_ref, box, active, (True, self._lateral))
         est.update(dev_l, p_ref, box, False)
         w = self.omega
-        self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
-        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
-        self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
+        rx, ry = ex + evx / w, ey + evy / w
+        self.dcm_ref = [rx, ry]
+        e = est.dcm_error.tolist()
+        self.dcm = [rx + e[0], ry + e[1]]
+        z = st.zmp_offset.tolist()
+        self.zmp_cmd = [p_ref[0] + z[0], p_ref[1] + z[1]]
 
     def _fill(self, t: float, k: int, ph) -> None:
         """The controller's reference: the plan's row plus the offsets."""
-        s, row = self.sample, self._rows[k]
+        s = self.sample
         buf = s._buf
-        buf[0:21] = row[0:21]
-        buf[21:25] = row[23:27]
-        st = self.stabilizer
-        for i in (0, 1):
-            buf[3 + i] += st.offset[i]
-            buf[9 + i] += st.offset_vel[i]
-            buf[15 + i] += st.offset_acc[i]
-            buf[21 + i] += st.offset_jerk[i]
-            buf[23 + i] += st.offset_snap[i]
+        fill_reference(buf, self._rows[k], self.stabilizer._s)
         fix = self._swing_fix
         if fix is not None:
             t0, t1, cx, cy = fix
@@ -322,6 +331,19 @@ class Walker:
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
             dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
             buf[2] += min(max(dz, 0.0), 0.05)
+        elif self._lower_front and ph.kind == "double":
+            # Double support: the front foot is held at its landing in the rear root's rigid
+            # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
+            # −15 mm at touchdown, −20 mm and more after a backward push) the floor under it
+            # is r · Δx_g/ℓ lower than that frame believes and the foot hovers: it took load
+            # 0.15–0.25 s into the 0.4 s double support of the nominal walk and not at all
+            # after a 10 N s backward push late in single support. The front foot follows the
+            # floor down (never up: that would unload it), by at most the lean the heel allows
+            # (``_tilt_min``: beyond it the "lean" the lasers see is the sole rolling).
+            tilt_x = c.dx_g / self._ell
+            if tilt_x < 0.0:
+                ox = float(c.origin[0])
+                buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     # -- step adaptation ------------------------------------------------------------------

@@ -77,7 +77,7 @@ Attributes:
     dcm_lateral: the DCM feedback in y too.
     dcm_uses_lasers: the feedback measures the load (lasers) instead of the encoder COG.
     dcm_phases: where the feedback acts: "double", "single" or "both".
-    switch_continuity, swing_tilt_compensation: see above.
+    switch_continuity, swing_tilt_compensation, front_foot_follows_lean: see above.
     dcm_gain: k [rad/s]. dcm_filter_cutoff: ω_f [rad/s]. zmp_margin: [m].
     max_offset: bound of the COG reference offset [m] (anti-windup).
     step_adaptation: move footsteps (true) or keep the plan's.
@@ -106,6 +106,7 @@ class BalanceParams(StrictModel):
     dcm_phases: Literal["double", "single", "both"] = "double"
     switch_continuity: bool = True
     swing_tilt_compensation: bool = True
+    front_foot_follows_lean: bool = True
     dcm_gain: NonNegative = Field(default=1.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)

@@ -30,6 +30,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from flexbiped.control.balance.dcm_kernel import dcm_update
+
 
 class DcmStabilizer:
     """Two-axis (x, y) DCM feedback; :meth:`update` once per control period.
@@ -37,29 +41,35 @@ class DcmStabilizer:
     Args:
         omega: LIPM ω [rad/s]. gain: k [rad/s]. cutoff: ω_f of the DCM filter [rad/s].
         dt: control period [s]. max_offset: bound of |δc| per axis [m].
+        compiled: :meth:`update` by the compiled twin (``dcm_kernel``, ≈ 10× faster) or
+            the Python reference (:meth:`update_reference`); the same numbers.
 
-    Attributes (per axis, lists [x, y]; world frame):
+    Attributes (per axis, length-2 views [x, y] of one state array; world frame):
         offset, offset_vel, offset_acc, offset_jerk, offset_snap: δc and its derivatives.
         dcm_error: filtered ξ − ξ_ref [m]. zmp_offset: δp after the clamp [m].
-        clamped: whether the ZMP met the support box this period, per axis.
+        clamped: 1.0 where the ZMP met the support box this period, per axis.
     """
 
     def __init__(self, omega: float, gain: float, cutoff: float, dt: float,
-                 max_offset: float):
+                 max_offset: float, compiled: bool = True):
         self.omega, self.k, self.wf, self.dt, self.max_offset = omega, gain, cutoff, dt, \
             max_offset
         self.cp = 1.0 + gain / omega
         # exact discretisation of one first-order stage y' = ω_f (u − y) for a held input
         self._a = -math.expm1(-cutoff * dt)
+        self._f = np.zeros((2, 3))
+        self._s = np.zeros((8, 2))
+        (self.offset, self.offset_vel, self.offset_acc, self.offset_jerk, self.offset_snap,
+         self.dcm_error, self.zmp_offset, self.clamped) = self._s
+        self._box = np.zeros(4)
+        self.compiled = compiled
         self.reset()
 
     def reset(self, deviation: tuple[float, float] = (0.0, 0.0)) -> None:
         """Restart at rest with the filters at ``deviation`` (c − c_ref) [m] and no offset."""
-        self._f = [[d, d, d] for d in deviation]
-        self.offset, self.offset_vel = [0.0, 0.0], [0.0, 0.0]
-        self.offset_acc, self.offset_jerk, self.offset_snap = [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]
-        self.dcm_error, self.zmp_offset = [0.0, 0.0], [0.0, 0.0]
-        self.clamped = [False, False]
+        for i, d in enumerate(deviation):
+            self._f[i] = d
+        self._s[:] = 0.0
 
     def shift(self, axis: int, dpos: float, dvel: float) -> None:
         """The plan moved by (−dpos, −dvel) on ``axis`` (a re-plan): keep the commanded
@@ -83,6 +93,19 @@ class DcmStabilizer:
         """One period: ``deviation`` c − c_ref of the load [m], the plan's ZMP ``p_ref`` and
         the support ``box`` (x_lo, x_hi, y_lo, y_hi) [m]. ``active`` False: the filters
         follow, the offset relaxes to rest (no feedback); ``axes`` does so per axis (x, y)."""
+        if not self.compiled:
+            self.update_reference(deviation, p_ref, box, active, axes)
+            return
+        b = self._box
+        b[0], b[1], b[2], b[3] = box
+        dcm_update(self._f, self._s, deviation[0], deviation[1], p_ref[0], p_ref[1], b,
+                   active and axes[0], active and axes[1], self.omega, self.wf, self._a,
+                   self.dt, self.cp, self.k, self.max_offset)
+
+    def update_reference(self, deviation: tuple[float, float], p_ref: tuple[float, float],
+                         box: tuple[float, float, float, float], active: bool = True,
+                         axes: tuple[bool, bool] = (True, True)) -> None:
+        """:meth:`update` in Python: the readable reference of the compiled twin."""
         w, wf, a, dt, cp, k = self.omega, self.wf, self._a, self.dt, self.cp, self.k
         w2 = w * w
         for i in (0, 1):
@@ -92,7 +115,7 @@ class DcmStabilizer:
             f[0] += a * (e - f[0])
             f[1] += a * (f[0] - f[1])
             f[2] += a * (f[1] - f[2])
-            f1, f2, f3 = f
+            f1, f2, f3 = f.tolist()
             # derivatives of f3 along the chain f_j' = ω_f (f_{j−1} − f_j), f_0 = e
             d1_1, d1_2, d1_3 = wf * (e - f1), wf * (f1 - f2), wf * (f2 - f3)
             d2_2, d2_3 = wf * (d1_1 - d1_2), wf * (d1_2 - d1_3)
@@ -107,8 +130,8 @@ class DcmStabilizer:
                 dp, clamped = 0.0, True
             elif dp < lo or dp > hi:
                 dp, clamped = min(max(dp, lo), hi), True
-            self.zmp_offset[i], self.clamped[i] = dp, clamped
-            c, v = self.offset[i], self.offset_vel[i]
+            self.zmp_offset[i], self.clamped[i] = dp, 1.0 if clamped else 0.0
+            c, v = float(self.offset[i]), float(self.offset_vel[i])
             if on:
                 acc = w2 * (eb - dp)
                 if clamped:
