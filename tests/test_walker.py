@@ -126,3 +126,89 @@ def test_step_adaptation_moves_the_steps_of_a_pushed_walk():
         dx = a["landing"][0] - on["landings_planned"][a["step"] - 1][0]
         assert abs(dx) <= p.max_adaptation + 1e-9
     assert on["options"]["step_adaptation"] is True
+
+
+def _front_foot_contact(cols: dict, pattern, start: float) -> list[tuple[float, float]]:
+    """For each double support between two steps, from the true bush forces of the front
+    foot (the one that just landed): (time from the phase's start until it carries 20 N [s],
+    its mean load over the first 0.2 s [N])."""
+    t = cols["t"]
+    out = []
+    for ph in pattern.phases[2:-1]:
+        if ph.kind != "double":
+            continue
+        t0, t1 = ph.t0 + start, ph.t1 + start
+        fz = cols[f"{ph.swing}_fz"]
+        m = (t >= t0) & (t < t1)
+        hit = m & (fz > 20.0)
+        first = float(t[hit][0] - t0) if hit.any() else t1 - t0
+        out.append((first, float(fz[m & (t < t0 + 0.2)].mean())))
+    return out
+
+
+def test_front_foot_meets_the_floor_sooner_in_double_support():
+    """The cause behind the lost backward pushes (``params.balance``): the robot leans back on
+    the rear hinge at touchdown and the front foot, held at its landing in the rear foot's
+    rigid frame, hovers. Following the measured lean down, it meets the floor sooner and
+    carries more of the first half of every double support of the nominal 8-step walk
+    (measured: first 20 N after 0.03–0.23 s → 0.02–0.12 s; mean load over the first 0.2 s
+    0–37 N, zero in three of seven → 40–50 N), and the vibration is no worse (5.85 →
+    5.41 mm)."""
+    runs = {}
+    for on in (False, True):
+        cols, s, pattern = _walk({"dcm_feedback": True, "front_foot_follows_lean": on})
+        assert not s["fell"]
+        runs[on] = (np.array(_front_foot_contact(cols, pattern, SETTLE)),
+                    s["metrics"]["dx_g_true_band_rms_m"])
+    (off, band_off), (on, band_on) = runs[False], runs[True]
+    print(f"\nfront foot (first 20 N [s], mean N over 0.2 s): off {np.round(off, 3).tolist()}"
+          f"\non {np.round(on, 3).tolist()}; band RMS {band_off * 1e3:.2f} → "
+          f"{band_on * 1e3:.2f} mm")
+    assert len(on) == 7
+    assert off[:, 0].max() > 0.2 and (off[:, 1] < 5.0).sum() >= 2  # the hover, without
+    assert on[:, 0].max() < 0.15
+    assert on[:, 1].min() > 30.0
+    assert band_on < 1.02 * band_off
+
+
+#: A representative subset of ``examples/push_table.py`` (gravity-aware, stabilizer on, 4
+#: steps, 0.2 s pushes at the table's phase times): cells the final code survives.
+SURVIVED = {
+    "early_ss_fwd_10": (3.5, 50.0, "x"), "late_ss_fwd_10": (3.95, 50.0, "x"),
+    "late_ds_back_10": (4.45, -50.0, "x"), "early_ds_fwd_10": (4.25, 50.0, "x"),
+    "early_ss_side_6": (3.5, 30.0, "y"), "late_ss_side_6": (3.95, 30.0, "y"),
+    "early_ds_side_6": (4.25, 30.0, "y"), "late_ds_side_6": (4.45, 30.0, "y"),
+}
+#: ... and cells still lost (issue 15's target not met there): strict xfail, so that a fix
+#: shows up.
+LOST = {"late_ss_back_10": (3.95, -50.0, "x"), "early_ds_back_10": (4.25, -50.0, "x")}
+
+
+def _pushed(at: float, force: float, axis: str, over: dict | None = None) -> dict:
+    push = {"gait.steps": 4, "push_at": at, "walk_push_duration": 0.2,
+            "walk_push_force": force, "walk_push_direction": axis, "dcm_feedback": True}
+    return _walk({**push, **(over or {})})[1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", sorted(SURVIVED))
+def test_push_table_subset_survived(case):
+    s = _pushed(*SURVIVED[case])
+    assert not s["fell"], s["fall_reason"]
+    assert s["travelled_distance"] > 0.9 * s["planned_distance"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", sorted(LOST))
+@pytest.mark.xfail(strict=True, reason="backward pushes late in single / early in double "
+                   "support: the support sole rolls onto its heel (params.balance)")
+def test_push_table_subset_still_lost(case):
+    assert not _pushed(*LOST[case])["fell"]
+
+
+@pytest.mark.slow
+def test_backward_push_late_in_double_support_needs_the_front_foot_down():
+    """10 N s backward late in double support: lost with the front foot held at its landing
+    height (the table had 4.5 N s there), caught with it following the lean (12.5 N s)."""
+    assert _pushed(4.45, -50.0, "x", {"front_foot_follows_lean": False})["fell"]
+    assert not _pushed(4.45, -50.0, "x")["fell"]

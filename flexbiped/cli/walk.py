@@ -42,7 +42,9 @@ def register(app: typer.Typer) -> None:
         steps: int = typer.Option(None, "--steps", help="Number of steps (default 8)."),
         seed: Seed = None,
         push_at: float = typer.Option(None, "--push-at", help="Time of a push \\[s]."),
-        push_force: float = typer.Option(None, "--push-force", help="Its x force \\[N]."),
+        push_force: float = typer.Option(
+            None, "--push-force", help="Its force \\[N] along --push-direction: + forward (x) "
+            "or to the left (y), − backward or to the right."),
         laser_noise: LaserNoise = None,
         laser_dropout: LaserDropout = None,
         ankle_stiffness_scale: StiffnessScale = None,

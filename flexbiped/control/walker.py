@@ -335,9 +335,10 @@ class Walker:
             # Double support: the front foot is held at its landing in the rear root's rigid
             # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
             # −15 mm at touchdown, −20 mm and more after a backward push) the floor under it
-            # is r · Δx_g/ℓ lower than that frame believes and the foot hovers: it took load
-            # 0.15–0.25 s into the 0.4 s double support of the nominal walk and not at all
-            # after a 10 N s backward push late in single support. The front foot follows the
+            # is r · Δx_g/ℓ lower than that frame believes and the foot hovers (nominal walk:
+            # first 20 N 0.03–0.23 s into the 0.4 s double support, no load at all over the
+            # first 0.2 s in three of seven; after a 10 N s backward push late in single
+            # support none in the whole double support). The front foot follows the
             # floor down (never up: that would unload it), by at most the lean the heel allows
             # (``_tilt_min``: beyond it the "lean" the lasers see is the sole rolling).
             tilt_x = c.dx_g / self._ell
