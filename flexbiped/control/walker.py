@@ -49,6 +49,8 @@ from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
+#: Plan-row columns the stabilizer reads each period: COG x, y, its velocity x, y, ZMP x, y.
+_PLAN_COLS = [3, 4, 9, 10, 21, 22]
 
 
 class LiveSample:
@@ -112,6 +114,8 @@ class Walker:
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
         self._rows, self._idx = self.pattern.sample_many(self._times)
+        self._plan_xy: list = []
+        self._plan_changed(0)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
         self.sample = LiveSample()
@@ -119,10 +123,10 @@ class Walker:
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                        b.max_offset)
+                                        b.max_offset, compiled=compiled)
         #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
         self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                       b.max_offset)
+                                       b.max_offset, compiled=compiled)
         self.adapter = StepAdapter(b, self.omega)
         self._box = (-1.0, 1.0, -1.0, 1.0)
         #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
@@ -173,6 +177,16 @@ class Walker:
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "lateral_amplitude": self.pattern.lateral_amplitude}
+
+    def _plan_changed(self, k: int) -> None:
+        """The plan rows from index k on changed: refresh the Python floats the period reads
+        (COG x, y, its velocity x, y, the ZMP x, y per row; a list read is ~20× cheaper than a
+        NumPy scalar)."""
+        new = self._rows[k:, _PLAN_COLS].tolist()
+        if k == 0:
+            self._plan_xy = new
+        else:
+            self._plan_xy[k:] = new
 
     @property
     def phases(self):
@@ -255,12 +269,16 @@ class Walker:
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
         kp = k - 1 if k > 0 else 0
-        px, py = self._rows[kp, 3:5].tolist()
+        plan = self._plan_xy
+        px, py, pvx, pvy, _, _ = plan[kp]
         enc, fb, load = self._measured(ph)
         dev = (fb[0] - px, fb[1] - py)
         st, est = self.stabilizer, self.estimator
-        prev_e = self._estimator_row(kp) if self._base is not None else self._rows[kp]
-        ex, ey, evx, evy = prev_e[3:5].tolist() + prev_e[9:11].tolist()
+        if self._base is None:
+            ex, ey, evx, evy = px, py, pvx, pvy
+        else:
+            prev_e = self._estimator_row(kp)
+            ex, ey, evx, evy = prev_e[3:5].tolist() + prev_e[9:11].tolist()
         dev_l = (load[0] - ex, load[1] - ey)
         if self._last_dev is not None and c.support != self._last_support:
             # The root switched. The new root's rigid frame is tilted against the old one by
@@ -291,9 +309,8 @@ class Walker:
             y0, y1 = (oy, fy) if oy <= fy else (fy, oy)
         box = (x0 - heel + m, x1 + toe - m, y0 - hw + m, y1 + hw - m)
         self._box = box
-        p_ref = self._rows[k, 21:23].tolist()
-        st.update(dev, p_ref, box, active, (True, self._lateral))
-        est.update(dev_l, p_ref, box, False)
+        p_ref = plan[k][4:6]
+        st.update_with(est, dev, dev_l, p_ref, box, active, (True, self._lateral))
         w = self.omega
         rx, ry = ex + evx / w, ey + evy / w
         self.dcm_ref = [rx, ry]
@@ -404,6 +421,7 @@ class Walker:
                 self.estimator.jump(i, dpos, dvel)
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
         self.pattern = pattern
 
     def _replan_now(self, t: float, k: int, pattern: WalkingPattern, t1: float) -> None:
@@ -419,6 +437,7 @@ class Walker:
                        [old[12 + i] - nrow[12 + i] for i in (0, 1)], (0.0, 0.0))
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
 
     def _replan_at_touchdown(self, t: float, k: int, pattern: WalkingPattern,
                              t1: float) -> None:
@@ -435,6 +454,7 @@ class Walker:
                        (rows[0][0] - orig[0], rows[0][1] - orig[1]))
         self._rows[k1:] = rows
         self._idx[k1:] = idx
+        self._plan_changed(k1)
 
     def _apply_pending(self, k: int) -> None:
         """At the touchdown of an adapted step the plan jumps to the re-planned one: the

@@ -84,3 +84,17 @@ def fill_reference(buf: np.ndarray, row: np.ndarray, s: np.ndarray
         buf[15 + i] += s[2, i]
         buf[21 + i] += s[3, i]
         buf[23 + i] += s[4, i]
+
+
+@njit(cache=True)
+def dcm_pair(f_fb: np.ndarray, s_fb: np.ndarray, f_est: np.ndarray, s_est: np.ndarray,
+             dev_x: float, dev_y: float, load_x: float, load_y: float, p_x: float,
+             p_y: float, box: np.ndarray, on_x: bool, on_y: bool, c: np.ndarray
+             ) -> None:  # pragma: no cover - compiled
+    """The walker's period in one call: the feedback stabilizer on ``dev`` (feedback on per
+    axis) and the load's DCM estimator on ``load`` (never active), both with the constants
+    ``c`` = (ω, ω_f, a, dt, 1 + k/ω, k, max_offset) (``DcmStabilizer.constants``)."""
+    dcm_update(f_fb, s_fb, dev_x, dev_y, p_x, p_y, box, on_x, on_y, c[0], c[1], c[2], c[3],
+               c[4], c[5], c[6])
+    dcm_update(f_est, s_est, load_x, load_y, p_x, p_y, box, False, False, c[0], c[1], c[2],
+               c[3], c[4], c[5], c[6])

@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from flexbiped.control.balance.dcm_kernel import dcm_update
+from flexbiped.control.balance.dcm_kernel import dcm_pair, dcm_update
 
 
 class DcmStabilizer:
@@ -62,6 +62,8 @@ class DcmStabilizer:
         (self.offset, self.offset_vel, self.offset_acc, self.offset_jerk, self.offset_snap,
          self.dcm_error, self.zmp_offset, self.clamped) = self._s
         self._box = np.zeros(4)
+        #: (ω, ω_f, a, dt, 1 + k/ω, k, max_offset): what the compiled twin needs
+        self.constants = np.array([omega, cutoff, self._a, dt, self.cp, gain, max_offset])
         self.compiled = compiled
         self.reset()
 
@@ -101,6 +103,23 @@ class DcmStabilizer:
         dcm_update(self._f, self._s, deviation[0], deviation[1], p_ref[0], p_ref[1], b,
                    active and axes[0], active and axes[1], self.omega, self.wf, self._a,
                    self.dt, self.cp, self.k, self.max_offset)
+
+    def update_with(self, estimator: DcmStabilizer, deviation: tuple[float, float],
+                    load: tuple[float, float], p_ref: tuple[float, float],
+                    box: tuple[float, float, float, float], active: bool,
+                    axes: tuple[bool, bool]) -> None:
+        """This stabilizer's :meth:`update` on ``deviation`` and ``estimator``'s on ``load``
+        (never active), same ``p_ref`` and ``box``, in one compiled call (the walker's
+        period; the estimator must have the same constants)."""
+        if not self.compiled:
+            self.update(deviation, p_ref, box, active, axes)
+            estimator.update(load, p_ref, box, False)
+            return
+        b = self._box
+        b[0], b[1], b[2], b[3] = box
+        dcm_pair(self._f, self._s, estimator._f, estimator._s, deviation[0], deviation[1],
+                 load[0], load[1], p_ref[0], p_ref[1], b, active and axes[0],
+                 active and axes[1], self.constants)
 
     def update_reference(self, deviation: tuple[float, float], p_ref: tuple[float, float],
                          box: tuple[float, float, float, float], active: bool = True,
