@@ -80,7 +80,9 @@ def _walk(over: dict):
 
 def test_stabilizer_keeps_the_paper_gaits_vibration():
     """Issue 15's criterion: the nominal 8-step gravity-aware walk with the stabilizer on walks
-    with the Δx_g band RMS within 10 % of off (measured 5.85 vs 5.45 mm), no adaptation, and
+    with the Δx_g band RMS within 10 % of off (measured 4.68 vs 5.45 mm; main before the
+    front foot followed the lean and the reaction force acted in double support: 5.85),
+    no adaptation, and
     every result states the options in force."""
     _, off, _ = _walk({"dcm_feedback": False})
     _, on, _ = _walk({"dcm_feedback": True})
@@ -153,10 +155,13 @@ def test_front_foot_meets_the_floor_sooner_in_double_support():
     carries more of the first half of every double support of the nominal 8-step walk
     (measured: first 20 N after 0.03–0.23 s → 0.02–0.12 s; mean load over the first 0.2 s
     0–37 N, zero in three of seven → 40–50 N), and the vibration is no worse (5.85 →
-    5.41 mm)."""
+    5.41 mm) — measured with the reaction force faded out in double support (main's
+    default); with it acting there (the stabilizer's default) the nominal walk needs the
+    front foot down: it falls without."""
     runs = {}
     for on in (False, True):
-        cols, s, pattern = _walk({"dcm_feedback": True, "front_foot_follows_lean": on})
+        cols, s, pattern = _walk({"dcm_feedback": True, "front_foot_follows_lean": on,
+                                  "double_support_reaction": False})
         assert not s["fell"]
         runs[on] = (np.array(_front_foot_contact(cols, pattern, SETTLE)),
                     s["metrics"]["dx_g_true_band_rms_m"])
@@ -169,6 +174,7 @@ def test_front_foot_meets_the_floor_sooner_in_double_support():
     assert on[:, 0].max() < 0.15
     assert on[:, 1].min() > 30.0
     assert band_on < 1.02 * band_off
+    assert _walk({"dcm_feedback": True, "front_foot_follows_lean": False})[1]["fell"]
 
 
 #: A representative subset of ``examples/push_table.py`` (gravity-aware, stabilizer on, 4

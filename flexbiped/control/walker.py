@@ -122,7 +122,7 @@ class Walker:
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
-        if b.dcm_feedback and b.reaction_in_double_support:
+        if b.dcm_feedback and b.double_support_reaction:
             # the paper's eq. (22) in double support too (``params.balance``)
             self.controller.reaction_in_ds = True
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,

@@ -107,7 +107,7 @@ class BalanceParams(StrictModel):
     switch_continuity: bool = True
     swing_tilt_compensation: bool = True
     front_foot_follows_lean: bool = True
-    reaction_in_double_support: bool = True
+    double_support_reaction: bool = True
     dcm_gain: NonNegative = Field(default=1.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
     zmp_margin: NonNegative = Field(default=0.02, le=0.1)
