@@ -179,6 +179,8 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
+                "front_foot_follows_lean": self._lower_front,
+                "double_support_reaction": bool(b.dcm_feedback and b.double_support_reaction),
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
     def _plan_changed(self, k: int) -> None:
