@@ -279,3 +279,25 @@ def test_compiled_update_equals_the_reference():
     for r, cols in enumerate(((3, 4), (9, 10), (15, 16), (21, 22), (23, 24))):
         want[list(cols)] += a._s[r]
     np.testing.assert_array_equal(buf, want)
+
+
+def test_cog_law_growth_separates_the_gain_sets():
+    """The walker's test for the reaction force in double support: the COG law alone on the
+    pendulum plant is stable for the gravity-aware and robust sets and has a real unstable
+    pole for eq. (29) — checked here against the characteristic polynomial written out
+    (two-mass plant with the pendulum term, eq. 22 with the reaction force)."""
+    from flexbiped.control.balance.loop_model import cog_law_growth
+
+    M, K, D, ell, g = 30.0, 1200.0, 30.0, 0.5, 9.81
+    ga = gravity_aware_design(M, K, ell)
+    pa = paper_design(M, K).gains
+    assert cog_law_growth(ga, M, K, D, ell, 0.56, g) < -1.0
+    assert cog_law_growth(CogGains(2500.0, 100.0, 0.0), M, K, D, ell, 0.56, g) < 0.0
+    grow = cog_law_growth(pa, M, K, D, ell, 0.56, g)
+    # independent truth: x_m'' = −k_gp x_m − k_gv x_m' + K_r K_g (x_l − x_m),
+    # M x_l'' = K_g (x_m − x_l) + D_g (x_m' − x_l') + (M g/ℓ) x_m
+    kp, kv, kr = pa.k_gp, pa.k_gv, pa.K_r
+    A = np.array([[0, 1, 0, 0], [-kp - kr * K, -kv, kr * K, 0], [0, 0, 0, 1],
+                  [(K + M * g / ell) / M, D / M, -K / M, -D / M]])
+    assert grow == pytest.approx(np.linalg.eigvals(A).real.max(), abs=1e-6)
+    assert 0.5 < grow < 2.0

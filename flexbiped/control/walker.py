@@ -40,6 +40,7 @@ import numpy as np
 
 from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
+from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
 from flexbiped.control.measurement import Command, Measurement
@@ -122,9 +123,16 @@ class Walker:
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
-        if b.dcm_feedback and b.double_support_reaction:
-            # the paper's eq. (22) in double support too (``params.balance``)
-            self.controller.reaction_in_ds = True
+        #: the paper's eq. (22) in double support too (``params.balance``), where the
+        #: reaction-force loop is stable on the pendulum plant (gravity-aware, not eq. 29)
+        self.ds_reaction = False
+        xg = getattr(gains, "x_gains", None)
+        if b.dcm_feedback and b.double_support_reaction and xg is not None and xg.K_r > 0:
+            bel = cfg.belief
+            self.ds_reaction = cog_law_growth(xg, bel.mass, bel.stiffness, bel.damping,
+                                              bel.pendulum_length, bel.z_g, bel.gravity) < 0.0
+            if self.ds_reaction:
+                self.controller.reaction_in_ds = True
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
                                         b.max_offset, compiled=compiled)
         #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
@@ -180,7 +188,7 @@ class Walker:
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "front_foot_follows_lean": self._lower_front,
-                "double_support_reaction": bool(b.dcm_feedback and b.double_support_reaction),
+                "double_support_reaction": self.ds_reaction,
                 "lateral_amplitude": self.pattern.lateral_amplitude}
 
     def _plan_changed(self, k: int) -> None:

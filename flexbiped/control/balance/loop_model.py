@@ -211,3 +211,16 @@ def step_cycle_multipliers(gains: CogGains, mass: float, stiffness: float, dampi
     to_single = switch(double["measure"], single["measure"], hold=False)
     mono = to_single @ expm(A_d * double_support) @ to_double @ expm(A_s * single_support)
     return np.linalg.eigvals(mono)
+
+
+def cog_law_growth(gains: CogGains, mass: float, stiffness: float, damping: float,
+                   pendulum_length: float, z_g: float, gravity: float = 9.81) -> float:
+    """The largest real part [rad/s] of the COG law (22) alone (law "off": no DCM feedback)
+    on the pendulum plant in single support, the held-deflection pole at 0 left out: < 0
+    when the reaction-force loop is stable on the gravity-loaded plant (gravity-aware
+    −3.7 rad/s, robust −0.5), > 0 for eq. (29) (the paper's +1.11: DESIGN.md's real pole).
+    The walker applies the reaction force in double support only where it is < 0."""
+    A = combined_loop_matrix(gains, mass, stiffness, damping, pendulum_length, z_g, 1.0,
+                             25.0, gravity, law="off")
+    ev = np.linalg.eigvals(A)
+    return float(ev[np.abs(ev) > 1e-9].real.max())
