@@ -46,7 +46,7 @@ from flexbiped.control.compiled_step import (
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
 from flexbiped.control.estimation.fusion import DeflectionFusion
-from flexbiped.control.estimation.ground import GroundEstimator
+from flexbiped.control.estimation.ground import GroundEstimator, sole_lean
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
@@ -248,6 +248,9 @@ class Controller:
             if c.ground_estimator != "off" else None
         self._ground_torque = c.ground_estimator == "torque"
         self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
+        #: The swing sole's pitch relative to the support sole that the walker asks [rad]
+        #: (toe up +; ``control.swing``: the ground's slope at the landing). 0: parallel.
+        self.swing_pitch = 0.0
         if compiled:
             self._warm_up()
 
@@ -530,7 +533,10 @@ class Controller:
             qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             if self.ground is not None and self.support is not None:  # the landed sole
-                self.ground.reroot(t, float(self.kin.p_f[2]), float(self.kin.p_f[0]))
+                fx, fy, fz = self.kin.p_f.tolist()  # its true height: less the lean's share
+                self.ground.reroot(t, fz - sole_lean(self.dx_g, self.beta * self.dy_roll,
+                                                     self.cfg.belief.pendulum_length,
+                                                     self._z_g, fx, fy), fx)
             self._switch_support(ref, q_act, qd_act)
         kin = self.kin
         kin.update(q_act, self.support)
@@ -561,6 +567,7 @@ class Controller:
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
         q_pitch, q_roll = level_angles_from_row(geometry[6][2], geometry[7][2],
                                                 geometry[8][2])
+        q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.

@@ -43,15 +43,21 @@ from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
+from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.measurement import Command, Measurement
+from flexbiped.control.swing import TerrainSwing
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.polynomials import poly_eval, quintic
+from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
 #: Plan-row columns the stabilizer reads each period: COG x, y, its velocity x, y, ZMP x, y.
 _PLAN_COLS = [3, 4, 9, 10, 21, 22]
+#: A swing that touches down farther than this from its planned landing [m] is held where it
+#: touched (``control.swing``), not finished along the plan on the ground.
+HOLD_DISTANCE = 0.02
 
 
 class LiveSample:
@@ -110,7 +116,14 @@ class Walker:
         self.start = start
         self.bal = b = cfg.balance
         self.g = cfg.belief.gravity
-        self.pattern = WalkingPattern(self.gait, self.g)
+        if model is None:  # the controller's rigid model (design data), built once here
+            from flexbiped.model.biped import build_model
+            _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
+                                   cfg.sim.timestep)
+        #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
+        self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
+                               else None)
+        self.pattern = self._make_pattern()
         self.omega = self.pattern.omega
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
@@ -175,6 +188,14 @@ class Walker:
         self._last_dev_l = (0.0, 0.0)
         #: When the safe stop re-planned the walk to end after the current step [s].
         self.stopped_at: float | None = None
+        #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
+        self.terrain = TerrainSwing(dt) if b.terrain_swing else None
+        self._terrain_heights = False  # the swing's heights still to be read (new frame)
+        self._terrain_replanned = False  # this swing's landing re-planned (double support)
+
+    def _make_pattern(self, landings: list[tuple[float, float]] | None = None
+                      ) -> WalkingPattern:
+        return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -189,7 +210,9 @@ class Walker:
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
-                "lateral_amplitude": self.pattern.lateral_amplitude}
+                "terrain_swing": b.terrain_swing,
+                "lateral_amplitude": self.pattern.lateral_amplitude,
+                "swing_momentum": self.swing_momentum is not None}
 
     def _plan_changed(self, k: int) -> None:
         """The plan rows from index k on changed: refresh the Python floats the period reads
@@ -227,8 +250,99 @@ class Walker:
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
+        if self.terrain is not None:
+            ph = self._terrain_swing(t, k, ph)
         self._fill(t, k, ph)
+        if self.terrain is not None:
+            self._terrain_fill(t, ph)
         return c.step(m)
+
+    # -- the swing on unknown ground (control.swing) --------------------------------------
+    def _terrain_swing(self, t: float, k: int, ph):
+        """Lift-off, the landing's height and pitch from the ground estimate, touchdown;
+        an actual landing off the plan re-plans the pattern. Returns the phase in force."""
+        ts, c = self.terrain, self.controller
+        if ph.kind == "single" and ph.step != ts.step:
+            # this period the root switches to the front foot (in c.step): the rear foot
+            # starts from the height the front foot landed on, negated (and the ground's pitch)
+            z0, prev = (-ts.landing[2], ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
+                        pitch0=-prev, move=(ph.swing_from, ph.swing_to))
+            self._terrain_heights = True
+            self._terrain_replanned = False
+            return ph
+        if ts.step == 0 or ph.step != ts.step or c.support != ph.support:
+            return ph
+        if self._terrain_heights:  # the new root is in place: its frame's ground map
+            self._terrain_heights = False
+            g = c.ground
+            if g is not None:
+                x = self.landings[ts.step - 1][0] - float(c.origin[0])
+                h = g.height_at(x)
+                ts.h = 0.0 if h is None else h
+                ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
+                if ahead is not None and behind is not None:
+                    ts.pitch = math.atan((ahead - behind) / 0.14)
+        if ph.kind == "double" and ts.landed and not self._terrain_replanned:
+            # the first period of the double support: re-plan from where the foot is
+            self._terrain_replanned = True
+            new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
+            old = self.landings[ts.step - 1]
+            if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
+                self._replan_landing(k, ts.step, new)
+                ph = self.pattern.phases[self._idx[k]]
+        fx, fy, fz = c.p_f.tolist()
+        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
+                         self._swing_lean(fx, fy))
+        if kind is not None:  # touched away from the planned landing: no dragging it there
+            lx, ly = self.landings[ts.step - 1]
+            far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
+            ts.hold_xy = ts.hold_xy or far > HOLD_DISTANCE
+        return ph
+
+    def _terrain_fill(self, t: float, ph) -> None:
+        """The swing reference reshaped for the ground, the swing pitch, the COG height."""
+        ts, c = self.terrain, self.controller
+        if ts.step == 0 or ph.step != ts.step:
+            return
+        buf = self.sample._buf
+        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
+                 self._swing_lean(float(c.p_f[0]), float(c.p_f[1])))
+        c.swing_pitch = ts.pitch_offset(t)
+        if ph.kind == "double":
+            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
+            buf[5] += z
+            buf[11] += vz
+            buf[17] += az
+
+    def _swing_lean(self, x: float, y: float) -> float:
+        """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the
+        set reads no laser): ``estimation.ground.sole_lean``."""
+        c = self.controller
+        if not c.lasers_used:
+            return 0.0
+        return sole_lean(c.dx_g, c.beta * c.dy_roll, self._ell, self._z_g, x, y)
+
+    def _replan_landing(self, k: int, j: int, new: tuple[float, float]) -> None:
+        """The pattern re-planned from now with step ``j`` landed at ``new`` (x, y) [m]
+        (world; later steps translate with it); the COG jump goes into the offset."""
+        lx, ly = self.landings[j - 1]
+        dx, dy = new[0] - lx, new[1] - ly
+        for i in range(j - 1, len(self.landings)):
+            x, y = self.landings[i]
+            self.landings[i] = (x + dx, y + dy)
+        pattern = self._make_pattern(self.landings)
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        for i in (0, 1):
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            self.stabilizer.shift(i, dpos, dvel)
+            if self._base is None:
+                self.estimator.jump(i, dpos, dvel)
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+        self._plan_changed(k)
+        self.pattern = pattern
 
     def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
                                      tuple[float, float]]:
@@ -369,8 +483,10 @@ class Walker:
             # first 20 N 0.03–0.23 s into the 0.4 s double support, no load at all over the
             # first 0.2 s in three of seven; after a 10 N s backward push late in single
             # support none in the whole double support). The front foot follows the
-            # floor down (never up: that would unload it), by at most the lean the heel allows
-            # (``_tilt_min``: beyond it the "lean" the lasers see is the sole rolling).
+            # floor down (never up: that would unload it), by at most the spring's lean with
+            # the weight on the heel edge (``_tilt_min``, a bound for a misread lean; measured:
+            # lowering by the whole lean the lasers see, sole roll included, up to 3 or 5 cm
+            # changed none of nine push cases).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = float(c.origin[0])
@@ -424,7 +540,7 @@ class Walker:
             return  # the plan ends after this step anyway
         self.gait = self.gait.model_copy(update={"steps": j})
         self.landings = self.landings[:j]
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
@@ -514,7 +630,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         if self.bal.replan_at_touchdown:
             self._replan_at_touchdown(t, k, pattern, t1)
         else:
