@@ -4,18 +4,73 @@ Everything here is beyond the paper; each part is a named switch that travels in
 (``Walker.options()``). ``dcm_feedback`` is the master switch (CLI ``walk --stabilizer``):
 off, the walker is the paper's controller on the fixed pattern, bit for bit. It is **off by
 default**: the baselines and the reproduction stay the paper's path, and issue 15's targets
-are not all met yet (backward pushes, the fast cadences); it costs +7.4 % of Δx_g band RMS on
-the paper's gait and helps against pushes (below). Measured on main 4bde574 (largest 0.2 s
-push survived by a 4-step gravity-aware walk, ``examples/push_table.py``, off → on, N s,
-forward/backward/sideways):
-early single support 6/9/3.5 → 10.5/8.5/6; late single support 3/5/8 → 3/3.5/7 (there
-survival is not monotonic: 4 N s falls either way, on survives 6–10, off only 6); early
-double support 22/3.5/11 → 22/3/14; late double support 18.5/5.5/10.5 → 16.5/4.5/9. Paper
-set: 5.5/0/2.5 → 13/7/6, 2.5/0/4 → 11/5.5/8.5, 17.5/2/7.5 → 23.5/0/12.5,
-19.5/0/8.5 → 17.5/0/12.5. Nominal 8-step gravity-aware walk: Δx_g band RMS 5.45 → 5.85 mm
-(+7.4 %), travel 0.977 → 0.980. Robust falls in the nominal walk either way. Most falls left
-are lateral: the lateral DCM error grows from step to step and the robot rolls over a sole's
-outer edge.
+are not all met (backward pushes late in single / early in double support, the fast
+cadences).
+
+**Pushes while walking** (``examples/push_table.py``: the largest 0.2 s push a 4-step walk
+survives, doubling from 2 N s and bisecting to 0.5 N s; N s forward / backward / sideways;
+issue 15's target ≥ 10 / ≥ 10 / ≥ 6 at every phase; branch pushes, after the merge of main
+7745899):
+
+=====================  ==============  ==============  ==============  ==============
+set, stabilizer        early single    late single     early double    late double
+=====================  ==============  ==============  ==============  ==============
+gravity-aware, off     6 / 9 / 3.5     3 / 5 / 8       22 / 3.5 / 11   18.5 / 5.5 / 10.5
+gravity-aware, main    10.5 / 8.5 / 6  3 / 3.5 / 7     22 / 3 / 14     16.5 / 4.5 / 9
+gravity-aware, on      12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
+same, 1 ms delay       12 / 10 / 8     14.5 / 6.5 / 9  24.5 / 5.5 / 14 17 / 10 / 10.5
+paper, on              PAPER_ESS       PAPER_LSS       PAPER_EDS       PAPER_LDS
+=====================  ==============  ==============  ==============  ==============
+
+("main": the stabilizer as it was on main 8875dc9; "1 ms delay": ``sim.sensor_delay`` 0.001.)
+Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
+stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
+``push_table.py grid`` (GRID_NOTE). The misses left: backward 7.5 N s late in single and
+6 N s early in double support.
+
+Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
+figures of this analysis are drawn by ``examples/push_table.py figure``):
+
+1. At touchdown the robot leans back on the rear hinge (Δx_g −8 … −15 mm in the nominal walk,
+   −20 mm after a backward push), and the front foot, held at its landing in the rear foot's
+   *rigid* frame, hovers r · Δx_g/ℓ above the floor: in the nominal 8-step walk its first
+   20 N came 0.03–0.23 s into the 0.4 s double support, and three of seven double supports
+   carried no load on it over their first 0.2 s; after 6–10 N s backward late in single
+   support it carried none during the whole double support.
+2. Meanwhile the pattern moves the COG across to the front foot through the rear foot
+   alone: the true COP sits at the rear heel (x, 4.2–4.5 s: 0.04–0.06 m, the heel edge at
+   0.035) — the rear sole rolls onto its heel, which the lasers read as "deflection" (−43 …
+   −100 mm where the spring had −20 mm) — and when the front foot finally takes the load, in
+   one jump
+   (780–1500 N spikes), the COG arrives with excess speed: the DCM 8 cm ahead of the plan in
+   x and 3–5 cm outward in y.
+3. In the next single support the lateral DCM passes the new support sole's outer edge and
+   the robot rolls over it: the "backward" falls are lateral falls, which no step can catch
+   (the swing foot may not cross over), and which step adaptation, acting on the landing
+   before the touchdown, did not prevent.
+   (Main's 3 N s late in single support forward was an artefact of the bisection: survival
+   was not monotonic there — 4 N s fell, 6–10 N s walked on.)
+
+The fixes (on with ``dcm_feedback``): ``front_foot_follows_lean`` — in double support the
+front foot's target follows the floor down by r · Δx_g/ℓ when the measured lean is backward,
+at most the spring's lean with the weight on the heel edge, M g · heel / k_θ = 0.059 rad
+(first 20 N after 0.02–0.12 s, 40–50 N over the first 0.2 s; band RMS 5.85 → 5.41 mm);
+``double_support_reaction`` — the reaction force (22) acts in double support too, as in the
+paper, where the COG law is stable on the pendulum plant (``loop_model.cog_law_growth``:
+gravity-aware −3.7 rad/s; eq. 29 +1.11 rad/s, and with it the paper set fell in the nominal
+walk). ``controller.reaction_in_double_support`` fades it out there because the deflection
+jumped at each touchdown as the front foot took the load; with the front foot down early the
+jump is gone (without ``front_foot_follows_lean`` the nominal walk falls). Nominal 8-step
+gravity-aware walk: Δx_g band RMS 5.45 mm off, 5.85 on main, **4.68** now (travel 0.974).
+
+Tried and not kept (measured on 8–9 of the failing cells): step adaptation on (with the
+front foot down: ±0.5–2 N s per cell, no cell gained beyond 0.5); the DCM feedback in both
+phases (no change) or laterally (the nominal walk falls); lowering the front foot by the
+whole lean the lasers see (3 or 5 cm: no change); clamping Δx_g to the spring's range in the
+reaction force (no change); the front foot lowered until the DOB touchdown estimate sees
+load (everything fell). What would catch the rest: timing — hold the lift-off until the
+front foot carries the body (a longer double support), which needs per-step durations in
+``pattern.walking_pattern`` (one duration for all steps today); not done.
 
 Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
@@ -85,6 +140,8 @@ Attributes:
     dcm_uses_lasers: the feedback measures the load (lasers) instead of the encoder COG.
     dcm_phases: where the feedback acts: "double", "single" or "both".
     switch_continuity, swing_tilt_compensation, front_foot_follows_lean: see above.
+    double_support_reaction: the reaction force in double support with the stabilizer,
+        where the COG law is stable on the pendulum plant (see above).
     dcm_gain: k [rad/s]. dcm_filter_cutoff: ω_f [rad/s]. zmp_margin: [m].
     max_offset: bound of the COG reference offset [m] (anti-windup).
     step_adaptation: move footsteps (true) or keep the plan's.
