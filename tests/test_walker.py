@@ -156,8 +156,8 @@ def test_front_foot_meets_the_floor_sooner_in_double_support():
     (measured: first 20 N after 0.03–0.23 s → 0.02–0.12 s; mean load over the first 0.2 s
     0–37 N, zero in three of seven → 40–50 N), and the vibration is no worse (5.85 →
     5.41 mm) — measured with the reaction force faded out in double support (main's
-    default); with it acting there (the stabilizer's default) the nominal walk needs the
-    front foot down: it falls without."""
+    default); with it acting there the nominal walk needs the front foot down (it fell
+    without: the walker applies it only with the front foot following the lean)."""
     runs = {}
     for on in (False, True):
         cols, s, pattern = _walk({"dcm_feedback": True, "front_foot_follows_lean": on,
@@ -174,7 +174,6 @@ def test_front_foot_meets_the_floor_sooner_in_double_support():
     assert on[:, 0].max() < 0.15
     assert on[:, 1].min() > 30.0
     assert band_on < 1.02 * band_off
-    assert _walk({"dcm_feedback": True, "front_foot_follows_lean": False})[1]["fell"]
 
 
 #: A representative subset of ``examples/push_table.py`` (gravity-aware, stabilizer on, 4

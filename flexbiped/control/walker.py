@@ -136,11 +136,17 @@ class Walker:
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
+        #: front foot follows the floor down in double support (see ``_fill``); not with
+        #: the touchdown-ended swings (``terrain_swing``), which own the foot's height
+        self._lower_front = bool(b.dcm_feedback and b.front_foot_follows_lean and
+                                 self.controller.lasers_used and not b.terrain_swing)
         #: the paper's eq. (22) in double support too (``params.balance``), where the
-        #: reaction-force loop is stable on the pendulum plant (gravity-aware, not eq. 29)
+        #: reaction-force loop is stable on the pendulum plant (gravity-aware, not eq. 29),
+        #: and only with the front foot down (measured: without it the nominal walk falls,
+        #: with the terrain swing too)
         self.ds_reaction = False
         xg = getattr(gains, "x_gains", None)
-        if b.dcm_feedback and b.double_support_reaction and xg is not None and xg.K_r > 0:
+        if self._lower_front and b.double_support_reaction and xg is not None and xg.K_r > 0:
             bel = cfg.belief
             self.ds_reaction = cog_law_growth(xg, bel.mass, bel.stiffness, bel.damping,
                                               bel.pendulum_length, bel.z_g, bel.gravity) < 0.0
@@ -166,9 +172,6 @@ class Walker:
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
         self._lateral = b.dcm_lateral
-        #: front foot follows the floor down in double support (see ``_fill``)
-        self._lower_front = bool(b.dcm_feedback and b.front_foot_follows_lean and
-                                 self.controller.lasers_used)
         #: the largest backward hinge lean the sole can carry [rad]: the spring torque
         #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
         bel = cfg.belief

@@ -19,7 +19,8 @@ gravity-aware, off     6 / 9 / 3.5     3 / 5 / 8       22 / 3.5 / 11   18.5 / 5.
 gravity-aware, main    10.5 / 8.5 / 6  3 / 3.5 / 7     22 / 3 / 14     16.5 / 4.5 / 9
 gravity-aware, on      12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
 same, 1 ms delay       12 / 10 / 8     14.5 / 6.5 / 9  24.5 / 5.5 / 14 17 / 10 / 10.5
-paper, on              PAPER_ESS       PAPER_LSS       PAPER_EDS       PAPER_LDS
+paper, main            13 / 7 / 6      11 / 5.5 / 8.5  23.5 / 0 / 12.5 17.5 / 0 / 12.5
+paper, on              13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
 =====================  ==============  ==============  ==============  ==============
 
 ("main": the stabilizer as it was on main 8875dc9; "1 ms delay": ``sim.sensor_delay`` 0.001.)
@@ -58,7 +59,9 @@ at most the spring's lean with the weight on the heel edge, M g · heel / k_θ =
 ``double_support_reaction`` — the reaction force (22) acts in double support too, as in the
 paper, where the COG law is stable on the pendulum plant (``loop_model.cog_law_growth``:
 gravity-aware −3.7 rad/s; eq. 29 +1.11 rad/s, and with it the paper set fell in the nominal
-walk). ``controller.reaction_in_double_support`` fades it out there because the deflection
+walk), and only with the front foot down (not with ``terrain_swing``, whose swing owns the
+foot's height: with both the level walk fell). ``controller.reaction_in_double_support``
+fades it out there because the deflection
 jumped at each touchdown as the front foot took the load; with the front foot down early the
 jump is gone (without ``front_foot_follows_lean`` the nominal walk falls). Nominal 8-step
 gravity-aware walk: Δx_g band RMS 5.45 mm off, 5.85 on main, **4.68** now (travel 0.974).
