@@ -26,7 +26,9 @@ paper, on              13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.
 ("main": the stabilizer as it was on main 8875dc9; "1 ms delay": ``sim.sensor_delay`` 0.001.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
-``push_table.py grid`` (GRID_NOTE). The misses left: backward 7.5 N s late in single and
+``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
+except late single and early double support backward, which fall at 8 and 10: the table is
+monotonic where it is read). The misses left: backward 7.5 N s late in single and
 6 N s early in double support.
 
 Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
