@@ -21,8 +21,17 @@ One period, top to bottom (:meth:`Walker.step`):
 4. in single support, step adaptation from the load's DCM: a landing moved by the error
    predicted at touchdown re-plans the pattern from the adapted steps; the reference stays
    continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
-   vanishes at touchdown); the swing height follows the tilt the lasers see;
-5. the whole-body controller's step on the modified reference: torques.
+   vanishes at touchdown); the swing height follows the tilt the lasers see; in double
+   support the front foot follows the measured backward lean down (it hovered: the cause of
+   the lost backward pushes, ``params.balance``);
+5. the whole-body controller's step on the modified reference: torques (with the
+   stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
+   acts in double support too, as in the paper).
+
+The per-period arithmetic of 3 and the reference fill run compiled
+(``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
+adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s
+``walker_step_us``).
 
 With ``balance.dcm_feedback`` false none of 2–4 touches the reference (the paper's path, bit
 for bit); the DCM telemetry is still computed.
