@@ -73,7 +73,9 @@ front foot down: ±0.5–2 N s per cell, no cell gained beyond 0.5); the DCM fee
 phases (no change) or laterally (the nominal walk falls); lowering the front foot by the
 whole lean the lasers see (3 or 5 cm: no change); clamping Δx_g to the spring's range in the
 reaction force (no change); the front foot lowered until the DOB touchdown estimate sees
-load (everything fell). What would catch the rest: timing — hold the lift-off until the
+load (everything fell); the swing foot lowered by the backward lean over its descent in
+single support too (early single support and late double support backward then fell;
+nominal band RMS 5.70 mm). What would catch the rest: timing — hold the lift-off until the
 front foot carries the body (a longer double support), which needs per-step durations in
 ``pattern.walking_pattern`` (one duration for all steps today); not done.
 
