@@ -44,9 +44,8 @@ figures of this analysis are drawn by ``examples/push_table.py figure``):
    alone: the true COP sits at the rear heel (x, 4.2–4.5 s: 0.04–0.06 m, the heel edge at
    0.035) — the rear sole rolls onto its heel, which the lasers read as "deflection" (−43 …
    −100 mm where the spring had −20 mm) — and when the front foot finally takes the load, in
-   one jump
-   (780–1500 N spikes), the COG arrives with excess speed: the DCM 8 cm ahead of the plan in
-   x and 3–5 cm outward in y.
+   one jump (780–1500 N spikes), the COG arrives with excess speed: the DCM 8 cm ahead of
+   the plan in x and 3–5 cm outward in y.
 3. In the next single support the lateral DCM passes the new support sole's outer edge and
    the robot rolls over it: the "backward" falls are lateral falls, which no step can catch
    (the swing foot may not cross over), and which step adaptation, acting on the landing
@@ -62,10 +61,9 @@ at most the spring's lean with the weight on the heel edge, M g · heel / k_θ =
 paper, where the COG law is stable on the pendulum plant (``loop_model.cog_law_growth``:
 gravity-aware −3.7 rad/s; eq. 29 +1.11 rad/s, and with it the paper set fell in the nominal
 walk), and only with the front foot down (not with ``terrain_swing``, whose swing owns the
-foot's height: with both the level walk fell). ``controller.reaction_in_double_support``
-fades it out there because the deflection
-jumped at each touchdown as the front foot took the load; with the front foot down early the
-jump is gone (without ``front_foot_follows_lean`` the nominal walk falls). Nominal 8-step
+foot's height: with both the level walk fell; without the front foot down the nominal walk
+fell too). ``controller.reaction_in_double_support`` fades it out there by default because
+the deflection jumped at each touchdown as the front foot took the load. Nominal 8-step
 gravity-aware walk: Δx_g band RMS 5.45 mm off, 5.85 on main, **4.68** now (travel 0.974).
 
 Tried and not kept (measured on 8–9 of the failing cells): step adaptation on (with the
