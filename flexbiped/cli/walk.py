@@ -75,11 +75,26 @@ def register(app: typer.Typer) -> None:
         mcap: Mcap = False,
         terrain: Terrain = None,
         ground_estimator: GroundEstimator = None,
+        plan: str = typer.Option(None, "--plan", help="Footstep plan TOML (see "
+                                 "examples/plans/); its name goes into the summary."),
+        turn: float = typer.Option(None, "--turn", help="Turn in place by DEG (+ left) over "
+                                   "--steps steps."),
+        arc_radius: float = typer.Option(None, "--arc-radius", help="Walk along a circle of "
+                                         "radius R \\[m] (+ left, |R| >= 0.3)."),
+        side_step: float = typer.Option(None, "--side-step", help="Side steps of M \\[m] per "
+                                        "step (+ left)."),
+        pause: float = typer.Option(None, "--pause", help="Straight walk with a standing "
+                                    "pause of S \\[s] after the middle step."),
+        odometry: str = typer.Option(None, "--odometry", help="Support-foot heading the "
+                                     "controller turns the plan with: plan (default), "
+                                     "encoders or imu (controller.odometry)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
         if push_direction is not None:
             check_choice("--push-direction", push_direction, ("x", "y"))
+        if odometry is not None:
+            check_choice("--odometry", odometry, ("plan", "encoders", "imu"))
         cfg = build(config, {
             "gait.step_length": step_length, "gait.single_support": single_support,
             "gait.double_support": double_support, "walk.walk_push_duration": push_duration,
@@ -91,7 +106,11 @@ def register(app: typer.Typer) -> None:
                               laser_mount_error),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
             "sim.terrain": terrain, "controller.ground_estimator": ground_estimator,
+            "controller.odometry": odometry,
         }, belief)
+        from flexbiped.pattern.footsteps import plan_from_options
+
+        steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
@@ -103,8 +122,9 @@ def register(app: typer.Typer) -> None:
         state = StateLog(cfg.sim.control_period) if folder is not None else None
         tap = mcap_tap(mcap, folder)  # None without --mcap
         with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
-            cols, summary, _ = run_walk(cfg, controller, progress=tick,
-                                        observer=chain_observers(state, tap))
+            cols, summary, pattern = run_walk(cfg, controller, progress=tick,
+                                              observer=chain_observers(state, tap),
+                                              plan=steps_plan)
         if folder is not None:
             from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
             from flexbiped.log import write_csv, write_json
@@ -113,6 +133,9 @@ def register(app: typer.Typer) -> None:
             write_csv(folder / f"walk_{controller}_state.csv", state.columns())
             plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
             plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
+            from flexbiped.analysis.plot_plan import plot_plan
+
+            plot_plan(cols, summary, pattern, folder / f"walk_plan_{controller}.png")
             write_json(folder / f"walk_{controller}.json", summary)
             if tap is not None:
                 tap.write(folder / f"walk_{controller}.mcap", cols, summary, cfg, "walk")
@@ -122,5 +145,8 @@ def register(app: typer.Typer) -> None:
                     if summary["fell"] else "")
                  + f", {summary['steps_completed']}/{summary['steps']} steps, travelled "
                  f"{summary['travelled_distance']:.3f} of {summary['planned_distance']:.3f} m, "
-                 f"Δx_g band RMS {m.get('dx_g_true_band_rms_m', float('nan')) * 1e3:.1f} mm")
+                 f"Δx_g band RMS {m.get('dx_g_true_band_rms_m', float('nan')) * 1e3:.1f} mm"
+                 f"; plan {summary['plan']}: heading error "
+                 f"{summary.get('heading_error_deg', float('nan')):.2f} deg, lateral "
+                 f"{summary.get('lateral_error_m', float('nan')):.3f} m")
         emit(summary, as_json, human)

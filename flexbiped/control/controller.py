@@ -50,6 +50,7 @@ from flexbiped.control.estimation.ground import GroundEstimator
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
+from flexbiped.control.heading import HeadingTask
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
 from flexbiped.control.kinematics import SupportKinematics
 from flexbiped.control.measurement import Command, Measurement
@@ -128,6 +129,9 @@ class Controller:
         self.K_fp, self.K_fv = np.array(c.K_fp), np.array(c.K_fv)
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
         self.posture = PostureLaw(self.null_Kp, self.null_Kv)
+        #: Beyond the paper (issue 16): the support frame's world yaw (odometry) and the
+        #: hip-yaw rows; idle on a straight plan with ``odometry = "plan"``.
+        self.heading = HeadingTask(self.dt, c.odometry, self.null_Kp, self.null_Kv)
         self.w_inv = 1.0 / np.array(c.weights)
         self.damping = c.singularity_damping
         self.solver = TaskSpaceSolver(self.w_inv, self.damping)
@@ -312,8 +316,12 @@ class Controller:
         the planned footprint: the COG error then stays continuous (no bump)."""
         if self.support is None:
             self.origin = np.array(ref.support_pos, dtype=float)
+            self.heading.start(self.origin, ref)
+        elif self.heading.active:  # the landed sole through the odometry (a turning plan)
+            self.origin = self.heading.reroot(self.kin, ref)
         else:
             self.origin = self.origin + np.array([self.kin.p_f[0], self.kin.p_f[1], 0.0])
+            self.heading.follow(self.origin)
         self._origin18[0:3] = self._origin18[3:6] = self.origin
         support = ref.support
         J_n = self._nominal_inertia(support)
@@ -387,7 +395,8 @@ class Controller:
             laser = np.array(self._ground_corrected(t, laser.tolist(), (-zl / ul, -zr / ur),
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
         f.update(t, self.kin.vectors, self.support, laser, m.laser_valid, m.gyro,
-                 m.gyro_valid, m.accel, m.accel_valid, (task[15].item(), task[16].item()),
+                 m.gyro_valid, m.accel, m.accel_valid,
+                 self.heading.to_support(task[15].item(), task[16].item()),
                  t0 <= t < t1, double)
         calibrated = t >= t1
         lad = self.ladder
@@ -495,8 +504,8 @@ class Controller:
         if not self.feedforward or w < 1e-6:
             return 0.0
         x, v, a = task[3].item(), task[9].item(), task[15].item()
-        jerk = getattr(ref, "com_jerk", _NO_DERIVATIVES)[0].item()
-        snap = getattr(ref, "com_snap", _NO_DERIVATIVES)[0].item()
+        jerk, snap = self.heading.along_x(getattr(ref, "com_jerk", _NO_DERIVATIVES),
+                                          getattr(ref, "com_snap", _NO_DERIVATIVES))
         xm, vm, am = self.inverse.motor_side(x, v, a, jerk, snap)
         task[3] = x + w * (xm - x)
         task[9] = v + w * (vm - v)
@@ -534,6 +543,7 @@ class Controller:
             self._switch_support(ref, q_act, qd_act)
         kin = self.kin
         kin.update(q_act, self.support)
+        self.heading.update(t, kin, m, ref, t >= self.calibrate[0])
 
         geometry = kin.vectors.tolist()
         ok_l, ok_r = m.laser_valid.tolist()
@@ -547,6 +557,7 @@ class Controller:
             self._foot_gains(ref)
         task = self._task
         np.subtract(ref.task, self._origin18, out=task)
+        self.heading.rotate(task)  # world axes → the support foot's (a turning plan)
         dx_expected = self._cog_feedforward(ref, task)
         if self.lateral_tilt and t >= self.calibrate[1]:
             # Beyond the paper: the whole robot rolling on a foot edge moves the true COG by
@@ -568,13 +579,15 @@ class Controller:
         self._ff_last = ff
         self._applied.exchange(self._tau_in)
         self._applied_a6.exchange(self._a6)
+        q_post = self.heading.posture_angles(q_act, qd_act, self._perm, kin, ref)
         if self.compiled:
             post = self.posture
             status = dense_step(
-                kin.J, kin.p6, q_act, qd_act, self._perm, task, self._K12, reaction,
+                kin.J, kin.p6, q_post, qd_act, self._perm, task, self._K12, reaction,
                 self._obs_y, self._obs_alpha, self._obs_c, self._u18, self._v18,
                 self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,
-                q_pitch, q_roll, self.w_inv, self.damping, self._J_n, self._J_inv, self._ankle,
+                q_pitch, q_roll, self.heading.weights(self.w_inv, ref), self.damping,
+                self._J_n, self._J_inv, self._ankle,
                 ff, self.tau_max, self._tau_in, self.tau, self._work)
             if status == SINGULAR:  # eq. (18) by least squares, as TaskSpaceSolver
                 y = least_squares_or_nan(*singular_system(self._work))
@@ -582,7 +595,7 @@ class Controller:
                                      self._tau_in, self.tau, self._work)
             self.saturated += status & SATURATED
         else:
-            self._dense_numpy(q_act, reaction, q_pitch, q_roll, ff)
+            self._dense_numpy(q_post, reaction, q_pitch, q_roll, ff)
         if self._limp is not None:  # joints whose encoder is lost beyond the hold time
             self.tau[self._limp] = 0.0
             self._tau_in[self._limp] = 0.0

@@ -18,6 +18,8 @@ Columns are in the controller's joint order (support leg first, ``joint_order``)
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 from numba import njit
@@ -85,6 +87,8 @@ class SupportKinematics:
         # the subtraction), 4-5 beam directions, 6-8 the swing shank's axes (Mᵀ).
         # with the pelvis at the identity the laser sites are fixed in the root frame
         self._beams = d.site_xpos[laser].copy()
+        # each sole's orientation in the root (pelvis) frame, views (the yaw readouts)
+        self._sole_R = {side: d.site_xmat[sole[side]].reshape(3, 3) for side in sole}
         self._world = np.zeros((9, 3))
         self._world[4:6] = d.site_xmat[laser][:, 2::3]
         #: (9, 3) the rows of ``_world`` in the support frame; the attributes are views of it.
@@ -98,6 +102,19 @@ class SupportKinematics:
         self.J_f, self.J_g = self.J[0:3], self.J[3:6]
         self.update(np.zeros(12), "right")  # loads the compiled part now, not at 1 kHz
         self.support = ""
+
+    def yaws(self) -> tuple[float, float]:
+        """(ψ_rel, ψ_f) [rad] after :meth:`update`: the pelvis's yaw in the support frame,
+        yaw(R_sᵀ) (the pelvis is the identity in the model), and the swing sole's,
+        yaw(R_sᵀ R_f) — the odometry's encoder readouts (``estimation.odometry``). Yaw =
+        atan2 of the rotated x axis's (y, x) components."""
+        R_s = self._sole_R[self.support]
+        R_f = self._sole_R["left" if self.support == "right" else "right"]
+        pelvis = math.atan2(R_s[0, 1], R_s[0, 0])
+        # (R_sᵀ R_f) e_x: the swing sole's x axis in the support frame
+        fx = R_s[0, 0] * R_f[0, 0] + R_s[1, 0] * R_f[1, 0] + R_s[2, 0] * R_f[2, 0]
+        fy = R_s[0, 1] * R_f[0, 0] + R_s[1, 1] * R_f[1, 0] + R_s[2, 1] * R_f[2, 0]
+        return pelvis, math.atan2(fy, fx)
 
     def update(self, q: np.ndarray, support: str) -> None:
         """Recompute everything for encoder angles ``q`` (12,) in actuator order."""

@@ -42,8 +42,11 @@ from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
+from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.params import Config, GaitParams
+from flexbiped.pattern.footsteps import FootstepPlan
+from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
@@ -56,13 +59,15 @@ class LiveSample:
     :class:`~flexbiped.control.reference.GridSample`, views of one buffer)."""
 
     __slots__ = ("t", "phase", "support", "task", "support_pos", "com_jerk", "com_snap",
-                 "_buf")
+                 "yaw", "_buf")
 
-    def __init__(self) -> None:
-        self._buf = b = np.zeros(25)
+    def __init__(self, yaw: bool = False) -> None:
+        self._buf = b = np.zeros(32)
         self.t, self.phase, self.support = 0.0, "double", "right"
         self.task, self.support_pos = b[0:18], b[18:21]
         self.com_jerk, self.com_snap = b[21:23], b[23:25]
+        #: a footstep plan's yaws (``pattern.plan_pattern.YAW_COLUMNS``), None when straight
+        self.yaw = b[25:32] if yaw else None
 
     com_pos = property(lambda self: self.task[3:6])
     com_vel = property(lambda self: self.task[9:12])
@@ -87,7 +92,8 @@ class Walker:
     Args:
         cfg: parameters; ``cfg.belief`` is the plant model, ``cfg.balance`` the stabilizer.
         gains: the COG gain set (``control.gain_sets.gain_set``).
-        plan: the gait (default ``cfg.gait``).
+        plan: the gait (default ``cfg.gait``: the straight ``WalkingPattern``), or a footstep
+            plan (``pattern.footsteps``: the ``PlanPattern`` with yaw; issue 16).
         start: standing time before the pattern starts [s].
         tail: time tabulated after the pattern's end [s] (the robot stands).
         model: the controller's rigid model (built from the design data if None).
@@ -99,22 +105,30 @@ class Walker:
     ``replan_time_max`` the longest re-plan [s].
     """
 
-    def __init__(self, cfg: Config, gains, plan: GaitParams | None = None,
+    def __init__(self, cfg: Config, gains, plan: GaitParams | FootstepPlan | None = None,
                  start: float = START, tail: float = 1.0, model=None, compiled: bool = True):
         self.cfg = cfg
-        self.gait = plan if plan is not None else cfg.gait
+        #: the footstep plan (None: the straight gait's pattern)
+        self.footsteps = plan if isinstance(plan, FootstepPlan) else None
+        if self.footsteps is not None:
+            self.gait = cfg.gait.model_copy(update={"steps": len(plan.steps),
+                                                    "first_support": plan.first_support})
+        else:
+            self.gait = plan if plan is not None else cfg.gait
         self.dt = dt = cfg.sim.control_period
         self.start = start
         self.bal = b = cfg.balance
         self.g = cfg.belief.gravity
-        self.pattern = WalkingPattern(self.gait, self.g)
+        self.pattern = self._make_pattern(None)
         self.omega = self.pattern.omega
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
         self._rows, self._idx = self.pattern.sample_many(self._times)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
-        self.sample = LiveSample()
+        self.sample = LiveSample(yaw=self.footsteps is not None)
+        #: step adaptation's limits are in world axes: it acts on straight plans only
+        self._may_adapt = self.footsteps is None or self.footsteps.is_straight
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
@@ -170,6 +184,13 @@ class Walker:
     def phases(self):
         return self.pattern.phases
 
+    def _make_pattern(self, landings: list[tuple[float, float]] | None):
+        """The pattern of the plan (with ``landings`` (x, y) per step instead of its own)."""
+        if self.footsteps is None:
+            return WalkingPattern(self.gait, self.g, landings)
+        plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
+        return PlanPattern(plan, self.gait, self.g)
+
     # -- the 1 kHz step -----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
         """One control period (module docstring)."""
@@ -188,7 +209,8 @@ class Walker:
             phases = b.dcm_phases
             active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
             self._stabilize(k, ph, active)
-        if b.dcm_feedback and ready and b.step_adaptation and ph.kind == "single" and \
+        if b.dcm_feedback and ready and b.step_adaptation and self._may_adapt and \
+                ph.kind == "single" and \
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
@@ -213,10 +235,16 @@ class Walker:
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
+        rot = c.heading.active  # a turning plan: the support frame's axes are yawed
+        if rot:
+            cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
+            gx, gy = cs * gx - sn * gy, sn * gx + cs * gy
         enc = (gx + ox, gy + oy)
         if not c.lasers_used:
             return enc, enc, enc
         dx, dy = c.dx_g, c.beta * c.dy_roll
+        if rot:
+            dx, dy = cs * dx - sn * dy, sn * dx + cs * dy
         live = (enc[0] + dx, enc[1] + dy)
         if not self.bal.dcm_uses_lasers:
             return enc, enc, live
@@ -269,13 +297,17 @@ class Walker:
         self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
         self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
-        if ph.kind == "single":
-            soles = [(ox, oy)]
-        else:
-            fx, fy, _ = c.p_f.tolist()
-            soles = [(ox, oy), (ox + fx, oy + fy)]
         row = self._rows[k]
-        box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+        if c.heading.active:  # yawed soles: the box around their rotated rectangles
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+        else:
+            if ph.kind == "single":
+                soles = [(ox, oy)]
+            else:
+                fx, fy, _ = c.p_f.tolist()
+                soles = [(ox, oy), (ox + fx, oy + fy)]
+            box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
         self._box = box
         p_ref = (row[21], row[22])
         st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
@@ -291,6 +323,8 @@ class Walker:
         buf = s._buf
         buf[0:21] = row[0:21]
         buf[21:25] = row[23:27]
+        if s.yaw is not None:
+            buf[25:32] = row[27:34]
         st = self.stabilizer
         for i in (0, 1):
             buf[3 + i] += st.offset[i]
@@ -371,7 +405,7 @@ class Walker:
             return  # the plan ends after this step anyway
         self.gait = self.gait.model_copy(update={"steps": j})
         self.landings = self.landings[:j]
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
@@ -458,7 +492,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         if self.bal.replan_at_touchdown:
             self._replan_at_touchdown(t, k, pattern, t1)
         else:

@@ -33,10 +33,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from flexbiped.analysis.plan_metrics import plan_metrics
 from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.control.reference import GridReference
 from flexbiped.control.walker import Walker
 from flexbiped.params import Config
+from flexbiped.pattern.footsteps import FootstepPlan
+from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.walking_pattern import WalkingPattern
 from flexbiped.sim.recorder import Recorder
 from flexbiped.sim.setup import build_rig, controller_report
@@ -54,19 +57,23 @@ def walk_reference(pattern: WalkingPattern, dt: float, n: int) -> GridReference:
 
 
 def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | None = None,
-             observer: Callable[[object, int], None] | None = None
-             ) -> tuple[dict, dict, WalkingPattern]:
+             observer: Callable[[object, int], None] | None = None,
+             plan: FootstepPlan | None = None) -> tuple[dict, dict, WalkingPattern]:
     """Run the walk; returns (columns, summary, pattern). See ``sim.recorder`` for columns;
     the walk adds ``x_zmp_est``, ``y_zmp_est`` (Sec. V-B estimate) and ``beam_hit_other``.
-    ``observer(rig, k)`` is called after every period (e.g. to render frames)."""
-    pattern = WalkingPattern(cfg.gait, cfg.belief.gravity)
+    ``observer(rig, k)`` is called after every period (e.g. to render frames). ``plan``: a
+    footstep plan (issue 16; default the straight gait of ``cfg.gait``); the summary adds
+    the plan's name and how well it was followed (``analysis.plan_metrics``)."""
+    pattern = (WalkingPattern(cfg.gait, cfg.belief.gravity) if plan is None
+               else PlanPattern(plan, cfg.gait, cfg.belief.gravity))
     dt = cfg.sim.control_period
     n = int(round((SETTLE + pattern.duration + 1.0) / dt))
     walker: Walker | None = None
 
     def make(cfg_, gains, model):
         nonlocal walker
-        walker = Walker(cfg_, gains, cfg_.gait, start=SETTLE, model=model)
+        walker = Walker(cfg_, gains, cfg_.gait if plan is None else plan, start=SETTLE,
+                        model=model)
         return walker
     rig = build_rig(cfg, controller, None, None, walker=make)
     rec = Recorder(n, rig)
@@ -103,7 +110,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
             cols[name] = extra[: len(cols["t"]), i]
         pattern = walker.pattern
     t_end = SETTLE + pattern.duration
-    g = cfg.gait
+    g = cfg.gait if plan is None else walker.gait
     x = cols["x_com_true"]  # empty if the physics blew up in the first period
     summary = {
         "controller": controller,
@@ -140,6 +147,13 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     lad = rig.controller.ladder  # control.modes
     summary["mode_timeline"] = [[t, mode] for t, mode in lad.timeline]
     summary["final_mode"] = lad.mode
+    summary["plan"] = plan.name if plan is not None else f"straight(steps={g.steps})"
+    summary.update(plan_metrics(cols, pattern, SETTLE))
+    odo = rig.controller.heading.odometry
+    summary["odometry"] = {"mode": odo.mode, "gyro_bias": odo.gyro_bias,
+                           "bias_samples": odo.bias_samples, "gyro_periods": odo.gyro_periods,
+                           "root": [odo.x, odo.y, odo.yaw],
+                           "pelvis_yaw_deg": float(np.degrees(odo.pelvis_yaw))}
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
     return cols, summary, pattern
