@@ -86,7 +86,8 @@ def register(app: typer.Typer) -> None:
         pause: float = typer.Option(None, "--pause", help="Straight walk with a standing "
                                     "pause of S \\[s] after the middle step."),
         odometry: str = typer.Option(None, "--odometry", help="Support-foot heading the "
-                                     "controller turns the plan with: plan (default), "
+                                     "controller turns the plan with: auto (default: imu "
+                                     "for a footstep plan, off for the paper's gait), plan, "
                                      "encoders or imu (controller.odometry)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
@@ -94,7 +95,7 @@ def register(app: typer.Typer) -> None:
         if push_direction is not None:
             check_choice("--push-direction", push_direction, ("x", "y"))
         if odometry is not None:
-            check_choice("--odometry", odometry, ("plan", "encoders", "imu"))
+            check_choice("--odometry", odometry, ("auto", "plan", "encoders", "imu"))
         cfg = build(config, {
             "gait.step_length": step_length, "gait.single_support": single_support,
             "gait.double_support": double_support, "walk.walk_push_duration": push_duration,
@@ -110,7 +111,8 @@ def register(app: typer.Typer) -> None:
         }, belief)
         from flexbiped.pattern.footsteps import plan_from_options
 
-        steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause)
+        steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause,
+                                       double_support)
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)

@@ -24,13 +24,19 @@ and eq. (20) holds both hip yaws at zero (q_yaw = 0). For a plan that turns, thr
    plan's pelvis, twists the closed chain against the floor until the feet slip (measured,
    heading off: a 3 s standing pause turned the robot by −9°, the final stance of a straight
    walk by −3°). There the front foot keeps the yaw it stands at (e_f = 0) and the pelvis
-   goes midway between the feet as they stand (e_p = ψ_rel − ψ_f/2), rates zero. They reach the compiled
+   goes midway between the feet as they stand (e_p = ψ_rel − ψ_f/2), rates zero. They reach
+   the compiled
    posture law through the angles it reads: in eq. (20)'s matrix the hip-yaw columns 0 and 6
    appear in their own rows only, and φ̈ᵢ = −K_p,i qᵢ − K_v,i q̇ᵢ there, so handing it
    qᵢ' = −(eᵢ + (K_v,i ṙᵢ + r̈ᵢ)/K_p,i) in place of qᵢ gives exactly the law above (the posture
    law is the only reader of those angles in the step).
-3. **Straight and ``plan`` odometry** (the default): ψ = 0 and the references are 0: nothing
-   above runs, the controller is the paper's bit for bit.
+3. **The paper's straight gait** with the default odometry ``auto`` (or ``plan``): ψ = 0 and
+   no yaw reference: nothing above runs, the controller is the paper's bit for bit. A
+   footstep plan (``auto``: with the gyro's heading) runs all of it from the first period.
+   Measured (gravity-aware, 90° turn in 8 steps): with the plan's yaws as the frame
+   (``plan``) the robot fell at step 4 — each support foot turns ±2° on its bushes within a
+   step (below), so the frame was that much off; with ``imu`` it ends 7 mm and −2.8° from
+   the plan.
 """
 
 from __future__ import annotations
@@ -50,7 +56,9 @@ class HeadingTask:
     """The support frame's world yaw and the hip-yaw rows (module docstring).
 
     Args:
-        dt: control period [s]. mode: the odometry's (``plan``, ``encoders``, ``imu``).
+        dt: control period [s]. mode: the odometry's (``plan``, ``encoders``, ``imu``), or
+            ``auto``: ``imu`` for a footstep plan (a reference with yaw), ``plan`` for the
+            paper's straight gait (no yaw in its reference: the paper's controller).
         null_Kp, null_Kv: (12,) the posture gains K_p^null, K_v^null (support first).
 
     Attributes:
@@ -60,8 +68,8 @@ class HeadingTask:
     """
 
     def __init__(self, dt: float, mode: str, null_Kp: np.ndarray, null_Kv: np.ndarray):
-        self.odometry = Odometry(dt, mode)
         self.mode = mode
+        self.odometry = Odometry(dt, "plan" if mode == "auto" else mode)
         self._kp = (float(null_Kp[0]), float(null_Kp[6]))
         self._kv = (float(null_Kv[0]), float(null_Kv[6]))
         self.active = False
@@ -69,7 +77,7 @@ class HeadingTask:
         self._q = np.zeros(12)
         self._w = np.zeros(12)
         self._walking = False  # the reference has entered its first single support
-        self._ever = mode != "plan"  # the rows run from the start unless the plan is straight
+        self._ever = mode not in ("plan", "auto")  # else from the first yaw on
 
     @property
     def yaw(self) -> float:
@@ -79,6 +87,9 @@ class HeadingTask:
     def start(self, support_pos: np.ndarray, ref) -> None:
         """The first root: the plan's footprint (its yaw from the reference, if it has one)."""
         yaw = _ref_yaw(ref)
+        if self.mode == "auto" and yaw is not None:  # a footstep plan: the gyro's heading
+            self.odometry.mode = "imu"
+            self._ever = True
         self.odometry.start(float(support_pos[0]), float(support_pos[1]),
                             0.0 if yaw is None else float(yaw[0]))
 

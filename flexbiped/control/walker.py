@@ -354,7 +354,8 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
+            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            dz = tilt_x * rx + tilt_y * ry
             buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 

@@ -119,10 +119,13 @@ class ControllerParams(StrictModel):
             ``edges`` (step edges and re-rootings onto a step re-referenced), ``torque``
             (also slopes, with the support ankle's DOB load torque / k_θ as the slow lean).
         odometry: beyond the paper (issue 16) — the support foot's world yaw the controller
-            turns the plan into its frame with (``control.estimation.odometry``): ``plan``
-            (the plan's footprint yaw: 0 on a straight plan, the paper's controller),
-            ``encoders`` (chained through the feet at each touchdown), ``imu`` (the pelvis
-            gyro's heading; it catches the feet turning on the floor).
+            turns the plan into its frame with (``control.estimation.odometry``, ``heading``):
+            ``plan`` (the plan's footprint yaw: 0 on the straight gait, the paper's
+            controller), ``encoders`` (chained through the feet at each touchdown), ``imu``
+            (the pelvis gyro's heading: it catches the feet turning on the floor), ``auto``
+            (default): ``imu`` for a footstep plan (``walk --plan/--turn/...``), ``plan`` for
+            the paper's gait (bit for bit the paper's path; ``--odometry imu`` keeps its
+            heading on long walks).
     """
 
     K_gp_robust: list[Finite] = Field(default_factory=lambda: [2500.0, 2500.0, 2500.0])
@@ -162,7 +165,7 @@ class ControllerParams(StrictModel):
     design_delay: NonNegative | None = None
     delay_aware_gains: bool = True
     ground_estimator: Literal["off", "edges", "torque"] = "off"
-    odometry: Literal["plan", "encoders", "imu"] = "plan"
+    odometry: Literal["auto", "plan", "encoders", "imu"] = "auto"
 
     _v3 = field_validator("K_gp_robust", "K_gv_robust", "K_fp", "K_fv", "K_fp_double_support",
                           "K_fv_double_support")(_three)

@@ -19,7 +19,8 @@ Generators (each names itself and its arguments in :attr:`FootstepPlan.name`):
   heading θ_k = angle · min(k, N−1)/(N−1) (the last step closes the stance, both feet at the
   final heading); the first swing opens (left foot for a left turn).
 * :func:`side_step_plan` — each step moves its foot ``distance`` sideways (the leading foot
-  opens the stance, the trailing one closes it); the first swing leads.
+  opens the stance, the trailing one closes it); the first swing leads; slower double
+  supports (:data:`SIDE_STEP_DOUBLE_SUPPORT`).
 * :func:`pause_plan` — the straight gait with a standing pause: the double support after step
   ``at`` lasts ``pause`` seconds (stop and start again).
 
@@ -57,6 +58,11 @@ MAX_REACH = 0.7
 #: Largest yaw between the two feet [rad]: each hip yaw then turns by half of it, within its
 #: ±0.6 rad range (``model.biped``) with a margin.
 MAX_SPLAY = math.radians(60.0)
+#: The side steps' double support [s]: the COG crosses the stance sideways in it. Measured
+#: (gravity-aware, 8 side steps of 0.04–0.06 m): with the gait's 0.4 s the true COG overshot
+#: the pattern's lateral swing by 26–42 mm and the robot fell over the sole's edge at step 3
+#: (robust too, at step 5); 0.8 s walked.
+SIDE_STEP_DOUBLE_SUPPORT = 0.8
 _STEP_KEYS = {"x", "y", "yaw_deg", "side", "single_support", "double_support"}
 _TOP_KEYS = {"name", "first_support", "step"}
 
@@ -207,10 +213,12 @@ def turn_plan(gait: GaitParams, angle: float) -> FootstepPlan:
                                    f"turn(deg={_fmt(math.degrees(angle))}, steps={n})"))
 
 
-def side_step_plan(gait: GaitParams, distance: float) -> FootstepPlan:
+def side_step_plan(gait: GaitParams, distance: float,
+                   double_support: float | None = None) -> FootstepPlan:
     """Side steps: each step moves its foot ``distance`` [m] sideways (> 0: left), the
     leading foot first; x and yaw stay 0. ``gait.steps`` steps move the robot
-    distance · steps / 2 (an odd count ends with the stance open)."""
+    distance · steps / 2 (an odd count ends with the stance open). The double supports last
+    ``double_support`` [s] (default :data:`SIDE_STEP_DOUBLE_SUPPORT`)."""
     if not (math.isfinite(distance) and 0.0 < abs(distance) <= 0.25):
         raise ConfigError(f"side step must be within 0 < |M| <= 0.25 m, got {distance!r}")
     first = "right" if distance > 0.0 else "left"  # the leading foot swings first
@@ -219,7 +227,9 @@ def side_step_plan(gait: GaitParams, distance: float) -> FootstepPlan:
     for side in _side_seq(first, gait.steps):
         at[side] += distance
         poses.append((0.0, at[side], 0.0))
-    return check_plan(FootstepPlan(_steps(gait, first, poses), w, first,
+    ds = SIDE_STEP_DOUBLE_SUPPORT if double_support is None else double_support
+    timing = {k: ds for k in range(gait.steps - 1)}
+    return check_plan(FootstepPlan(_steps(gait, first, poses, timing), w, first,
                                    f"side_step(m={_fmt(distance)}, steps={gait.steps})"))
 
 
@@ -341,10 +351,12 @@ def _number(v: object, src: str, key: str) -> float:
 
 def plan_from_options(gait: GaitParams, plan_file: str | None = None,
                       turn_deg: float | None = None, arc_radius: float | None = None,
-                      side_step: float | None = None, pause: float | None = None
-                      ) -> FootstepPlan | None:
+                      side_step: float | None = None, pause: float | None = None,
+                      double_support: float | None = None) -> FootstepPlan | None:
     """The plan the ``walk`` options name (at most one of them), or None (the straight gait's
-    own pattern). Raises ConfigError (one line) for two at once or a bad value."""
+    own pattern). ``double_support``: the value given on the command line, if any (the
+    side steps' own default otherwise). Raises ConfigError (one line) for two at once or a
+    bad value."""
     given = {name: v for name, v in (("--plan", plan_file), ("--turn", turn_deg),
                                      ("--arc-radius", arc_radius),
                                      ("--side-step", side_step), ("--pause", pause))
@@ -360,7 +372,7 @@ def plan_from_options(gait: GaitParams, plan_file: str | None = None,
     if arc_radius is not None:
         return arc_plan(gait, arc_radius)
     if side_step is not None:
-        return side_step_plan(gait, side_step)
+        return side_step_plan(gait, side_step, double_support)
     if pause is not None:
         return pause_plan(gait, pause)
     return None

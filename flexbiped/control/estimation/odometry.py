@@ -15,11 +15,15 @@ the root sole's (x, y) and yaw ψ — is what this estimator keeps. Each period:
   nearly level: the body rates' tilt coupling ω_x sin θ is second order), and the support
   foot's yaw follows as ψ = ψ_p − ψ_rel.
 * **Gyro bias.** The BMI088's zero-rate offset (±1 °/s, ``params.sensors``) would turn the
-  heading by 2° a second. It is taken while the robot stands on its first support: from the
-  start of the calibration window until the first single support (in the walk 0.3–2.2 s,
-  1 900 samples), as b = (∫ω_z dt − Δψ_rel)/T (the encoders' pelvis yaw takes out the little
-  the pelvis turns). White noise σ = 7.7e-3 rad/s per sample leaves σ_b = σ/√N ≈ 1.8e-4
-  rad/s: 1.3° of heading over a 100-step walk (124 s), the largest term of the error budget.
+  heading by 1° a second. It is the mean z rate while the robot stands on its first support:
+  from the start of the calibration window until the first single support (in the walk
+  0.3–2.2 s, 1 900 samples), the pelvis held still by the posture law. White noise
+  σ = 7.7e-3 rad/s per sample leaves σ_b = σ/√N ≈ 1.8e-4 rad/s: 1.3° of heading over a
+  100-step walk (124 s), the largest term of the error budget. Measured (seeds 0–2, 1-step
+  walks): the pelvis turns by 0.009° in that window (8e-5 rad/s if read as bias), while the
+  encoders' ψ_rel turns by 0.037° — the support foot creeps by −0.028° on its bushes while
+  the weight shifts — so b = (∫ω_z dt − Δψ_rel)/T was worse (bias errors −3.1e-4 to −4.4e-4
+  rad/s, 2° over the walk).
 * **Loss.** An invalid gyro reading is never integrated: ψ holds (the encoder chain carries
   the heading through the touchdowns) and ψ_p re-anchors on it when the gyro returns.
 
@@ -32,7 +36,7 @@ from __future__ import annotations
 
 import math
 
-MODES = ("plan", "encoders", "imu")
+MODES = ("plan", "encoders", "imu")  # ``auto`` is resolved by ``control.heading``
 
 
 class Odometry:
@@ -59,7 +63,6 @@ class Odometry:
         self.gyro_periods = 0
         self._rel = 0.0  # the pelvis's yaw in the support frame (encoders)
         self._sum = 0.0  # ∫ω_z dt over the bias window
-        self._rel0: float | None = None  # ψ_rel at the window's start
         self._bias_open = True  # the bias window has not closed yet
         self._anchored = False  # ψ_p anchored on the encoders (first period, gyro back)
 
@@ -85,13 +88,10 @@ class Odometry:
         ok = gyro_valid and math.isfinite(gyro_z)
         if self._bias_open:
             if calibrating and standing and ok:
-                if self._rel0 is None:
-                    self._rel0 = pelvis_rel_yaw
                 self._sum += gyro_z * self.dt
                 self.bias_samples += 1
             elif self.bias_samples and not standing:
-                T = self.bias_samples * self.dt
-                self.gyro_bias = (self._sum - (pelvis_rel_yaw - self._rel0)) / T
+                self.gyro_bias = self._sum / (self.bias_samples * self.dt)
                 self._bias_open = False
         if not ok or self._bias_open:  # no reading, or no bias yet: the encoder chain
             self.pelvis_yaw = self.yaw + pelvis_rel_yaw
