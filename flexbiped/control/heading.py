@@ -20,11 +20,14 @@ and eq. (20) holds both hip yaws at zero (q_yaw = 0). For a plan that turns, thr
      + ψ̈_sw^ref − ψ̈_pel^ref;
 
    the projection (I − J⁺J) keeps them off the sole and COG tasks. In double support the
-   floor holds both feet: servoing the front foot's yaw to the plan's, or both hips to the
-   plan's pelvis, twists the closed chain against the floor until the feet slip (measured,
-   heading off: a 3 s standing pause turned the robot by −9°, the final stance of a straight
-   walk by −3°). There the front foot keeps the yaw it stands at (e_f = 0) and the pelvis
-   goes midway between the feet as they stand (e_p = ψ_rel − ψ_f/2), rates zero. They reach
+   floor holds both feet and the pelvis yaw is fixed by them: any yaw servo there twists the
+   closed chain until a foot slips. Measured: with the paper's zero hip yaws in double
+   support a 3 s standing pause turned the robot by −9°; with the front foot servoed to the
+   plan's yaw, or the pelvis to midway between the feet, the landed foot turned back by
+   3–6° in each double support of the 1 m arc (final yaw −7.3°). There both rows hold
+   (e = 0, rates zero: damping only), and the front hip yaw's weight in eq. (18)'s W is
+   raised (:data:`DS_YAW_WEIGHT`) so that the pseudo-inverse does not move it either (the
+   feet splayed by 3.4° in each double support without it, 0.2° with it). They reach
    the compiled
    posture law through the angles it reads: in eq. (20)'s matrix the hip-yaw columns 0 and 6
    appear in their own rows only, and φ̈ᵢ = −K_p,i qᵢ − K_v,i q̇ᵢ there, so handing it
@@ -176,8 +179,7 @@ class HeadingTask:
             e_p = _wrap(pel_rel - (pel_yaw - psi))
             e_f = _wrap((sw_yaw - psi) - sw_rel)
         else:  # both feet down: no twist against the floor (module docstring, item 2)
-            e_p = _wrap(pel_rel - 0.5 * sw_rel)
-            e_f = 0.0
+            e_p = e_f = 0.0
             sw_rate = sw_acc = pel_rate = pel_acc = 0.0
         self.yaw_error = (e_p, e_f)
         q = self._q
