@@ -27,19 +27,22 @@ and eq. (20) holds both hip yaws at zero (q_yaw = 0). For a plan that turns, thr
    3–6° in each double support of the 1 m arc (final yaw −7.3°). There both rows hold
    (e = 0, rates zero: damping only), and the front hip yaw's weight in eq. (18)'s W is
    raised (:data:`DS_YAW_WEIGHT`) so that the pseudo-inverse does not move it either (the
-   feet splayed by 3.4° in each double support without it, 0.2° with it). They reach
-   the compiled
-   posture law through the angles it reads: in eq. (20)'s matrix the hip-yaw columns 0 and 6
-   appear in their own rows only, and φ̈ᵢ = −K_p,i qᵢ − K_v,i q̇ᵢ there, so handing it
-   qᵢ' = −(eᵢ + (K_v,i ṙᵢ + r̈ᵢ)/K_p,i) in place of qᵢ gives exactly the law above (the posture
-   law is the only reader of those angles in the step).
+   feet splayed by 3.4° in each double support without it, 0.2° with it). Only the
+   standing start, feet side by side, holds the pelvis midway between them (e_p = ψ_rel −
+   ψ_f/2): the odometry takes the gyro's bias while the pelvis is still (left free there,
+   the 100-step walk's heading ended 4.4° off, the odometry's 4.9°).
+
+   The rows reach the compiled posture law through the angles it reads: in eq. (20)'s matrix
+   the hip-yaw columns 0 and 6 appear in their own rows only, and φ̈ᵢ = −K_p,i qᵢ − K_v,i q̇ᵢ
+   there, so handing it qᵢ' = −(eᵢ + (K_v,i ṙᵢ + r̈ᵢ)/K_p,i) in place of qᵢ gives exactly the
+   law above (the posture law is the only reader of those angles in the step).
 3. **The paper's straight gait** with the default odometry ``auto`` (or ``plan``): ψ = 0 and
    no yaw reference: nothing above runs, the controller is the paper's bit for bit. A
    footstep plan (``auto``: with the gyro's heading) runs all of it from the first period.
    Measured (gravity-aware, 90° turn in 8 steps): with the plan's yaws as the frame
-   (``plan``) the robot fell at step 4 — each support foot turns ±2° on its bushes within a
-   step (below), so the frame was that much off; with ``imu`` it ends 7 mm and −2.8° from
-   the plan.
+   (``plan``) the robot fell at step 4 — each support foot turns by ±2° on its bushes within
+   a step (``estimation.odometry``), so the frame was that much off; with ``imu`` it ends
+   7 mm and −0.1° from the plan.
 """
 
 from __future__ import annotations
@@ -178,6 +181,9 @@ class HeadingTask:
         if ref.phase == "single":
             e_p = _wrap(pel_rel - (pel_yaw - psi))
             e_f = _wrap((sw_yaw - psi) - sw_rel)
+        elif not self._walking:  # the standing start: the pelvis held midway (the gyro's
+            e_p, e_f = _wrap(pel_rel - 0.5 * sw_rel), 0.0  # bias is taken while it is still)
+            sw_rate = sw_acc = pel_rate = pel_acc = 0.0
         else:  # both feet down: no twist against the floor (module docstring, item 2)
             e_p = e_f = 0.0
             sw_rate = sw_acc = pel_rate = pel_acc = 0.0
