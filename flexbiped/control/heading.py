@@ -210,13 +210,14 @@ def _ref_yaw(ref):
 
 
 def yawed_support_box(double: bool, origin: tuple[float, float], yaw: float, kin,
-                      heel: float, toe: float, half_width: float, margin: float
-                      ) -> tuple[float, float, float, float]:
+                      heel: float, toe: float, half_width: float, margin: float,
+                      frame: float = 0.0) -> tuple[float, float, float, float]:
     """The stabilizer's box (``balance.support_polygon.support_box``) for yawed soles: the
     axis-aligned box (x_lo, x_hi, y_lo, y_hi) [m] around the rotated sole rectangles (the root
     sole at ``origin`` with yaw ``yaw``; in double support also the other sole, at the
     kinematics' p_f and ψ_f in the root frame), shrunk by ``margin``. Larger than the soles'
-    hull (safe side only for small yaws; the margin covers the gaits' turns of ≤ 30°)."""
+    hull (safe side only for small yaws; the margin covers the gaits' turns of ≤ 30°).
+    ``frame``: the box in axes turned by this yaw [rad] instead of the world's (x, y)."""
     c, s = math.cos(yaw), math.sin(yaw)
     soles = [(origin[0], origin[1], yaw)]
     if double:
@@ -224,10 +225,12 @@ def yawed_support_box(double: bool, origin: tuple[float, float], yaw: float, kin
         soles.append((origin[0] + c * fx - s * fy, origin[1] + s * fx + c * fy,
                       yaw + kin.yaws()[1]))
     xs, ys = [], []
+    cf, sf = math.cos(frame), math.sin(frame)
     for x0, y0, a in soles:
         ca, sa = math.cos(a), math.sin(a)
         for u, v in ((-heel, -half_width), (-heel, half_width), (toe, -half_width),
                      (toe, half_width)):
-            xs.append(x0 + ca * u - sa * v)
-            ys.append(y0 + sa * u + ca * v)
+            x, y = x0 + ca * u - sa * v, y0 + sa * u + ca * v
+            xs.append(cf * x + sf * y)
+            ys.append(-sf * x + cf * y)
     return min(xs) + margin, max(xs) - margin, min(ys) + margin, max(ys) - margin

@@ -52,6 +52,8 @@ from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
+#: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
+FINAL_YAW_FIX = math.radians(6.0)
 
 
 class LiveSample:
@@ -126,9 +128,13 @@ class Walker:
         self._rows, self._idx = self.pattern.sample_many(self._times)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
-        self.sample = LiveSample(yaw=self.footsteps is not None)
+        # yaw references: a footstep plan's, or zeros (the straight gait) with a heading kept
+        self.sample = LiveSample(yaw=self.footsteps is not None or
+                                 cfg.controller.odometry in ("encoders", "imu"))
         #: step adaptation's limits are in world axes: it acts on straight plans only
         self._may_adapt = self.footsteps is None or self.footsteps.is_straight
+        #: a plan that turns: the stabilizer runs in the walk's axes (:meth:`_to_walk`)
+        self._turns = not self._may_adapt
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
@@ -280,6 +286,9 @@ class Walker:
         st, est = self.stabilizer, self.estimator
         prev_e = self._estimator_row(k - 1 if k > 0 else 0)
         dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
+        turn = self._turns  # a plan that turns: the stabilizer works in the walk's axes
+        if turn:
+            dev, dev_l, enc = (self._to_walk(k, v) for v in (dev, dev_l, enc))
         if self._last_dev is not None and c.support != self._last_support:
             # The root switched. The new root's rigid frame is tilted against the old one by
             # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
@@ -310,12 +319,52 @@ class Walker:
             box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
         self._box = box
         p_ref = (row[21], row[22])
+        if turn:
+            p_ref = self._to_walk(k, p_ref)
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin,
+                                    frame=self._rows[k][31])
         st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
         est.update(dev_l, p_ref, box, False)
         w = self.omega
         self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
-        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
-        self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
+        xi_e, dp = est.dcm_error, st.zmp_offset
+        if turn:
+            xi_e, dp = self._from_walk(k, xi_e), self._from_walk(k, dp)
+        self.dcm = [self.dcm_ref[0] + xi_e[0], self.dcm_ref[1] + xi_e[1]]
+        self.zmp_cmd = [row[21] + dp[0], row[22] + dp[1]]
+
+    def _last_step_yaw(self, t: float, ph, buf: np.ndarray) -> None:
+        """The last step's swing yaw corrected for the support foot's measured turn: the
+        walk ends with the feet's mean yaw on the plan's final heading. The support foot turns
+        on its bushes during a step (±2° in the straight walk, up to −5.6° in its last step:
+        ``estimation.odometry``); the odometry measures it, and the landing foot takes the
+        opposite, δ = ψ_sup^plan − ψ_sup (at most :data:`FINAL_YAW_FIX`), blended in over the
+        swing by the quintic rest-to-rest shape. Earlier steps are not corrected this way: the
+        feet's turns alternate in sign from step to step, and landing each foot against the
+        other's would splay them further at every step."""
+        c = self.controller
+        if not c.heading.active:
+            return
+        d = math.atan2(math.sin(buf[25] - c.heading.yaw), math.cos(buf[25] - c.heading.yaw))
+        d = min(max(d, -FINAL_YAW_FIX), FINAL_YAW_FIX)
+        T = ph.t1 - ph.t0
+        u = min(max((t - self.start - ph.t0) / T, 0.0), 1.0)
+        buf[26] += d * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+
+    def _to_walk(self, k: int, v) -> tuple[float, float]:
+        """A world (x, y) in the walk's axes at row k: turned by −θ, θ the plan's pelvis yaw
+        (a turning plan: the stabilizer's sagittal-only law acts along the walk, not along
+        world x, which is lateral once the robot has turned 90°)."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] + s * v[1], -s * v[0] + c * v[1]
+
+    def _from_walk(self, k: int, v) -> tuple[float, float]:
+        """The inverse of :meth:`_to_walk`."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] - s * v[1], s * v[0] + c * v[1]
 
     def _fill(self, t: float, k: int, ph) -> None:
         """The controller's reference: the plan's row plus the offsets."""
@@ -324,14 +373,26 @@ class Walker:
         buf[0:21] = row[0:21]
         buf[21:25] = row[23:27]
         if s.yaw is not None:
-            buf[25:32] = row[27:34]
+            if self.footsteps is not None:
+                buf[25:32] = row[27:34]
+            else:
+                buf[25:32] = 0.0
+            if ph.kind == "single" and ph.step == self.gait.steps:
+                self._last_step_yaw(t, ph, buf)
         st = self.stabilizer
-        for i in (0, 1):
-            buf[3 + i] += st.offset[i]
-            buf[9 + i] += st.offset_vel[i]
-            buf[15 + i] += st.offset_acc[i]
-            buf[21 + i] += st.offset_jerk[i]
-            buf[23 + i] += st.offset_snap[i]
+        if self._turns:  # the offsets are in the walk's axes (frame-rate terms left out)
+            for j, name in ((3, "offset"), (9, "offset_vel"), (15, "offset_acc"),
+                            (21, "offset_jerk"), (23, "offset_snap")):
+                wx, wy = self._from_walk(k, getattr(st, name))
+                buf[j] += wx
+                buf[j + 1] += wy
+        else:
+            for i in (0, 1):
+                buf[3 + i] += st.offset[i]
+                buf[9 + i] += st.offset_vel[i]
+                buf[15 + i] += st.offset_acc[i]
+                buf[21 + i] += st.offset_jerk[i]
+                buf[23 + i] += st.offset_snap[i]
         fix = self._swing_fix
         if fix is not None:
             t0, t1, cx, cy = fix
@@ -409,11 +470,13 @@ class Walker:
         pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
+        dp, dv = (old[3] - nrow[3], old[4] - nrow[4]), (old[9] - nrow[9], old[10] - nrow[10])
+        if self._turns:
+            dp, dv = self._to_walk(k, dp), self._to_walk(k, dv)
         for i in (0, 1):
-            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
-            self.stabilizer.shift(i, dpos, dvel)
+            self.stabilizer.shift(i, dp[i], dv[i])
             if self._base is None:
-                self.estimator.jump(i, dpos, dvel)
+                self.estimator.jump(i, dp[i], dv[i])
         self._rows[k:] = rows
         self._idx[k:] = idx
         self.pattern = pattern
