@@ -2,8 +2,9 @@
 
 Planned footsteps: outlines of the soles at the plan's landings (the two initial ones dashed);
 measured: the true soles where each step stood at the end of the double support after it
-(``analysis.plan_metrics``), filled, the right foot blue and the left red. COG: the pattern's
-command (grey) and the simulator's true COG (black). World frame, equal axes [m].
+(``analysis.plan_metrics``), filled, the right foot blue and the left red; each planned sole
+carries its step number. COG: the pattern's command (orange) and the simulator's true COG
+(black). World frame, equal axes [m].
 """
 
 from __future__ import annotations
@@ -32,32 +33,38 @@ def _sole(x: float, y: float, yaw: float) -> np.ndarray:
 def plot_plan(cols: dict, summary: dict, pattern, path: str | Path) -> Path:
     """Draw the walk from above into ``path`` (PNG); returns the path."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    fig, ax = plt.subplots(figsize=(9.5, 6.5))
     yaws = getattr(pattern, "footprint_yaws", None) or [0.0] * len(pattern.footprints)
     for i, ((side, x, y), a) in enumerate(zip(pattern.footprints, yaws, strict=True)):
         p = _sole(x, y, a)
         ax.plot(p[:, 0], p[:, 1], color=SIDE_COLOR[side], lw=1.0,
                 ls="--" if i < 2 else "-", zorder=2)
+        if i >= 2:  # the step's number at its planned sole point
+            ax.text(x, y, str(i - 1), color=SIDE_COLOR[side], fontsize=8, ha="center",
+                    va="center", zorder=5)
     sides = [ph.swing for ph in pattern.phases if ph.kind == "single"]
     for (x, y, a_deg), side in zip(summary.get("footsteps_measured", []), sides,
                                    strict=False):
         p = _sole(x, y, math.radians(a_deg))
-        ax.fill(p[:, 0], p[:, 1], color=SIDE_COLOR[side], alpha=0.25, lw=0, zorder=1)
+        ax.fill(p[:, 0], p[:, 1], color=SIDE_COLOR[side], alpha=0.15, lw=0, zorder=1)
     settle = float(summary.get("settle_time", 0.0))
     t = np.arange(0.0, pattern.duration, 0.01)
     rows, _ = pattern.sample_many(t)
-    ax.plot(rows[:, 3], rows[:, 4], color="0.55", lw=1.5, label="COG, plan", zorder=3)
+    ax.plot(rows[:, 3], rows[:, 4], color="tab:orange", lw=1.5, label="COG, plan", zorder=3)
     ax.plot(cols["x_com_true"], cols["y_com_true"], color="k", lw=1.0,
             label="COG, true (simulator)", zorder=4)
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = [Line2D([], [], color="0.3", lw=1.0, label="planned sole (initial dashed)"),
-               Patch(color="0.3", alpha=0.25, label="measured sole (true, after landing)"),
+    handles = [Line2D([], [], color="0.3", lw=1.0, label="planned sole, step number\n"
+                      "(initial stance dashed)"),
+               Patch(color="0.3", alpha=0.25, label="measured sole (true, at the end\n"
+                     "of the double support after it)"),
                Line2D([], [], color=SIDE_COLOR["right"], lw=3, label="right foot"),
                Line2D([], [], color=SIDE_COLOR["left"], lw=3, label="left foot"),
                *ax.get_legend_handles_labels()[0]]
-    ax.legend(handles=handles, loc="best", fontsize=9)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=9)
+    fig.subplots_adjust(left=0.09, right=0.68)
     err = summary.get("final_pose_error", {})
     title = f"{summary.get('plan', '')}: {summary.get('controller', '')}"
     if err:
