@@ -75,6 +75,9 @@ def register(app: typer.Typer) -> None:
         mcap: Mcap = False,
         terrain: Terrain = None,
         ground_estimator: GroundEstimator = None,
+        terrain_swing: bool = typer.Option(
+            None, "--terrain-swing/--no-terrain-swing",
+            help="Touchdown-ended swings on unknown ground (balance.terrain_swing; default off)."),
         plan: str = typer.Option(None, "--plan", help="Footstep plan TOML (see "
                                  "examples/plans/); its name goes into the summary."),
         turn: float = typer.Option(None, "--turn", help="Turn in place by DEG (+ left) over "
@@ -107,7 +110,7 @@ def register(app: typer.Typer) -> None:
                               laser_mount_error),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
             "sim.terrain": terrain, "controller.ground_estimator": ground_estimator,
-            "controller.odometry": odometry,
+            "balance.terrain_swing": terrain_swing, "controller.odometry": odometry,
         }, belief)
         from flexbiped.pattern.footsteps import plan_from_options
 
