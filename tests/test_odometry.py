@@ -121,7 +121,7 @@ class _Kin:
 def test_hip_yaw_rows_are_eq_19_with_feed_forward():
     """The angles handed to the posture law make its hip-yaw rows
     φ̈ = K_p e + K_v (ṙ − q̇) + r̈ (module docstring of ``control.heading``), the other rows
-    untouched; in double support only the damping acts."""
+    untouched; in the walk's double supports only the damping acts."""
     c = Config().controller
     Kp, Kv = np.array(c.null_Kp), np.array(c.null_Kv)
     h = HeadingTask(DT, "imu", Kp, Kv)
@@ -144,6 +144,12 @@ def test_hip_yaw_rows_are_eq_19_with_feed_forward():
                                    + 1.5 - 0.75)
     others = [i for i in range(12) if i not in (0, 6)]
     assert np.array_equal(phi[others], ref_phi[others])
+    # the standing start (before the first single support): the pelvis midway, foot held
+    ds = law(h.posture_angles(q, qd, perm, _Kin(pel_rel, sw_rel), _Ref("double", ref.yaw))
+             [perm], qd[perm], 0.0, 0.0).copy()
+    assert ds[0] == pytest.approx(Kp[0] * (pel_rel - sw_rel / 2) - Kv[0] * qd[perm][0])
+    assert ds[6] == pytest.approx(-Kv[6] * qd[perm][6])
+    h._walking = True  # a double support of the walk: both rows only damp
     ds = law(h.posture_angles(q, qd, perm, _Kin(pel_rel, sw_rel), _Ref("double", ref.yaw))
              [perm], qd[perm], 0.0, 0.0)
     assert ds[0] == pytest.approx(-Kv[0] * qd[perm][0])
