@@ -215,6 +215,8 @@ class Walker:
         if self.footsteps is None:
             return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
         plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
+        if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
+            plan = plan.with_final_double_support(self.gait.final_double_support)
         return PlanPattern(plan, self.gait, self.g)
 
     # -- the 1 kHz step -----------------------------------------------------------------

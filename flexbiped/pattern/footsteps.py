@@ -123,6 +123,12 @@ class FootstepPlan:
                       for f, (x, y) in zip(self.steps, landings, strict=False))
         return replace(self, steps=steps)
 
+    def with_final_double_support(self, duration: float) -> FootstepPlan:
+        """The plan with its last step's double support set to ``duration`` [s] (a plan cut
+        short, e.g. by the safe stop, ends at rest)."""
+        return replace(self, steps=(*self.steps[:-1],
+                                    replace(self.steps[-1], double_support=duration)))
+
     @property
     def is_straight(self) -> bool:
         """All yaws zero (the paper's kind of walk: no hip-yaw motion)."""
