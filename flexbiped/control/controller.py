@@ -130,7 +130,7 @@ class Controller:
         self.null_Kp, self.null_Kv = np.array(c.null_Kp), np.array(c.null_Kv)
         self.posture = PostureLaw(self.null_Kp, self.null_Kv)
         #: Beyond the paper (issue 16): the support frame's world yaw (odometry) and the
-        #: hip-yaw rows; idle on a straight plan with ``odometry = "plan"``.
+        #: hip-yaw rows (``control.heading``); idle on the paper's straight gait (``auto``).
         self.heading = HeadingTask(self.dt, c.odometry, self.null_Kp, self.null_Kv)
         self.w_inv = 1.0 / np.array(c.weights)
         self.damping = c.singularity_damping
@@ -649,6 +649,7 @@ class Controller:
         a6[3] += reaction
         phi = self.posture(q, qd, q_pitch, q_roll)
         qdd_act = self._qdd_act
+        self.solver.w_inv = self.heading.weights(self.w_inv, self.ref)  # as the compiled step
         qdd_act[perm] = self.solver(J, a6, phi)
         acc = self._acc12
         np.add(qdd_act, self._d12, out=acc)
