@@ -155,6 +155,7 @@ def test_yaw_columns():
     (["--side-step", "0.5"], "side step"),
     (["--odometry", "gps"], "--odometry"),
     (["--turn", "nan"], "turn"),
+    (["--turn", "90", "--terrain-swing"], "terrain-swing"),
 ])
 def test_bad_plan_options_exit_2_with_one_line(cli, args, msg):
     r = cli("walk", *args, "--json")

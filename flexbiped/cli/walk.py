@@ -116,6 +116,12 @@ def register(app: typer.Typer) -> None:
 
         steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause,
                                        double_support)
+        if steps_plan is not None and not steps_plan.is_straight and cfg.balance.terrain_swing:
+            from flexbiped.errors import ConfigError
+
+            # control.swing holds and re-plans landings in the support frame's axes unturned
+            raise ConfigError("--terrain-swing does not support a plan that turns yet "
+                              "(balance.terrain_swing with --plan/--turn/--arc-radius)")
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
