@@ -80,11 +80,27 @@ def register(app: typer.Typer) -> None:
         terrain_swing: bool = typer.Option(
             None, "--terrain-swing/--no-terrain-swing",
             help="Touchdown-ended swings on unknown ground (balance.terrain_swing; default off)."),
+        plan: str = typer.Option(None, "--plan", help="Footstep plan TOML (see "
+                                 "examples/plans/); its name goes into the summary."),
+        turn: float = typer.Option(None, "--turn", help="Turn in place by DEG (+ left) over "
+                                   "--steps steps."),
+        arc_radius: float = typer.Option(None, "--arc-radius", help="Walk along a circle of "
+                                         "radius R \\[m] (+ left, |R| >= 0.3)."),
+        side_step: float = typer.Option(None, "--side-step", help="Side steps of M \\[m] per "
+                                        "step (+ left)."),
+        pause: float = typer.Option(None, "--pause", help="Straight walk with a standing "
+                                    "pause of S \\[s] after the middle step."),
+        odometry: str = typer.Option(None, "--odometry", help="Support-foot heading the "
+                                     "controller turns the plan with: auto (default: imu "
+                                     "for a footstep plan, off for the paper's gait), plan, "
+                                     "encoders or imu (controller.odometry)."),
     ) -> None:
         """Walk the Fig. 8 pattern; Δx_g vibration, tracking, ZMP estimate vs true COP."""
         check_controller(controller)
         if push_direction is not None:
             check_choice("--push-direction", push_direction, ("x", "y"))
+        if odometry is not None:
+            check_choice("--odometry", odometry, ("auto", "plan", "encoders", "imu"))
         cfg = build(config, {
             "gait.step_length": step_length, "gait.single_support": single_support,
             "gait.double_support": double_support, "walk.walk_push_duration": push_duration,
@@ -96,8 +112,18 @@ def register(app: typer.Typer) -> None:
                               laser_mount_error),
             **sensing_overrides(sensor_delay, fault, imu_noise_scale),
             "sim.terrain": terrain, "controller.ground_estimator": ground_estimator,
-            "balance.terrain_swing": terrain_swing,
+            "balance.terrain_swing": terrain_swing, "controller.odometry": odometry,
         }, belief)
+        from flexbiped.pattern.footsteps import plan_from_options
+
+        steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause,
+                                       double_support)
+        if steps_plan is not None and not steps_plan.is_straight and cfg.balance.terrain_swing:
+            from flexbiped.errors import ConfigError
+
+            # control.swing holds and re-plans landings in the support frame's axes unturned
+            raise ConfigError("--terrain-swing does not support a plan that turns yet "
+                              "(balance.terrain_swing with --plan/--turn/--arc-radius)")
         if print_config:
             print_config_and_exit(cfg)
         folder = out_dir(out)
@@ -109,8 +135,9 @@ def register(app: typer.Typer) -> None:
         state = StateLog(cfg.sim.control_period) if folder is not None else None
         tap = mcap_tap(mcap, folder)  # None without --mcap
         with progress_bar(f"walk {controller}", enabled=not as_json) as tick:
-            cols, summary, _ = run_walk(cfg, controller, progress=tick,
-                                        observer=chain_observers(state, tap))
+            cols, summary, pattern = run_walk(cfg, controller, progress=tick,
+                                              observer=chain_observers(state, tap),
+                                              plan=steps_plan)
         if folder is not None:
             from flexbiped.analysis.plot_walk import plot_walk_cog, plot_walk_zmp
             from flexbiped.log import write_csv, write_json
@@ -119,6 +146,9 @@ def register(app: typer.Typer) -> None:
             write_csv(folder / f"walk_{controller}_state.csv", state.columns())
             plot_walk_cog({controller: (cols, summary)}, folder / f"walk_cog_{controller}.png")
             plot_walk_zmp({controller: (cols, summary)}, folder / f"walk_zmp_{controller}.png")
+            from flexbiped.analysis.plot_plan import plot_plan
+
+            plot_plan(cols, summary, pattern, folder / f"walk_plan_{controller}.png")
             write_json(folder / f"walk_{controller}.json", summary)
             if tap is not None:
                 tap.write(folder / f"walk_{controller}.mcap", cols, summary, cfg, "walk")
@@ -128,5 +158,8 @@ def register(app: typer.Typer) -> None:
                     if summary["fell"] else "")
                  + f", {summary['steps_completed']}/{summary['steps']} steps, travelled "
                  f"{summary['travelled_distance']:.3f} of {summary['planned_distance']:.3f} m, "
-                 f"Δx_g band RMS {m.get('dx_g_true_band_rms_m', float('nan')) * 1e3:.1f} mm")
+                 f"Δx_g band RMS {m.get('dx_g_true_band_rms_m', float('nan')) * 1e3:.1f} mm"
+                 f"; plan {summary['plan']}: heading error "
+                 f"{summary.get('heading_error_deg', float('nan')):.2f} deg, lateral "
+                 f"{summary.get('lateral_error_m', float('nan')):.3f} m")
         emit(summary, as_json, human)
