@@ -147,6 +147,23 @@ def test_yaw_columns():
             assert row[29] == pytest.approx(0.0, abs=1e-6)
 
 
+def test_sole_gap_against_hand_geometry():
+    """Separating-axis gap of two design soles (heel 0.09, toe 0.13, half-width 0.06 m)."""
+    assert fs.sole_gap((0, 0.08, 0), (0, -0.08, 0)) == pytest.approx(0.04)  # side by side
+    assert fs.sole_gap((0.5, 0, 0), (0, 0, 0)) == pytest.approx(0.5 - 0.22)  # toe to heel
+    # a foot turned 90 deg: its sole spans x in [-0.06, 0.06]; the other's heel is at 0.21
+    assert fs.sole_gap((0, 0, math.pi / 2), (0.3, 0, 0)) == pytest.approx(0.15)
+    assert fs.sole_gap((0, 0, 0), (0.05, 0.02, 0.3)) < 0  # overlap
+
+
+def test_a_turn_too_fast_for_the_soles_is_refused():
+    """90 deg in 4 steps turns a foot 30 deg per step: its heel corner lands inside the other
+    sole (worked by hand: (-0.088, -0.028) against the other's y <= -0.02)."""
+    with pytest.raises(ConfigError, match="collide"):
+        fs.turn_plan(G.model_copy(update={"steps": 4}), math.radians(90))
+    assert fs.turn_plan(G, math.radians(90)).steps  # 8 steps: 12.9 deg per step clears
+
+
 # -- CLI ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("args, msg", [
     (["--turn", "90", "--side-step", "0.05"], "choose one"),
@@ -156,6 +173,7 @@ def test_yaw_columns():
     (["--odometry", "gps"], "--odometry"),
     (["--turn", "nan"], "turn"),
     (["--turn", "90", "--terrain-swing"], "terrain-swing"),
+    (["--turn", "90", "--steps", "4"], "collide"),
 ])
 def test_bad_plan_options_exit_2_with_one_line(cli, args, msg):
     r = cli("walk", *args, "--json")

@@ -38,7 +38,8 @@ TOML (``walk --plan FILE``; examples under ``examples/plans/``)::
 
 Unknown keys and impossible values (non-alternating sides, a step farther than
 :data:`MAX_REACH` from the other foot, a foot yawed more than :data:`MAX_SPLAY` from the
-other) raise :class:`~flexbiped.errors.ConfigError` naming the step and the key.
+other, a sole landing within :data:`SOLE_CLEARANCE` of the other foot's) raise
+:class:`~flexbiped.errors.ConfigError` naming the step and the key.
 """
 
 from __future__ import annotations
@@ -48,13 +49,18 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from flexbiped.errors import ConfigError
-from flexbiped.params import GaitParams
+from flexbiped.params import GaitParams, RobotParams
 from flexbiped.params.base import read_toml
 
 _OTHER = {"right": "left", "left": "right"}
 #: Largest distance between a landing and the other foot's sole [m] (thigh 0.40 m + shank;
 #: a 0.5 m step at z_g = 0.56 m is the gait's own limit, ``GaitParams.step_length``).
 MAX_REACH = 0.7
+#: Least gap between a landing sole and the other foot's [m]: the soles (the design's,
+#: ``params.robot``) must not overlap — the simulated feet do not collide with each other
+#: (``model.biped``), a real robot's do — with 1 cm for the landing error.
+SOLE_CLEARANCE = 0.01
+_SOLE = RobotParams()
 #: Largest yaw between the two feet [rad]: each hip yaw then turns by half of it, within its
 #: ±0.6 rad range (``model.biped``) with a margin.
 MAX_SPLAY = math.radians(60.0)
@@ -255,6 +261,33 @@ def pause_plan(gait: GaitParams, pause: float, at: int | None = None) -> Footste
                                    f"pause(s={_fmt(pause)}, at={at}, steps={n})"))
 
 
+def _sole_corners(pose: tuple[float, float, float]) -> list[tuple[float, float]]:
+    """The sole's four corners in the world [m] for a foot at (x, y, yaw) [m, m, rad]; the
+    sole spans ``heel_length`` behind and ``foot_length − heel_length`` ahead of the sole
+    point, ± ``foot_width``/2 across (the design sole, ``params.robot``)."""
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = []
+    for u in (-_SOLE.heel_length, _SOLE.foot_length - _SOLE.heel_length):
+        for v in (-0.5 * _SOLE.foot_width, 0.5 * _SOLE.foot_width):
+            out.append((x + c * u - s * v, y + s * u + c * v))
+    return out
+
+
+def sole_gap(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+    """Separation of two soles at poses a and b, (x, y, yaw) [m, m, rad]: the largest gap
+    along any of the rectangles' edge normals (separating-axis theorem) [m]; ≤ 0 when they
+    overlap (then it is minus the smallest penetration along those axes)."""
+    ca, cb = _sole_corners(a), _sole_corners(b)
+    best = -math.inf
+    for yaw in (a[2], b[2]):
+        for nx, ny in ((math.cos(yaw), math.sin(yaw)), (-math.sin(yaw), math.cos(yaw))):
+            pa = [nx * px + ny * py for px, py in ca]
+            pb = [nx * px + ny * py for px, py in cb]
+            best = max(best, min(pb) - max(pa), min(pa) - max(pb))
+    return best
+
+
 def check_plan(plan: FootstepPlan) -> FootstepPlan:
     """The plan, or ConfigError naming the first impossible step (module docstring)."""
     if not 1 <= len(plan.steps) <= 400:
@@ -285,14 +318,16 @@ def check_plan(plan: FootstepPlan) -> FootstepPlan:
         if reach > MAX_REACH:
             raise ConfigError(f"{where}: lands {reach:.3f} m from the other foot (at most "
                               f"{MAX_REACH} m)")
-        if reach < 0.08:
-            raise ConfigError(f"{where}: lands {reach:.3f} m from the other foot (the feet "
-                              f"would collide; at least 0.08 m)")
         splay = abs(_wrap(f.yaw - oyaw))
         if splay > MAX_SPLAY:
             raise ConfigError(f"{where}: yaw differs from the other foot's by "
                               f"{math.degrees(splay):.1f} deg (at most "
                               f"{math.degrees(MAX_SPLAY):.0f})")
+        gap = sole_gap((f.x, f.y, f.yaw), (ox, oy, oyaw))
+        if gap < SOLE_CLEARANCE:
+            raise ConfigError(f"{where}: the sole lands {1000 * gap:.0f} mm from the other "
+                              f"foot's (the feet would collide; at least "
+                              f"{1000 * SOLE_CLEARANCE:.0f} mm)")
         at[f.side] = (f.x, f.y, f.yaw)
         expected = _OTHER[f.side]
     return plan
