@@ -21,8 +21,17 @@ One period, top to bottom (:meth:`Walker.step`):
 4. in single support, step adaptation from the load's DCM: a landing moved by the error
    predicted at touchdown re-plans the pattern from the adapted steps; the reference stays
    continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
-   vanishes at touchdown); the swing height follows the tilt the lasers see;
-5. the whole-body controller's step on the modified reference: torques.
+   vanishes at touchdown); the swing height follows the tilt the lasers see; in double
+   support the front foot follows the measured backward lean down (it hovered: the cause of
+   the lost backward pushes, ``params.balance``);
+5. the whole-body controller's step on the modified reference: torques (with the
+   stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
+   acts in double support too, as in the paper).
+
+The per-period arithmetic of 3 and the reference fill run compiled
+(``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
+adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s
+``walker_step_us``).
 
 With ``balance.dcm_feedback`` false none of 2–4 touches the reference (the paper's path, bit
 for bit); the DCM telemetry is still computed.
@@ -38,23 +47,31 @@ import time
 
 import numpy as np
 
+from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
+from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
-from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
+from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import TerrainSwing
 from flexbiped.params import Config, GaitParams
+from flexbiped.pattern.footsteps import FootstepPlan
+from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
 from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
+#: Plan-row columns the stabilizer reads each period: COG x, y, its velocity x, y, ZMP x, y.
+_PLAN_COLS = [3, 4, 9, 10, 21, 22]
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
+#: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
+FINAL_YAW_FIX = math.radians(6.0)
 #: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
 #: error moves the front foot by 50 mm/s.
 LOAD_DAMPING = 2000.0
@@ -67,13 +84,15 @@ class LiveSample:
     :class:`~flexbiped.control.reference.GridSample`, views of one buffer)."""
 
     __slots__ = ("t", "phase", "support", "task", "support_pos", "com_jerk", "com_snap",
-                 "_buf")
+                 "yaw", "_buf")
 
-    def __init__(self) -> None:
-        self._buf = b = np.zeros(25)
+    def __init__(self, yaw: bool = False) -> None:
+        self._buf = b = np.zeros(32)
         self.t, self.phase, self.support = 0.0, "double", "right"
         self.task, self.support_pos = b[0:18], b[18:21]
         self.com_jerk, self.com_snap = b[21:23], b[23:25]
+        #: a footstep plan's yaws (``pattern.plan_pattern.YAW_COLUMNS``), None when straight
+        self.yaw = b[25:32] if yaw else None
 
     com_pos = property(lambda self: self.task[3:6])
     com_vel = property(lambda self: self.task[9:12])
@@ -98,7 +117,8 @@ class Walker:
     Args:
         cfg: parameters; ``cfg.belief`` is the plant model, ``cfg.balance`` the stabilizer.
         gains: the COG gain set (``control.gain_sets.gain_set``).
-        plan: the gait (default ``cfg.gait``).
+        plan: the gait (default ``cfg.gait``: the straight ``WalkingPattern``), or a footstep
+            plan (``pattern.footsteps``: the ``PlanPattern`` with yaw; issue 16).
         start: standing time before the pattern starts [s].
         tail: time tabulated after the pattern's end [s] (the robot stands).
         model: the controller's rigid model (built from the design data if None).
@@ -110,10 +130,16 @@ class Walker:
     ``replan_time_max`` the longest re-plan [s].
     """
 
-    def __init__(self, cfg: Config, gains, plan: GaitParams | None = None,
+    def __init__(self, cfg: Config, gains, plan: GaitParams | FootstepPlan | None = None,
                  start: float = START, tail: float = 1.0, model=None, compiled: bool = True):
         self.cfg = cfg
-        self.gait = plan if plan is not None else cfg.gait
+        #: the footstep plan (None: the straight gait's pattern)
+        self.footsteps = plan if isinstance(plan, FootstepPlan) else None
+        if self.footsteps is not None:
+            self.gait = cfg.gait.model_copy(update={"steps": len(plan.steps),
+                                                    "first_support": plan.first_support})
+        else:
+            self.gait = plan if plan is not None else cfg.gait
         self.dt = dt = cfg.sim.control_period
         self.start = start
         self.bal = b = cfg.balance
@@ -130,17 +156,41 @@ class Walker:
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
         self._rows, self._idx = self.pattern.sample_many(self._times)
+        self._plan_xy: list = []
+        self._plan_changed(0)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
-        self.sample = LiveSample()
+        # yaw references: a footstep plan's, or zeros (the straight gait) with a heading kept
+        self.sample = LiveSample(yaw=self.footsteps is not None or
+                                 cfg.controller.odometry in ("encoders", "imu"))
+        #: step adaptation's limits are in world axes: it acts on straight plans only
+        self._may_adapt = self.footsteps is None or self.footsteps.is_straight
+        #: a plan that turns: the stabilizer runs in the walk's axes (:meth:`_to_walk`)
+        self._turns = not self._may_adapt
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
+        #: front foot follows the floor down in double support (see ``_fill``); not with
+        #: the touchdown-ended swings (``terrain_swing``), which own the foot's height
+        self._lower_front = bool(b.dcm_feedback and b.front_foot_follows_lean and
+                                 self.controller.lasers_used and not b.terrain_swing)
+        #: the paper's eq. (22) in double support too (``params.balance``), where the
+        #: reaction-force loop is stable on the pendulum plant (gravity-aware, not eq. 29),
+        #: and only with the front foot down (measured: without it the nominal walk falls,
+        #: with the terrain swing too)
+        self.ds_reaction = False
+        xg = getattr(gains, "x_gains", None)
+        if self._lower_front and b.double_support_reaction and xg is not None and xg.K_r > 0:
+            bel = cfg.belief
+            self.ds_reaction = cog_law_growth(xg, bel.mass, bel.stiffness, bel.damping,
+                                              bel.pendulum_length, bel.z_g, bel.gravity) < 0.0
+            if self.ds_reaction:
+                self.controller.reaction_in_ds = True
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                        b.max_offset)
+                                        b.max_offset, compiled=compiled)
         #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
         self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                       b.max_offset)
+                                       b.max_offset, compiled=compiled)
         self.adapter = StepAdapter(b, self.omega)
         self._box = (-1.0, 1.0, -1.0, 1.0)
         #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
@@ -155,15 +205,15 @@ class Walker:
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
+        self._lateral = b.dcm_lateral
+        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
+        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
+        bel = cfg.belief
+        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
         #: the swing height follows the measured lean (``gait.landing_lean``, see ``_fill``)
         self._lean_landing = bool(self.gait.landing_lean != "off" and
                                   self.controller.lasers_used)
         self._lean_swing = self.gait.landing_lean == "swing"
-        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
-        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059);
-        #: beyond it the "lean" the lasers see is the sole rolling
-        bel = cfg.belief
-        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
         self._stiff_ds = bool(self.gait.stiff_walking_double_support)
         #: the front foot's height follows the planned load share (``gait.double_support_load``)
         self._load_ds = bool(self.gait.double_support_load)
@@ -193,9 +243,6 @@ class Walker:
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
 
-    def _make_pattern(self, landings: list[tuple[float, float]] | None = None
-                      ) -> WalkingPattern:
-        return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
 
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
@@ -208,6 +255,8 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
+                "front_foot_follows_lean": self._lower_front,
+                "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
@@ -215,9 +264,28 @@ class Walker:
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
 
+    def _plan_changed(self, k: int) -> None:
+        """The plan rows from index k on changed: refresh the Python floats the period reads
+        (COG x, y, its velocity x, y, the ZMP x, y per row; a list read is ~20× cheaper than a
+        NumPy scalar)."""
+        new = self._rows[k:, _PLAN_COLS].tolist()
+        if k == 0:
+            self._plan_xy = new
+        else:
+            self._plan_xy[k:] = new
+
     @property
     def phases(self):
         return self.pattern.phases
+
+    def _make_pattern(self, landings: list[tuple[float, float]] | None = None):
+        """The pattern of the plan (with ``landings`` (x, y) per step instead of its own)."""
+        if self.footsteps is None:
+            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
+        plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
+        if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
+            plan = plan.with_final_double_support(self.gait.final_double_support)
+        return PlanPattern(plan, self.gait, self.g)
 
     # -- the 1 kHz step -----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
@@ -237,7 +305,8 @@ class Walker:
             phases = b.dcm_phases
             active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
             self._stabilize(k, ph, active)
-        if b.dcm_feedback and ready and b.step_adaptation and ph.kind == "single" and \
+        if b.dcm_feedback and ready and b.step_adaptation and self._may_adapt and \
+                ph.kind == "single" and \
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
@@ -334,6 +403,7 @@ class Walker:
                 self.estimator.jump(i, dpos, dvel)
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
         self.pattern = pattern
 
     def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
@@ -354,10 +424,16 @@ class Walker:
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
+        rot = c.heading.active  # a turning plan: the support frame's axes are yawed
+        if rot:
+            cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
+            gx, gy = cs * gx - sn * gy, sn * gx + cs * gy
         enc = (gx + ox, gy + oy)
         if not c.lasers_used:
             return enc, enc, enc
         dx, dy = c.dx_g, c.beta * c.dy_roll
+        if rot:
+            dx, dy = cs * dx - sn * dy, sn * dx + cs * dy
         live = (enc[0] + dx, enc[1] + dy)
         if not self.bal.dcm_uses_lasers:
             return enc, enc, live
@@ -387,12 +463,21 @@ class Walker:
 
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
-        prev = self._rows[k - 1 if k > 0 else 0]
+        kp = k - 1 if k > 0 else 0
+        plan = self._plan_xy
+        px, py, pvx, pvy, _, _ = plan[kp]
         enc, fb, load = self._measured(ph)
-        dev = (fb[0] - prev[3], fb[1] - prev[4])
+        dev = (fb[0] - px, fb[1] - py)
         st, est = self.stabilizer, self.estimator
-        prev_e = self._estimator_row(k - 1 if k > 0 else 0)
-        dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
+        turn = self._turns  # a plan that turns: the stabilizer works in the walk's axes
+        if self._base is None:
+            ex, ey, evx, evy = px, py, pvx, pvy
+        else:
+            prev_e = self._estimator_row(kp)
+            ex, ey, evx, evy = prev_e[3:5].tolist() + prev_e[9:11].tolist()
+        dev_l = (load[0] - ex, load[1] - ey)
+        if turn:
+            dev, dev_l, enc = (self._to_walk(k, v) for v in (dev, dev_l, enc))
         if self._last_dev is not None and c.support != self._last_support:
             # The root switched. The new root's rigid frame is tilted against the old one by
             # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
@@ -410,35 +495,90 @@ class Walker:
         self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
         self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
-        if ph.kind == "single":
-            soles = [(ox, oy)]
+        m, heel, toe, hw = self.bal.zmp_margin, self._heel, self._toe, self._half_w
+        if c.heading.active:  # yawed soles: the box around their rotated rectangles
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    heel, toe, hw, m)
+        elif ph.kind == "single":  # ``support_polygon.support_box``, written out
+            box = (ox - heel + m, ox + toe - m, oy - hw + m, oy + hw - m)
         else:
             fx, fy, _ = c.p_f.tolist()
-            soles = [(ox, oy), (ox + fx, oy + fy)]
-        row = self._rows[k]
-        box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+            fx, fy = ox + fx, oy + fy
+            x0, x1 = (ox, fx) if ox <= fx else (fx, ox)
+            y0, y1 = (oy, fy) if oy <= fy else (fy, oy)
+            box = (x0 - heel + m, x1 + toe - m, y0 - hw + m, y1 + hw - m)
         self._box = box
-        p_ref = (row[21], row[22])
-        st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
-        est.update(dev_l, p_ref, box, False)
+        p_ref = zmp = plan[k][4:6]
+        if turn:
+            p_ref = self._to_walk(k, p_ref)
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    heel, toe, hw, m, frame=self._rows[k][31])
+        st.update_with(est, dev, dev_l, p_ref, box, active, (True, self._lateral))
         w = self.omega
-        self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
-        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
-        self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
+        rx, ry = ex + evx / w, ey + evy / w
+        self.dcm_ref = [rx, ry]
+        xi_e, dp = est.dcm_error.tolist(), st.zmp_offset.tolist()
+        if turn:
+            xi_e, dp = self._from_walk(k, xi_e), self._from_walk(k, dp)
+        self.dcm = [rx + xi_e[0], ry + xi_e[1]]
+        self.zmp_cmd = [zmp[0] + dp[0], zmp[1] + dp[1]]
+
+    def _last_step_yaw(self, t: float, ph, buf: np.ndarray) -> None:
+        """The last step's swing yaw corrected for the support foot's measured turn: the
+        walk ends with the feet's mean yaw on the plan's final heading. The support foot turns
+        on its bushes during a step (±2° in the straight walk, up to −5.6° in its last step:
+        ``estimation.odometry``); the odometry measures it, and the landing foot takes the
+        opposite, δ = ψ_sup^plan − ψ_sup (at most :data:`FINAL_YAW_FIX`), blended in over the
+        swing by the quintic rest-to-rest shape. Earlier steps are not corrected this way: the
+        feet's turns alternate in sign from step to step, and landing each foot against the
+        other's would splay them further at every step."""
+        c = self.controller
+        if not c.heading.active:
+            return
+        d = math.atan2(math.sin(buf[25] - c.heading.yaw), math.cos(buf[25] - c.heading.yaw))
+        d = min(max(d, -FINAL_YAW_FIX), FINAL_YAW_FIX)
+        T = ph.t1 - ph.t0
+        u = min(max((t - self.start - ph.t0) / T, 0.0), 1.0)
+        buf[26] += d * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+
+    def _to_walk(self, k: int, v) -> tuple[float, float]:
+        """A world (x, y) in the walk's axes at row k: turned by −θ, θ the plan's pelvis yaw
+        (a turning plan: the stabilizer's sagittal-only law acts along the walk, not along
+        world x, which is lateral once the robot has turned 90°)."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] + s * v[1], -s * v[0] + c * v[1]
+
+    def _from_walk(self, k: int, v) -> tuple[float, float]:
+        """The inverse of :meth:`_to_walk`."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] - s * v[1], s * v[0] + c * v[1]
 
     def _fill(self, t: float, k: int, ph) -> None:
         """The controller's reference: the plan's row plus the offsets."""
-        s, row = self.sample, self._rows[k]
+        s = self.sample
         buf = s._buf
-        buf[0:21] = row[0:21]
-        buf[21:25] = row[23:27]
+        row = self._rows[k]
         st = self.stabilizer
-        for i in (0, 1):
-            buf[3 + i] += st.offset[i]
-            buf[9 + i] += st.offset_vel[i]
-            buf[15 + i] += st.offset_acc[i]
-            buf[21 + i] += st.offset_jerk[i]
-            buf[23 + i] += st.offset_snap[i]
+        if self._turns:
+            buf[0:21] = row[0:21]
+            buf[21:25] = row[23:27]
+        else:  # the copy and the offsets, compiled
+            fill_reference(buf, row, st._s)
+        if s.yaw is not None:
+            if self.footsteps is not None:
+                buf[25:32] = row[27:34]
+            else:
+                buf[25:32] = 0.0
+            if ph.kind == "single" and ph.step == self.gait.steps:
+                self._last_step_yaw(t, ph, buf)
+        if self._turns:  # the offsets are in the walk's axes (frame-rate terms left out)
+            for j, name in ((3, "offset"), (9, "offset_vel"), (15, "offset_acc"),
+                            (21, "offset_jerk"), (23, "offset_snap")):
+                wx, wy = self._from_walk(k, getattr(st, name))
+                buf[j] += wx
+                buf[j + 1] += wy
         fix = self._swing_fix
         if fix is not None:
             t0, t1, cx, cy = fix
@@ -465,8 +605,25 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
+            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            dz = tilt_x * rx + tilt_y * ry
             buf[2] += min(max(dz, 0.0), 0.05)
+        elif self._lower_front and ph.kind == "double":
+            # Double support: the front foot is held at its landing in the rear root's rigid
+            # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
+            # −15 mm at touchdown, −20 mm and more after a backward push) the floor under it
+            # is r · Δx_g/ℓ lower than that frame believes and the foot hovers (nominal walk:
+            # first 20 N 0.03–0.23 s into the 0.4 s double support, no load at all over the
+            # first 0.2 s in three of seven; after a 10 N s backward push late in single
+            # support none in the whole double support). The front foot follows the
+            # floor down (never up: that would unload it), by at most the spring's lean with
+            # the weight on the heel edge (``_tilt_min``, a bound for a misread lean; measured:
+            # lowering by the whole lean the lasers see, sole roll included, up to 3 or 5 cm
+            # changed none of nine push cases).
+            tilt_x = c.dx_g / self._ell
+            if tilt_x < 0.0:
+                ox = float(c.origin[0])
+                buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
@@ -500,12 +657,11 @@ class Walker:
         f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
         self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
         ox, oy, _ = c.origin.tolist()
-        fx, fy = float(c.p_f[0]) + ox, float(c.p_f[1]) + oy
+        ux, uy = float(c.p_f[0]), float(c.p_f[1])  # rear → front sole (support axes)
         row = self._rows[k]
-        ux, uy = fx - ox, fy - oy
+        px, py = c.heading.to_support(row[21] - ox, row[22] - oy)  # rear → the plan's ZMP
         d2 = ux * ux + uy * uy
-        share = 0.0 if d2 < 1e-6 else min(max(((row[21] - ox) * ux + (row[22] - oy) * uy)
-                                                / d2, 0.0), 1.0)
+        share = 0.0 if d2 < 1e-6 else min(max((px * ux + py * uy) / d2, 0.0), 1.0)
         self._z_load += self.dt * (self._fz - max(share * self._weight, LOAD_MIN)) / LOAD_DAMPING
         self._z_load = min(max(self._z_load, -0.03), 0.005)
         return self._z_load
@@ -531,7 +687,8 @@ class Walker:
         ox, oy, _ = c.origin.tolist()
         tilt_x = max(c.dx_g / self._ell, self._tilt_min)
         tilt_y = c.beta * c.dy_roll / self._z_g
-        dz = min(max(tilt_x * (x - ox) + tilt_y * (y - oy), -0.03), 0.0)
+        rx, ry = c.heading.to_support(x - ox, y - oy)  # (support axes)
+        dz = min(max(tilt_x * rx + tilt_y * ry, -0.03), 0.0)
         if ph.kind == "double":
             return dz
         if not self._lean_swing:
@@ -592,13 +749,16 @@ class Walker:
         pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
+        dp, dv = (old[3] - nrow[3], old[4] - nrow[4]), (old[9] - nrow[9], old[10] - nrow[10])
+        if self._turns:
+            dp, dv = self._to_walk(k, dp), self._to_walk(k, dv)
         for i in (0, 1):
-            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
-            self.stabilizer.shift(i, dpos, dvel)
+            self.stabilizer.shift(i, dp[i], dv[i])
             if self._base is None:
-                self.estimator.jump(i, dpos, dvel)
+                self.estimator.jump(i, dp[i], dv[i])
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
         self.pattern = pattern
 
     def _replan_now(self, t: float, k: int, pattern: WalkingPattern, t1: float) -> None:
@@ -614,6 +774,7 @@ class Walker:
                        [old[12 + i] - nrow[12 + i] for i in (0, 1)], (0.0, 0.0))
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
 
     def _replan_at_touchdown(self, t: float, k: int, pattern: WalkingPattern,
                              t1: float) -> None:
@@ -630,6 +791,7 @@ class Walker:
                        (rows[0][0] - orig[0], rows[0][1] - orig[1]))
         self._rows[k1:] = rows
         self._idx[k1:] = idx
+        self._plan_changed(k1)
 
     def _apply_pending(self, k: int) -> None:
         """At the touchdown of an adapted step the plan jumps to the re-planned one: the
