@@ -8,46 +8,84 @@ per cell: fell, steps completed, travel / plan, Δx_g band RMS. Two processes at
 The overrides are dotted ``Config`` keys (``params.with_overrides``); PERIODS (optional, e.g.
 ``1.2,0.8``) keeps only those step periods (0.8 is the 0.6 s + 0.2 s gait).
 
-Measured on branch cadence (main 7745899 merged; the defaults there are main's behaviour),
-gravity-aware, 10 steps. Per cell: ``ok`` (no fall) or ``F<n>`` (fell, n steps completed),
-travel / plan, Δx_g band RMS [mm]. Columns: stabilizer off (the default) and on
-(``balance.dcm_feedback``), each at sensor delay 0 and 0.001 s; ``closing``:
-``gait.closing_step``; ``stiff DS*``: the non-root foot's stiff gains (K_fp) in the walking
-double supports, compliant only in the final one — a controller change tested by patching
-``Controller._foot_gains`` (not in the code), with the closing step. The must-show (every cell
-no fall, travel ≥ 0.9) is **not met**: the causes are in ``pattern.lateral``.
+Measured on branch cadence2 (gravity-aware, 10 steps, ``sim.sensor_delay`` 0.001 s unless
+said; stabilizer off). Per cell: ``ok`` (no fall) or ``F<n>`` (fell, n steps completed), travel
+/ plan, Δx_g band RMS [mm]. Columns: ``default``; ``stiff``: ``gait.stiff_walking_double_support``
+(the front foot keeps K_fp in the walking double supports, compliant only in the final one);
+``+close``: and ``gait.closing_step``; ``lean DS``: ``gait.landing_lean = "double_support"``;
+``load``: ``gait.double_support_load`` (the front foot's height follows the plan's share of the
+weight, ``Walker._load_dz``); ``load+stiff``; ``best``: load + stiff + closing step; ``best 0
+ms``: the same at zero delay. ``*``: measured before the merge of main da80f63 (pushes, turning
+plans; the default column was 3 both before and after, load + stiff + close 13 before).
 
-    Ts + Td      L     off         on          off 1 ms    on 1 ms     closing     stiff DS*+close
-    0.4+0.2    0.10  F10 .95 5.5  F8 .50 3.0   F4 -.16 4.3 F6 .45 3.3  ok .89 3.1  F5 -.05 6.3
-    0.4+0.2    0.20  F4 .43 4.7   F5 .14 7.8   F4 .44 4.0  F6 .06 5.5  F4 .45 4.7  F6 .67 4.4
-    0.4+0.2    0.25  F4 .36 4.8   F5 .11 8.2   F3 .38 4.0  F4 .21 6.4  F4 .38 4.8  F4 .36 4.6
-    0.4+0.2    0.30  F3 .29 4.4   F4 .24 5.0   F3 .28 3.2  F4 .18 6.3  F3 .30 4.4  F4 .41 4.3
-    0.4+0.2    0.35  F3 .62 4.4   F4 .24 5.4   F3 .59 4.2  F4 .17 6.9  F3 .21 4.5  F3 .17 10.7
-    0.533+0.267 0.10 F4 .66 5.4   F3 .35 5.8   F5 -.09 8.7 F3 .39 5.9  F4 .69 5.4  F4 .53 3.1
-    0.533+0.267 0.20 F3 .40 5.6   F4 .44 7.8   F3 .49 5.7  F4 .38 6.7  F3 .43 5.6  F4 .57 5.0
-    0.533+0.267 0.25 F3 .33 6.8   F4 .33 6.4   F3 .41 6.8  F3 .28 6.7  F3 .35 6.8  F4 .62 6.8
-    0.533+0.267 0.30 F3 .40 7.7   F3 .29 7.2   F3 .40 6.9  F3 .29 6.8  F3 .42 7.7  F5 .56 9.4
-    0.533+0.267 0.35 F3 .40 10.3  F3 .30 7.5   F3 .30 15.3 F3 .30 7.1  F3 .43 10.0 F4 .45 9.6
-    0.6+0.2    0.10  F8 -.19 5.8  F3 .35 4.3   F8 .74 6.8  F3 .35 4.2  F7 1.13 7.7 F3 .37 3.9
-    0.6+0.2    0.20  F3 .40 5.5   F5 .33 9.0   F3 .39 5.3  F4 .36 8.2  F3 .42 5.5  F4 .68 7.1
-    0.6+0.2    0.25  F3 .37 6.4   F8 .49 11.7  F3 .32 6.4  F10 1.07 12.5 F3 .39 6.4 F5 .63 9.2
-    0.6+0.2    0.30  F3 .36 7.7   F6 .58 9.8   F3 .32 7.5  F10 .58 12.5 F3 .39 7.8 F4 .48 8.3
-    0.6+0.2    0.35  F3 .29 8.4   F4 .23 6.9   F3 .26 7.9  F4 .16 7.4  F3 .31 8.2  F4 .36 7.7
-    0.667+0.333 0.10 ok .96 3.3   ok .97 4.0   F4 .97 3.6  F4 .45 7.1  ok .96 3.3  ok .95 2.5
-    0.667+0.333 0.20 F3 .33 3.4   F5 .76 8.7   F3 .38 3.2  F3 .35 4.6  F3 .35 3.4  ok .97 3.8
-    0.667+0.333 0.25 F3 .29 4.0   F5 .58 8.7   F3 .35 3.8  F3 .27 5.0  F3 .31 4.0  ok .97 5.2
-    0.667+0.333 0.30 F3 .28 4.7   F5 .47 11.2  F4 .52 6.8  F3 .25 5.4  F3 .30 4.7  ok .98 6.3
-    0.667+0.333 0.35 F3 .29 5.4   F4 .46 9.2   F10 .88 7.6 F3 .25 6.1  F3 .30 5.4  F8 .93 10.0
-    0.8+0.4    0.10  ok .97 3.5   ok .98 3.5   ok .97 3.2  ok .98 3.2  ok .97 3.4  ok .98 3.2
-    0.8+0.4    0.20  ok .98 4.1   ok .98 4.2   ok .97 3.6  ok .98 4.0  ok .98 3.9  ok .99 3.3
-    0.8+0.4    0.25  ok .98 5.6   ok .98 5.9   ok .98 4.9  ok .98 5.4  ok .98 5.3  ok .99 4.6
-    0.8+0.4    0.30  F10 .87 6.6  F10 .86 7.6  F10 .87 6.2 F10 .87 7.2 ok .98 6.4  ok .99 5.5
-    0.8+0.4    0.35  F6 .51 6.8   F10 .89 8.5  F4 .31 5.7  F10 .89 8.1 F6 .53 6.0  F4 .33 4.7
-    cells that walk  4            4            3           3           5           8
+    Ts + Td       L     default      stiff*       +close*      lean DS*
+    0.4+0.2       0.10  F4 -.16 4.3  F5 -.04 3.8  F5 -.01 5.3  F10 .95 4.2
+    0.4+0.2       0.20  F4 .44 4.0   F4 .40 4.9   F4 .41 4.8   F5 .02 5.0
+    0.4+0.2       0.25  F3 .38 4.0   F4 .32 4.2   F4 .34 4.2   F4 .11 3.3
+    0.4+0.2       0.30  F3 .28 3.2   F3 .29 4.3   F3 .28 4.0   F3 .16 4.8
+    0.4+0.2       0.35  F3 .59 4.2   F3 .17 4.3   F3 .51 4.2   F3 .44 3.8
+    0.533+0.267   0.10  F5 -.09 8.7  F4 .52 4.5   F4 .53 4.6   F7 .09 5.8
+    0.533+0.267   0.20  F3 .49 5.7   F4 .59 5.7   F4 .62 5.7   F5 .23 7.1
+    0.533+0.267   0.25  F3 .41 6.8   F4 .56 7.7   F4 .60 8.8   F5 .50 7.4
+    0.533+0.267   0.30  F3 .40 6.9   F4 .56 10.1  F4 .56 10.3  F5 .48 7.3
+    0.533+0.267   0.35  F3 .30 15.3  F4 .45 10.1  F4 .48 10.0  F5 .48 10.5
+    0.667+0.333   0.10  F4 .97 3.6   ok .96 2.2   ok .96 2.1   ok .94 4.2
+    0.667+0.333   0.20  F3 .38 3.2   ok .97 3.7   ok .97 3.8   ok 1.02 4.8
+    0.667+0.333   0.25  F3 .35 3.8   ok .97 5.0   ok .97 5.0   ok .95 5.4
+    0.667+0.333   0.30  F4 .52 6.8   F10 .87 5.8  ok .98 5.9   F10 .79 6.1
+    0.667+0.333   0.35  F10 .88 7.6  F10 .88 7.4  ok .97 7.9   F6 .58 7.4
+    0.8+0.4       0.10  ok .97 3.2   ok .98 3.2   ok .98 3.1   ok .97 5.0
+    0.8+0.4       0.20  ok .97 3.6   ok .99 3.3   ok .99 3.3   ok .98 5.0
+    0.8+0.4       0.25  ok .98 4.9   ok .99 4.9   ok .99 4.7   ok .98 4.9
+    0.8+0.4       0.30  F10 .87 6.2  F10 .88 6.0  ok .99 5.9   ok .98 5.2
+    0.8+0.4       0.35  F4 .31 5.7   F4 .30 4.5   F4 .31 4.2   F3 .22 4.6
+    0.6+0.2       0.10  F8 .74 6.8   F3 .37 4.2   F3 .39 4.2   ok .94 2.9
+    0.6+0.2       0.20  F3 .39 5.3   F4 .64 7.2   F4 .66 7.2   F5 .25 5.5
+    0.6+0.2       0.25  F3 .32 6.4   F4 .47 8.5   F4 .51 8.4   F4 .57 5.6
+    0.6+0.2       0.30  F3 .32 7.5   F4 .38 7.5   F4 .40 7.4   F5 .48 7.6
+    0.6+0.2       0.35  F3 .26 7.9   F4 .35 7.8   F4 .35 7.9   F4 .41 7.4
+    cells that walk         3            6            9            8
 
-Robust and paper gains (stabilizer off): robust walks only 0.8+0.4 × 0.10 m (band 7.8 mm),
-falls at step 3–4 everywhere else at 1.2, 0.8 (0.533+0.267) and 0.6+0.2; paper falls at step
-3–5 in every one of those cells (at 0.8+0.4 × 0.10 m after 8 steps).
+    Ts + Td       L     load*        load+stiff   best         best 0 ms
+    0.4+0.2       0.10  F5 .03 3.1   ok .87 1.6   ok .88 1.6   ok .93 1.0
+    0.4+0.2       0.20  F4 .48 3.9   F7 .76 4.5   F7 .66 6.2   F6 .73 2.9
+    0.4+0.2       0.25  F4 .31 4.7   F5 .44 4.3   F5 .39 3.6   F5 .52 4.1
+    0.4+0.2       0.30  F3 .29 3.9   F4 .20 4.4   F5 .43 4.5   F4 .26 2.4
+    0.4+0.2       0.35  F3 .45 4.0   F4 .89 3.2   F5 .71 3.0   F4 .17 2.6
+    0.533+0.267   0.10  ok .95 3.3   ok .93 2.9   ok .94 2.8   ok .94 2.7
+    0.533+0.267   0.20  F5 .77 7.7   ok .90 4.3   ok .90 4.9   ok .89 5.5
+    0.533+0.267   0.25  F4 .32 10.1  F5 .61 7.9   F5 .62 7.3   F5 .50 8.8
+    0.533+0.267   0.30  F3 .38 8.8   F3 .31 7.6   F3 .34 7.7   F4 .49 8.1
+    0.533+0.267   0.35  F3 .30 7.5   F4 .33 7.9   F4 .34 7.9   F4 .34 7.4
+    0.667+0.333   0.10  ok .95 3.2   ok .95 3.5   ok .94 3.5   ok .93 3.8
+    0.667+0.333   0.20  ok .97 2.7   ok .91 4.8   ok .89 5.0   ok .93 4.5
+    0.667+0.333   0.25  ok .98 3.8   ok .94 5.2   ok .93 4.0   ok .93 4.6
+    0.667+0.333   0.30  ok .97 5.1   F10 .78 4.7  ok .95 4.3   F5 .48 9.8
+    0.667+0.333   0.35  F10 .89 6.5  F3 .25 7.8   F3 .27 7.9   F3 .26 9.0
+    0.8+0.4       0.10  ok .97 4.5   ok .92 2.9   ok .92 2.9   ok .95 5.0
+    0.8+0.4       0.20  ok .98 4.0   ok .96 4.3   ok .96 4.1   ok .96 5.2
+    0.8+0.4       0.25  ok .98 4.1   ok .97 4.7   ok .96 4.5   ok .96 4.0
+    0.8+0.4       0.30  ok .98 5.1   ok .97 4.6   ok .98 4.4   ok .97 4.3
+    0.8+0.4       0.35  F3 .20 4.5   F5 .49 5.5   F3 .29 4.8   F4 .45 5.1
+    0.6+0.2       0.10  F4 .50 3.6   ok .94 2.6   ok .92 2.4   ok .92 2.6
+    0.6+0.2       0.20  F3 .45 2.9   ok .98 2.9   ok .97 3.2   ok .96 2.9
+    0.6+0.2       0.25  F4 .49 5.5   ok .96 6.2   ok .94 5.3   ok .97 4.2
+    0.6+0.2       0.30  F4 .48 6.8   F7 .84 7.9   F7 .84 8.4   ok .98 6.0
+    0.6+0.2       0.35  F4 .46 7.6   F5 .57 7.7   F5 .60 7.7   F7 .73 10.3
+    cells that walk         9            12           12           13
+
+Not kept (same grid, 1 ms): ``landing_lean = "swing"`` (the swing's second half too) with stiff
++ close 7; lean DS + stiff + close 9; load + lean DS + close 11; load + stiff + lean DS + close
+4 (the two laws together push the foot too far); the load law's damping b = 1000 N s/m 4
+(15 without a fall, travel short), 4000: 11; a least load of 60 N from touchdown 9; stiff only
+in z in the walking double supports (x, y compliant; a patch of ``Controller._foot_gains``) 13.
+The must-show (every cell no fall, travel ≥ 0.9) is **not met**; what is left is in
+``pattern.lateral``.
+
+The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m), Δx_g band RMS and travel: default 5.45 mm
+0.977 (0 ms), 4.88 mm 0.976 (1 ms); load + stiff 4.21 mm 0.963 (0 ms), 4.67 mm 0.965 (1 ms);
+best (with the closing step) 3.95 mm 0.964 (0 ms), 4.38 mm 0.963 (1 ms); lean DS 4.72 mm
+0.981 (0 ms), 4.83 mm 0.983 (1 ms).
 """
 
 import json

@@ -139,8 +139,9 @@ def test_slow_cadence_cell_walks():
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15 item 3 not met: the 0.6 s + 0.2 s gait falls "
-                   "sideways (lateral DCM error built in double support; pattern.lateral)")
+@pytest.mark.xfail(strict=True, reason="issue 15 item 3: with the default options the 0.6 s + "
+                   "0.2 s gait falls (the load does not cross in double support; "
+                   "pattern.lateral); gait.double_support_load makes it walk")
 def test_fast_cadence_cell_walks():
     """The must-show at 0.6 s + 0.2 s × 0.25 m: today it falls at step 3 (stabilizer off) —
     strict xfail, so the day it walks this test reports it."""

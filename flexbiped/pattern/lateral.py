@@ -90,6 +90,34 @@ cell of 1.0 s and 1.2 s up to 0.30 m); the 0.6–0.8 s periods still fall after 
 (``examples/cadence_grid.py`` has the table). Lateral DCM feedback
 (``balance.dcm_lateral``, any phase, encoder or laser measure, with or without the tilt
 compensation) made every cell tried fall earlier, the paper's gait included.
+
+Branch cadence2 (measured at ``sim.sensor_delay`` 0.001 s; grid in ``examples/cadence_grid.py``):
+
+* 2 and 3 are now options (``gait``, off by default): ``stiff_walking_double_support`` (3 in the
+  code: 6/25 cells walk, 9 with the closing step); ``landing_lean`` (the front foot follows the
+  lean the lasers see down, ``control.walker``: 8/25). The hover is more than the hinge lean:
+  at 0.35 m × 0.8 s + 0.4 s the front sole was 23 mm high at touchdown, 9 mm from the lean
+  (−26 mrad) and 10 mm from the rear sole rolled 63 mrad on its outer edge.
+  ``double_support_load`` closes the loop on the load instead: the front foot's height
+  follows the plan's share of the weight, measured by the DOB (``Walker._load_dz``). With it
+  the rear foot's true load at lift-off falls from 170–560 N to 0–130 N at 0.6 s + 0.2 s ×
+  0.25 m (``tests/test_cadence.py``), and with the stiff walking double support and the
+  closing step 12/25 cells walk (13 at zero delay), the 0.6 s + 0.2 s gait up to 0.25 m.
+* 6, the slip, is the load not crossing: in double support the loaded feet slide ≤ 2 mm
+  (tangential/normal ≤ 0.4 per foot; μ = 1); the 2–3 cm came from the rear foot lifting off
+  still carrying the weight and being dragged by the swing law. With the load law: no drag; the
+  support foot still yaws +3–4° and creeps back 2–12 mm per single support at 0.6 s + 0.2 s,
+  and the stiff walking double support leaves ≈ 70–110 N of internal horizontal force between
+  the feet (stiff only in z: the same grid count, 13).
+* 1 re-measured with the load crossing on time (0.6 s + 0.2 s × 0.25 m, load + stiff + close,
+  walks): the true lateral velocity at lift-off is still 0.24–0.30 m/s against the plan's 0.21,
+  the encoder COG's 0.21–0.33; the lift-off DCM error stays within −0.054…+0.015 m (it was
+  +0.10 before the fall without the options), growing by ≈ 3 mm per step at the right-support
+  lift-offs. Left as it is.
+* The 0.35 m column still falls everywhere: near touchdown the lasers' beams (0.35 m ahead of
+  the hip) meet the front foot (``beam_hit_other`` 113–131 periods around each touchdown at
+  0.8 s + 0.4 s × 0.35 m) and the deflection estimate is off by up to +70 mm when the gate
+  misses it — a sensing limit, not the pattern.
 """
 
 from __future__ import annotations
