@@ -28,6 +28,11 @@ One period, top to bottom (:meth:`Walker.step`):
    stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
    acts in double support too, as in the paper).
 
+Beyond the paper, off by default (issue 15, cadence; ``gait``): in double support the front
+foot's height follows the lean the lasers see (``landing_lean``) or the plan's share of the
+weight measured by the DOBs (``double_support_load``); the walking double supports keep the
+stiff foot gains (``stiff_walking_double_support``). Off, none of them touches the reference.
+
 The per-period arithmetic of 3 and the reference fill run compiled
 (``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
 adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s

@@ -100,7 +100,7 @@ Branch cadence2 (measured at ``sim.sensor_delay`` 0.001 s; grid in ``examples/ca
   (−26 mrad) and 10 mm from the rear sole rolled 63 mrad on its outer edge.
   ``double_support_load`` closes the loop on the load instead: the front foot's height
   follows the plan's share of the weight, measured by the DOB (``Walker._load_dz``). With it
-  the rear foot's true load at lift-off falls from 170–560 N to 0–130 N at 0.6 s + 0.2 s ×
+  the rear foot's true load at lift-off falls from 170–580 N to 0–135 N at 0.6 s + 0.2 s ×
   0.25 m (``tests/test_cadence.py``), and with the stiff walking double support and the
   closing step 12/25 cells walk (13 at zero delay), the 0.6 s + 0.2 s gait up to 0.25 m.
 * 6, the slip, is the load not crossing: in double support the loaded feet slide ≤ 2 mm
@@ -111,9 +111,9 @@ Branch cadence2 (measured at ``sim.sensor_delay`` 0.001 s; grid in ``examples/ca
   the feet (stiff only in z: the same grid count, 13).
 * 1 re-measured with the load crossing on time (0.6 s + 0.2 s × 0.25 m, load + stiff + close,
   walks): the true lateral velocity at lift-off is still 0.24–0.30 m/s against the plan's 0.21,
-  the encoder COG's 0.21–0.33; the lift-off DCM error stays within −0.054…+0.015 m (it was
-  +0.10 before the fall without the options), growing by ≈ 3 mm per step at the right-support
-  lift-offs. Left as it is.
+  the encoder COG's 0.21–0.33; the lift-off DCM error stays within −0.054…+0.015 m, growing
+  by ≈ 5 mm per step at the right-support lift-offs (−0.035 → −0.054 over four). Left as it
+  is: no lateral change was made.
 * The 0.35 m column still falls everywhere: near touchdown the lasers' beams (0.35 m ahead of
   the hip) meet the front foot (``beam_hit_other`` 113–131 periods around each touchdown at
   0.8 s + 0.4 s × 0.35 m) and the deflection estimate is off by up to +70 mm when the gate
