@@ -6,7 +6,7 @@ from typing import Any
 
 from flexbiped.params import GAIN_SETS
 from flexbiped.report import paper_values as paper
-from flexbiped.report import sections_extra, sections_paper, verdicts
+from flexbiped.report import sections_extra, sections_paper, sections_sensing, verdicts
 from flexbiped.report.document import Bullets, Details, Paragraph, Report, Section, Table
 from flexbiped.report.format import DASH, finite, get, mm, num
 from flexbiped.report.options import in_force
@@ -23,7 +23,7 @@ def build_report(s: dict[str, Any], params_toml: str | None = None) -> Report:
     for build in (sections_paper.fig3, sections_paper.design, sections_paper.fig8,
                   sections_paper.fig9, sections_paper.fig12, sections_paper.fig13,
                   sections_paper.fig14, sections_extra.beyond, sections_extra.robustness,
-                  sections_extra.rerun):
+                  sections_sensing.sensing, sections_extra.rerun):
         try:
             sections.append(build(s))
         except (KeyError, TypeError) as err:  # a stage's result is missing: say so, go on

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from flexbiped.params import GAIN_SETS, Config, with_overrides
+from flexbiped.report import sensing_runs
 from flexbiped.report.stages import ClipSpec
 
 SCHEMA_VERSION = 1
@@ -62,6 +63,8 @@ def plan(quick: bool, can_render: bool) -> list[Task]:
              for c in GAIN_SETS]
     tasks += [Task(f"push.{c}", "push", c, push_clip, 4.0 + (20.0 if push_clip else 0.0))
               for c in GAIN_SETS]
+    tasks += [Task(f"sensing.{c.key}", "sensing_walk", c.key, None, sensing_runs.COST)
+              for c in sensing_runs.cases(quick)]
     tasks += [Task("identify", "identify", cost=4.0), Task("linear", "linear", cost=3.0),
               Task("design", "design", cost=2.5), Task("pattern", "pattern", cost=1.5),
               Task("model", "model", cost=1.0)]
@@ -105,7 +108,7 @@ def _worker(task: Task, cfg: Config, folder: str, queue: Any) -> tuple[dict, dic
             last[0] = f
             queue.put((task.key, f))
 
-    fn = getattr(stages, task.stage)
+    fn = getattr(stages, task.stage, None) or getattr(sensing_runs, task.stage)
     out = Path(folder)
     if task.controller is None:
         summary, cols = fn(cfg, out, tick), None
@@ -265,6 +268,8 @@ def reproduce(cfg: Config, folder: Path, quick: bool = False, workers: int | Non
             summary[scenario][c] = s if s is not None else {"error": err}
             if s is not None:
                 runs[scenario][c] = (cols, s)
+    summary["sensing"] = {k.split(".", 1)[1]: (r[0] if r[0] is not None else {"error": r[3]})
+                          for k, r in results.items() if k.startswith("sensing.")}
     summary["figures"] = overlay_figures(runs["push"], runs["walk"], folder)
     summary["robustness"] = _robustness(cfg, folder, quick, workers, on_progress, on_done)
     summary["elapsed_s"] = round(time.perf_counter() - t0, 1)

@@ -21,7 +21,7 @@ from flexbiped.report.format import fixed, get, mm, poles
 from flexbiped.report.options import options_of
 from flexbiped.report.outcomes import push_outcome, push_sentence, walk_outcome, walk_sentence
 
-_STAGE_ORDER = ["design", "linear", "pattern", "model", "identify", "push", "walk"]
+_STAGE_ORDER = ["design", "linear", "pattern", "model", "identify", "push", "walk", "sensing"]
 
 
 def beyond(s: dict[str, Any]) -> Section:

@@ -33,6 +33,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from flexbiped.analysis.terrain_metrics import estimate_error
 from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.control.reference import GridReference
 from flexbiped.control.walker import Walker
@@ -142,6 +143,8 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
     summary["final_mode"] = lad.mode
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
+    if len(x):  # the controller's Δx_g against the truth while walking (issue 14; metric only)
+        summary["metrics"].update(estimate_error(cols, SETTLE, min(t_end, cols["t"][-1])))
     return cols, summary, pattern
 
 
