@@ -129,14 +129,17 @@ def test_feedforward_acceleration_has_no_spike(ga_walk):
 
 def test_final_stance_is_quiet(ga_walk):
     """With the front foot compliant in double support, the true COP over the walk's last
-    1 s moves ≤ 20 mm (it swung 290–320 mm at ≈ 5.8 Hz with eq. (23)'s stiff gains)."""
-    cols, _ = ga_walk
+    1 s moves ≤ 35 mm at the default one-period delay (31 mm; 16 mm at zero delay; 84 mm
+    before ``control.delay_design`` formula 6; it swung 290–320 mm at ≈ 5.8 Hz with
+    eq. (23)'s stiff gains)."""
+    cols, s = ga_walk
+    assert s["options"]["delay_design"]["delay"] == 1  # the default: one control period
     t = cols["t"]
     last = t >= t[-1] - 1.0
     cop = cols["x_cop_true"][last]
     rng = float(np.nanmax(cop) - np.nanmin(cop))
     print(f"\nCOP x range over the last 1 s: {rng * 1e3:.1f} mm")
-    assert rng <= 0.020
+    assert rng <= 0.035
 
 
 def test_final_stance_chatters_with_the_papers_stiff_foot_law():

@@ -168,7 +168,7 @@ def test_task_couplings_only_the_vertical_cog_meets_the_support_knee(rigid):
 
 
 @pytest.mark.parametrize("d, g_w_z, omega_z, g_w_other", [
-    (0, 72.0, 50.0, 100.0), (1, 30.0, 42.6, 100.0), (2, 30.0, 27.9, 100.0),
+    (0, 72.0, 50.0, 100.0), (1, 36.0, 50.0, 100.0), (2, 30.0, 27.9, 100.0),
     (3, 30.0, 20.2, 88.1), (4, 30.0, 15.6, 64.1)])
 def test_the_design_table_of_the_docstring(rigid, d, g_w_z, omega_z, g_w_other):
     D = _design(rigid, d)
@@ -188,11 +188,13 @@ def test_the_gain_bound_holds_and_is_tight_on_the_exact_discrete_loop(rigid, d):
 
     def zeta(omega, mu):
         return worst_mode(AxisLoop(delay=d, mu=float(mu), workspace_observer_cutoff=g_w,
-                                   Kp=omega ** 2, Kv=2 * omega))[1]
+                                   joint_dob_cutoff=D.joint_dob_cutoff, Kp=omega ** 2,
+                                   Kv=2 * omega))[1]
 
     grid = np.linspace(mu_z, 1.0, 40)
     assert min(zeta(w, m) for m in grid) >= 0.02 - 1e-3
-    assert min(zeta(1.05 * w, m) for m in grid) < 0.02
+    if w < 50.0:  # a bound below Table I's is tight (at d = 1, formula 6 leaves Table I)
+        assert min(zeta(1.05 * w, m) for m in grid) < 0.02
 
 
 def _python_control_poles(loop: AxisLoop) -> np.ndarray:
@@ -249,3 +251,35 @@ def test_the_controller_runs_the_design_for_the_loops_delay():
             np.testing.assert_allclose(c.observer.g[12:], c.delay_design.workspace_observer_cutoff)
         if name == "gravity-aware":  # the soft x gains are kept as designed
             assert c.gains.K_gp[0] == gain_set(name, cfg).K_gp[0]
+
+
+@pytest.mark.parametrize("d, dt, g", [(0, 1e-3, 600.0), (1, 1e-3, 1500.0), (2, 1e-3, 600.0),
+                                      (4, 1e-3, 600.0), (1, 5e-4, 1/(1/600 - 5e-4)),
+                                      (3, 5e-4, 600.0)])
+def test_joint_dob_design_keeps_the_observer_lag_plus_the_delay(d, dt, g):
+    """Formula 6: 1/g + d dt = 1/600 where g stays ≤ π/(2 dt); else 600 rad/s."""
+    from flexbiped.control.delay_design import joint_dob_design
+
+    got = joint_dob_design(d, dt, 600.0)
+    assert got == pytest.approx(g)
+    if got != 600.0:
+        assert 1.0 / got + d * dt == pytest.approx(1.0 / 600.0)
+        assert got <= math.pi / (2 * dt)
+
+
+def test_the_controller_runs_the_joint_dob_design():
+    """The 12 joint DOBs run formula 6's cut-off (1500 rad/s at the default one-period delay)
+    unless ``delay_aware_dob`` is off."""
+    from flexbiped.control.controller import Controller
+    from flexbiped.control.gain_sets import gain_set
+    from flexbiped.control.reference import StanceReference
+    from flexbiped.params import Config, with_overrides
+
+    ref = StanceReference("right", [0, -0.08, 0], [0, -0.08, 0.56], [0, 0.08, 0.02])
+    for over, g in (({}, 1500.0), ({"sim.sensor_delay": 0.0}, 600.0),
+                    ({"controller.delay_aware_dob": False}, 600.0),
+                    ({"sim.sensor_delay": 0.002}, 600.0)):
+        cfg = with_overrides(Config(), over)
+        c = Controller(cfg, gain_set("gravity-aware", cfg), ref, compiled=False)
+        np.testing.assert_allclose(c.observer.g[:12], g)
+        assert c.options()["delay_design"]["joint_dob_cutoff"] == pytest.approx(g)

@@ -1,5 +1,6 @@
 """Issue 14's must-shows on the gravity-aware 8-step walk with the fusion (the default
-estimator): the delay study and the faults the ladder must walk through. The safe stop
+estimator): the delay study and the faults the ladder must walk through (at the default
+delay, one control period). The safe stop
 (``lasers@5`` + ``imu@7``) is ``tests/test_ladder.py``'s. Each case is one walk (≈ 5–10 s);
 the rows run through ``report.sensing_runs`` as the reproduce report's table does, so the
 table and these tests are the same runs."""
@@ -41,8 +42,8 @@ def test_cases_and_quick_cases():
     keys = [c.key for c in sensing_runs.cases(False)]
     assert keys[:4] == ["delay_0", "delay_1", "delay_2", "delay_4"]
     assert len(keys) == 10 and len(set(keys)) == 10
-    assert [c.overrides["sim.sensor_delay"] for c in sensing_runs.cases(False)[:4]] == \
-        [0.0, 0.001, 0.002, 0.004]
+    delays = [c.overrides["sim.sensor_delay"] for c in sensing_runs.cases(False)]
+    assert delays == [0.0, 0.001, 0.002, 0.004] + [None] * 6  # faults: the default delay
     assert len(sensing_runs.cases(True)) == 2
     with pytest.raises(ValueError, match="delay_0"):
         sensing_runs.case("nope")

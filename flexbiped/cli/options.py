@@ -45,7 +45,8 @@ LaserDropout = Annotated[float | None, typer.Option(
 
 # --------------------------------------------------------------------------- real sensing
 SensorDelay = Annotated[float | None, typer.Option(
-    "--sensor-delay", help="Sensing-to-actuation delay \\[s], a multiple of the period.")]
+    "--sensor-delay", help="Sensing-to-actuation delay \\[s], a multiple of the period "
+    "(default one period).")]
 Faults = Annotated[list[str] | None, typer.Option(
     "--fault", help="Scheduled sensor fault NAME@T (repeatable), e.g. lasers@5.")]
 ImuNoiseScale = Annotated[float | None, typer.Option(

@@ -154,7 +154,7 @@ class Controller:
         # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
         # of the swing foot and the COG (12-17), one vectorised observer.
         self.observer = VelocityDisturbanceObserver(
-            np.r_[np.full(12, c.joint_dob_cutoff),
+            np.r_[np.full(12, self.delay_design.joint_dob_cutoff),  # formula 6
                   self.delay_design.workspace_observer_cutoff],
             self.dt, 18)
         self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]

@@ -81,29 +81,62 @@ Formulas (continuous; T = (d + ½) periods, the delay plus half a period of hold
       (:func:`cap_pd_gains`: the soft x gains of ``paper`` and ``gravity-aware`` stay as
       designed). The null-space posture gains are not bounded (measured: not needed).
 
-   The numbers (g = 600, w_v = 500 rad/s; ``tests/test_delay_design.py`` recomputes them):
+   The numbers (g from formula 6: 600 rad/s except 1500 at d = 1; w_v = 500 rad/s;
+   ``tests/test_delay_design.py`` recomputes them):
 
    ====  ===============  ==============  ===========================
    d     g_w  x, y (swing)  g_w  COG z       ω bound COG z (K_p, K_v)
    ====  ===============  ==============  ===========================
    0     100              72              50 (Table I: 2500, 100)
-   1     100              30              42.6 (1816, 85)
+   1     100              36              50 (Table I; g = 1500, formula 6)
    2     100              30              27.9 (779, 56)
    3     88               30              20.2 (408, 40)
    4     64               30              15.6 (243, 31)
    ====  ===============  ==============  ===========================
 
+   (With g = 600 at d = 1, as before formula 6: 30 rad/s and 42.6 (1816, 85).)
    Every other direction keeps Table I's gains at 0–4 ms. Measured on the gravity-aware
    8-step walk (``flexbiped walk --controller gravity-aware --sensor-delay D``): no fall, no
-   saturated period, travel 1.710 / 1.708 / 1.714 / 1.725 m of 1.75 m, Δx_g band RMS
-   5.45 / 4.88 / 4.36 / 4.36 mm for D = 0 / 1 / 2 / 4 ms; main before this design: 1.703 m,
-   5.52 mm at 0, a fall at 1 (8.1 s), 2 (3.6 s) and 4 ms (3.0 s). The
+   saturated period, travel 1.710 / 1.710 / 1.714 / 1.725 m of 1.75 m, Δx_g band RMS
+   5.45 / 5.37 / 4.36 / 4.36 mm for D = 0 / 1 / 2 / 4 ms (1 ms: with formula 6); main
+   before this design: 1.703 m, 5.52 mm at 0, a fall at 1 (8.1 s), 2 (3.6 s) and 4 ms
+   (3.0 s). The
    one-axis model is conservative by ≈ 1.3× in ω (the 4 ms walk also walked with ω = 17,
    and ω = 20 before the pattern's lateral amplitude changed), and not a guarantee: at 4 ms
    the walk no longer tolerates ankle stiffness ×0.8 or ×1.2, and 5 ms falls; the final
-   double stance sways at ≈ 4 Hz with any delay (``params.scenario`` ``sensor_delay``) — the
-   closed chain through the floor (the front foot's y, z task couplings are 0 there) is
-   outside this one-axis model.
+   double stance sways at ≈ 4 Hz, less damped with a delay — the closed chain through the
+   floor (the front foot's y, z task couplings are 0 there) is outside this one-axis model;
+   formula 6 is what restores most of its damping at 1 ms.
+
+6. **The joint-DOB cut-off for the delay** (:func:`joint_dob_design`). By formula 2 the
+   DOB-closed joint is an acceleration source only below ω_a = μ g/(1 + g T) = μ/(1/g + T):
+   the delay adds to the observer's own lag 1/g. The zero-delay design (g_0 = 600 rad/s,
+   ``controller.joint_dob_cutoff``) has the lag 1/g_0 + ½ dt; with d periods of delay the
+   same lag needs 1/g = 1/g_0 − d·dt, i.e. **g = 1/(1/g_0 − d dt)**: 1500 rad/s at d = 1
+   (1 kHz). That is done where it is reachable with a discrete first-order observer that
+   still behaves as its continuous Q(s) — g ≤ ω_N/2 = π/(2 dt) = 1571 rad/s; beyond (d ≥ 2
+   at 1 kHz: d·dt ≥ 1/g_0) no cut-off restores the lag, and g_0 is kept (measured: 1500 at
+   4 ms fell at 6.4 s of the walk). With μ ≤ 1 (5a) the DOBs stay stable for any g
+   (formula 1). What it bought at d = 1 (``flexbiped walk --controller gravity-aware``,
+   1 ms; g = 600 → 1500): the final double stance's COP range over the last 1 s 84 →
+   31 mm (16 mm at 0 delay) and its COG sway 1.86 → 0.61 mm peak to peak, both decaying
+   within ≈ 1 s; after the ladder's safe stop (``--fault lasers@5 --fault imu@7``) the COG
+   8.4 → 0.32 mm peak to peak (0.29 at 0 delay); the 20 N push at k_θ × 0.9 (1 s after the
+   release) fell at 2.0 s, now stands.
+
+   *The cause it removes* (the final double stance, feet 0.25 m apart): the body pitches on
+   both hinges at ≈ 4 Hz and the load swings between the feet (±21 N). The loop: the rigid
+   model sees the front sole rise by x_f Δθ_L (x_f = 0.25 m; measured 0.224 mm against
+   0.25 × 0.87 mrad, in phase), the front foot's z law (23) with its workspace observer
+   pushes it down — on a foot the floor holds, that observer integrates the blocked
+   command into force — which pitches the body back. The front foot's z direction in double
+   support is a direction of small μ (the floor holds it; measured: 10–20 % of an injected
+   z acceleration is realised at 4 Hz), so by formula 2 its acceleration bandwidth is cut by
+   the delay: measured by injecting a sine into that z command in the final stance, its
+   loop gain at the −180° crossing (≈ 4.3 Hz) is 0.90 at d = 0 and 0.95 at d = 1 (gain
+   margin 1.12 → 1.06), 85 % of it the workspace observer's; the sensitivity peak ≈ 9–10.
+   Lower front-foot z damping in double support (K_v 14.1 → 3–7) also quiets it at
+   0–2 ms but falls at 4 ms (4.4–4.8 s): not adopted.
 """
 
 from __future__ import annotations
@@ -314,6 +347,21 @@ def cap_pd_gains(K_p: np.ndarray, K_v: np.ndarray, omega_n: float
             np.minimum(np.asarray(K_v, dtype=float), 2.0 * omega_n))
 
 
+#: The zero-delay joint-DOB cut-off of formula 6 [rad/s] when the Config gives none.
+JOINT_DOB_ZERO_DELAY = 600.0
+
+
+def joint_dob_design(delay: int, dt: float, g0: float) -> float:
+    """Formula 6: the joint-DOB cut-off g [rad/s] whose lag 1/g plus the d-period delay
+    equals the zero-delay design's 1/g_0, g = 1/(1/g_0 − d dt), where that is at most
+    π/(2 dt) (a discrete first-order observer still close to Q(s)); else g_0."""
+    rest = 1.0 / g0 - delay * dt
+    if delay <= 0 or rest <= 0.0:
+        return g0
+    g = 1.0 / rest
+    return g if g <= math.pi / (2.0 * dt) else g0
+
+
 @dataclass(frozen=True)
 class DelayDesign:
     """What the controller was designed for and what the design gave (formula 5), per task
@@ -329,6 +377,8 @@ class DelayDesign:
         omega_n: (6,) the task-gain bounds [rad/s] (:func:`stance_gain_bound`).
         zeta: (6,) the axis loop's worst damping ratio at ``omega_n``.
         acceleration_bandwidth: (6,) ω_a = μ g/(1 + gT) [rad/s] (formula 2).
+        joint_dob_cutoff: g [rad/s] of the 12 joint DOBs (formula 6, or
+            ``controller.joint_dob_cutoff`` as given with ``delay_aware_dob`` off).
     """
 
     delay: int
@@ -338,6 +388,7 @@ class DelayDesign:
     omega_n: np.ndarray
     zeta: np.ndarray
     acceleration_bandwidth: np.ndarray
+    joint_dob_cutoff: float = JOINT_DOB_ZERO_DELAY
 
     def as_dict(self) -> dict:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
@@ -369,7 +420,9 @@ def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
     mu = np.minimum(1.0, np.minimum(*(task_coupling(model, q, J_n, w_inv, side)
                                       for side in ("right", "left"))))
     mu = np.maximum(mu, 1e-3)
-    g, w_v = c.joint_dob_cutoff, c.velocity_filter_cutoff
+    g = joint_dob_design(d, dt, c.joint_dob_cutoff) if c.delay_aware_dob else \
+        c.joint_dob_cutoff
+    w_v = c.velocity_filter_cutoff
     if c.workspace_observer_cutoff is None:
         g_w = np.array([workspace_observer_design(d, float(m), g, w_v, dt) for m in mu])
     else:
@@ -380,4 +433,5 @@ def design_for_delay(cfg, model, q: np.ndarray, J_n: np.ndarray) -> DelayDesign:
                      for o, m, gw in zip(omega, mu, g_w, strict=True)])
     T = loop_delay(d, dt)
     return DelayDesign(d, T, mu, g_w, omega, zeta,
-                       np.array([acceleration_source_bandwidth(float(m), g, T) for m in mu]))
+                       np.array([acceleration_source_bandwidth(float(m), g, T) for m in mu]),
+                       float(g))

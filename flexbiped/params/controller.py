@@ -38,7 +38,10 @@ class ControllerParams(StrictModel):
             None (default): designed per task direction for the design delay
             (``control.delay_design``: Table I's 100 rad/s where the delay allows, down to
             30 rad/s; 72 rad/s for the vertical COG at zero delay).
-        joint_dob_cutoff: cut-off of each joint disturbance observer [rad/s].
+        joint_dob_cutoff: cut-off of each joint disturbance observer at zero delay [rad/s];
+            with ``delay_aware_dob`` the design raises it to keep the observer's lag plus the
+            delay at this value's (``control.delay_design`` formula 6: 1500 at 1 ms).
+        delay_aware_dob: apply formula 6 (default true); false: ``joint_dob_cutoff`` as is.
         null_Kp, null_Kv: K_p^null, K_v^null of eq. (19) [1/s², 1/s].
         weights: diagonal of W of the weighted pseudo-inverse (Table I lists 11; the 12th is 1).
         singularity_damping: λ² of the damped pseudo-inverse near singular J W⁻¹ Jᵀ [m²/s⁴].
@@ -127,6 +130,7 @@ class ControllerParams(StrictModel):
     K_r: Finite | None = None
     workspace_observer_cutoff: Positive | None = None
     joint_dob_cutoff: Positive = 600.0
+    delay_aware_dob: bool = True
     null_Kp: list[NonNegative] = Field(
         default_factory=lambda: [400.0, 1600.0, 2500.0, 0, 0, 0, 400.0, 400.0, 0, 0, 1600.0, 4900.0]
     )

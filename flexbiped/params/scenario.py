@@ -20,11 +20,14 @@ class SimParams(StrictModel):
             driver has at least one period (read, compute, write on the next tick); None
             means one control period, whatever the period. The controller is designed for
             the delay in force (``control.delay_design``; ``controller.design_delay``
-            overrides): the walk and the push work at 0–4 ms. The default stays 0 because
-            the final double stance is not quiet yet with a delay (the load sways between
-            the feet at ≈ 4 Hz: COP range over the last 1 s 16 mm at 0, 84 mm at 1 ms; after
-            the ladder's safe stop the COG moves 8.4 mm peak to peak at 1 ms, 0.3 mm at 0).
-            The paper's figures in ``reproduce`` use 0 (``report.reproduce.PAPER_SENSING``).
+            overrides): the walk and the push work at 0–4 ms. Default None: one period
+            (issue 14). At 1 ms the joint DOBs run at 1500 rad/s (``control.delay_design``
+            formula 6: the observer's lag plus the delay kept at the 600 rad/s design's):
+            the final double stance of the walk then settles within ≈ 1 s (COP range over
+            the last 1 s 31 mm, 16 mm at 0 delay, 84 mm at 1 ms before formula 6) and the
+            ladder's safe stop stands still (COG 0.32 mm peak to peak over the last 1 s; 8.4
+            before). The paper's figures in ``reproduce`` use 0
+            (``report.reproduce.PAPER_SENSING``).
         terrain: the world's ground, ``flat`` or ``slope:DEG@X``, ``step:HEIGHT@X``,
             ``rough:AMPLITUDE@X`` (``params.terrain``; the controller is not told).
     """
@@ -32,7 +35,7 @@ class SimParams(StrictModel):
     timestep: Positive = Field(default=0.001, le=0.01)
     control_period: Positive = Field(default=0.001, le=0.02)
     seed: int = Field(default=0, ge=0)
-    sensor_delay: NonNegative | None = Field(default=0.0, le=0.05)
+    sensor_delay: NonNegative | None = Field(default=None, le=0.05)
     terrain: str = "flat"
 
     @field_validator("terrain")

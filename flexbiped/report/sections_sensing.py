@@ -42,7 +42,7 @@ def sensing(s: dict[str, Any]) -> Section:
         "delay in force (`control.delay_design`) and the degradation ladder two-lasers → "
         "laser-imu → imu → encoders, which ends, when no estimate can be trusted, in a safe "
         "stop (finish the step, stand in double support). Faults act from the time after "
-        "`@` [s] to the end; the fault rows run at zero delay."))
+        "`@` [s] to the end; the fault rows run at the default delay, one control period."))
     header = ["condition", "fell", "steps", "travel (of plan)", "Δx_g band RMS",
               "final mode", "estimate error RMS"]
     rows = []

@@ -27,17 +27,19 @@ class SensingCase:
     overrides: dict[str, Any]
 
 
-def _case(key: str, label: str, delay: float = 0.0, faults: tuple[str, ...] = (),
+def _case(key: str, label: str, delay: float | None = None, faults: tuple[str, ...] = (),
           dropout: float | None = None) -> SensingCase:
+    """``delay`` [s]; None: one control period (the default loop)."""
     ov: dict[str, Any] = {"sim.sensor_delay": delay, "sensors.faults": list(faults)}
     if dropout is not None:
         ov["sensors.laser.dropout"] = dropout
     return SensingCase(key, label, ov)
 
 
-#: The rows of the full report: the delay study (0–4 ms), then the faults (at 0 delay).
+#: The rows of the full report: the delay study (0–4 ms), then the faults (at the default
+#: delay, one control period).
 CASES: tuple[SensingCase, ...] = (
-    _case("delay_0", "delay 0 ms"),
+    _case("delay_0", "delay 0 ms", 0.0),
     _case("delay_1", "delay 1 ms", 0.001),
     _case("delay_2", "delay 2 ms", 0.002),
     _case("delay_4", "delay 4 ms", 0.004),
@@ -93,6 +95,9 @@ def sensing_walk(cfg: Config, key: str, folder: Path, tick, clip=None
     from flexbiped.sim.walk import run_walk
 
     c = case(key)
-    run_cfg = with_overrides(cfg, {"controller.estimator": "fusion", **c.overrides})
+    over = dict(c.overrides)
+    if over["sim.sensor_delay"] is None:  # one period (the reproduce config holds 0)
+        over["sim.sensor_delay"] = cfg.sim.control_period
+    run_cfg = with_overrides(cfg, {"controller.estimator": "fusion", **over})
     _, summary, _ = run_walk(run_cfg, "gravity-aware", progress=tick)
     return row(c, summary), None
