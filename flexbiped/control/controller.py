@@ -395,19 +395,21 @@ class Controller:
             # the safe stop only for a law that reads the deflection (robust: none to lose)
             lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx,
                        calibrated and self.lasers_used)
-        valid = lad.trusted
+        valid = lad.mode != "encoders"  # Ladder.trusted, inline (issue 14: step ≤ 25 µs)
         self.laser_ok = f.lasers_now == 2
         pend = self.pendulum
         if valid:
+            dx = f.dx
             self.dq_ankle = f.dq
             # no extra low-pass: the filter already weighs the lasers against the gyro, and
             # a lag would smear the step of Δx_g at a support switch (the new root's)
-            self._dx_held = self.dx_filter.y = f.dx
+            self._dx_held = self.dx_filter.y = dx
             self._dy_held = -self._z_g * math.tan(f.roll)
             self._last_good_t = t
-            rate = f.dx_rate if f.gyro_alive else (f.dx - self._dx_prev) / self.dt
-            pend.follow(f.dx, rate)
-            self._dx_prev = f.dx
+            rate = f.dx_rate if f.gyro_alive else (dx - self._dx_prev) / self.dt
+            if math.isfinite(dx + rate):  # PendulumPrediction.follow, inline
+                pend.dx, pend.rate = dx, rate
+            self._dx_prev = dx
         elif calibrated and lad.stop:
             # encoders only: the belief's plant from the last trusted state, for the stop
             pend.dx += self.cfg.belief.pendulum_length * f.switch_dtheta
@@ -418,7 +420,8 @@ class Controller:
             self._last_good_t = t
             valid = True
         if valid and calibrated:
-            self.beta = min(1.0, self.beta + self._blend_rate)
+            if self.beta < 1.0:
+                self.beta = min(1.0, self.beta + self._blend_rate)
         elif not calibrated or t - self._last_good_t > self._hold_time:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0

@@ -224,7 +224,7 @@ class DeflectionFusion:
                 (ẍ, ÿ) [m/s²] (support frame). calibrating: inside the zero-reference
                 window (standing still). double: both feet on the floor.
         """
-        if not calibrating and not self._cal_done and self.S[fk.CAL_N] > 0:
+        if not self._cal_done and not calibrating and self.S[fk.CAL_N] > 0:
             self._solve_calibration()
         (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
          self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = fk.fusion_step(
