@@ -101,3 +101,25 @@ def test_dob_fed_its_latest_command_goes_unstable_with_delay():
     # fed the torque really applied (its own command d periods earlier), it stays stable
     for d in (1, 2, 3, 4, 5):
         assert _joint(d, aligned=True) < 1e-6, d
+
+
+@pytest.mark.parametrize("d", [0, 1, 3])
+def test_exchange_pair_is_two_exchanges(d):
+    """The compiled pair exchange (the controller's per-period call) returns, period by
+    period, what two ``AppliedTorqueHistory.exchange`` calls return."""
+    from flexbiped.control.command_history import exchange_pair
+
+    rng = np.random.default_rng(d)
+    a1, b1 = AppliedTorqueHistory(d), AppliedTorqueHistory(d, 6)
+    a2, b2 = AppliedTorqueHistory(d), AppliedTorqueHistory(d, 6)
+    for k in range(20):
+        x, y = rng.normal(size=12), rng.normal(size=6)
+        x1, y1, x2, y2 = x.copy(), y.copy(), x.copy(), y.copy()
+        a1.exchange(x1)
+        b1.exchange(y1)
+        exchange_pair(a2, x2, b2, y2)
+        np.testing.assert_array_equal(x1, x2)
+        np.testing.assert_array_equal(y1, y2)
+        if k == 7:  # a cleared channel group (the swing task's at a support switch)
+            b1.clear(slice(0, 3), y1)
+            b2.clear(slice(0, 3), y2)

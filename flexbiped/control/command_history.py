@@ -31,6 +31,40 @@ With d = 0 it is the identity.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _exchange(ring, i, buf):  # pragma: no cover - compiled
+    """Store ``buf`` in row i of the ring, advance i, load ``buf`` from the new row (the
+    command of d periods before); returns the new i. One compiled call instead of three
+    NumPy operations (≈ 0.3 µs against 1.3 µs per history per period, issue 14)."""
+    n = buf.shape[0]
+    for k in range(n):
+        ring[i, k] = buf[k]
+    i = (i + 1) % ring.shape[0]
+    for k in range(n):
+        buf[k] = ring[i, k]
+    return i
+
+
+@njit(cache=True)
+def _exchange2(ring_a, buf_a, ring_b, buf_b, i):  # pragma: no cover - compiled
+    """:func:`_exchange` on two rings of the same depth in one call."""
+    _exchange(ring_b, i, buf_b)
+    return _exchange(ring_a, i, buf_a)
+
+
+def exchange_pair(a: AppliedTorqueHistory, buf_a: np.ndarray, b: AppliedTorqueHistory,
+                  buf_b: np.ndarray) -> None:
+    """``a.exchange(buf_a); b.exchange(buf_b)`` in one compiled call (the joint torques and
+    the workspace-observer inputs of one controller: the same delay, exchanged every
+    period, so their ring positions move together)."""
+    if a.delay != b.delay or a._i != b._i:
+        a.exchange(buf_a)
+        b.exchange(buf_b)
+    elif a.delay:
+        a._i = b._i = _exchange2(a._ring, buf_a, b._ring, buf_b, a._i)
 
 
 class AppliedTorqueHistory:
@@ -48,6 +82,10 @@ class AppliedTorqueHistory:
         self.delay = delay
         self._ring = np.zeros((delay + 1, n))
         self._i = 0
+        if delay:  # load (or compile) the kernels now, not inside a 1 kHz period
+            ring, buf = np.zeros((delay + 1, n)), np.zeros(n)
+            _exchange(ring, 0, buf)
+            _exchange2(ring, buf, ring.copy(), buf.copy(), 0)
 
     def clear(self, channels: slice, latest: np.ndarray) -> None:
         """Forget those channels' history, e.g. when their observer restarts from rest:
@@ -61,9 +99,5 @@ class AppliedTorqueHistory:
         """``tau_in`` holds the command of the last period; store it and overwrite it, in
         place, with the torque that really acted over the last period (the command of d
         periods before it)."""
-        if self.delay == 0:
-            return
-        ring = self._ring
-        ring[self._i] = tau_in
-        self._i = i = (self._i + 1) % (self.delay + 1)
-        tau_in[:] = ring[i]
+        if self.delay:
+            self._i = _exchange(self._ring, self._i, tau_in)

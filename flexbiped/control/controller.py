@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.command_history import AppliedTorqueHistory
+from flexbiped.control.command_history import AppliedTorqueHistory, exchange_pair
 from flexbiped.control.compiled_step import (
     SATURATED,
     SINGULAR,
@@ -569,8 +569,7 @@ class Controller:
         # weighted by β like the reaction force, so a laser fault fades it out.
         ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
         self._ff_last = ff
-        self._applied.exchange(self._tau_in)
-        self._applied_a6.exchange(self._a6)
+        exchange_pair(self._applied, self._tau_in, self._applied_a6, self._a6)
         if self.compiled:
             post = self.posture
             status = dense_step(
