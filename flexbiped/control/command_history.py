@@ -33,6 +33,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from flexbiped.control.fast_call import single_entry_point
+
 
 @njit(cache=True)
 def _exchange(ring, i, buf):  # pragma: no cover - compiled
@@ -64,7 +66,12 @@ def exchange_pair(a: AppliedTorqueHistory, buf_a: np.ndarray, b: AppliedTorqueHi
         a.exchange(buf_a)
         b.exchange(buf_b)
     elif a.delay:
-        a._i = b._i = _exchange2(a._ring, buf_a, b._ring, buf_b, a._i)
+        a._i = b._i = _PAIR[0](a._ring, buf_a, b._ring, buf_b, a._i)
+
+
+#: ``_exchange2`` as called: its single compiled version's entry point once the warm-up has
+#: loaded it (``control.fast_call``), else the dispatcher.
+_PAIR: list = [None]
 
 
 class AppliedTorqueHistory:
@@ -86,6 +93,7 @@ class AppliedTorqueHistory:
             ring, buf = np.zeros((delay + 1, n)), np.zeros(n)
             _exchange(ring, 0, buf)
             _exchange2(ring, buf, ring.copy(), buf.copy(), 0)
+            _PAIR[0] = single_entry_point(_exchange2)
 
     def clear(self, channels: slice, latest: np.ndarray) -> None:
         """Forget those channels' history, e.g. when their observer restarts from rest:

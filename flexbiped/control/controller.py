@@ -48,6 +48,7 @@ from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
 from flexbiped.control.estimation.fusion import DeflectionFusion
 from flexbiped.control.estimation.ground import GroundEstimator
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
+from flexbiped.control.fast_call import single_entry_point
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.joint_order import ANKLE_PITCH, SUPPORT_FIRST
@@ -248,6 +249,10 @@ class Controller:
             if c.ground_estimator != "off" else None
         self._ground_torque = c.ground_estimator == "torque"
         self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
+        #: ``dense_step`` as called (``control.fast_call``: every argument is this
+        #: controller's own float64 buffer, so its types never change after warm-up).
+        self._dense = dense_step
+        self._dense_calls = 0
         if compiled:
             self._warm_up()
 
@@ -572,7 +577,11 @@ class Controller:
         exchange_pair(self._applied, self._tau_in, self._applied_a6, self._a6)
         if self.compiled:
             post = self.posture
-            status = dense_step(
+            if self._dense_calls < 2:  # the first real period through the dispatcher
+                self._dense_calls += 1
+                if self._dense_calls == 2:  # then its only compiled version (fast_call)
+                    self._dense = single_entry_point(dense_step)
+            status = self._dense(
                 kin.J, kin.p6, q_act, qd_act, self._perm, task, self._K12, reaction,
                 self._obs_y, self._obs_alpha, self._obs_c, self._u18, self._v18,
                 self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,
