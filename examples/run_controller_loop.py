@@ -49,8 +49,9 @@ def main() -> None:
     parser.add_argument("--belief", help="belief.toml (default: the paper's eq. 5)")
     parser.add_argument("--controller", default="gravity-aware",
                         choices=("robust", "paper", "gravity-aware"))
-    parser.add_argument("--delay", type=int, default=0,
-                        help="periods between a measurement and its torques reaching motors")
+    parser.add_argument("--delay", type=int, default=1,
+                        help="periods between a measurement and its torques reaching motors "
+                             "(default 1: read, compute, write on the next tick)")
     parser.add_argument("--duration", type=float, default=None, help="seconds to run")
     args = parser.parse_args()
 

@@ -88,6 +88,21 @@ reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded 
 through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's pitch on its
 bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
 torque nor by the load), which every sensor sees and the sole-frame truth excludes.
+
+Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met; ``walk --json`` reports
+``metrics.dx_g_error_rms_m`` over the pattern: 0.42 mm at the default 1 ms delay, 0.48 mm
+at 0; measured on the gravity-aware walk against the simulator's hinge, sole and pelvis
+angles, 2.2–12.6 s): the error is no lag (shifting the estimate by ±2–25 ms only raises it)
+and little bias (−0.2 mm); it sits in the first ≈ 0.2 s after each re-rooting (−0.7 to
+−0.9 mm) and in double support (−0.6 mm), ≈ 0.05 mm mid-single-support. Two parts, each
+≈ 1 mrad: (a) Θ against the true pelvis pitch, 1.1 mrad RMS (1.35 in single support) —
+the beams' height change is read as a rotation about the hinge, but the foot turns about
+its bushes and sinks into them; weighting the gyro more (a laser model error of 3 mrad in R)
+brings Θ to 0.31 mrad, yet Δx_g stays at 0.51 mm because of (b): the root foot's own pitch
+(1.3 mrad RMS in single support, 1.8 in double) that (1 + ρ) and φ_load model to 0.87 mrad;
+a least-squares fit on the simulator's truth (hinge angle and rate, normal force, COP)
+still leaves 0.50–0.55 mrad (0.25 mm). Below that needs a measurement of the sole's pitch,
+which none of the controller's sensors gives.
 """
 
 from __future__ import annotations
