@@ -12,7 +12,7 @@ import pytest
 from tests.conftest import run_cli
 
 SECTIONS = ("compare", "fig3", "design", "fig8", "fig9", "fig12", "fig13", "fig14", "beyond",
-            "rerun")
+            "sensing", "rerun")
 STAGES = ("design", "linear", "pattern", "identify", "push", "walk")
 CONTROLLERS = ("robust", "paper", "gravity-aware")
 
@@ -74,6 +74,11 @@ def test_summary_json_schema(quick_run):
     assert s["quick"] is True
     for key in STAGES:
         assert key in s, key
+    # the sensing rows (issue 14), two with --quick: the walks at 0 and 2 ms, with the fusion
+    assert set(s["sensing"]) == {"delay_0", "delay_2"}
+    for row in s["sensing"].values():
+        assert not row["fell"] and row["final_mode"] == "two-lasers", row
+        assert 0.0 < row["estimate_error_rms_m"] < 0.005
     for key in ("linear", "push", "walk"):
         for c in CONTROLLERS:
             assert c in s[key], (key, c)

@@ -35,7 +35,8 @@ def sensing(s: dict[str, Any]) -> Section:
     sec = Section("sensing", "Beyond the paper: real sensing — delay, IMU fusion, sensor faults")
     sec.blocks.append(Paragraph(
         "The paper's figures above use the paper's sensing: the two lasers alone (eqs. 1–4) "
-        "and no sensing-to-actuation delay. A real loop is late and its sensors fail. These "
+        "and no sensing-to-actuation delay (`sim.sensor_delay` = 0; flexbiped's default is "
+        "one control period, 1 ms). A real loop is late and its sensors fail. These "
         "walks (the gravity-aware gains, the same gait and belief as above) run the fused "
         "estimator — encoders, a pelvis IMU (BMI088-class gyro and accelerometer) and the "
         "lasers (`controller.estimator = \"fusion\"`) — with the controller designed for the "
