@@ -388,8 +388,7 @@ class Controller:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
 
-    def _fused(self, t: float, m: Measurement, ok_l: bool, ok_r: bool,
-               geometry: list[list[float]], ref) -> float:
+    def _fused(self, t: float, m: Measurement, ref) -> float:
         """Δx_g [m] from the fusion of encoders, IMU and lasers, the ladder's mode and the
         trust weight β (as :meth:`_deflection`: β rises while the mode is above
         ``encoders``, falls once it has been there longer than the hold time)."""
@@ -398,8 +397,8 @@ class Controller:
         double = ref.phase != "single"
         task = ref.task
         laser = m.laser
-        if self.ground is not None and ok_l and ok_r and t >= t1:  # issue 16, off by default
-            (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = geometry[2:6]
+        if self.ground is not None and t >= t1 and all(m.laser_valid.tolist()):  # issue 16
+            (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = self.kin.vectors[2:6].tolist()
             laser = np.array(self._ground_corrected(t, laser.tolist(), (-zl / ul, -zr / ur),
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
         f.update(t, self.kin.vectors, self.support, laser, m.laser_valid, m.gyro,
@@ -430,7 +429,7 @@ class Controller:
         elif calibrated and lad.stop:
             # encoders only: the belief's plant from the last trusted state, for the stop
             pend.dx += self.cfg.belief.pendulum_length * f.switch_dtheta
-            dx = pend.predict(geometry[1][0], float(self._a6[3]), double)
+            dx = pend.predict(self.kin.vectors.item(1, 0), float(self._a6[3]), double)
             self._dx_held = self.dx_filter.y = dx
             self.dq_ankle = math.atan(dx / self.cfg.belief.pendulum_length)
             self._dy_held *= 1.0 - self._blend_rate  # no roll estimate: Δy_g fades out
@@ -559,12 +558,12 @@ class Controller:
         kin.update(q_act, self.support)
         self.heading.update(t, kin, m, ref, t >= self.calibrate[0])
 
-        geometry = kin.vectors.tolist()
-        ok_l, ok_r = m.laser_valid.tolist()
+        V = kin.vectors
         if self.fusion is None:
-            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
-        else:
-            dx = self._fused(t, m, ok_l, ok_r, geometry, ref)
+            ok_l, ok_r = m.laser_valid.tolist()
+            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, V.tolist())
+        else:  # the rows it needs read inside (a whole tolist() costs ≈ 1 µs of 25)
+            dx = self._fused(t, m, ref)
         self.dx_g = dx
         K_r = self._cog_gains()
         if self.compliant_ds:
@@ -584,8 +583,7 @@ class Controller:
         # (relative to the deflection the feed-forward expects).
         reaction = K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
-        q_pitch, q_roll = level_angles_from_row(geometry[6][2], geometry[7][2],
-                                                geometry[8][2])
+        q_pitch, q_roll = level_angles_from_row(V.item(6, 2), V.item(7, 2), V.item(8, 2))
         q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
