@@ -87,6 +87,21 @@ class TerrainSwing:
     ``early``, ``on_time``, ``late`` or ``lost`` (the late limit ran out).
     """
 
+    #: Landing height and sole pitch from the ground estimator's map (else 0: the swing
+    #: lands where the touchdown detector finds the ground).
+    map_height = False
+    map_pitch = False
+    #: An early touchdown (or one far from the plan) holds the foot in x, y too.
+    hold_early_xy = False
+    #: A landed foot is held at its touchdown height only if that lies more than this above
+    #: the planned landing [m] (else it follows the plan's descent, pressing onto the ground
+    #: as on the level floor); None: always held.
+    hold_above: float | None = 0.01
+    #: The descent lowered by the lean where the model puts the foot too high.
+    lean_descent = False
+    #: Re-plan the pattern from the actual landing (walker).
+    replan = True
+
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
         self.dt = dt
@@ -144,7 +159,7 @@ class TerrainSwing:
             after = det.counts()
             kind = next(k for k in ("early", "late", "on_time") if after[k] != before[k]) \
                 if after != before else "late"
-            self.hold_xy = kind == "early"
+            self.hold_xy = kind == "early" and self.hold_early_xy
             self.events.append((t, self.step, kind))
             return kind
         if t > self.T + self.late_limit:
@@ -179,6 +194,13 @@ class TerrainSwing:
                 buf[12:14] = 0.0
             elif single:  # near the plan's touchdown: x, y finish the plan's last millimetres
                 pass
+            if not self._held_up():
+                if single and t < self.T:  # the plan's descent, from the start height
+                    b = blend((t - self.t0) / self.T_ss)[0]
+                    buf[2] += self.z0 + (self.h - self.z0) * b
+                else:
+                    buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                return
             buf[2], buf[8], buf[14] = z, 0.0, 0.0
             return
         if single and t < self.T:
@@ -202,7 +224,7 @@ class TerrainSwing:
             # the walker's _fill raised the foot by the lean where the model puts it too low;
             # where it puts it too high, lower it over the descent (its second half)
             w = blend(2.0 * s - 1.0)[0]
-            buf[2] += self.z0 + dz * b + w * min(lean, 0.0)
+            buf[2] += self.z0 + dz * b + (w * min(lean, 0.0) if self.lean_descent else 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
             return
@@ -234,8 +256,23 @@ class TerrainSwing:
         if self.landing is None:
             return 0.0, 0.0, 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = self.landing[2] if z_front is None else z_front
+        h = self.z_landed if z_front is None else z_front
         return h * b, h * db / T_ds, h * ddb / T_ds ** 2
+
+    @property
+    def z_landed(self) -> float:
+        """Where the landed foot is held [m] (support frame of the swing): its touchdown
+        height, or the planned landing's where ``hold_above`` lets it follow the plan."""
+        if self.landing is None:
+            return self.h
+        return self.landing[2] if self._held_up() else self.h
+
+    def _held_up(self) -> bool:
+        """The landed foot is held at its touchdown height (``hold_above``: the touchdown,
+        less the lean the lasers see, lies that much above the planned landing)."""
+        if self.hold_above is None or self.landing is None:
+            return self.landing is not None
+        return self.landing[2] - self.lean_at_landing - self.h > self.hold_above
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""

@@ -217,7 +217,7 @@ class Walker:
         if ph.kind == "single" and ph.step != ts.step:
             # this period the root switches to the front foot (in c.step): the rear foot
             # starts from the height the front foot landed on, negated (and the ground's pitch)
-            z0, prev = (-ts.landing[2], ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            z0, prev = (-ts.z_landed, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
@@ -230,12 +230,12 @@ class Walker:
             g = c.ground
             if g is not None:
                 x = self.landings[ts.step - 1][0] - float(c.origin[0])
-                h = g.height_at(x)
+                h = g.height_at(x) if ts.map_height else None
                 ts.h = 0.0 if h is None else h
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
-                if ahead is not None and behind is not None:
+                if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)
-        if ph.kind == "double" and ts.landed and not self._terrain_replanned:
+        if ph.kind == "double" and ts.landed and ts.replan and not self._terrain_replanned:
             # the first period of the double support: re-plan from where the foot is
             self._terrain_replanned = True
             new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
@@ -249,7 +249,7 @@ class Walker:
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
-            ts.hold_xy = ts.hold_xy or far > HOLD_DISTANCE
+            ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:
