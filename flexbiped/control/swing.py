@@ -58,6 +58,10 @@ from flexbiped.control.estimation.touchdown import TouchdownDetector
 #: ``RISE`` of the single support, before it moves forward.
 RISE_MIN = 0.01
 RISE = 0.3
+#: The rise-first swing reaches its landing's x, y at ``X_END`` of the single support and
+#: stays ``CLEARANCE`` [m] higher until then (it comes down onto the top from above).
+X_END = 0.8
+CLEARANCE = 0.02
 
 
 def blend(s: float) -> tuple[float, float, float]:
@@ -89,8 +93,10 @@ class TerrainSwing:
 
     #: Landing height and sole pitch from the ground estimator's map (else 0: the swing
     #: lands where the touchdown detector finds the ground).
-    map_height = False
+    map_height = True
     map_pitch = False
+    #: Map heights smaller than this are taken as level [m] (the map's ±4 mm on a level walk).
+    map_min = 0.01
     #: An early touchdown (or one far from the plan) holds the foot in x, y too.
     hold_early_xy = False
     #: A landed foot is held at its touchdown height only if that lies more than this above
@@ -110,6 +116,7 @@ class TerrainSwing:
         self.late_limit = late_limit
         self.detector = detector if detector is not None else TouchdownDetector(dt)
         self.step = 0
+        self.h_map = math.nan
         self.events: list[tuple[float, int, str]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
 
@@ -136,6 +143,7 @@ class TerrainSwing:
         sole [rad] (+: the ground rises forward); ``move``: the swing's (x, y) from and to,
         world frame [m] (a swing onto higher ground then rises before it moves)."""
         self.step = step
+        self.h_map = math.nan  # the ground estimator's map at the landing (telemetry) [m]
         self._reset(t, z0, h, pitch, T, T_ss, pitch0)
         self.x_move = move
         self.detector.start_swing(t)
@@ -192,8 +200,8 @@ class TerrainSwing:
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
-            elif single:  # near the plan's touchdown: x, y finish the plan's last millimetres
-                pass
+            elif single and t < self.T and self._rising():  # the rise-first path goes on
+                self._rise_xy((t - self.t0) / self.T_ss, buf)
             if not self._held_up():
                 if single and t < self.T:  # the plan's descent, from the start height
                     b = blend((t - self.t0) / self.T_ss)[0]
@@ -206,18 +214,17 @@ class TerrainSwing:
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
             dz = self.h - self.z0
-            if dz > RISE_MIN and self.x_move is not None:
+            if self._rising():
                 # up onto higher ground: rise first (b over the first RISE of the swing),
-                # move forward after (x, y by b over the rest): the toe clears the riser
+                # move forward after (x, y), CLEARANCE higher until X_END: the toe clears
+                # the riser and the sole comes down onto the top from above
+                self._rise_xy(s, buf)
                 b, db, ddb = blend(s / RISE)
                 r = 1.0 / (RISE * self.T_ss)
-                (x0, y0), (x1, y1) = self.x_move
-                m, dm, ddm = blend((s - RISE) / (1.0 - RISE))
-                q = 1.0 / ((1.0 - RISE) * self.T_ss)
-                buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
-                    (x1 - x0) * ddm * q * q
-                buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
-                    (y1 - y0) * ddm * q * q
+                c, dc, ddc = self._clearance(s)
+                buf[2] += c
+                buf[8] += dc
+                buf[14] += ddc
             else:
                 b, db, ddb = blend(s)
                 r = 1.0 / self.T_ss
@@ -234,6 +241,32 @@ class TerrainSwing:
         buf[2] = self.h - ext
         buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
         buf[14] = 0.0
+
+    def _rising(self) -> bool:
+        return self.h - self.z0 > RISE_MIN and self.x_move is not None
+
+    def _rise_xy(self, s: float, buf: np.ndarray) -> None:
+        """x, y [m] of the rise-first swing at phase s: from the start to the landing by b
+        over [RISE, X_END] of the single support (world frame, as ``buf``)."""
+        (x0, y0), (x1, y1) = self.x_move
+        m, dm, ddm = blend((s - RISE) / (X_END - RISE))
+        q = 1.0 / ((X_END - RISE) * self.T_ss)
+        buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
+            (x1 - x0) * ddm * q * q
+        buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
+            (y1 - y0) * ddm * q * q
+
+    def _clearance(self, s: float) -> tuple[float, float, float]:
+        """The rise-first swing's extra height (z, ż, z̈) [m, m/s, m/s²] at phase s:
+        ``CLEARANCE`` b(s/RISE) (1 − b((s − X_END)/(1 − X_END)))."""
+        a, da, dda = blend(s / RISE)
+        ra = 1.0 / (RISE * self.T_ss)
+        e, de, dde = blend((s - X_END) / (1.0 - X_END))
+        re = 1.0 / ((1.0 - X_END) * self.T_ss)
+        u, du, ddu = 1.0 - e, -de * re, -dde * re * re
+        da, dda = da * ra, dda * ra * ra
+        C = CLEARANCE
+        return C * a * u, C * (da * u + a * du), C * (dda * u + 2.0 * da * du + a * ddu)
 
     def pitch_offset(self, t: float) -> float:
         """The swing sole's pitch target relative to the support sole [rad] (+: toe up,

@@ -230,8 +230,9 @@ class Walker:
             g = c.ground
             if g is not None:
                 x = self.landings[ts.step - 1][0] - float(c.origin[0])
-                h = g.height_at(x) if ts.map_height else None
-                ts.h = 0.0 if h is None else h
+                h = g.height_at(x)
+                ts.h_map = math.nan if h is None else h
+                ts.h = h if h is not None and ts.map_height and abs(h) >= ts.map_min else 0.0
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
                 if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)
