@@ -107,6 +107,11 @@ class TerrainSwing:
     lean_descent = False
     #: Re-plan the pattern from the actual landing (walker).
     replan = True
+    #: The COG height and the next start follow the foot's touchdown height (encoders).
+    front_from_contact = False
+    #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
+    #: landing in single support taken as scrapes (at most this many per swing).
+    max_scrapes = 1
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
@@ -128,6 +133,7 @@ class TerrainSwing:
         self.landed = False  # contact, or the late search gave up
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
+        self.scrapes = 0
         self.x_move = None
         self.lean_at_landing = 0.0
         self._late_z = h
@@ -200,7 +206,7 @@ class TerrainSwing:
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
-            elif single and t < self.T and self._rising():  # the rise-first path goes on
+            elif single and t < self.T and (self._rising() or self._dropping()):
                 self._rise_xy((t - self.t0) / self.T_ss, buf)
             if not self._held_up():
                 if single and t < self.T:  # the plan's descent, from the start height
@@ -214,13 +220,18 @@ class TerrainSwing:
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
             dz = self.h - self.z0
-            if self._rising():
+            if self._rising() or self._dropping():
                 # up onto higher ground: rise first (b over the first RISE of the swing),
-                # move forward after (x, y), CLEARANCE higher until X_END: the toe clears
-                # the riser and the sole comes down onto the top from above
+                # move forward after (x, y); down onto lower ground: forward first, drop
+                # after X_END; both CLEARANCE higher until X_END: the toe clears the riser,
+                # the heel the edge, and the sole comes down onto the ground from above
                 self._rise_xy(s, buf)
-                b, db, ddb = blend(s / RISE)
-                r = 1.0 / (RISE * self.T_ss)
+                if self._rising():
+                    b, db, ddb = blend(s / RISE)
+                    r = 1.0 / (RISE * self.T_ss)
+                else:
+                    b, db, ddb = blend((s - X_END) / (1.0 - X_END))
+                    r = 1.0 / ((1.0 - X_END) * self.T_ss)
                 c, dc, ddc = self._clearance(s)
                 buf[2] += c
                 buf[8] += dc
@@ -245,12 +256,17 @@ class TerrainSwing:
     def _rising(self) -> bool:
         return self.h - self.z0 > RISE_MIN and self.x_move is not None
 
+    def _dropping(self) -> bool:
+        return self.h - self.z0 < -RISE_MIN and self.x_move is not None
+
     def _rise_xy(self, s: float, buf: np.ndarray) -> None:
-        """x, y [m] of the rise-first swing at phase s: from the start to the landing by b
-        over [RISE, X_END] of the single support (world frame, as ``buf``)."""
+        """x, y [m] of the rise-first (drop-last) swing at phase s: from the start to the
+        landing by b over [RISE, X_END] ([0, X_END]) of the single support (world frame, as
+        ``buf``)."""
         (x0, y0), (x1, y1) = self.x_move
-        m, dm, ddm = blend((s - RISE) / (X_END - RISE))
-        q = 1.0 / ((X_END - RISE) * self.T_ss)
+        s0 = RISE if self._rising() else 0.0
+        m, dm, ddm = blend((s - s0) / (X_END - s0))
+        q = 1.0 / ((X_END - s0) * self.T_ss)
         buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
             (x1 - x0) * ddm * q * q
         buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
@@ -289,7 +305,7 @@ class TerrainSwing:
         if self.landing is None:
             return 0.0, 0.0, 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = self.z_landed if z_front is None else z_front
+        h = self.z_front if z_front is None else z_front
         return h * b, h * db / T_ds, h * ddb / T_ds ** 2
 
     @property
@@ -300,6 +316,26 @@ class TerrainSwing:
             return self.h
         return self.landing[2] if self._held_up() else self.h
 
+    @property
+    def z_front(self) -> float:
+        """The landed foot's height [m] the COG height and the next swing's start follow
+        (support frame of the swing): the encoders' at its touchdown with
+        ``front_from_contact``, else :attr:`z_landed`."""
+        if self.front_from_contact and self.landing is not None:
+            return self.landing[2]
+        return self.z_landed
+
+    def scrape(self, t: float) -> None:
+        """The touchdown just declared is no landing (the walker: far from the planned
+        landing in single support): the swing goes on and the detector searches again;
+        the event is counted as ``scrape``."""
+        self.contact = self.landed = self.hold_xy = False
+        self.landing = None
+        self.scrapes += 1
+        t_e, step, _ = self.events[-1]
+        self.events[-1] = (t_e, step, "scrape")
+        self.detector.rearm(t)
+
     def _held_up(self) -> bool:
         """The landed foot is held at its touchdown height (``hold_above``: the touchdown,
         less the lean the lasers see, lies that much above the planned landing)."""
@@ -309,7 +345,7 @@ class TerrainSwing:
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
-        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0}
+        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0}
         for _, _, kind in self.events:
             out[kind] += 1
         return out

@@ -217,7 +217,7 @@ class Walker:
         if ph.kind == "single" and ph.step != ts.step:
             # this period the root switches to the front foot (in c.step): the rear foot
             # starts from the height the front foot landed on, negated (and the ground's pitch)
-            z0, prev = (-ts.z_landed, ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
@@ -250,7 +250,10 @@ class Walker:
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
-            ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
+            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes:
+                ts.scrape(t)  # a heel or toe on the way (the swing sole pitches ±0.15 rad)
+            else:
+                ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:

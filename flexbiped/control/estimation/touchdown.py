@@ -111,6 +111,15 @@ class TouchdownDetector:
                 self._late_counted = True
         return self.contact
 
+    def rearm(self, t: float, blank: float = 0.05) -> None:
+        """The contact declared last was not the landing (a heel or toe scraping the ground
+        on the way, :class:`~flexbiped.control.swing.TerrainSwing`): search again from
+        t + ``blank`` [s] (the baseline tracks the load until then); its count is kept."""
+        self.contact = False
+        self.t_contact = math.nan
+        self._above_since = math.inf
+        self.t_liftoff = t + blank - self.arm
+
     def _declare(self, t_contact: float, t_planned: float) -> None:
         self.contact = True
         self.t_contact = t_contact
