@@ -81,6 +81,7 @@ class TouchdownDetector:
         self._late_counted = False
         self.force = np.zeros(3)
         self.t_liftoff = t if math.isfinite(t) else -math.inf
+        self._blank_until = -math.inf
 
     def force_estimate(self, tau_swing: np.ndarray, J_swing: np.ndarray) -> np.ndarray:
         """F̂ (3,) [N] on the swing sole, support frame, from τ̂_load (6,) [N m] of the swing
@@ -94,6 +95,8 @@ class TouchdownDetector:
         if self._base is None:
             self._base = f.copy()
         self.force = f - self._base
+        if t < self._blank_until:  # re-armed after a scrape: not yet
+            return False
         if t < self.t_liftoff + self.arm:  # the foot is still unloading: not armed yet
             self._base += self.alpha * (f - self._base)
             return False
@@ -114,11 +117,11 @@ class TouchdownDetector:
     def rearm(self, t: float, blank: float = 0.05) -> None:
         """The contact declared last was not the landing (a heel or toe scraping the ground
         on the way, :class:`~flexbiped.control.swing.TerrainSwing`): search again from
-        t + ``blank`` [s] (the baseline tracks the load until then); its count is kept."""
+        t + ``blank`` [s] (the baseline held: the load is the ground's); its count is kept."""
         self.contact = False
         self.t_contact = math.nan
         self._above_since = math.inf
-        self.t_liftoff = t + blank - self.arm
+        self._blank_until = t + blank
 
     def _declare(self, t_contact: float, t_planned: float) -> None:
         self.contact = True
