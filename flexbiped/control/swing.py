@@ -62,6 +62,9 @@ RISE = 0.3
 #: stays ``CLEARANCE`` [m] higher until then (it comes down onto the top from above).
 X_END = 0.8
 CLEARANCE = 0.02
+#: Only over an edge: the map's largest height change across 4 cm on the swing's path
+#: beyond this [m] (a 2 cm step reads 16–24 mm; a 5° ramp 3.5 mm).
+EDGE_MIN = 0.008
 
 
 def blend(s: float) -> tuple[float, float, float]:
@@ -122,6 +125,7 @@ class TerrainSwing:
         self.detector = detector if detector is not None else TouchdownDetector(dt)
         self.step = 0
         self.h_map = math.nan
+        self.edge = 0.0
         self.events: list[tuple[float, int, str]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
 
@@ -150,6 +154,7 @@ class TerrainSwing:
         world frame [m] (a swing onto higher ground then rises before it moves)."""
         self.step = step
         self.h_map = math.nan  # the ground estimator's map at the landing (telemetry) [m]
+        self.edge = 0.0  # the largest edge on the swing's path (walker, from the map) [m]
         self._reset(t, z0, h, pitch, T, T_ss, pitch0)
         self.x_move = move
         self.detector.start_swing(t)
@@ -254,10 +259,11 @@ class TerrainSwing:
         buf[14] = 0.0
 
     def _rising(self) -> bool:
-        return self.h - self.z0 > RISE_MIN and self.x_move is not None
+        return self.h - self.z0 > RISE_MIN and self.edge > EDGE_MIN and self.x_move is not None
 
     def _dropping(self) -> bool:
-        return self.h - self.z0 < -RISE_MIN and self.x_move is not None
+        return self.h - self.z0 < -RISE_MIN and self.edge < -EDGE_MIN and \
+            self.x_move is not None
 
     def _rise_xy(self, s: float, buf: np.ndarray) -> None:
         """x, y [m] of the rise-first (drop-last) swing at phase s: from the start to the

@@ -233,6 +233,8 @@ class Walker:
                 h = g.height_at(x)
                 ts.h_map = math.nan if h is None else h
                 ts.h = h if h is not None and ts.map_height and abs(h) >= ts.map_min else 0.0
+                x0 = float(c.p_f[0])  # the lifted foot, new support frame
+                ts.edge = g.edge_between(x0, x)
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
                 if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)

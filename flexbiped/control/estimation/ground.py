@@ -208,6 +208,20 @@ class GroundEstimator:
         near.sort()
         return near[len(near) // 2]
 
+    def edge_between(self, x0: float, x1: float, width: float = 0.04) -> float:
+        """The largest change of the mapped ground across ``width`` [m] between x0 and x1
+        [m] (support frame), signed (+: up in the direction of x1) [m]; 0 where the beams
+        never passed. A step edge of H reads ≈ H; a ramp of slope σ, σ · width (5°: 3.5 mm)."""
+        lo, hi = min(x0, x1), max(x0, x1)
+        best = 0.0
+        x = lo
+        while x <= hi:
+            a, b = self.height_at(x - 0.5 * width), self.height_at(x + 0.5 * width)
+            if a is not None and b is not None and abs(b - a) > abs(best):
+                best = b - a
+            x += 0.01
+        return best if x1 >= x0 else -best
+
     def reroot(self, t: float, z_landed: float, x_landed: float | None = None) -> None:
         """The support switches at t [s] to the foot that landed at ``x_landed`` [m] (old
         support frame; ``SupportKinematics.p_f[0]``), whose sole the rigid kinematics put
