@@ -44,7 +44,7 @@ from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.swing import TerrainSwing
+from flexbiped.control.swing import EDGE_MIN, TerrainSwing
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.polynomials import poly_eval, quintic
 from flexbiped.pattern.walking_pattern import WalkingPattern
@@ -232,9 +232,13 @@ class Walker:
                 x = self.landings[ts.step - 1][0] - float(c.origin[0])
                 h = g.height_at(x)
                 ts.h_map = math.nan if h is None else h
-                ts.h = h if h is not None and ts.map_height and abs(h) >= ts.map_min else 0.0
                 x0 = float(c.p_f[0])  # the lifted foot, new support frame
                 ts.edge = g.edge_between(x0, x)
+                # the map's landing height only across an edge (on ramps and rough ground
+                # the flat plan in the support frame did better: see control.swing)
+                use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
+                    abs(ts.edge) > EDGE_MIN
+                ts.h = h if use else 0.0
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
                 if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)
@@ -252,8 +256,9 @@ class Walker:
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
-            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes:
-                ts.scrape(t)  # a heel or toe on the way (the swing sole pitches ±0.15 rad)
+            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes \
+                    and ts.edge < -EDGE_MIN:
+                ts.scrape(t)  # the heel on the upper level before a mapped step down
             else:
                 ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
