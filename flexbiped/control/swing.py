@@ -207,21 +207,19 @@ class TerrainSwing:
             return
         if self.landing is not None:  # held where it touched (or where the search ended)
             x, y, z = self.landing
-            if self.hold_xy:  # an early touchdown: all of the foot stays where it touched
-                buf[0], buf[1] = x + origin[0], y + origin[1]
-                buf[6:8] = 0.0
-                buf[12:14] = 0.0
-            elif single and t < self.T and (self._rising() or self._dropping()):
-                self._rise_xy((t - self.t0) / self.T_ss, buf)
-            if not self._held_up():
-                if single and t < self.T:  # the plan's descent, from the start height
-                    b = blend((t - self.t0) / self.T_ss)[0]
-                    buf[2] += self.z0 + (self.h - self.z0) * b
-                else:
+            if not self._held_up():  # near the planned landing: the plan's descent goes on
+                if not (single and t < self.T):
                     buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                    return
+            else:
+                if self.hold_xy:  # an early touchdown: all of the foot stays where it touched
+                    buf[0], buf[1] = x + origin[0], y + origin[1]
+                    buf[6:8] = 0.0
+                    buf[12:14] = 0.0
+                elif single and t < self.T and (self._rising() or self._dropping()):
+                    self._rise_xy((t - self.t0) / self.T_ss, buf)
+                buf[2], buf[8], buf[14] = z, 0.0, 0.0
                 return
-            buf[2], buf[8], buf[14] = z, 0.0, 0.0
-            return
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
             dz = self.h - self.z0
@@ -347,7 +345,7 @@ class TerrainSwing:
         less the lean the lasers see, lies that much above the planned landing)."""
         if self.hold_above is None or self.landing is None:
             return self.landing is not None
-        return self.landing[2] - self.lean_at_landing - self.h > self.hold_above
+        return abs(self.landing[2] - self.lean_at_landing - self.h) > self.hold_above
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
