@@ -85,3 +85,160 @@ def test_pattern_zmp_on_the_feet_over_the_grid(period, length):
     gait = GaitParams(steps=10, single_support=0.75 * period, double_support=0.25 * period,
                       step_length=length, first_step_length=length / 2)
     assert _zmp_margins(gait) > 0.03
+
+
+# -- the lateral ZMP inset (gait.lateral_zmp_inset) ----------------------------------------
+
+@pytest.mark.parametrize("inset", [0.02, 0.03])
+def test_inset_puts_the_single_support_zmp_inside_the_ankle(inset):
+    """Regular single supports: the pattern's ZMP (eq. 30 on its COG) sits ``inset`` inside
+    the support ankle, and the COG swing is the periodic one of the narrower ZMP width."""
+    gait = GaitParams(steps=6, single_support=0.6, double_support=0.2,
+                      lateral_zmp_inset=inset)
+    p = WalkingPattern(gait)
+    assert p.lateral_zmp_inset == inset
+    assert p.lateral_amplitude == pytest.approx(
+        periodic_lateral_amplitude(0.16 - 2 * inset, 0.6, 0.2, W))
+    tab = p.table(0.002)
+    for ph in p.phases[3:-3]:  # regular steps only (the first and last are free)
+        if ph.kind != "single":
+            continue
+        sel = (tab["t"] > ph.t0 + 0.01) & (tab["t"] < ph.t1 - 0.01)
+        want = ph.support_xy[1] - math.copysign(inset, ph.support_xy[1])
+        np.testing.assert_allclose(tab["y_zmp"][sel], want, atol=1e-6)
+        # the COG's peak distance from the midline is the amplitude
+        assert np.max(np.abs(tab["y_g"][sel])) == pytest.approx(p.lateral_amplitude, abs=2e-4)
+    assert _zmp_margins(gait) >= HALF_W - inset - 1e-6  # never further in than the inset
+
+
+def test_inset_gait_is_periodic():
+    """The narrower ZMP width's amplitude closes the LIPM cycle (the same check as above)."""
+    A = periodic_lateral_amplitude(0.16 - 0.06, 0.6, 0.2, W)
+    y, v = _periodic_cycle(0.10, 0.6, 0.2, A)
+    assert y == pytest.approx(-A, abs=2e-4)
+    assert abs(v) < 2e-3
+
+
+# -- walking cells of the grid (examples/cadence_grid.py runs all of them) -------------------
+
+def _walk(ss, ds, length, steps=10, **over):
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+    o = {"gait.steps": steps, "gait.single_support": ss, "gait.double_support": ds,
+         "gait.step_length": length, **over}
+    _, s, _ = run_walk(with_overrides(Config(), o), "gravity-aware")
+    return s
+
+
+def test_slow_cadence_cell_walks():
+    """1.2 s steps (0.8 + 0.4) × 0.20 m, 10 steps, gravity-aware: no fall, travel ≥ 90 % of
+    the plan (measured 0.975, band RMS 4.05 mm)."""
+    s = _walk(0.8, 0.4, 0.20)
+    assert not s["fell"]
+    assert s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+@pytest.mark.xfail(strict=True, reason="issue 15 item 3 not met: the 0.6 s + 0.2 s gait falls "
+                   "sideways (lateral DCM error built in double support; pattern.lateral)")
+def test_fast_cadence_cell_walks():
+    """The must-show at 0.6 s + 0.2 s × 0.25 m: today it falls at step 3 (stabilizer off) —
+    strict xfail, so the day it walks this test reports it."""
+    s = _walk(0.6, 0.2, 0.25)
+    assert not s["fell"]
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+# -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------
+
+def _design_model():
+    from flexbiped.model.biped import build_model
+    from flexbiped.params import Config
+    c = Config()
+    return build_model(c.robot.as_designed(), c.sensors.laser, c.belief.z_g, c.sim.timestep)[1]
+
+
+def test_swing_momentum_coefficients_match_a_body_by_body_sum():
+    """A_x, A_z from ``mj_subtreeVel`` against an independent sum over the bodies of
+    m (p − c) × v + R I Rᵀ ω (``mj_objectVelocity`` at each body's COM)."""
+    import mujoco
+
+    from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
+    m = _design_model()
+    sm = swing_momentum_coefficients(m)
+    assert sm.mass == pytest.approx(35.0, rel=1e-6)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "left_sole")
+    jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jp, jr, site)
+    from flexbiped.model.names import LEG_JOINTS
+    dofs = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"left_{j}")]
+            for j in LEG_JOINTS]
+    J = np.vstack([jp[:, dofs], jr[:, dofs]])
+    for axis, want in ((0, sm.a_x), (2, sm.a_z)):
+        v = np.zeros(6)
+        v[axis] = 1.0
+        d.qvel[:] = 0.0
+        d.qvel[dofs] = np.linalg.solve(J, v)
+        mujoco.mj_forward(m, d)
+        c = d.subtree_com[1]
+        L = np.zeros(3)
+        vel = np.zeros(6)
+        for b in range(1, m.nbody):
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, b, vel, 0)
+            w, v_com = vel[:3], vel[3:]  # world orientation, at the body's COM (xipos)
+            R = d.ximat[b].reshape(3, 3)
+            L += m.body_mass[b] * np.cross(d.xipos[b] - c, v_com) + R @ (
+                m.body_inertia[b] * (R.T @ w))
+        assert L[1] == pytest.approx(want, abs=1e-6)
+    assert -2.5 < sm.a_x < -1.0  # a 7 kg leg swinging below a 0.56 m COM
+
+
+def test_particular_solution_solves_the_forced_lipm():
+    """c_p − c̈_p/ω² = d for a degree-6 d (the lift's z̈ has that degree)."""
+    from flexbiped.pattern.swing_momentum import particular_solution
+    P = np.polynomial.polynomial
+    d = np.array([0.01, -0.2, 0.5, 1.0, -3.0, 2.0, 0.7])
+    cp = particular_solution(tuple(d), W)
+    np.testing.assert_allclose(P.polysub(cp, P.polyder(cp, 2) / W**2)[:len(d)], d,
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize("ss,ds,length", [(0.8, 0.4, 0.25), (0.6, 0.2, 0.35)])
+def test_swing_momentum_pattern_keeps_the_total_zmp_on_the_ankle(ss, ds, length):
+    """With the model, the COG's LIPM ZMP (eq. 30) sits d = L̇_y/(M g) off the ankle (the
+    swing leg's share) and the pattern's total ZMP (its ``zmp``) on it; C² throughout."""
+    from flexbiped.pattern.swing_momentum import SwingMomentum
+    sm = SwingMomentum(-1.776, -0.542, 35.0)
+    gait = GaitParams(steps=6, single_support=ss, double_support=ds, step_length=length)
+    p = WalkingPattern(gait, swing_momentum=sm)
+    t = np.arange(0.0, p.duration, 0.0005)
+    rows, idx = p.sample_many(t)
+    single = np.array([p.phases[i].kind == "single" for i in idx])
+    np.testing.assert_allclose(rows[single, 21], rows[single, 18], atol=1e-9)
+    cog_zmp = rows[:, 3] - 0.56 / 9.81 * rows[:, 15]
+    shift = np.abs(cog_zmp[single] - rows[single, 18]).max()
+    # the peak of |A_x ẍ_f| / (M g), ẍ_f of the 2L rest-to-rest swing (5.77·2L/T_s²)
+    assert shift == pytest.approx(1.776 * 5.7735 * 2 * length / ss**2 / (35 * 9.81), rel=0.3)
+    assert np.abs(np.diff(rows[:, 15])).max() < 0.02  # no acceleration jump (C²)
+    plain = WalkingPattern(gait)
+    assert plain.duration == p.duration and plain.planned_distance == p.planned_distance
+
+
+def test_closing_step_ends_with_the_feet_side_by_side():
+    """``gait.closing_step``: the last landing beside the previous footprint; the walk ends at
+    rest midway between them (same x), the other landings as the regular gait."""
+    from flexbiped.pattern.walking_pattern import regular_landings
+    plain = GaitParams(steps=5, step_length=0.3)
+    close = GaitParams(steps=5, step_length=0.3, closing_step=True)
+    a, b = regular_landings(plain), regular_landings(close)
+    assert a[:-1] == b[:-1]
+    assert b[-1] == (b[-2][0], -b[-2][1])
+    p = WalkingPattern(close)
+    assert p.planned_distance == pytest.approx(b[-2][0])
+    end = p.sample(p.duration)
+    assert end.com_pos[0] == pytest.approx(b[-2][0], abs=1e-9)
+    assert abs(end.com_vel[0]) < 1e-9 and abs(end.com_pos[1]) < 1e-9
+    assert _zmp_margins(close) > 0.03

@@ -43,10 +43,14 @@ from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
+from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import EDGE_MIN, TerrainSwing
 from flexbiped.params import Config, GaitParams
+from flexbiped.pattern.footsteps import FootstepPlan
+from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
+from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
@@ -54,6 +58,8 @@ START = 1.0
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
+#: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
+FINAL_YAW_FIX = math.radians(6.0)
 
 
 class LiveSample:
@@ -61,13 +67,15 @@ class LiveSample:
     :class:`~flexbiped.control.reference.GridSample`, views of one buffer)."""
 
     __slots__ = ("t", "phase", "support", "task", "support_pos", "com_jerk", "com_snap",
-                 "_buf")
+                 "yaw", "_buf")
 
-    def __init__(self) -> None:
-        self._buf = b = np.zeros(25)
+    def __init__(self, yaw: bool = False) -> None:
+        self._buf = b = np.zeros(32)
         self.t, self.phase, self.support = 0.0, "double", "right"
         self.task, self.support_pos = b[0:18], b[18:21]
         self.com_jerk, self.com_snap = b[21:23], b[23:25]
+        #: a footstep plan's yaws (``pattern.plan_pattern.YAW_COLUMNS``), None when straight
+        self.yaw = b[25:32] if yaw else None
 
     com_pos = property(lambda self: self.task[3:6])
     com_vel = property(lambda self: self.task[9:12])
@@ -92,7 +100,8 @@ class Walker:
     Args:
         cfg: parameters; ``cfg.belief`` is the plant model, ``cfg.balance`` the stabilizer.
         gains: the COG gain set (``control.gain_sets.gain_set``).
-        plan: the gait (default ``cfg.gait``).
+        plan: the gait (default ``cfg.gait``: the straight ``WalkingPattern``), or a footstep
+            plan (``pattern.footsteps``: the ``PlanPattern`` with yaw; issue 16).
         start: standing time before the pattern starts [s].
         tail: time tabulated after the pattern's end [s] (the robot stands).
         model: the controller's rigid model (built from the design data if None).
@@ -104,22 +113,41 @@ class Walker:
     ``replan_time_max`` the longest re-plan [s].
     """
 
-    def __init__(self, cfg: Config, gains, plan: GaitParams | None = None,
+    def __init__(self, cfg: Config, gains, plan: GaitParams | FootstepPlan | None = None,
                  start: float = START, tail: float = 1.0, model=None, compiled: bool = True):
         self.cfg = cfg
-        self.gait = plan if plan is not None else cfg.gait
+        #: the footstep plan (None: the straight gait's pattern)
+        self.footsteps = plan if isinstance(plan, FootstepPlan) else None
+        if self.footsteps is not None:
+            self.gait = cfg.gait.model_copy(update={"steps": len(plan.steps),
+                                                    "first_support": plan.first_support})
+        else:
+            self.gait = plan if plan is not None else cfg.gait
         self.dt = dt = cfg.sim.control_period
         self.start = start
         self.bal = b = cfg.balance
         self.g = cfg.belief.gravity
-        self.pattern = WalkingPattern(self.gait, self.g)
+        if model is None:  # the controller's rigid model (design data), built once here
+            from flexbiped.model.biped import build_model
+            _, model = build_model(cfg.robot.as_designed(), cfg.sensors.laser, cfg.belief.z_g,
+                                   cfg.sim.timestep)
+        #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
+        self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
+                               else None)
+        self.pattern = self._make_pattern()
         self.omega = self.pattern.omega
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
         self._rows, self._idx = self.pattern.sample_many(self._times)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
-        self.sample = LiveSample()
+        # yaw references: a footstep plan's, or zeros (the straight gait) with a heading kept
+        self.sample = LiveSample(yaw=self.footsteps is not None or
+                                 cfg.controller.odometry in ("encoders", "imu"))
+        #: step adaptation's limits are in world axes: it acts on straight plans only
+        self._may_adapt = self.footsteps is None or self.footsteps.is_straight
+        #: a plan that turns: the stabilizer runs in the walk's axes (:meth:`_to_walk`)
+        self._turns = not self._may_adapt
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
@@ -162,6 +190,7 @@ class Walker:
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
 
+
     # -- what results state -----------------------------------------------------------
     def options(self) -> dict:
         """The controller's options plus the stabilizer's, as they act."""
@@ -174,11 +203,21 @@ class Walker:
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "terrain_swing": b.terrain_swing,
-                "lateral_amplitude": self.pattern.lateral_amplitude}
+                "lateral_amplitude": self.pattern.lateral_amplitude,
+                "swing_momentum": self.swing_momentum is not None}
 
     @property
     def phases(self):
         return self.pattern.phases
+
+    def _make_pattern(self, landings: list[tuple[float, float]] | None = None):
+        """The pattern of the plan (with ``landings`` (x, y) per step instead of its own)."""
+        if self.footsteps is None:
+            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
+        plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
+        if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
+            plan = plan.with_final_double_support(self.gait.final_double_support)
+        return PlanPattern(plan, self.gait, self.g)
 
     # -- the 1 kHz step -----------------------------------------------------------------
     def step(self, m: Measurement) -> Command:
@@ -198,7 +237,8 @@ class Walker:
             phases = b.dcm_phases
             active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
             self._stabilize(k, ph, active)
-        if b.dcm_feedback and ready and b.step_adaptation and ph.kind == "single" and \
+        if b.dcm_feedback and ready and b.step_adaptation and self._may_adapt and \
+                ph.kind == "single" and \
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
@@ -294,7 +334,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
@@ -324,10 +364,16 @@ class Walker:
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
+        rot = c.heading.active  # a turning plan: the support frame's axes are yawed
+        if rot:
+            cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
+            gx, gy = cs * gx - sn * gy, sn * gx + cs * gy
         enc = (gx + ox, gy + oy)
         if not c.lasers_used:
             return enc, enc, enc
         dx, dy = c.dx_g, c.beta * c.dy_roll
+        if rot:
+            dx, dy = cs * dx - sn * dy, sn * dx + cs * dy
         live = (enc[0] + dx, enc[1] + dy)
         if not self.bal.dcm_uses_lasers:
             return enc, enc, live
@@ -363,6 +409,9 @@ class Walker:
         st, est = self.stabilizer, self.estimator
         prev_e = self._estimator_row(k - 1 if k > 0 else 0)
         dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
+        turn = self._turns  # a plan that turns: the stabilizer works in the walk's axes
+        if turn:
+            dev, dev_l, enc = (self._to_walk(k, v) for v in (dev, dev_l, enc))
         if self._last_dev is not None and c.support != self._last_support:
             # The root switched. The new root's rigid frame is tilted against the old one by
             # the hinge deflections the encoders cannot see: the encoder COG jumps (≈ −27 mm
@@ -380,21 +429,65 @@ class Walker:
         self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
         self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
-        if ph.kind == "single":
-            soles = [(ox, oy)]
-        else:
-            fx, fy, _ = c.p_f.tolist()
-            soles = [(ox, oy), (ox + fx, oy + fy)]
         row = self._rows[k]
-        box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+        if c.heading.active:  # yawed soles: the box around their rotated rectangles
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+        else:
+            if ph.kind == "single":
+                soles = [(ox, oy)]
+            else:
+                fx, fy, _ = c.p_f.tolist()
+                soles = [(ox, oy), (ox + fx, oy + fy)]
+            box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
         self._box = box
         p_ref = (row[21], row[22])
+        if turn:
+            p_ref = self._to_walk(k, p_ref)
+            box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
+                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin,
+                                    frame=self._rows[k][31])
         st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
         est.update(dev_l, p_ref, box, False)
         w = self.omega
         self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
-        self.dcm = [self.dcm_ref[0] + est.dcm_error[0], self.dcm_ref[1] + est.dcm_error[1]]
-        self.zmp_cmd = [row[21] + st.zmp_offset[0], row[22] + st.zmp_offset[1]]
+        xi_e, dp = est.dcm_error, st.zmp_offset
+        if turn:
+            xi_e, dp = self._from_walk(k, xi_e), self._from_walk(k, dp)
+        self.dcm = [self.dcm_ref[0] + xi_e[0], self.dcm_ref[1] + xi_e[1]]
+        self.zmp_cmd = [row[21] + dp[0], row[22] + dp[1]]
+
+    def _last_step_yaw(self, t: float, ph, buf: np.ndarray) -> None:
+        """The last step's swing yaw corrected for the support foot's measured turn: the
+        walk ends with the feet's mean yaw on the plan's final heading. The support foot turns
+        on its bushes during a step (±2° in the straight walk, up to −5.6° in its last step:
+        ``estimation.odometry``); the odometry measures it, and the landing foot takes the
+        opposite, δ = ψ_sup^plan − ψ_sup (at most :data:`FINAL_YAW_FIX`), blended in over the
+        swing by the quintic rest-to-rest shape. Earlier steps are not corrected this way: the
+        feet's turns alternate in sign from step to step, and landing each foot against the
+        other's would splay them further at every step."""
+        c = self.controller
+        if not c.heading.active:
+            return
+        d = math.atan2(math.sin(buf[25] - c.heading.yaw), math.cos(buf[25] - c.heading.yaw))
+        d = min(max(d, -FINAL_YAW_FIX), FINAL_YAW_FIX)
+        T = ph.t1 - ph.t0
+        u = min(max((t - self.start - ph.t0) / T, 0.0), 1.0)
+        buf[26] += d * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+
+    def _to_walk(self, k: int, v) -> tuple[float, float]:
+        """A world (x, y) in the walk's axes at row k: turned by −θ, θ the plan's pelvis yaw
+        (a turning plan: the stabilizer's sagittal-only law acts along the walk, not along
+        world x, which is lateral once the robot has turned 90°)."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] + s * v[1], -s * v[0] + c * v[1]
+
+    def _from_walk(self, k: int, v) -> tuple[float, float]:
+        """The inverse of :meth:`_to_walk`."""
+        th = self._rows[k][31]
+        c, s = math.cos(th), math.sin(th)
+        return c * v[0] - s * v[1], s * v[0] + c * v[1]
 
     def _fill(self, t: float, k: int, ph) -> None:
         """The controller's reference: the plan's row plus the offsets."""
@@ -402,13 +495,27 @@ class Walker:
         buf = s._buf
         buf[0:21] = row[0:21]
         buf[21:25] = row[23:27]
+        if s.yaw is not None:
+            if self.footsteps is not None:
+                buf[25:32] = row[27:34]
+            else:
+                buf[25:32] = 0.0
+            if ph.kind == "single" and ph.step == self.gait.steps:
+                self._last_step_yaw(t, ph, buf)
         st = self.stabilizer
-        for i in (0, 1):
-            buf[3 + i] += st.offset[i]
-            buf[9 + i] += st.offset_vel[i]
-            buf[15 + i] += st.offset_acc[i]
-            buf[21 + i] += st.offset_jerk[i]
-            buf[23 + i] += st.offset_snap[i]
+        if self._turns:  # the offsets are in the walk's axes (frame-rate terms left out)
+            for j, name in ((3, "offset"), (9, "offset_vel"), (15, "offset_acc"),
+                            (21, "offset_jerk"), (23, "offset_snap")):
+                wx, wy = self._from_walk(k, getattr(st, name))
+                buf[j] += wx
+                buf[j + 1] += wy
+        else:
+            for i in (0, 1):
+                buf[3 + i] += st.offset[i]
+                buf[9 + i] += st.offset_vel[i]
+                buf[15 + i] += st.offset_acc[i]
+                buf[21 + i] += st.offset_jerk[i]
+                buf[23 + i] += st.offset_snap[i]
         fix = self._swing_fix
         if fix is not None:
             t0, t1, cx, cy = fix
@@ -431,7 +538,8 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            dz = tilt_x * (buf[0] - ox) + tilt_y * (buf[1] - oy)
+            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            dz = tilt_x * rx + tilt_y * ry
             buf[2] += min(max(dz, 0.0), 0.05)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
@@ -482,14 +590,16 @@ class Walker:
             return  # the plan ends after this step anyway
         self.gait = self.gait.model_copy(update={"steps": j})
         self.landings = self.landings[:j]
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
+        dp, dv = (old[3] - nrow[3], old[4] - nrow[4]), (old[9] - nrow[9], old[10] - nrow[10])
+        if self._turns:
+            dp, dv = self._to_walk(k, dp), self._to_walk(k, dv)
         for i in (0, 1):
-            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
-            self.stabilizer.shift(i, dpos, dvel)
+            self.stabilizer.shift(i, dp[i], dv[i])
             if self._base is None:
-                self.estimator.jump(i, dpos, dvel)
+                self.estimator.jump(i, dp[i], dv[i])
         self._rows[k:] = rows
         self._idx[k:] = idx
         self.pattern = pattern
@@ -569,7 +679,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = WalkingPattern(self.gait, self.g, self.landings)
+        pattern = self._make_pattern(self.landings)
         if self.bal.replan_at_touchdown:
             self._replan_at_touchdown(t, k, pattern, t1)
         else:
