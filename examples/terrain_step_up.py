@@ -1,17 +1,19 @@
 """The Δx_g estimate across a step edge the controller is not told (issue 16's step-up figure).
 
 Walks the paper's gait (gravity-aware gains, 8 steps) onto a 2 cm step whose edge lies in the
-gap between two footprints (x = 0.765 m: the third landing's toe reaches 0.75 m, the fourth's
-heel 0.78 m), once per ground-estimator mode (``controller.ground_estimator``: off = eqs. 1–4
+gap between two footprints (x = 0.77 m: the third landing's toe reaches 0.755 m, the fourth's
+heel 0.785 m), once per ground-estimator mode (``controller.ground_estimator``: off = eqs. 1–4
 as the paper, edges, torque), and draws the estimate against the truth with the moment the
 beams reach the edge and the moment the first ankle passes it (the foot then lands on the
-step: the touchdown the walker does not yet handle, see ``estimation.touchdown``). Usage::
+step; with ``--terrain-swing`` the swing rises first onto it, ``control.swing``). Usage::
 
-    python examples/terrain_step_up.py [--terrain step:0.02@0.765] [--out DIR]
+    python examples/terrain_step_up.py [--terrain step:0.02@0.77] [--out DIR]
         [--stabilizer] [--terrain-swing] [--modes off,edges,torque]
 
 ``docs/terrain_step_up.png``: ``--stabilizer --terrain-swing`` (touchdown-ended swings), the
-three modes.
+three modes. Measured (commit of the figure): off falls at 7.43 s (the estimate 21 mm off from
+the moment the beams cross the edge); edges 8/8, 98.3 %, error RMS 2.9 mm; torque 8/8,
+98.9 %, 2.8 mm.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from flexbiped.sim.estimation_log import run_walk_logged
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--terrain", default="step:0.02@0.765")
+    ap.add_argument("--terrain", default="step:0.02@0.77")
     ap.add_argument("--modes", default="off,edges,torque")
     ap.add_argument("--out", type=Path, default=Path("."))
     ap.add_argument("--stabilizer", action=argparse.BooleanOptionalAction, default=None,
