@@ -82,7 +82,7 @@ def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
 
 
 # -- the touchdown-ended swing (control.swing) ------------------------------------------------
-from flexbiped.control.swing import RISE, TerrainSwing, blend  # noqa: E402
+from flexbiped.control.swing import CLEARANCE, RISE, X_END, TerrainSwing, blend  # noqa: E402
 
 
 def test_blend_ends_and_derivatives_by_finite_differences():
@@ -120,23 +120,55 @@ def test_swing_starts_at_the_foot_and_lands_on_the_ground(z0, h):
         assert _buf_at(ts, t)[8] == pytest.approx(v, rel=1e-4, abs=1e-9)
 
 
-def test_a_swing_up_rises_before_it_moves():
-    """Onto ground ≥ 1 cm higher the foot reaches the landing height by RISE of the swing and
-    only then leaves its start in x (its toe clears the riser)."""
+def test_a_swing_up_over_an_edge_rises_before_it_moves():
+    """Onto ground ≥ 1 cm higher across a mapped edge the foot reaches the landing height
+    plus CLEARANCE by RISE of the swing and only then leaves its start in x (its toe clears
+    the riser); it is over the landing at X_END, still CLEARANCE up, and lands at h."""
     ts = TerrainSwing(DT)
     ts.lift_off(0.0, 1, -0.02, 0.0, T=0.8, T_ss=0.8, move=((0.0, 0.0), (0.5, 0.0)))
+    ts.edge = 0.02
     b = _buf_at(ts, RISE * 0.8)
-    assert b[2] == pytest.approx(0.0, abs=1e-12) and b[0] == pytest.approx(0.0, abs=1e-12)
-    assert _buf_at(ts, 0.8 - 1e-9)[0] == pytest.approx(0.5, abs=1e-9)
+    assert b[2] == pytest.approx(CLEARANCE, abs=1e-12) and b[0] == pytest.approx(0.0, abs=1e-12)
+    b = _buf_at(ts, X_END * 0.8)
+    assert b[0] == pytest.approx(0.5, abs=1e-12) and b[2] >= CLEARANCE - 1e-12
+    assert _buf_at(ts, 0.8 - 1e-9)[2] == pytest.approx(0.0, abs=1e-9)
+    for t in (0.1, 0.3, 0.55, 0.7):  # z's rate and acceleration are its derivatives
+        d = 1e-5
+        v = (_buf_at(ts, t + d)[2] - _buf_at(ts, t - d)[2]) / (2 * d)
+        a = (_buf_at(ts, t + d)[8] - _buf_at(ts, t - d)[8]) / (2 * d)
+        assert _buf_at(ts, t)[8] == pytest.approx(v, rel=1e-4, abs=1e-9)
+        assert _buf_at(ts, t)[14] == pytest.approx(a, rel=1e-4, abs=1e-6)
 
 
-def _contact_swing(t_contact, t_end=1.3, descend=0.1):
+def test_a_swing_down_over_an_edge_moves_before_it_drops():
+    """Onto ground 2 cm lower across a mapped edge: forward first (over the landing by X_END,
+    never below the start height until then: the heel clears the upper level), drop after."""
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, 0.0, -0.02, T=0.8, T_ss=0.8, move=((0.0, 0.0), (0.5, 0.0)))
+    ts.edge = -0.02
+    zs = [_buf_at(ts, t)[2] for t in np.arange(0.0, X_END * 0.8, 0.01)]
+    assert min(zs) >= -1e-12
+    assert _buf_at(ts, X_END * 0.8)[0] == pytest.approx(0.5, abs=1e-12)
+    assert _buf_at(ts, 0.8 - 1e-9)[2] == pytest.approx(-0.02, abs=1e-9)
+
+
+def test_without_an_edge_the_flat_profile_is_kept():
+    """A ramp's 1.3 cm between start and landing (no edge on the map): no rise-first."""
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, -0.013, 0.0, T=0.8, T_ss=0.8, move=((0.0, 0.0), (0.5, 0.0)))
+    ts.edge = 0.003
+    b = _buf_at(ts, 0.4)
+    assert b[0] == pytest.approx(0.25, abs=1e-12) and b[2] == pytest.approx(-0.0065, abs=1e-12)
+
+
+def _contact_swing(t_contact, t_end=1.3, descend=0.1, hold_xy=False, z0=0.0):
     """A TerrainSwing fed the synthetic torques of ``_synthetic`` (contact at t_contact),
     the foot measured at the reference it is given (a perfect swing law) until it touches."""
     rng = np.random.default_rng(0)
     J = rng.normal(0.0, 0.3, (3, 6))
     ts = TerrainSwing(DT, descend_speed=descend)
-    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
+    ts.hold_early_xy = hold_xy
+    ts.lift_off(0.0, 1, z0, 0.0, T=0.8, T_ss=0.8)
     trace = []
     for t in np.arange(0.0, t_end, DT):
         buf = _buf_at(ts, float(t), single=t < 0.8, origin=(1.0, 0.0))
@@ -149,7 +181,8 @@ def _contact_swing(t_contact, t_end=1.3, descend=0.1):
 
 
 def test_early_touchdown_holds_the_foot_where_it_touched():
-    ts, tr = _contact_swing(0.45)
+    """With ``hold_early_xy`` (off by default) all of the foot stays where it touched."""
+    ts, tr = _contact_swing(0.45, hold_xy=True)
     assert ts.counts()["early"] == 1 and ts.landed and ts.hold_xy
     t_c = ts.events[0][0]
     after = tr[tr[:, 0] > t_c + 0.002]
@@ -159,6 +192,48 @@ def test_early_touchdown_holds_the_foot_where_it_touched():
     before = tr[tr[:, 0] < t_c]
     # where it was at the contact (the plan goes on to x = 0.5): 10 cm short
     assert after[0, 1] == pytest.approx(before[-1, 1], abs=3e-3) and after[0, 1] < 0.4
+
+
+def test_early_touchdown_high_holds_the_height_and_goes_on_in_x():
+    """By default an early touchdown well above the planned landing (here ≈ 3 cm, a swing
+    down from 6 cm) holds the foot's height while x, y go on along the plan to the landing."""
+    ts, tr = _contact_swing(0.45, z0=0.06)
+    assert ts.counts()["early"] == 1 and ts.landed and not ts.hold_xy
+    t_c = ts.events[0][0]
+    after = tr[tr[:, 0] > t_c + 0.002]
+    assert np.ptp(after[:, 2]) == 0.0 and after[0, 2] > 0.02
+    assert after[-1, 1] == pytest.approx(0.5, abs=1e-9)
+
+
+def test_touchdown_near_the_plan_follows_the_plans_descent():
+    """A touchdown within ``hold_above`` of the planned landing (less the lean) is the
+    landing: the foot follows the plan down to it (pressing onto the ground, as on the
+    level floor), and the COG height and the next start use the planned landing."""
+    ts, tr = _contact_swing(0.79)
+    t_c = ts.events[0][0]
+    assert ts.landing[2] < ts.hold_above and not ts._held_up()
+    after = tr[tr[:, 0] > t_c + 0.002]
+    assert after[-1, 2] == pytest.approx(0.0, abs=1e-12)
+    assert ts.z_landed == 0.0
+
+
+def test_scrape_re_arms_the_detector():
+    """A touchdown the walker calls a scrape: the swing goes on and the next contact (after
+    the detector's blank) is the landing; the scrape is counted."""
+    rng = np.random.default_rng(0)
+    J = rng.normal(0.0, 0.3, (3, 6))
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
+    kinds = []
+    for t in np.arange(0.0, 0.9, DT):
+        F = np.array([0.0, 0.0, -50.0 + (200.0 if 0.5 <= t < 0.52 or t >= 0.7 else 0.0)])
+        k = ts.update(float(t), -J.T @ F, J, (0.0, 0.0, 0.0))
+        if k is not None:
+            kinds.append((round(float(t), 3), k))
+            if len(kinds) == 1:
+                ts.scrape(float(t))
+    assert [k for _, k in kinds] == ["early", "on_time"] and kinds[1][0] >= 0.7
+    assert ts.counts()["scrape"] == 1 and ts.landed
 
 
 def test_late_touchdown_searches_down_at_bounded_speed_until_contact():

@@ -207,19 +207,23 @@ class TerrainSwing:
             return
         if self.landing is not None:  # held where it touched (or where the search ended)
             x, y, z = self.landing
-            if not self._held_up():  # near the planned landing: the plan's descent goes on
-                if not (single and t < self.T):
-                    buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
-                    return
-            else:
-                if self.hold_xy:  # an early touchdown: all of the foot stays where it touched
-                    buf[0], buf[1] = x + origin[0], y + origin[1]
-                    buf[6:8] = 0.0
-                    buf[12:14] = 0.0
-                elif single and t < self.T and (self._rising() or self._dropping()):
+            if self.hold_xy:  # held in x, y too (``hold_early_xy``, or the search ran out)
+                buf[0], buf[1] = x + origin[0], y + origin[1]
+                buf[6:8] = 0.0
+                buf[12:14] = 0.0
+            if self._held_up():
+                if not self.hold_xy and single and t < self.T and \
+                        (self._rising() or self._dropping()):
                     self._rise_xy((t - self.t0) / self.T_ss, buf)
                 buf[2], buf[8], buf[14] = z, 0.0, 0.0
                 return
+            if not (single and t < self.T):  # near the planned landing: lands there
+                buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                return
+            if self.hold_xy:
+                buf[2], buf[8], buf[14] = z, 0.0, 0.0
+                return
+            # else the plan's descent goes on (below)
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
             dz = self.h - self.z0
