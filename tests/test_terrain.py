@@ -152,30 +152,42 @@ def test_cli_ground_estimator_option(cli):
 
 
 # -- issue 16's terrain must-show (examples/terrain_cases.py runs the full table) -------------
-MUST_SHOW = ("slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4", "rough:0.01@0.4")
+#: Walked (gravity-aware, stabilizer, ``torque`` ground estimator, touchdown-ended swings).
+#: The steps lie mid-way between two planned landings (0.77 m: the third landing's toe
+#: reaches 0.755 m, the fourth's heel 0.785 m), where the beams see the edge after the zero.
+WALKED = ("slope:-5@0.4", "step:0.02@0.77", "step:-0.02@0.77")
+#: Not yet: the up-ramp (the model's foot height is 3 cm off at the first landing on it and
+#: the late search pushes the foot into the ramp), rough ground, and steps at 0.4 m (blind
+#: to the beams: the zero absorbs them; the second landing straddles the edge).
+FALLS = ("slope:5@0.4", "rough:0.01@0.4", "step:0.02@0.4", "step:-0.02@0.4")
 
 
 def _terrain_walk(spec: str) -> dict:
     from flexbiped.analysis.terrain_metrics import walk_case
 
     cfg = with_overrides(CFG, {"terrain": spec, "dcm_feedback": True,
-                               "controller.ground_estimator": "edges",
+                               "controller.ground_estimator": "torque",
                                "balance.terrain_swing": True})
     return walk_case(cfg, "gravity-aware")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 16 open: every terrain from x = 0.4 m falls at "
-                   "or after the third landing (the second straddles the terrain's start, "
-                   "which the beams never see: they stand beyond it while the zero is taken)")
-@pytest.mark.parametrize("spec", MUST_SHOW)
+@pytest.mark.parametrize("spec", WALKED)
 def test_must_show_8_steps_no_fall_90_percent_travel(spec):
-    """Gravity-aware, stabilizer, ``edges`` ground estimator, touchdown-ended swings: 8/8
-    steps, no fall, travel ≥ 90 % of the plan, and the Δx_g estimate within 5 mm RMS of the
-    truth. Measured on this branch (examples/terrain_cases.py): falls at 5.4–7.1 s."""
+    """8/8 steps, no fall, travel ≥ 90 % of the plan, the Δx_g estimate within 5 mm RMS of
+    the truth. Measured (examples/terrain_cases.py): −5° 8/8 103.2 % 2.3 mm; 2 cm up
+    98.9 % 2.8 mm; 2 cm down 98.9 % 2.1 mm."""
     r = _terrain_walk(spec)
     assert r["terrain"] == spec
     assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
     assert r["dx_g_error_rms_m"] <= 0.005
+
+
+@pytest.mark.xfail(strict=True, reason="issue 16 open: +5° ramp, rough ground and steps at "
+                   "0.4 m still fall (5.5–6.7 s)")
+@pytest.mark.parametrize("spec", FALLS)
+def test_must_show_not_yet(spec):
+    r = _terrain_walk(spec)
+    assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
 
 
 def test_cli_terrain_swing_option(cli):
