@@ -172,3 +172,17 @@ def test_touchdown_re_references_ground_the_zero_absorbed():
     # what the beams read next is now 2 cm of ground, not a lean
     hl, hr = est.update(0.2, (0.0, 0.0), 0.6, None)
     assert (hl, hr) == pytest.approx((0.02, 0.02))
+
+
+def test_edge_between_tells_a_step_from_a_ramp():
+    """The map's largest change across 4 cm: a 2 cm step reads its height (signed along the
+    direction asked), a 5° ramp tan 5° × 4 cm ≈ 3.5 mm, where the beams never passed 0."""
+    x = np.arange(0.0, 1.0, 0.005)
+    g = GroundEstimator(0.001)
+    g._map_x, g._map_h = list(x), list(np.where(x >= 0.5, 0.02, 0.0))
+    assert g.edge_between(0.3, 0.8) == pytest.approx(0.02)
+    assert g.edge_between(0.8, 0.3) == pytest.approx(-0.02)
+    assert g.edge_between(0.0, 0.4) == 0.0
+    g._map_h = list(np.tan(np.radians(5.0)) * x)
+    assert g.edge_between(0.2, 0.8) == pytest.approx(np.tan(np.radians(5.0)) * 0.04, abs=5e-4)
+    assert GroundEstimator(0.001).edge_between(0.0, 1.0) == 0.0
