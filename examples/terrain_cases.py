@@ -1,15 +1,20 @@
 """Issue 16's terrain must-show, the full set: each terrain the controller is not told, 8 steps.
 
-For each case (±5° ramps, a 2 cm step up and down, rough ±1 cm, each from x = 0.4 m, and the
-level floor as the reference) one walk of the paper's gait with the gravity-aware set, and a
-table: fell (and when), steps completed, travel / plan, the Δx_g estimate's error against the
-truth (RMS and max over the walk), the touchdowns the walker's DOB detector counted
-(early / late / on time). ``tests/test_terrain.py`` runs the must-show cases (strict xfail
-while issue 16 is open). The Δx_g error is over the whole walk, or until 0.5 s before a fall
-(``analysis.terrain_metrics.walk_case``). Usage::
+For each case (±5° ramps, a 2 cm step up and down, rough ±1 cm, each from x = 0.4 m; the
+steps also from x = 0.77 m, mid-way between the third landing's toe (0.755 m) and the fourth's
+heel (0.785 m), where no landing straddles the edge and the beams meet it after the zero
+reference; and the level floor as the reference) one walk of the paper's gait with the
+gravity-aware set, and a table: fell (and when), steps completed, travel / plan, the Δx_g
+estimate's error against the truth (RMS and max over the walk), the touchdowns the walker's
+DOB detector counted (early / late / on time). ``tests/test_terrain.py`` runs the must-show
+cases (those that walk as tests, the others strict xfail). The Δx_g error is over the whole
+walk, or until 0.5 s before a fall (``analysis.terrain_metrics.walk_case``). Usage::
 
     python examples/terrain_cases.py [--cases slope:5@0.4,step:0.02@0.4] [--sensor-delay 0.001]
-        [--stabilizer] [--ground-estimator edges] [--set balance.terrain_swing=true] [--json]
+        [--stabilizer] [--ground-estimator torque] [--set balance.terrain_swing=true] [--json]
+
+The must-show configuration is ``--stabilizer --ground-estimator torque --set
+balance.terrain_swing=true`` (``tests/test_terrain.py``).
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ from flexbiped.params import Config, with_overrides
 
 #: The must-show cases (issue 16) and the level floor.
 CASES = ("flat", "slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4",
-         "rough:0.01@0.4")
+         "rough:0.01@0.4", "step:0.02@0.77", "step:-0.02@0.77")
 
 
 def main() -> None:

@@ -10,38 +10,57 @@ z = 0), as the encoders measure the foot:
 
 1. **Lift-off at the foot's height, landing at the ground's.** The swing starts at z₀ (the
    rear foot's height in the new support frame: minus the height it was landed on) and ends at
-   the landing height h (the ground estimate at the landing, ``GroundEstimator.height_at``;
-   0 without one): z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss; b
-   has zero rate and acceleration at both ends, as the lift). Onto ground ≥ ``RISE_MIN``
-   higher the foot rises within the first ``RISE`` of the swing and moves forward after it
-   (the toe clears the riser). The walker's ``_fill`` raises the foot by the lean the lasers
-   see where the rigid model puts it too low (``estimation.ground.sole_lean``); where the
-   model puts it too high the descent (second half) is lowered by it. The pitch target
-   follows the ground's slope at the landing (``pitch``, :meth:`pitch_offset`; from the map
-   of the ``torque`` ground estimator).
+   the landing height h: the ground estimate at the landing (``GroundEstimator.height_at``)
+   where the map shows an *edge* on the swing's path (``GroundEstimator.edge_between`` beyond
+   ``EDGE_MIN``) and |h| ≥ ``map_min``, else 0 — the flat plan in the support frame:
+   z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss). Across an edge
+   *up* the foot rises within the first ``RISE`` of the swing, then moves forward, over the
+   landing by ``X_END``; across an edge *down* it moves forward first and drops after
+   ``X_END``; both ``CLEARANCE`` higher until ``X_END`` (the toe clears the riser, the heel
+   the upper level: the swing sole pitches toe-up by up to 0.15–0.25 rad in mid-swing, which
+   lowers the heel ≈ 1.2 cm). The walker's ``_fill`` raises the foot by the lean the lasers
+   see where the rigid model puts it too low.
 2. **Touchdown** (the DOB's reaction-force estimate rises, ``estimation.touchdown``): the
-   swing ends there. The foot is held at the height it touched (at rest); early (before
-   T − 0.25 s) or farther than ``walker.HOLD_DISTANCE`` from the planned landing it is held
-   in x, y too (no dragging it along the ground), else it finishes the plan's last
-   millimetres in x, y. At the double support's start the walker re-plans the COG/ZMP from
-   the actual landing when it is > 5 mm off the plan.
+   swing ends there. A touchdown more than ``hold_above`` from the planned landing (the
+   encoders' height less the lean, ``estimation.ground.sole_lean``) holds the foot at the
+   height it touched (higher ground than planned: early; lower: late); nearer, it is the
+   landing and the foot follows the plan down onto it, pressing as on the level floor. x, y
+   go on along the plan (``hold_early_xy`` off: holding x, y at an early heel strike left the
+   foot 4.5 cm short on the −5° ramp and tipped the robot over its toe). Across a mapped edge
+   down, a touchdown in single support farther than ``walker.HOLD_DISTANCE`` from the landing
+   is a *scrape* (the heel on the upper level): the detector re-arms (:meth:`scrape`).
 3. **Late touchdown** (no contact at the planned touchdown T): the swing goes on downward at
    ``descend_speed`` (at most ``max_extension`` below the planned landing, for at most
    ``late_limit``) until the contact, then as 2. After the limit the foot is held where it is.
 4. **The COG height follows the terrain**: during the double support after a landing at
-   height h_c (support frame), the COG reference rises by h_c b(σ) (σ over the double
-   support), so that at the root switch (the landed foot becomes the root, its sole the new
-   z = 0) the COG reference z stays continuous (:meth:`cog_height`).
+   height h_c (support frame: the held height, or the planned one), the COG reference rises by
+   h_c b(σ) (σ over the double support), so that at the root switch (the landed foot becomes
+   the root, its sole the new z = 0) the COG reference z stays continuous (:meth:`cog_height`).
 
-Measured (``examples/terrain_cases.py``; gravity-aware, stabilizer, ``edges`` ground
-estimator, 8 steps, sensor delay 0): the level floor 8/8, 95.0 % of the plan, 8/8 touchdowns
-on time (without ``terrain_swing``: 98.2 %); ``--sensor-delay 0.001``: 8/8 but 83.3 %. Every
-terrain of the must-show still falls (5.4–7.1 s from x = 0.4 m; 7.5–9.5 s for 2 cm steps at
-0.765 m, where the beams see the edge and no footprint straddles it): see the report table.
-Tried and dropped (each tipped the level walk): the full (unclipped) lean in the swing height
-(a loop through the swing leg), holding the landed foot at the lean's change in the double
-support (lifted the front foot 5 cm in the final stance), a compliant landing turning the
-sole by the ankle's DOB load torque (the double support's load transfer turns it too).
+Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
+balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS):
+
+=================  ======================  =============================
+case               sensor delay 0          sensor delay 0.001 s
+=================  ======================  =============================
+flat               8/8, 98.1 %, 3.0 mm     8/8, 97.9 %, 3.0 mm
+slope:-5@0.4       8/8, 103.2 %, 2.3 mm    8/8, 115.5 %, 2.9 mm
+step:0.02@0.77     8/8, 98.9 %, 2.8 mm     falls 8.54 s (5 steps)
+step:-0.02@0.77    8/8, 98.9 %, 2.1 mm     8/8, 97.4 %, 2.6 mm
+step:±0.02@1.02    8/8, 96.3 / 98.2 %      —
+slope:5@0.4        falls 6.67 s            —
+rough:0.01@0.4     falls                   —
+step:±0.02@0.4     falls 5.5 / 5.8 s       —
+=================  ======================  =============================
+
+What each choice bought (same table, one switch back): the map's heights on ramps
+(``map_height`` without the edge test): −5° falls at 6.7 s (the map's −13 mm at the first
+landing on the ramp, on top of the model's own +15 mm error there); holding every touchdown
+at its height: the −5° ramp falls at 7.2 s (the heel strikes first, the foot never presses
+flat); the rise-first profile without clearance: the 2 cm step up falls at 7.9 s (the
+toe-up sole lands on the edge's corner and slides back); the descent straight through the
+plan onto a step down: falls at 7.6 s (the heel meets the upper level 10 cm before the edge).
+Flat walking with ``terrain_swing`` is unchanged (98.1 % against 98.1 % without).
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
