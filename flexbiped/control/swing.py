@@ -48,9 +48,11 @@ slope:-5@0.4       8/8, 103.2 %, 2.3 mm    8/8, 115.5 %, 2.9 mm
 step:0.02@0.77     8/8, 98.9 %, 2.8 mm     falls 8.54 s (5 steps)
 step:-0.02@0.77    8/8, 98.9 %, 2.1 mm     8/8, 97.4 %, 2.6 mm
 step:±0.02@1.02    8/8, 96.3 / 98.2 %      —
-slope:5@0.4        falls 6.67 s            —
-rough:0.01@0.4     falls                   —
-step:±0.02@0.4     falls 5.5 / 5.8 s       —
+slope:5@0.4        falls 7.15 s            falls 7.04 s
+rough:0.01@0.4     falls 5.50 s            falls 5.57 s
+step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.60 / 5.52 s
+slope:±5@0.77      falls 8.23 / 7.81 s     —
+rough:0.01@0.77    falls 9.16 s            —
 =================  ======================  =============================
 
 What each choice bought (same table, one switch back): the map's heights on ramps
@@ -60,7 +62,15 @@ at its height: the −5° ramp falls at 7.2 s (the heel strikes first, the foot 
 flat); the rise-first profile without clearance: the 2 cm step up falls at 7.9 s (the
 toe-up sole lands on the edge's corner and slides back); the descent straight through the
 plan onto a step down: falls at 7.6 s (the heel meets the upper level 10 cm before the edge).
-Flat walking with ``terrain_swing`` is unchanged (98.1 % against 98.1 % without).
+Flat walking with ``terrain_swing`` is unchanged (98.1 % / 97.9 % with the delay, against
+98.2 % / 98.3 % without it; the previous version's 83 % with the delay is gone). The margins
+are thin: ``hold_above`` = 12.5 or 15 mm walks the delayed step up (8/8, 98.5 %) but the step
+down then falls at 12.03 s, in the final stance (its last touchdown missed, the late search
+ran 3 cm into the ground). Tried and dropped: a compliant landing that let the landed sole's
+pitch target follow the ankle for 0.2 s after touchdown (then held): on the level floor the
+rigid model's relative sole pitch drifted to −0.04…−0.08 rad (the hinges' deflections) and
+the walk fell at 5.5 s; shifting the COG reference by z_g tan 5° on the up-ramp (true slope,
+as an oracle): still falls (8.3–8.6 s at 0.77 m).
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
