@@ -245,3 +245,59 @@ def test_step_cycle_is_a_contraction():
     off = step_cycle_multipliers(GA, *PLANT, 1.0, 25.0, 0.8, 0.4, single={"law": "off"},
                                  double={"law": "off"})
     assert np.abs(off).max() == pytest.approx(1.0, abs=1e-6)
+
+
+def test_compiled_update_equals_the_reference():
+    """The compiled twin (``dcm_kernel``) and the Python reference give the same state on
+    the same random inputs — free, clamped, inactive, one axis off, jumps and shifts —
+    and the walker's reference fill adds the offsets where ``LiveSample`` keeps them."""
+    from flexbiped.control.balance.dcm_kernel import fill_reference
+
+    rng = np.random.default_rng(3)
+    clamps = 0
+    a = DcmStabilizer(W, 1.0, 25.0, DT, 0.15, compiled=True)
+    b = DcmStabilizer(W, 1.0, 25.0, DT, 0.15, compiled=False)
+    for i in range(3000):
+        dev = tuple(rng.normal(0.0, 0.05, 2))
+        p_ref = tuple(rng.normal(0.0, 0.05, 2))
+        box = (-0.06, 0.08, -0.04, 0.04) if i % 3 else (0.1, -0.1, -0.04, 0.04)
+        active, axes = bool(i % 5), (True, bool(i % 2))
+        a.update(dev, p_ref, box, active, axes)
+        b.update(dev, p_ref, box, active, axes)
+        np.testing.assert_allclose(a._s, b._s, rtol=0, atol=1e-12)
+        clamps += int(a.clamped.sum())
+        if i % 500 == 7:
+            for s in (a, b):
+                s.jump(0, 0.01, -0.02)
+                s.shift(1, -0.005, 0.03)
+    np.testing.assert_allclose(a._s, b._s, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a._f, b._f, rtol=0, atol=1e-12)
+    assert 0 < clamps < 2 * 3000
+    buf, row = np.zeros(25), rng.normal(size=27)
+    fill_reference(buf, row, a._s)
+    want = np.concatenate([row[0:21], row[23:27]])
+    for r, cols in enumerate(((3, 4), (9, 10), (15, 16), (21, 22), (23, 24))):
+        want[list(cols)] += a._s[r]
+    np.testing.assert_array_equal(buf, want)
+
+
+def test_cog_law_growth_separates_the_gain_sets():
+    """The walker's test for the reaction force in double support: the COG law alone on the
+    pendulum plant is stable for the gravity-aware and robust sets and has a real unstable
+    pole for eq. (29) — checked here against the characteristic polynomial written out
+    (two-mass plant with the pendulum term, eq. 22 with the reaction force)."""
+    from flexbiped.control.balance.loop_model import cog_law_growth
+
+    M, K, D, ell, g = 30.0, 1200.0, 30.0, 0.5, 9.81
+    ga = gravity_aware_design(M, K, ell)
+    pa = paper_design(M, K).gains
+    assert cog_law_growth(ga, M, K, D, ell, 0.56, g) < -1.0
+    assert cog_law_growth(CogGains(2500.0, 100.0, 0.0), M, K, D, ell, 0.56, g) < 0.0
+    grow = cog_law_growth(pa, M, K, D, ell, 0.56, g)
+    # independent truth: x_m'' = −k_gp x_m − k_gv x_m' + K_r K_g (x_l − x_m),
+    # M x_l'' = K_g (x_m − x_l) + D_g (x_m' − x_l') + (M g/ℓ) x_m
+    kp, kv, kr = pa.k_gp, pa.k_gv, pa.K_r
+    A = np.array([[0, 1, 0, 0], [-kp - kr * K, -kv, kr * K, 0], [0, 0, 0, 1],
+                  [(K + M * g / ell) / M, D / M, -K / M, -D / M]])
+    assert grow == pytest.approx(np.linalg.eigvals(A).real.max(), abs=1e-6)
+    assert 0.5 < grow < 2.0
