@@ -10,38 +10,67 @@ z = 0), as the encoders measure the foot:
 
 1. **Lift-off at the foot's height, landing at the ground's.** The swing starts at z₀ (the
    rear foot's height in the new support frame: minus the height it was landed on) and ends at
-   the landing height h (the ground estimate at the landing, ``GroundEstimator.height_at``;
-   0 without one): z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss; b
-   has zero rate and acceleration at both ends, as the lift). Onto ground ≥ ``RISE_MIN``
-   higher the foot rises within the first ``RISE`` of the swing and moves forward after it
-   (the toe clears the riser). The walker's ``_fill`` raises the foot by the lean the lasers
-   see where the rigid model puts it too low (``estimation.ground.sole_lean``); where the
-   model puts it too high the descent (second half) is lowered by it. The pitch target
-   follows the ground's slope at the landing (``pitch``, :meth:`pitch_offset`; from the map
-   of the ``torque`` ground estimator).
+   the landing height h: the ground estimate at the landing (``GroundEstimator.height_at``)
+   where the map shows an *edge* on the swing's path (``GroundEstimator.edge_between`` beyond
+   ``EDGE_MIN``) and |h| ≥ ``map_min``, else 0 — the flat plan in the support frame:
+   z_ref = lift(s) + z₀ + (h − z₀) b(s), b = 10s³ − 15s⁴ + 6s⁵ (s = τ/T_ss). Across an edge
+   *up* the foot rises within the first ``RISE`` of the swing, then moves forward, over the
+   landing by ``X_END``; across an edge *down* it moves forward first and drops after
+   ``X_END``; both ``CLEARANCE`` higher until ``X_END`` (the toe clears the riser, the heel
+   the upper level: the swing sole pitches toe-up by up to 0.15–0.25 rad in mid-swing, which
+   lowers the heel ≈ 1.2 cm). The walker's ``_fill`` raises the foot by the lean the lasers
+   see where the rigid model puts it too low.
 2. **Touchdown** (the DOB's reaction-force estimate rises, ``estimation.touchdown``): the
-   swing ends there. The foot is held at the height it touched (at rest); early (before
-   T − 0.25 s) or farther than ``walker.HOLD_DISTANCE`` from the planned landing it is held
-   in x, y too (no dragging it along the ground), else it finishes the plan's last
-   millimetres in x, y. At the double support's start the walker re-plans the COG/ZMP from
-   the actual landing when it is > 5 mm off the plan.
+   swing ends there. A touchdown more than ``hold_above`` from the planned landing (the
+   encoders' height less the lean, ``estimation.ground.sole_lean``) holds the foot at the
+   height it touched (higher ground than planned: early; lower: late); nearer, it is the
+   landing and the foot follows the plan down onto it, pressing as on the level floor. x, y
+   go on along the plan (``hold_early_xy`` off: holding x, y at an early heel strike left the
+   foot 4.5 cm short on the −5° ramp and tipped the robot over its toe). Across a mapped edge
+   down, a touchdown in single support farther than ``walker.HOLD_DISTANCE`` from the landing
+   is a *scrape* (the heel on the upper level): the detector re-arms (:meth:`scrape`).
 3. **Late touchdown** (no contact at the planned touchdown T): the swing goes on downward at
    ``descend_speed`` (at most ``max_extension`` below the planned landing, for at most
    ``late_limit``) until the contact, then as 2. After the limit the foot is held where it is.
 4. **The COG height follows the terrain**: during the double support after a landing at
-   height h_c (support frame), the COG reference rises by h_c b(σ) (σ over the double
-   support), so that at the root switch (the landed foot becomes the root, its sole the new
-   z = 0) the COG reference z stays continuous (:meth:`cog_height`).
+   height h_c (support frame: the held height, or the planned one), the COG reference rises by
+   h_c b(σ) (σ over the double support), so that at the root switch (the landed foot becomes
+   the root, its sole the new z = 0) the COG reference z stays continuous (:meth:`cog_height`).
 
-Measured (``examples/terrain_cases.py``; gravity-aware, stabilizer, ``edges`` ground
-estimator, 8 steps, sensor delay 0): the level floor 8/8, 95.0 % of the plan, 8/8 touchdowns
-on time (without ``terrain_swing``: 98.2 %); ``--sensor-delay 0.001``: 8/8 but 83.3 %. Every
-terrain of the must-show still falls (5.4–7.1 s from x = 0.4 m; 7.5–9.5 s for 2 cm steps at
-0.765 m, where the beams see the edge and no footprint straddles it): see the report table.
-Tried and dropped (each tipped the level walk): the full (unclipped) lean in the swing height
-(a loop through the swing leg), holding the landed foot at the lean's change in the double
-support (lifted the front foot 5 cm in the final stance), a compliant landing turning the
-sole by the ankle's DOB load torque (the double support's load transfer turns it too).
+Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
+balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS):
+
+=================  ======================  =============================
+case               sensor delay 0          sensor delay 0.001 s
+=================  ======================  =============================
+flat               8/8, 98.1 %, 3.0 mm     8/8, 97.9 %, 3.0 mm
+slope:-5@0.4       8/8, 103.2 %, 2.3 mm    8/8, 115.5 %, 2.9 mm
+step:0.02@0.77     8/8, 98.9 %, 2.8 mm     falls 8.54 s (5 steps)
+step:-0.02@0.77    8/8, 98.9 %, 2.1 mm     8/8, 97.4 %, 2.6 mm
+step:±0.02@1.02    8/8, 96.3 / 98.2 %      —
+slope:5@0.4        falls 7.15 s            falls 7.04 s
+rough:0.01@0.4     falls 5.50 s            falls 5.57 s
+step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.60 / 5.52 s
+slope:±5@0.77      falls 8.23 / 7.81 s     —
+rough:0.01@0.77    falls 9.16 s            —
+=================  ======================  =============================
+
+What each choice bought (same table, one switch back): the map's heights on ramps
+(``map_height`` without the edge test): −5° falls at 6.7 s (the map's −13 mm at the first
+landing on the ramp, on top of the model's own +15 mm error there); holding every touchdown
+at its height: the −5° ramp falls at 7.2 s (the heel strikes first, the foot never presses
+flat); the rise-first profile without clearance: the 2 cm step up falls at 7.9 s (the
+toe-up sole lands on the edge's corner and slides back); the descent straight through the
+plan onto a step down: falls at 7.6 s (the heel meets the upper level 10 cm before the edge).
+Flat walking with ``terrain_swing`` is unchanged (98.1 % / 97.9 % with the delay, against
+98.2 % / 98.3 % without it; the previous version's 83 % with the delay is gone). The margins
+are thin: ``hold_above`` = 12.5 or 15 mm walks the delayed step up (8/8, 98.5 %) but the step
+down then falls at 12.03 s, in the final stance (its last touchdown missed, the late search
+ran 3 cm into the ground). Tried and dropped: a compliant landing that let the landed sole's
+pitch target follow the ankle for 0.2 s after touchdown (then held): on the level floor the
+rigid model's relative sole pitch drifted to −0.04…−0.08 rad (the hinges' deflections) and
+the walk fell at 5.5 s; shifting the COG reference by z_g tan 5° on the up-ramp (true slope,
+as an oracle): still falls (8.3–8.6 s at 0.77 m).
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
@@ -58,6 +87,13 @@ from flexbiped.control.estimation.touchdown import TouchdownDetector
 #: ``RISE`` of the single support, before it moves forward.
 RISE_MIN = 0.01
 RISE = 0.3
+#: The rise-first swing reaches its landing's x, y at ``X_END`` of the single support and
+#: stays ``CLEARANCE`` [m] higher until then (it comes down onto the top from above).
+X_END = 0.8
+CLEARANCE = 0.02
+#: Only over an edge: the map's largest height change across 4 cm on the swing's path
+#: beyond this [m] (a 2 cm step reads 16–24 mm; a 5° ramp 3.5 mm).
+EDGE_MIN = 0.008
 
 
 def blend(s: float) -> tuple[float, float, float]:
@@ -87,6 +123,28 @@ class TerrainSwing:
     ``early``, ``on_time``, ``late`` or ``lost`` (the late limit ran out).
     """
 
+    #: Landing height and sole pitch from the ground estimator's map (else 0: the swing
+    #: lands where the touchdown detector finds the ground).
+    map_height = True
+    map_pitch = False
+    #: Map heights smaller than this are taken as level [m] (the map's ±4 mm on a level walk).
+    map_min = 0.01
+    #: An early touchdown (or one far from the plan) holds the foot in x, y too.
+    hold_early_xy = False
+    #: A landed foot is held at its touchdown height only if that lies more than this above
+    #: the planned landing [m] (else it follows the plan's descent, pressing onto the ground
+    #: as on the level floor); None: always held.
+    hold_above: float | None = 0.01
+    #: The descent lowered by the lean where the model puts the foot too high.
+    lean_descent = False
+    #: Re-plan the pattern from the actual landing (walker).
+    replan = True
+    #: The COG height and the next start follow the foot's touchdown height (encoders).
+    front_from_contact = False
+    #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
+    #: landing in single support taken as scrapes (at most this many per swing).
+    max_scrapes = 1
+
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
         self.dt = dt
@@ -95,6 +153,8 @@ class TerrainSwing:
         self.late_limit = late_limit
         self.detector = detector if detector is not None else TouchdownDetector(dt)
         self.step = 0
+        self.h_map = math.nan
+        self.edge = 0.0
         self.events: list[tuple[float, int, str]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
 
@@ -106,6 +166,7 @@ class TerrainSwing:
         self.landed = False  # contact, or the late search gave up
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
+        self.scrapes = 0
         self.x_move = None
         self.lean_at_landing = 0.0
         self._late_z = h
@@ -121,6 +182,8 @@ class TerrainSwing:
         sole [rad] (+: the ground rises forward); ``move``: the swing's (x, y) from and to,
         world frame [m] (a swing onto higher ground then rises before it moves)."""
         self.step = step
+        self.h_map = math.nan  # the ground estimator's map at the landing (telemetry) [m]
+        self.edge = 0.0  # the largest edge on the swing's path (walker, from the map) [m]
         self._reset(t, z0, h, pitch, T, T_ss, pitch0)
         self.x_move = move
         self.detector.start_swing(t)
@@ -144,7 +207,7 @@ class TerrainSwing:
             after = det.counts()
             kind = next(k for k in ("early", "late", "on_time") if after[k] != before[k]) \
                 if after != before else "late"
-            self.hold_xy = kind == "early"
+            self.hold_xy = kind == "early" and self.hold_early_xy
             self.events.append((t, self.step, kind))
             return kind
         if t > self.T + self.late_limit:
@@ -173,36 +236,49 @@ class TerrainSwing:
             return
         if self.landing is not None:  # held where it touched (or where the search ended)
             x, y, z = self.landing
-            if self.hold_xy:  # an early touchdown: all of the foot stays where it touched
+            if self.hold_xy:  # held in x, y too (``hold_early_xy``, or the search ran out)
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
-            elif single:  # near the plan's touchdown: x, y finish the plan's last millimetres
-                pass
-            buf[2], buf[8], buf[14] = z, 0.0, 0.0
-            return
+            if self._held_up():
+                if not self.hold_xy and single and t < self.T and \
+                        (self._rising() or self._dropping()):
+                    self._rise_xy((t - self.t0) / self.T_ss, buf)
+                buf[2], buf[8], buf[14] = z, 0.0, 0.0
+                return
+            if not (single and t < self.T):  # near the planned landing: lands there
+                buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                return
+            if self.hold_xy:
+                buf[2], buf[8], buf[14] = z, 0.0, 0.0
+                return
+            # else the plan's descent goes on (below)
         if single and t < self.T:
             s = (t - self.t0) / self.T_ss
             dz = self.h - self.z0
-            if dz > RISE_MIN and self.x_move is not None:
+            if self._rising() or self._dropping():
                 # up onto higher ground: rise first (b over the first RISE of the swing),
-                # move forward after (x, y by b over the rest): the toe clears the riser
-                b, db, ddb = blend(s / RISE)
-                r = 1.0 / (RISE * self.T_ss)
-                (x0, y0), (x1, y1) = self.x_move
-                m, dm, ddm = blend((s - RISE) / (1.0 - RISE))
-                q = 1.0 / ((1.0 - RISE) * self.T_ss)
-                buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
-                    (x1 - x0) * ddm * q * q
-                buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
-                    (y1 - y0) * ddm * q * q
+                # move forward after (x, y); down onto lower ground: forward first, drop
+                # after X_END; both CLEARANCE higher until X_END: the toe clears the riser,
+                # the heel the edge, and the sole comes down onto the ground from above
+                self._rise_xy(s, buf)
+                if self._rising():
+                    b, db, ddb = blend(s / RISE)
+                    r = 1.0 / (RISE * self.T_ss)
+                else:
+                    b, db, ddb = blend((s - X_END) / (1.0 - X_END))
+                    r = 1.0 / ((1.0 - X_END) * self.T_ss)
+                c, dc, ddc = self._clearance(s)
+                buf[2] += c
+                buf[8] += dc
+                buf[14] += ddc
             else:
                 b, db, ddb = blend(s)
                 r = 1.0 / self.T_ss
             # the walker's _fill raised the foot by the lean where the model puts it too low;
             # where it puts it too high, lower it over the descent (its second half)
             w = blend(2.0 * s - 1.0)[0]
-            buf[2] += self.z0 + dz * b + w * min(lean, 0.0)
+            buf[2] += self.z0 + dz * b + (w * min(lean, 0.0) if self.lean_descent else 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
             return
@@ -212,6 +288,38 @@ class TerrainSwing:
         buf[2] = self.h - ext
         buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
         buf[14] = 0.0
+
+    def _rising(self) -> bool:
+        return self.h - self.z0 > RISE_MIN and self.edge > EDGE_MIN and self.x_move is not None
+
+    def _dropping(self) -> bool:
+        return self.h - self.z0 < -RISE_MIN and self.edge < -EDGE_MIN and \
+            self.x_move is not None
+
+    def _rise_xy(self, s: float, buf: np.ndarray) -> None:
+        """x, y [m] of the rise-first (drop-last) swing at phase s: from the start to the
+        landing by b over [RISE, X_END] ([0, X_END]) of the single support (world frame, as
+        ``buf``)."""
+        (x0, y0), (x1, y1) = self.x_move
+        s0 = RISE if self._rising() else 0.0
+        m, dm, ddm = blend((s - s0) / (X_END - s0))
+        q = 1.0 / ((X_END - s0) * self.T_ss)
+        buf[0], buf[6], buf[12] = x0 + (x1 - x0) * m, (x1 - x0) * dm * q, \
+            (x1 - x0) * ddm * q * q
+        buf[1], buf[7], buf[13] = y0 + (y1 - y0) * m, (y1 - y0) * dm * q, \
+            (y1 - y0) * ddm * q * q
+
+    def _clearance(self, s: float) -> tuple[float, float, float]:
+        """The rise-first swing's extra height (z, ż, z̈) [m, m/s, m/s²] at phase s:
+        ``CLEARANCE`` b(s/RISE) (1 − b((s − X_END)/(1 − X_END)))."""
+        a, da, dda = blend(s / RISE)
+        ra = 1.0 / (RISE * self.T_ss)
+        e, de, dde = blend((s - X_END) / (1.0 - X_END))
+        re = 1.0 / ((1.0 - X_END) * self.T_ss)
+        u, du, ddu = 1.0 - e, -de * re, -dde * re * re
+        da, dda = da * ra, dda * ra * ra
+        C = CLEARANCE
+        return C * a * u, C * (da * u + a * du), C * (dda * u + 2.0 * da * du + a * ddu)
 
     def pitch_offset(self, t: float) -> float:
         """The swing sole's pitch target relative to the support sole [rad] (+: toe up,
@@ -234,12 +342,47 @@ class TerrainSwing:
         if self.landing is None:
             return 0.0, 0.0, 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = self.landing[2] if z_front is None else z_front
+        h = self.z_front if z_front is None else z_front
         return h * b, h * db / T_ds, h * ddb / T_ds ** 2
+
+    @property
+    def z_landed(self) -> float:
+        """Where the landed foot is held [m] (support frame of the swing): its touchdown
+        height, or the planned landing's where ``hold_above`` lets it follow the plan."""
+        if self.landing is None:
+            return self.h
+        return self.landing[2] if self._held_up() else self.h
+
+    @property
+    def z_front(self) -> float:
+        """The landed foot's height [m] the COG height and the next swing's start follow
+        (support frame of the swing): the encoders' at its touchdown with
+        ``front_from_contact``, else :attr:`z_landed`."""
+        if self.front_from_contact and self.landing is not None:
+            return self.landing[2]
+        return self.z_landed
+
+    def scrape(self, t: float) -> None:
+        """The touchdown just declared is no landing (the walker: far from the planned
+        landing in single support): the swing goes on and the detector searches again;
+        the event is counted as ``scrape``."""
+        self.contact = self.landed = self.hold_xy = False
+        self.landing = None
+        self.scrapes += 1
+        t_e, step, _ = self.events[-1]
+        self.events[-1] = (t_e, step, "scrape")
+        self.detector.rearm(t)
+
+    def _held_up(self) -> bool:
+        """The landed foot is held at its touchdown height (``hold_above``: the touchdown,
+        less the lean the lasers see, lies that much above the planned landing)."""
+        if self.hold_above is None or self.landing is None:
+            return self.landing is not None
+        return abs(self.landing[2] - self.lean_at_landing - self.h) > self.hold_above
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
-        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0}
+        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0}
         for _, _, kind in self.events:
             out[kind] += 1
         return out

@@ -21,8 +21,17 @@ One period, top to bottom (:meth:`Walker.step`):
 4. in single support, step adaptation from the load's DCM: a landing moved by the error
    predicted at touchdown re-plans the pattern from the adapted steps; the reference stays
    continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
-   vanishes at touchdown); the swing height follows the tilt the lasers see;
-5. the whole-body controller's step on the modified reference: torques.
+   vanishes at touchdown); the swing height follows the tilt the lasers see; in double
+   support the front foot follows the measured backward lean down (it hovered: the cause of
+   the lost backward pushes, ``params.balance``);
+5. the whole-body controller's step on the modified reference: torques (with the
+   stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
+   acts in double support too, as in the paper).
+
+The per-period arithmetic of 3 and the reference fill run compiled
+(``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
+adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s
+``walker_step_us``).
 
 With ``balance.dcm_feedback`` false none of 2–4 touches the reference (the paper's path, bit
 for bit); the DCM telemetry is still computed.
@@ -38,14 +47,15 @@ import time
 
 import numpy as np
 
+from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
+from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
-from flexbiped.control.balance.support_polygon import support_box
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.swing import TerrainSwing
+from flexbiped.control.swing import EDGE_MIN, TerrainSwing
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -55,6 +65,8 @@ from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
 START = 1.0
+#: Plan-row columns the stabilizer reads each period: COG x, y, its velocity x, y, ZMP x, y.
+_PLAN_COLS = [3, 4, 9, 10, 21, 22]
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
@@ -139,6 +151,8 @@ class Walker:
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
         self._times = np.arange(self.n) * dt - start
         self._rows, self._idx = self.pattern.sample_many(self._times)
+        self._plan_xy: list = []
+        self._plan_changed(0)
         self.original_landings = [(x, y) for _, x, y in self.pattern.footprints[2:]]
         self.landings = list(self.original_landings)
         # yaw references: a footstep plan's, or zeros (the straight gait) with a heading kept
@@ -151,11 +165,27 @@ class Walker:
         self.calibrate = (min(0.3, 0.3 * start), max(start - 0.1, 0.5 * start))
         self.controller = Controller(cfg, gains, _LiveReference(self.sample), model=model,
                                      calibrate=self.calibrate, compiled=compiled)
+        #: front foot follows the floor down in double support (see ``_fill``); not with
+        #: the touchdown-ended swings (``terrain_swing``), which own the foot's height
+        self._lower_front = bool(b.dcm_feedback and b.front_foot_follows_lean and
+                                 self.controller.lasers_used and not b.terrain_swing)
+        #: the paper's eq. (22) in double support too (``params.balance``), where the
+        #: reaction-force loop is stable on the pendulum plant (gravity-aware, not eq. 29),
+        #: and only with the front foot down (measured: without it the nominal walk falls,
+        #: with the terrain swing too)
+        self.ds_reaction = False
+        xg = getattr(gains, "x_gains", None)
+        if self._lower_front and b.double_support_reaction and xg is not None and xg.K_r > 0:
+            bel = cfg.belief
+            self.ds_reaction = cog_law_growth(xg, bel.mass, bel.stiffness, bel.damping,
+                                              bel.pendulum_length, bel.z_g, bel.gravity) < 0.0
+            if self.ds_reaction:
+                self.controller.reaction_in_ds = True
         self.stabilizer = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                        b.max_offset)
+                                        b.max_offset, compiled=compiled)
         #: the load's DCM (lasers where the set reads them) for step adaptation and telemetry
         self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
-                                       b.max_offset)
+                                       b.max_offset, compiled=compiled)
         self.adapter = StepAdapter(b, self.omega)
         self._box = (-1.0, 1.0, -1.0, 1.0)
         #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
@@ -170,6 +200,11 @@ class Walker:
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
+        self._lateral = b.dcm_lateral
+        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
+        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
+        bel = cfg.belief
+        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -202,9 +237,21 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "replan_at_touchdown": b.replan_at_touchdown,
+                "front_foot_follows_lean": self._lower_front,
+                "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
+
+    def _plan_changed(self, k: int) -> None:
+        """The plan rows from index k on changed: refresh the Python floats the period reads
+        (COG x, y, its velocity x, y, the ZMP x, y per row; a list read is ~20× cheaper than a
+        NumPy scalar)."""
+        new = self._rows[k:, _PLAN_COLS].tolist()
+        if k == 0:
+            self._plan_xy = new
+        else:
+            self._plan_xy[k:] = new
 
     @property
     def phases(self):
@@ -257,7 +304,7 @@ class Walker:
         if ph.kind == "single" and ph.step != ts.step:
             # this period the root switches to the front foot (in c.step): the rear foot
             # starts from the height the front foot landed on, negated (and the ground's pitch)
-            z0, prev = (-ts.landing[2], ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
@@ -271,11 +318,18 @@ class Walker:
             if g is not None:
                 x = self.landings[ts.step - 1][0] - float(c.origin[0])
                 h = g.height_at(x)
-                ts.h = 0.0 if h is None else h
+                ts.h_map = math.nan if h is None else h
+                x0 = float(c.p_f[0])  # the lifted foot, new support frame
+                ts.edge = g.edge_between(x0, x)
+                # the map's landing height only across an edge (on ramps and rough ground
+                # the flat plan in the support frame did better: see control.swing)
+                use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
+                    abs(ts.edge) > EDGE_MIN
+                ts.h = h if use else 0.0
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
-                if ahead is not None and behind is not None:
+                if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)
-        if ph.kind == "double" and ts.landed and not self._terrain_replanned:
+        if ph.kind == "double" and ts.landed and ts.replan and not self._terrain_replanned:
             # the first period of the double support: re-plan from where the foot is
             self._terrain_replanned = True
             new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
@@ -289,7 +343,11 @@ class Walker:
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
-            ts.hold_xy = ts.hold_xy or far > HOLD_DISTANCE
+            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes \
+                    and ts.edge < -EDGE_MIN:
+                ts.scrape(t)  # the heel on the upper level before a mapped step down
+            else:
+                ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:
@@ -333,6 +391,7 @@ class Walker:
                 self.estimator.jump(i, dpos, dvel)
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
         self.pattern = pattern
 
     def _measured(self, ph) -> tuple[tuple[float, float], tuple[float, float],
@@ -392,13 +451,19 @@ class Walker:
 
     def _stabilize(self, k: int, ph, active: bool) -> None:
         c = self.controller
-        prev = self._rows[k - 1 if k > 0 else 0]
+        kp = k - 1 if k > 0 else 0
+        plan = self._plan_xy
+        px, py, pvx, pvy, _, _ = plan[kp]
         enc, fb, load = self._measured(ph)
-        dev = (fb[0] - prev[3], fb[1] - prev[4])
+        dev = (fb[0] - px, fb[1] - py)
         st, est = self.stabilizer, self.estimator
-        prev_e = self._estimator_row(k - 1 if k > 0 else 0)
-        dev_l = (load[0] - prev_e[3], load[1] - prev_e[4])
         turn = self._turns  # a plan that turns: the stabilizer works in the walk's axes
+        if self._base is None:
+            ex, ey, evx, evy = px, py, pvx, pvy
+        else:
+            prev_e = self._estimator_row(kp)
+            ex, ey, evx, evy = prev_e[3:5].tolist() + prev_e[9:11].tolist()
+        dev_l = (load[0] - ex, load[1] - ey)
         if turn:
             dev, dev_l, enc = (self._to_walk(k, v) for v in (dev, dev_l, enc))
         if self._last_dev is not None and c.support != self._last_support:
@@ -418,33 +483,33 @@ class Walker:
         self._last_dev, self._last_dev_l, self._last_enc = dev, dev_l, enc
         self._last_support = c.support
         ox, oy, _ = c.origin.tolist()
-        row = self._rows[k]
+        m, heel, toe, hw = self.bal.zmp_margin, self._heel, self._toe, self._half_w
         if c.heading.active:  # yawed soles: the box around their rotated rectangles
             box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
-                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+                                    heel, toe, hw, m)
+        elif ph.kind == "single":  # ``support_polygon.support_box``, written out
+            box = (ox - heel + m, ox + toe - m, oy - hw + m, oy + hw - m)
         else:
-            if ph.kind == "single":
-                soles = [(ox, oy)]
-            else:
-                fx, fy, _ = c.p_f.tolist()
-                soles = [(ox, oy), (ox + fx, oy + fy)]
-            box = support_box(soles, self._heel, self._toe, self._half_w, self.bal.zmp_margin)
+            fx, fy, _ = c.p_f.tolist()
+            fx, fy = ox + fx, oy + fy
+            x0, x1 = (ox, fx) if ox <= fx else (fx, ox)
+            y0, y1 = (oy, fy) if oy <= fy else (fy, oy)
+            box = (x0 - heel + m, x1 + toe - m, y0 - hw + m, y1 + hw - m)
         self._box = box
-        p_ref = (row[21], row[22])
+        p_ref = zmp = plan[k][4:6]
         if turn:
             p_ref = self._to_walk(k, p_ref)
             box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
-                                    self._heel, self._toe, self._half_w, self.bal.zmp_margin,
-                                    frame=self._rows[k][31])
-        st.update(dev, p_ref, box, active, (True, self.bal.dcm_lateral))
-        est.update(dev_l, p_ref, box, False)
+                                    heel, toe, hw, m, frame=self._rows[k][31])
+        st.update_with(est, dev, dev_l, p_ref, box, active, (True, self._lateral))
         w = self.omega
-        self.dcm_ref = [prev_e[3] + prev_e[9] / w, prev_e[4] + prev_e[10] / w]
-        xi_e, dp = est.dcm_error, st.zmp_offset
+        rx, ry = ex + evx / w, ey + evy / w
+        self.dcm_ref = [rx, ry]
+        xi_e, dp = est.dcm_error.tolist(), st.zmp_offset.tolist()
         if turn:
             xi_e, dp = self._from_walk(k, xi_e), self._from_walk(k, dp)
-        self.dcm = [self.dcm_ref[0] + xi_e[0], self.dcm_ref[1] + xi_e[1]]
-        self.zmp_cmd = [row[21] + dp[0], row[22] + dp[1]]
+        self.dcm = [rx + xi_e[0], ry + xi_e[1]]
+        self.zmp_cmd = [zmp[0] + dp[0], zmp[1] + dp[1]]
 
     def _last_step_yaw(self, t: float, ph, buf: np.ndarray) -> None:
         """The last step's swing yaw corrected for the support foot's measured turn: the
@@ -480,10 +545,15 @@ class Walker:
 
     def _fill(self, t: float, k: int, ph) -> None:
         """The controller's reference: the plan's row plus the offsets."""
-        s, row = self.sample, self._rows[k]
+        s = self.sample
         buf = s._buf
-        buf[0:21] = row[0:21]
-        buf[21:25] = row[23:27]
+        row = self._rows[k]
+        st = self.stabilizer
+        if self._turns:
+            buf[0:21] = row[0:21]
+            buf[21:25] = row[23:27]
+        else:  # the copy and the offsets, compiled
+            fill_reference(buf, row, st._s)
         if s.yaw is not None:
             if self.footsteps is not None:
                 buf[25:32] = row[27:34]
@@ -491,20 +561,12 @@ class Walker:
                 buf[25:32] = 0.0
             if ph.kind == "single" and ph.step == self.gait.steps:
                 self._last_step_yaw(t, ph, buf)
-        st = self.stabilizer
         if self._turns:  # the offsets are in the walk's axes (frame-rate terms left out)
             for j, name in ((3, "offset"), (9, "offset_vel"), (15, "offset_acc"),
                             (21, "offset_jerk"), (23, "offset_snap")):
                 wx, wy = self._from_walk(k, getattr(st, name))
                 buf[j] += wx
                 buf[j + 1] += wy
-        else:
-            for i in (0, 1):
-                buf[3 + i] += st.offset[i]
-                buf[9 + i] += st.offset_vel[i]
-                buf[15 + i] += st.offset_acc[i]
-                buf[21 + i] += st.offset_jerk[i]
-                buf[23 + i] += st.offset_snap[i]
         fix = self._swing_fix
         if fix is not None:
             t0, t1, cx, cy = fix
@@ -530,6 +592,22 @@ class Walker:
             rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
             dz = tilt_x * rx + tilt_y * ry
             buf[2] += min(max(dz, 0.0), 0.05)
+        elif self._lower_front and ph.kind == "double":
+            # Double support: the front foot is held at its landing in the rear root's rigid
+            # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
+            # −15 mm at touchdown, −20 mm and more after a backward push) the floor under it
+            # is r · Δx_g/ℓ lower than that frame believes and the foot hovers (nominal walk:
+            # first 20 N 0.03–0.23 s into the 0.4 s double support, no load at all over the
+            # first 0.2 s in three of seven; after a 10 N s backward push late in single
+            # support none in the whole double support). The front foot follows the
+            # floor down (never up: that would unload it), by at most the spring's lean with
+            # the weight on the heel edge (``_tilt_min``, a bound for a misread lean; measured:
+            # lowering by the whole lean the lasers see, sole roll included, up to 3 or 5 cm
+            # changed none of nine push cases).
+            tilt_x = c.dx_g / self._ell
+            if tilt_x < 0.0:
+                ox = float(c.origin[0])
+                buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     # -- step adaptation ------------------------------------------------------------------
@@ -591,6 +669,7 @@ class Walker:
                 self.estimator.jump(i, dp[i], dv[i])
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
         self.pattern = pattern
 
     def _replan_now(self, t: float, k: int, pattern: WalkingPattern, t1: float) -> None:
@@ -606,6 +685,7 @@ class Walker:
                        [old[12 + i] - nrow[12 + i] for i in (0, 1)], (0.0, 0.0))
         self._rows[k:] = rows
         self._idx[k:] = idx
+        self._plan_changed(k)
 
     def _replan_at_touchdown(self, t: float, k: int, pattern: WalkingPattern,
                              t1: float) -> None:
@@ -622,6 +702,7 @@ class Walker:
                        (rows[0][0] - orig[0], rows[0][1] - orig[1]))
         self._rows[k1:] = rows
         self._idx[k1:] = idx
+        self._plan_changed(k1)
 
     def _apply_pending(self, k: int) -> None:
         """At the touchdown of an adapted step the plan jumps to the re-planned one: the
