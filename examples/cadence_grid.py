@@ -8,9 +8,10 @@ per cell: fell, steps completed, travel / plan, Δx_g band RMS. Two processes at
 The overrides are dotted ``Config`` keys (``params.with_overrides``); PERIODS (optional, e.g.
 ``1.2,0.8``) keeps only those step periods (0.8 is the 0.6 s + 0.2 s gait).
 
-Measured on branch cadence2 (gravity-aware, 10 steps, ``sim.sensor_delay`` 0.001 s unless
-said; stabilizer off). Per cell: ``ok`` (no fall) or ``F<n>`` (fell, n steps completed), travel
-/ plan, Δx_g band RMS [mm]. Columns: ``default``; ``stiff``: ``gait.stiff_walking_double_support``
+Measured on branch cadence2 with main da80f63 merged (gravity-aware, 10 steps, stabilizer
+off, ``sim.sensor_delay`` set to 0.001 s unless said). Per cell: ``ok`` (no fall) or ``F<n>``
+(fell, n steps completed), travel / plan, Δx_g band RMS [mm]. Columns: ``default``;
+``stiff``: ``gait.stiff_walking_double_support``
 (the front foot keeps K_fp in the walking double supports, compliant only in the final one);
 ``+close``: and ``gait.closing_step``; ``lean DS``: ``gait.landing_lean = "double_support"``;
 ``load``: ``gait.double_support_load`` (the front foot's height follows the plan's share of the
@@ -74,6 +75,39 @@ plans; the default column was 3 both before and after, load + stiff + close 13 b
     0.6+0.2       0.35  F4 .46 7.6   F5 .57 7.7   F5 .60 7.7   F7 .73 10.3
     cells that walk         9            12           12           13
 
+After the merge of main d32fc31 (sensing3: the default delay is now one period, 1 ms, with its
+delay design; no override): ``default`` 4/25, ``best`` (load + stiff + close) 13/25; robust and
+paper gains with their defaults 1 and 0; ``paper best*``: the paper set with the best options
+(before that merge, ``sim.sensor_delay`` 0.001) 4; robust with them 0 (4 without a fall).
+
+    Ts + Td       L     default      best         robust       paper        paper best*
+    0.4+0.2       0.10  F7 -.12 4.5  ok .88 1.3   F4 .30 4.2   F6 -.25 5.2  F7 -.10 3.7
+    0.4+0.2       0.20  F4 .43 4.7   F6 .44 3.2   F4 .42 4.0   F5 .58 5.6   F7 .49 5.5
+    0.4+0.2       0.25  F4 .35 4.8   F4 .37 9.4   F3 .31 2.4   F4 .35 4.7   F6 .03 4.7
+    0.4+0.2       0.30  F3 .28 4.6   F4 .17 2.9   F3 .30 4.8   F3 .30 5.0   F5 .20 6.2
+    0.4+0.2       0.35  F3 .17 4.3   F4 .60 5.3   F3 .30 3.3   F3 .22 5.3   F4 .06 4.5
+    0.533+0.267   0.10  F4 .54 5.3   ok .95 3.1   F3 .27 7.9   F3 .42 4.3   ok .92 3.4
+    0.533+0.267   0.20  F3 .38 5.6   ok .89 5.7   F3 .38 8.4   F4 .58 6.6   F4 .34 6.1
+    0.533+0.267   0.25  F3 .31 6.7   F5 .56 9.2   F3 .26 7.5   F3 .29 6.2   F4 .40 6.7
+    0.533+0.267   0.30  F3 .37 7.3   F4 .47 8.3   F3 .19 7.6   F3 .29 7.4   F4 .35 7.3
+    0.533+0.267   0.35  F3 .39 10.5  F3 .38 8.2   F3 .19 6.5   F3 .30 8.0   F4 .31 7.4
+    0.667+0.333   0.10  F4 .42 3.3   ok .95 3.2   F4 .44 8.4   F3 .27 3.4   ok .95 3.4
+    0.667+0.333   0.20  F3 .32 3.2   ok .93 5.0   F4 .51 11.3  F4 .39 6.1   F5 .37 5.6
+    0.667+0.333   0.25  F3 .29 4.1   ok .91 8.3   F4 .52 11.9  F4 .45 7.9   F5 .33 5.7
+    0.667+0.333   0.30  F3 .30 4.8   ok .93 4.9   F3 .40 11.7  F4 .36 7.9   F5 .37 7.3
+    0.667+0.333   0.35  F3 .35 7.4   F3 .25 8.2   F3 .31 9.7   F4 .34 7.6   F5 .56 9.1
+    0.8+0.4       0.10  ok .97 3.3   ok .92 4.4   ok .97 7.9   F6 .58 3.5   ok .94 3.0
+    0.8+0.4       0.20  ok .97 4.1   ok .97 4.9   F4 .29 13.3  F5 .39 6.0   ok .98 5.2
+    0.8+0.4       0.25  ok .98 5.5   ok .96 3.9   F4 .50 10.0  F5 .49 7.0   F5 .17 7.8
+    0.8+0.4       0.30  ok .98 6.6   ok .97 4.4   F3 .46 12.1  F5 .44 7.7   F5 .41 6.6
+    0.8+0.4       0.35  F5 .44 6.5   F3 .32 4.9   F3 .44 12.4  F3 .29 5.2   F4 .42 7.1
+    0.6+0.2       0.10  F4 .43 4.2   ok .92 2.8   F5 .68 7.8   F3 .31 3.6   F7 -.02 3.8
+    0.6+0.2       0.20  F3 .48 7.0   ok .97 3.1   F3 .30 8.9   F4 .58 6.5   F4 .33 4.9
+    0.6+0.2       0.25  F3 .31 6.1   ok .96 4.3   F3 .31 9.0   F5 .48 8.8   F4 .28 4.9
+    0.6+0.2       0.30  F3 .27 7.2   ok .97 6.2   F3 .35 9.1   F4 .41 8.1   F4 .15 5.1
+    0.6+0.2       0.35  F3 .27 7.5   F6 .66 9.8   F3 .32 9.1   F3 .33 7.1   F4 .10 5.7
+    cells that walk         4            13           1            0            4
+
 Not kept (same grid, 1 ms): ``landing_lean = "swing"`` (the swing's second half too) with stiff
 + close 7; lean DS + stiff + close 9; load + lean DS + close 11; load + stiff + lean DS + close
 4 (the two laws together push the foot too far); the load law's damping b = 1000 N s/m 4
@@ -82,10 +116,10 @@ in z in the walking double supports (x, y compliant; a patch of ``Controller._fo
 The must-show (every cell no fall, travel ≥ 0.9) is **not met**; what is left is in
 ``pattern.lateral``.
 
-The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m), Δx_g band RMS and travel: default 5.45 mm
-0.977 (0 ms), 4.88 mm 0.976 (1 ms); load + stiff 4.21 mm 0.963 (0 ms), 4.67 mm 0.965 (1 ms);
-best (with the closing step) 3.95 mm 0.964 (0 ms), 4.38 mm 0.963 (1 ms); lean DS 4.72 mm
-0.981 (0 ms), 4.83 mm 0.983 (1 ms).
+The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m, gravity-aware), Δx_g band RMS and travel:
+default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms, main d32fc31); load + stiff 4.21 mm 0.963
+(0 ms), 4.14 mm 0.960 (1 ms); best (with the closing step) 3.96 mm 0.964 (0 ms), 3.92 mm 0.960
+(1 ms); lean DS 4.72 mm 0.981 (0 ms). Largest |Δx_g| 21.3 → 16.9 mm (load + stiff, 1 ms).
 """
 
 import json
