@@ -45,6 +45,7 @@ from flexbiped.control.compiled_step import (
 )
 from flexbiped.control.deflection import DeflectionEstimator, LaserGate
 from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
+from flexbiped.control.estimation.beam_occlusion import BeamOcclusion
 from flexbiped.control.estimation.fusion import DeflectionFusion
 from flexbiped.control.estimation.ground import GroundEstimator, sole_lean
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
@@ -111,6 +112,10 @@ class Controller:
                                               cfg.belief.pendulum_length)
         self.calibrate = calibrate
         self.gate = LaserGate(c.laser_gate)
+        self._laser_valid = np.zeros(2, dtype=bool)
+        #: beams that may meet a foot (rigid kinematics), invalid while they may; None: off
+        self.occlusion = (BeamOcclusion(model, c.beam_occlusion_margin) if c.beam_occlusion
+                          else None)
         #: ``cfg.controller.estimator``: "lasers" (eqs. 1–4, the paper) or "fusion".
         self.estimator = c.estimator
         self.fusion = (DeflectionFusion(self.dt, cfg.sensors.laser.spacing,
@@ -401,11 +406,12 @@ class Controller:
         double = ref.phase != "single"
         task = ref.task
         laser = m.laser
-        if self.ground is not None and t >= t1 and all(m.laser_valid.tolist()):  # issue 16
+        valid = self._laser_valid
+        if self.ground is not None and t >= t1 and all(valid.tolist()):  # issue 16
             (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = self.kin.vectors[2:6].tolist()
             laser = np.array(self._ground_corrected(t, laser.tolist(), (-zl / ul, -zr / ur),
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
-        f.update(t, self.kin.vectors, self.support, laser, m.laser_valid, m.gyro,
+        f.update(t, self.kin.vectors, self.support, laser, valid, m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid,
                  self.heading.to_support(task[15].item(), task[16].item()),
                  t0 <= t < t1, double)
@@ -565,8 +571,12 @@ class Controller:
         self.heading.update(t, kin, m, ref, t >= self.calibrate[0])
 
         V = kin.vectors
+        occ = self.occlusion
+        self._laser_valid = m.laser_valid  # less the beams that may meet a foot
+        if occ is not None and occ.update(kin.data, self.dq_ankle):
+            self._laser_valid = m.laser_valid & ~occ.occluded
         if self.fusion is None:
-            ok_l, ok_r = m.laser_valid.tolist()
+            ok_l, ok_r = self._laser_valid.tolist()
             dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, V.tolist())
         else:  # the rows it needs read inside (a whole tolist() costs ≈ 1 µs of 25)
             dx = self._fused(t, m, ref)

@@ -109,6 +109,9 @@ class ControllerParams(StrictModel):
             configured, whatever the delay.
         laser_gate: largest plausible jump of a beam from its prediction [m]; a larger one
             (e.g. a beam that meets a foot) marks the reading invalid.
+        beam_occlusion: beyond the paper — a beam whose ray may meet a foot of the rigid
+            model (encoders + design geometry, ``control.estimation.beam_occlusion``) is
+            invalid while it may; ``beam_occlusion_margin`` [m]: the feet boxes' inflation.
         estimator: how the controller estimates the deflection (``control.estimation``):
             ``"lasers"`` the paper's eqs. (1)–(4) alone (the sensing of the paper's figures,
             which ``reproduce`` uses for them); ``"fusion"`` (default) encoders + IMU +
@@ -159,6 +162,8 @@ class ControllerParams(StrictModel):
     lateral_tilt_limit: NonNegative = 0.02
     reaction_in_double_support: bool = False
     laser_gate: Positive = 0.005
+    beam_occlusion: bool = True
+    beam_occlusion_margin: NonNegative = 0.01
     estimator: Literal["lasers", "fusion"] = "fusion"
     laser_terms_for_robust: bool = False
     compliant_double_support: bool = True
