@@ -3,10 +3,11 @@ support 2/3, double support 1/3 of it) and the 0.6 s + 0.2 s gait, step lengths 
 per cell: fell, steps completed, travel / plan, Δx_g band RMS. Two processes at most.
 
     PYTHONPATH=. python examples/cadence_grid.py gravity-aware '{"balance.dcm_feedback": true}' \
-        out.json [PERIODS]
+        out.json [PERIODS [LENGTHS]]
 
 The overrides are dotted ``Config`` keys (``params.with_overrides``); PERIODS (optional, e.g.
-``1.2,0.8``) keeps only those step periods (0.8 is the 0.6 s + 0.2 s gait).
+``1.2,0.8``; ``all``: every one) keeps only those step periods (0.8 is the 0.6 s + 0.2 s
+gait); LENGTHS (optional, e.g. ``0.35``) only those step lengths.
 
 Measured on branch cadence2 with main da80f63 merged (gravity-aware, 10 steps, stabilizer
 off, ``sim.sensor_delay`` set to 0.001 s unless said). Per cell: ``ok`` (no fall) or ``F<n>``
@@ -145,10 +146,13 @@ def cell(args: tuple) -> tuple:
 
 if __name__ == "__main__":
     ctrl, over, out = sys.argv[1], json.loads(sys.argv[2]), sys.argv[3]
-    keep = ({round(float(p), 4) for p in sys.argv[4].split(",")} if len(sys.argv) > 4
-            else None)
+    keep = ({round(float(p), 4) for p in sys.argv[4].split(",")}
+            if len(sys.argv) > 4 and sys.argv[4] != "all" else None)
+    keep_l = ({round(float(x), 4) for x in sys.argv[5].split(",")} if len(sys.argv) > 5
+              else None)
     tasks = [(ctrl, round(ss, 4), round(ds, 4), L, over) for ss, ds in CELLS for L in LENGTHS
-             if keep is None or round(ss + ds, 4) in keep]
+             if (keep is None or round(ss + ds, 4) in keep)
+             and (keep_l is None or round(L, 4) in keep_l)]
     rows = []
     with ProcessPoolExecutor(2) as ex:
         for (_, ss, ds, L, _), r in ex.map(cell, tasks):
