@@ -117,6 +117,24 @@ in z in the walking double supports (x, y compliant; a patch of ``Controller._fo
 The must-show (every cell no fall, travel ≥ 0.9) is **not met**; what is left is in
 ``pattern.lateral``.
 
+Beam occlusion (branch beams: ``controller.beam_occlusion``, default on — a beam whose ray may
+meet a foot of the rigid model is invalid while it may, ``control.estimation.beam_occlusion``),
+the 0.35 m column at 1 ms (``... out.json all 0.35``); before: the tables above.
+
+    Ts + Td       L     default      best
+    0.4+0.2       0.35  F3 .57 3.7   F5 .45 3.0
+    0.533+0.267   0.35  F3 .39 10.7  F3 .38 8.4
+    0.667+0.333   0.35  F3 .35 7.4   F3 .24 8.2
+    0.8+0.4       0.35  ok .98 7.7   ok .97 5.2
+    0.6+0.2       0.35  F3 .27 7.5   F6 .65 9.8
+    cells that walk         1            1
+
+The 0.8 s + 0.4 s cell walks now with either option set (before: F5, F3). In the cells that
+still fall the beams do not meet a foot (no rangefinder hit with the prediction on, 1.0 s and
+0.6 s + 0.2 s, best); the estimate fails in the late double support instead: the rear (root)
+foot rolls onto its toe (sole pitch −18 mrad at 1.0 s, best) and the lasers read the roll as
+hinge deflection — error = ℓ × the sole's pitch (−10 mm), then the fall.
+
 The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m, gravity-aware), Δx_g band RMS and travel:
 default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms, main d32fc31); load + stiff 4.21 mm 0.963
 (0 ms), 4.14 mm 0.960 (1 ms); best (with the closing step) 3.96 mm 0.964 (0 ms), 3.92 mm 0.960

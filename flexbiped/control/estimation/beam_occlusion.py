@@ -24,8 +24,17 @@ with the pelvis, so the hinge of the root is what matters); a point of the box `
 the hinge moves by ``lever`` · Δθ. ``margin`` covers the one-period delay of the encoders
 (≲ 1 mm at the swing foot's landing speed), the foot's own pitch on its bushes (≈ 2 mrad ×
 0.13 m) and the sway the encoders do not see. Defaults (0.01 m, 0.3 m) from the foot's size:
-its toe lies 0.13 m ahead of the hinge and its diagonal 0.27 m from it. Coverage measured in
-``tests/test_beam_occlusion.py`` against the simulator's rangefinders.
+its toe lies 0.13 m ahead of the hinge and its diagonal 0.27 m from it.
+
+Measured (``tests/test_beam_occlusion.py``'s recording over a 10-step gravity-aware walk at
+0.35 m steps, 0.8 s + 0.4 s, 1 ms delay; truth: ``mj_ray`` from each rangefinder site meets a
+foot geom first): with ``gait.double_support_load``, ``stiff_walking_double_support`` and
+``closing_step`` 1121 true periods (left 575, right 546), all predicted, 2174 predicted; with
+the default gait options 1615 true, all predicted, 2721 predicted. The estimate error in the
+true-hit periods (2.2–5.0 s): 0.22 mm RMS, 0.5 mm largest (without the prediction 0.82 mm,
+8.4 mm, and that walk falls at step 3 with the estimate off by centimetres; with it, it walks
+all 10 steps). The paper's gait (0.25 m) predicts no occlusion: its 8-step walk is
+bit-identical with and without. Cost ≈ 0.8 µs per period.
 
 A predicted occlusion is not a fault: the fusion then uses one beam + IMU, or the IMU, for
 those periods (``control.modes``); the beam's source counts as alive for the hold time, so
@@ -88,15 +97,19 @@ class BeamOcclusion:
         self._hi = np.array([hi for _, _, hi in boxes])
         self.occluded = np.zeros(2, dtype=bool)
         self.any = False
+        self._data = None
+        self._views: tuple = ()
         self.update(mujoco.MjData(model), 0.0)  # compile (or load) now, not at 1 kHz
 
     def update(self, data: mujoco.MjData, dtheta: float) -> bool:
         """Predict from the rigid model's kinematics in ``data`` (after mj_kinematics) and the
         estimated hinge deflection ``dtheta`` [rad]; returns ``any``."""
-        pad = self.margin + self.lever * abs(dtheta)
-        self.any = bool(_occluded(data.site_xpos, data.site_xmat, data.xpos, data.xmat,
-                                  self._site, self._body, self._lo, self._hi, pad,
-                                  self.occluded))
+        if data is not self._data:  # MjData's buffers never move: keep the views
+            self._data = data
+            self._views = (data.site_xpos, data.site_xmat, data.xpos, data.xmat)
+        sx, sm, bx, bm = self._views
+        self.any = bool(_occluded(sx, sm, bx, bm, self._site, self._body, self._lo, self._hi,
+                                  self.margin + self.lever * abs(dtheta), self.occluded))
         return self.any
 
 
