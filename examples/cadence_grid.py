@@ -132,8 +132,11 @@ the 0.35 m column at 1 ms (``... out.json all 0.35``); before: the tables above.
 The 0.8 s + 0.4 s cell walks now with either option set (before: F5, F3). In the cells that
 still fall the beams do not meet a foot (no rangefinder hit with the prediction on, 1.0 s and
 0.6 s + 0.2 s, best); the estimate fails in the late double support instead: the rear (root)
-foot rolls onto its toe (sole pitch −18 mrad at 1.0 s, best) and the lasers read the roll as
-hinge deflection — error = ℓ × the sole's pitch (−10 mm), then the fall.
+foot rolls onto its toe and the lasers read the roll as hinge deflection — at 1.0 s the error
+follows ℓ × the rear sole's pitch (−18 mrad, −10 mm at lift-off), at 0.6 s + 0.2 s it reaches
+11–16 mm in each double support (and 4–8 mm in some periods the prediction hands to the
+IMU), then the fall. (The paper's gait with the best options shows the same, smaller: Δx_g
+error 3.3 mm RMS, 20 mm largest, against 0.42 mm with the default options.)
 
 The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m, gravity-aware), Δx_g band RMS and travel:
 default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms, main d32fc31); load + stiff 4.21 mm 0.963
