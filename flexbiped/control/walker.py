@@ -49,6 +49,7 @@ import numpy as np
 
 from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
+from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
@@ -146,6 +147,8 @@ class Walker:
         #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
         self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
                                else None)
+        #: per step but the last: its double support's duration [s] (the lift-off hold)
+        self._ds = [self.gait.double_support] * max(self.gait.steps - 1, 0)
         self.pattern = self._make_pattern()
         self.omega = self.pattern.omega
         self.n = int(round((start + self.pattern.duration + tail) / dt)) + 1
@@ -224,6 +227,16 @@ class Walker:
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
+        #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
+        #: not with the touchdown-ended swings (they time the swing themselves)
+        self.hold = (LiftOffHold(self._heel, b.adaptation_zmp_fraction, b.hold_increment,
+                                 b.max_hold, b.hold_lag_factor)
+                     if b.dcm_feedback and b.lift_off_hold and self.footsteps is None
+                     and not b.terrain_swing else None)
+        #: the DCM feedback acts in y too in a double support that was extended
+        self._hold_lateral = b.hold_lateral
+        #: [(t, step, extension [s])] of the lift-offs held back
+        self.holds: list[tuple[float, int, float]] = []
 
 
     # -- what results state -----------------------------------------------------------
@@ -240,6 +253,7 @@ class Walker:
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
+                "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
 
@@ -257,10 +271,14 @@ class Walker:
     def phases(self):
         return self.pattern.phases
 
-    def _make_pattern(self, landings: list[tuple[float, float]] | None = None):
-        """The pattern of the plan (with ``landings`` (x, y) per step instead of its own)."""
+    def _make_pattern(self, landings: list[tuple[float, float]] | None = None,
+                      split: tuple | None = None):
+        """The pattern of the plan (with ``landings`` (x, y) per step instead of its own;
+        ``split``: see ``WalkingPattern``)."""
         if self.footsteps is None:
-            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum)
+            ds = self._ds if len(self._ds) == max(self.gait.steps - 1, 0) else \
+                self._ds[:max(self.gait.steps - 1, 0)]
+            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum, ds, split)
         plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
         if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
             plan = plan.with_final_double_support(self.gait.final_double_support)
@@ -280,6 +298,9 @@ class Walker:
         if self._pending is not None:
             self._apply_pending(k)
         ready = t >= self.calibrate[1] and c.support is not None
+        if self.hold is not None and ready and ph.kind == "double" and \
+                0 < ph.step < self.gait.steps:
+            ph = self._hold_lift_off(t, k, ph)
         if c.support is not None:
             phases = b.dcm_phases
             active = b.dcm_feedback and ready and (phases == "both" or ph.kind == phases)
@@ -371,6 +392,49 @@ class Walker:
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
         pattern = self._make_pattern(self.landings)
+        rows, idx = pattern.sample_many(self._times[k:])
+        old, nrow = self._rows[k], rows[0]
+        for i in (0, 1):
+            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
+            self.stabilizer.shift(i, dpos, dvel)
+            if self._base is None:
+                self.estimator.jump(i, dpos, dvel)
+        self._rows[k:] = rows
+        self._idx[k:] = idx
+        self._plan_changed(k)
+        self.pattern = pattern
+
+    def _hold_lift_off(self, t: float, k: int, ph):
+        """The last period of a double support: extend it (``control.balance.lift_off_hold``)
+        while the load's DCM is behind the front ankle, and re-plan the rest of the walk from
+        the shifted timing (the COG jump goes into the offset). Returns the phase in force."""
+        c = self.controller
+        t0, t1 = ph.t0 + self.start, ph.t1 + self.start
+        if t + 1.5 * self.dt > t1:  # the last period: is the DCM over the front sole?
+            front = float(c.p_f[0] + c.origin[0])  # the front ankle (root: the rear foot)
+            dt = self.hold.extension(ph.step, self.dcm[0], front)
+        elif t - t0 >= self.bal.hold_start:  # behind the schedule?
+            plan, w = self._plan_xy, self.omega
+            a = plan[min(round(t0 / self.dt), self.n - 1)]
+            b = plan[min(round(t1 / self.dt), self.n - 1)]
+            speed = ((b[0] + b[2] / w) - (a[0] + a[2] / w)) / (t1 - t0)
+            dt = self.hold.behind_schedule(ph.step, self.dcm[0] - self.dcm_ref[0], speed)
+        else:
+            return ph
+        if dt <= 0.0:
+            return ph
+        t_wall = time.perf_counter()
+        self._ds[ph.step - 1] += dt
+        row = self._rows[k]  # the plan re-planned from its own state now: no COG jump
+        split = (ph.step, float(self._times[k]), (row[3], row[9], row[15]),
+                 (row[4], row[10], row[16]))
+        self._replan_pattern(k, self._make_pattern(self.landings, split))
+        self.holds.append((t, ph.step, dt))
+        self.replan_time_max = max(self.replan_time_max, time.perf_counter() - t_wall)
+        return self.pattern.phases[self._idx[k]]
+
+    def _replan_pattern(self, k: int, pattern) -> None:
+        """``pattern`` replaces the plan from index k; its COG jump goes into the offset."""
         rows, idx = pattern.sample_many(self._times[k:])
         old, nrow = self._rows[k], rows[0]
         for i in (0, 1):
@@ -490,7 +554,9 @@ class Walker:
             p_ref = self._to_walk(k, p_ref)
             box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
                                     heel, toe, hw, m, frame=self._rows[k][31])
-        st.update_with(est, dev, dev_l, p_ref, box, active, (True, self._lateral))
+        lateral = self._lateral or (self._hold_lateral and self.hold is not None and
+                                    ph.kind == "double" and ph.step in self.hold.held)
+        st.update_with(est, dev, dev_l, p_ref, box, active, (True, lateral))
         w = self.omega
         rx, ry = ex + evx / w, ey + evy / w
         self.dcm_ref = [rx, ry]

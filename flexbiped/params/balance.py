@@ -157,6 +157,9 @@ Attributes:
     replan_at_touchdown: an adapted step keeps the current single support's plan and the
         re-planned pattern takes over at touchdown (false: at once).
     max_adaptation: [m].
+    lift_off_hold: step-timing adaptation (``control.balance.lift_off_hold``): the lift-off
+        waits while the load's DCM is behind the front ankle by more than
+        ``adaptation_zmp_fraction`` of the heel. hold_increment, max_hold: [s].
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -197,3 +200,9 @@ class BalanceParams(StrictModel):
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
+    lift_off_hold: bool = False
+    hold_lateral: bool = True
+    hold_lag_factor: Positive = Field(default=1.0, le=10.0)
+    hold_start: NonNegative = Field(default=0.02, le=1.0)
+    hold_increment: Positive = Field(default=0.1, le=1.0)
+    max_hold: NonNegative = Field(default=0.4, le=1.0)

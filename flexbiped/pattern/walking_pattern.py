@@ -167,13 +167,22 @@ def regular_landings(gait: GaitParams) -> list[tuple[float, float]]:
     return out
 
 
-def _timeline(gait: GaitParams, landings: list[tuple[float, float]] | None = None
+def _timeline(gait: GaitParams, landings: list[tuple[float, float]] | None = None,
+              double_supports: list[float] | None = None,
+              split: tuple[int, float] | None = None
               ) -> tuple[list[tuple[str, float, float]], list[Phase]]:
     """Footprints (side, x, y) and phases of the walk (``landings``: (x, y) of each step,
-    default :func:`regular_landings`)."""
+    default :func:`regular_landings`; ``double_supports``: the duration [s] of the double
+    support after each step but the last, default ``gait.double_support`` for all; ``split``
+    (step j, t_s): the double support after step j is two phases, before and after t_s [s])."""
     landings = regular_landings(gait) if landings is None else landings
     if len(landings) != gait.steps:
         raise ValueError(f"need {gait.steps} landings, got {len(landings)}")
+    if double_supports is not None and (
+            len(double_supports) != max(gait.steps - 1, 0)
+            or not all(d > 0 and math.isfinite(d) for d in double_supports)):
+        raise ValueError(f"need {max(gait.steps - 1, 0)} double-support durations > 0 s, "
+                         f"got {double_supports!r}")
     first, other = gait.first_support, _OTHER[gait.first_support]
     prints = [(first, 0.0, _side_y(gait, first)), (other, 0.0, _side_y(gait, other))]
     last = {first: prints[0], other: prints[1]}  # each foot's current footprint
@@ -190,15 +199,26 @@ def _timeline(gait: GaitParams, landings: list[tuple[float, float]] | None = Non
         t += gait.single_support
         prints.append(land)
         last[sw] = land
-        T = gait.final_double_support if k == gait.steps else gait.double_support
-        phases.append(Phase("double", t, t + T, k, sup, sw, last[sup][1:], land[1:], land[1:]))
+        if k == gait.steps:
+            T = gait.final_double_support
+        else:
+            T = gait.double_support if double_supports is None else double_supports[k - 1]
+        if split is not None and split[0] == k and t < split[1] < t + T:
+            ts = split[1]
+            phases.append(Phase("double", t, ts, k, sup, sw, last[sup][1:], land[1:], land[1:]))
+            phases.append(Phase("double", ts, t + T, k, sup, sw, last[sup][1:], land[1:],
+                                land[1:]))
+        else:
+            phases.append(Phase("double", t, t + T, k, sup, sw, last[sup][1:], land[1:],
+                                land[1:]))
         t += T
     return prints, phases
 
 
 def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
                fixed: list[tuple[float, float] | None], start: float, end: float,
-               particular: list[np.ndarray] | None = None
+               particular: list[np.ndarray] | None = None,
+               starts: dict[int, tuple[float, float, float]] | None = None
                ) -> tuple[list[tuple[float, float]], list[tuple[float, ...]]]:
     """LIPM constants (c, d) of each single support and quintics of each double support.
 
@@ -206,7 +226,10 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
     (Gauss-Legendre quadrature, exact for the quintics); the COG starts at rest at ``start`` and
     ends at rest at ``end``. ``particular[j]``: ascending coefficients (in the time from the
     start of single support j) of a particular solution added to that phase's COG
-    (``pattern.swing_momentum``); None: none.
+    (``pattern.swing_momentum``); None: none. ``starts[i]``: the (position, velocity,
+    acceleration) a double support ``phases[i]`` starts from (the second part of a split
+    double support: the state of the plan the walker re-plans from), and the one before it
+    ends at.
 
     Returns:
         ([(c, d) per single support], [ascending quintic coefficients per double support]).
@@ -244,7 +267,8 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
     nodes, weights = _GAUSS
     rows, consts, ds_maps = [], [], []
     j = -1  # index of the last single support seen
-    for ph in phases:
+    starts = starts or {}
+    for i_ph, ph in enumerate(phases):
         T = ph.t1 - ph.t0
         taus, wts = (nodes + 1) * T / 2, weights * T / 2
         if ph.kind == "single":
@@ -258,6 +282,10 @@ def _plan_axis(phases: list[Phase], omega: float, ankle: list[float],
         else:
             E0, e0 = rest(start) if j < 0 else ss_state(j, half[j])
             E1, e1 = rest(end) if j + 1 == len(fixed) else ss_state(j + 1, -half[j + 1])
+            if i_ph in starts:  # the second part of a split double support
+                E0, e0 = np.zeros((3, n)), np.asarray(starts[i_ph], dtype=float)
+            if i_ph + 1 in starts:  # the first part ends where the second starts
+                E1, e1 = np.zeros((3, n)), np.asarray(starts[i_ph + 1], dtype=float)
             Q = quintic_map(T)
             CE, ce = Q @ np.vstack([E0, E1]), Q @ np.concatenate([e0, e1])
             ds_maps.append((CE, ce))
@@ -281,6 +309,13 @@ class WalkingPattern:
         gravity: g [m/s²] of the LIPM.
         landings: (x, y) [m] of each step's landing (default: the regular gait of ``gait``);
             the walker re-plans with adapted ones (``control.balance.step_adaptation``).
+        swing_momentum: the swing leg's momentum model (``pattern.swing_momentum``), or None.
+        double_supports: the duration [s] of the double support after each step but the
+            last (default ``gait.double_support`` for all); the walker re-plans with a
+            lift-off held back (``control.balance.lift_off_hold``).
+        split: (step j, t_s [s], (x, ẋ, ẍ), (y, ẏ, ÿ)): the double support after step j
+            continues from that COG state at t_s (two phases; the re-plan of a held lift-off
+            starts from the state the plan had then, so the COG reference stays continuous).
 
     Attributes:
         duration: length of the walk [s].
@@ -292,11 +327,20 @@ class WalkingPattern:
 
     def __init__(self, gait: GaitParams, gravity: float = GRAVITY,
                  landings: list[tuple[float, float]] | None = None,
-                 swing_momentum: SwingMomentum | None = None) -> None:
+                 swing_momentum: SwingMomentum | None = None,
+                 double_supports: list[float] | None = None,
+                 split: tuple[int, float, tuple, tuple] | None = None) -> None:
         self.gait = gait
         self.gravity = gravity
         self.omega = lipm_omega(gait.z_g, gravity)
-        self.footprints, self.phases = _timeline(gait, landings)
+        self.footprints, self.phases = _timeline(
+            gait, landings, double_supports, None if split is None else split[:2])
+        starts_x: dict[int, tuple] = {}
+        starts_y: dict[int, tuple] = {}
+        if split is not None:
+            for i, ph in enumerate(self.phases):
+                if ph.kind == "double" and ph.step == split[0] and ph.t0 == split[1]:
+                    starts_x[i], starts_y[i] = tuple(split[2]), tuple(split[3])
         self.duration = self.phases[-1].t1
         singles = [ph for ph in self.phases if ph.kind == "single"]
         # The walk ends midway between each foot's last footprint (with one step the last two
@@ -325,7 +369,7 @@ class WalkingPattern:
                 self._part_x[j] = particular_solution(tuple(d), self.omega)
         cd_x, q_x = _plan_axis(self.phases, self.omega, [ph.support_xy[0] for ph in singles],
                                [None] * len(singles), 0.0, self._end[0],
-                               None if swing_momentum is None else self._part_x)
+                               None if swing_momentum is None else self._part_x, starts_x)
         inset = lateral_zmp_inset(gait)
         #: The lateral ZMP inset in force [m]: the single-support ZMP sits that far inside
         #: the support ankle, toward the step's midline (``pattern.lateral``).
@@ -350,7 +394,8 @@ class WalkingPattern:
             y_fixed = [(-math.copysign(depth, ys - mid), 0.0)
                        for ys, mid in zip(y_ankle, mids, strict=True)]
             y_fixed[0] = y_fixed[-1] = None
-        cd_y, q_y = _plan_axis(self.phases, self.omega, y_ankle, y_fixed, 0.0, self._end[1])
+        cd_y, q_y = _plan_axis(self.phases, self.omega, y_ankle, y_fixed, 0.0, self._end[1],
+                               starts=starts_y)
 
         self._starts = [ph.t0 for ph in self.phases]
         # per phase: (single?, phase, reference time, x constants, y constants, swing polys)

@@ -143,6 +143,8 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         summary["adaptations"] = [{"t": a, "step": j, "landing": list(p)}
                                   for a, j, p in walker.adaptations]
         summary["replan_time_max_s"] = walker.replan_time_max
+        summary["lift_off_holds"] = [{"t": a, "step": j, "extension_s": e}
+                                     for a, j, e in walker.holds]
         summary["safe_stop_time"] = walker.stopped_at
         if walker.terrain is not None:  # control.swing: the walker's DOB touchdowns
             summary["touchdowns"] = {**walker.terrain.counts(), "source": "walker (in the loop)"}
