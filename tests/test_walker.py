@@ -217,3 +217,20 @@ def test_backward_push_late_in_double_support_needs_the_front_foot_down():
     height (the table had 4.5 N s there), caught with it following the lean (12.5 N s)."""
     assert _pushed(4.45, -50.0, "x", {"front_foot_follows_lean": False})["fell"]
     assert not _pushed(4.45, -50.0, "x")["fell"]
+
+
+@pytest.mark.slow
+def test_lift_off_hold_catches_a_backward_push_late_in_single_support():
+    """8 N s backward late in single support (the table had 7.5 N s there): lost with the
+    lift-off on time — the front foot carries nothing through the double support and the
+    robot rolls over the new sole's outer edge at 5.77 s — caught with the double support
+    extended by the robot's lag behind the schedule (``control.balance.lift_off_hold``).
+    The nominal walk holds no lift-off: its DCM is 6–19 mm behind the front ankle there."""
+    late = (3.95, -40.0, "x")
+    assert _pushed(*late)["fell"]
+    s = _pushed(*late, {"lift_off_hold": True})
+    assert not s["fell"]
+    assert [h["step"] for h in s["lift_off_holds"]] == [2]
+    assert 0.1 < s["lift_off_holds"][0]["extension_s"] <= 0.4
+    nominal = _walk({"gait.steps": 4, "dcm_feedback": True, "lift_off_hold": True})[1]
+    assert not nominal["fell"] and nominal["lift_off_holds"] == []

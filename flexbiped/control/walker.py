@@ -233,8 +233,6 @@ class Walker:
                                  b.max_hold, b.hold_lag_factor)
                      if b.dcm_feedback and b.lift_off_hold and self.footsteps is None
                      and not b.terrain_swing else None)
-        #: the DCM feedback acts in y too in a double support that was extended
-        self._hold_lateral = b.hold_lateral
         #: [(t, step, extension [s])] of the lift-offs held back
         self.holds: list[tuple[float, int, float]] = []
 
@@ -554,9 +552,7 @@ class Walker:
             p_ref = self._to_walk(k, p_ref)
             box = yawed_support_box(ph.kind == "double", (ox, oy), c.heading.yaw, c.kin,
                                     heel, toe, hw, m, frame=self._rows[k][31])
-        lateral = self._lateral or (self._hold_lateral and self.hold is not None and
-                                    ph.kind == "double" and ph.step in self.hold.held)
-        st.update_with(est, dev, dev_l, p_ref, box, active, (True, lateral))
+        st.update_with(est, dev, dev_l, p_ref, box, active, (True, self._lateral))
         w = self.omega
         rx, ry = ex + evx / w, ey + evy / w
         self.dcm_ref = [rx, ry]

@@ -201,7 +201,6 @@ class BalanceParams(StrictModel):
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
     lift_off_hold: bool = False
-    hold_lateral: bool = True
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
     hold_start: NonNegative = Field(default=0.02, le=1.0)
     hold_increment: Positive = Field(default=0.1, le=1.0)
