@@ -227,10 +227,10 @@ def test_lift_off_hold_catches_a_backward_push_late_in_single_support():
     extended by the robot's lag behind the schedule (``control.balance.lift_off_hold``).
     The nominal walk holds no lift-off: its DCM is 6–19 mm behind the front ankle there."""
     late = (3.95, -40.0, "x")
-    assert _pushed(*late)["fell"]
-    s = _pushed(*late, {"lift_off_hold": True})
+    assert _pushed(*late, {"lift_off_hold": False})["fell"]
+    s = _pushed(*late)
     assert not s["fell"]
     assert [h["step"] for h in s["lift_off_holds"]] == [2]
     assert 0.1 < s["lift_off_holds"][0]["extension_s"] <= 0.4
-    nominal = _walk({"gait.steps": 4, "dcm_feedback": True, "lift_off_hold": True})[1]
+    nominal = _walk({"gait.steps": 4, "dcm_feedback": True})[1]
     assert not nominal["fell"] and nominal["lift_off_holds"] == []

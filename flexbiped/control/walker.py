@@ -229,7 +229,7 @@ class Walker:
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
         #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
         #: not with the touchdown-ended swings (they time the swing themselves)
-        self.hold = (LiftOffHold(self._heel, b.adaptation_zmp_fraction, b.hold_increment,
+        self.hold = (LiftOffHold(self._heel, b.hold_fraction, b.hold_increment,
                                  b.max_hold, b.hold_lag_factor)
                      if b.dcm_feedback and b.lift_off_hold and self.footsteps is None
                      and not b.terrain_swing else None)

@@ -73,9 +73,30 @@ whole lean the lasers see (3 or 5 cm: no change); clamping Δx_g to the spring's
 reaction force (no change); the front foot lowered until the DOB touchdown estimate sees
 load (everything fell); the swing foot lowered by the backward lean over its descent in
 single support too (early single support and late double support backward then fell;
-nominal band RMS 5.70 mm). What would catch the rest: timing — hold the lift-off until the
-front foot carries the body (a longer double support), which needs per-step durations in
-``pattern.walking_pattern`` (one duration for all steps today); not done.
+nominal band RMS 5.70 mm).
+
+``lift_off_hold`` (step-timing adaptation, ``control.balance.lift_off_hold``; on with the
+stabilizer): the double support is extended, and the rest of the pattern re-planned from the
+shifted timing (``WalkingPattern``'s per-step ``double_supports``, continuing from the plan's
+own state: no COG jump), when the load's DCM is behind the plan by more than
+``hold_fraction`` of the heel (f h = 45 mm; by the lag, error / the plan's DCM speed) or
+behind the front ankle by as much at the planned lift-off (+``hold_increment``); at most
+``max_hold`` per step. It fires in no double support of the nominal walk at the default
+delay (band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms once (5.39 → 5.37 mm, travel
+0.969 → 0.997). Push table: late single support backward 7.5 → 8.5 N s, forward 13.5 → 15,
+early single support forward 12 → 13; early double support forward 25 → 24.5 and late
+double support sideways 11 → 10.5 (the hold fires in a later step there). Why the two
+backward cells stay short of 10 N s: x is caught (the DCM reaches the front sole at the
+held lift-off), but the robot rolls *laterally*: the rear sole, standing on its heel's inner
+corner while the front foot carries nothing (the lean, cause 1), rolls the robot toward the
+front foot (true COG 5–13 cm beyond the encoder COG, ``dy_g_comp`` saturated at 20 mm), and
+the new support sole stands on its outer edge. Measured and not kept: the hold with the
+lateral DCM feedback in the held double support (no change); the lag doubled or tripled
+(late single support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell);
+``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires in
+every double support of the nominal walk: band RMS 6.18 mm, +32 %); the first version,
+whose re-plan put the COG jump into the stabilizer's offset (the offset kept the old
+lateral schedule for 0.5 s).
 
 Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
@@ -157,9 +178,12 @@ Attributes:
     replan_at_touchdown: an adapted step keeps the current single support's plan and the
         re-planned pattern takes over at touchdown (false: at once).
     max_adaptation: [m].
-    lift_off_hold: step-timing adaptation (``control.balance.lift_off_hold``): the lift-off
-        waits while the load's DCM is behind the front ankle by more than
-        ``adaptation_zmp_fraction`` of the heel. hold_increment, max_hold: [s].
+    lift_off_hold: step-timing adaptation (``control.balance.lift_off_hold``, see above).
+    hold_fraction: f, the share of the heel behind the plan / the front ankle that
+        triggers it (0.5: ``adaptation_zmp_fraction``'s, the sole share the flexible ankle
+        uses in time). hold_lag_factor: the extension per lag (1: the lag itself).
+    hold_start: no lag check in the first [s] of a double support (the touchdown).
+    hold_increment, max_hold: [s].
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -200,7 +224,8 @@ class BalanceParams(StrictModel):
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
-    lift_off_hold: bool = False
+    lift_off_hold: bool = True
+    hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
     hold_start: NonNegative = Field(default=0.02, le=1.0)
     hold_increment: Positive = Field(default=0.1, le=1.0)
