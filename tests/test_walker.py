@@ -206,7 +206,8 @@ def test_push_table_subset_survived(case):
 @pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(LOST))
 @pytest.mark.xfail(strict=True, reason="backward pushes late in single / early in double "
-                   "support: the support sole rolls onto its heel (params.balance)")
+                   "support: with the lift-off held the robot still rolls laterally "
+                   "(params.balance)")
 def test_push_table_subset_still_lost(case):
     assert not _pushed(*LOST[case])["fell"]
 

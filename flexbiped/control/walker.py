@@ -23,7 +23,10 @@ One period, top to bottom (:meth:`Walker.step`):
    continuous (the COG jump goes into the offset, the swing-foot jump into a quintic that
    vanishes at touchdown); the swing height follows the tilt the lasers see; in double
    support the front foot follows the measured backward lean down (it hovered: the cause of
-   the lost backward pushes, ``params.balance``);
+   the lost backward pushes, ``params.balance``); in double support the lift-off waits
+   while the load's DCM is behind the schedule or the front ankle (step-timing adaptation,
+   ``control.balance.lift_off_hold``: the pattern re-planned with that double support
+   longer);
 5. the whole-body controller's step on the modified reference: torques (with the
    stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
    acts in double support too, as in the paper).

@@ -4,7 +4,8 @@ At the end of a double support the rear foot lifts off and the front foot become
 support. From then on the ankle can hold the load's DCM ξ only while ξ lies over the new sole
 (LIPM: ξ̇ = ω (ξ − p), the ZMP p within the sole), and the flexible ankle does not bring the
 ZMP to the sole's edge quickly: the share of the sole it can use in time is
-``adaptation_zmp_fraction`` f (0.5, the step adaptation's, ``control.balance.step_adaptation``).
+``balance.hold_fraction`` f (0.5, as the step adaptation's ``adaptation_zmp_fraction``,
+``control.balance.step_adaptation``).
 A DCM behind the new ankle by more than f times the heel (the hinge-to-heel length h,
 f h = 45 mm on this robot) would need the ZMP farther back than the ankle reaches: the robot
 would roll back over the front heel, or, as measured, the load arrives on the front foot in one
@@ -13,11 +14,22 @@ outer edge (``params.balance``). The rear foot still carries the body then, so t
 waits: the double support is extended, and the rest of the pattern is re-planned from the
 shifted timing (``pattern.walking_pattern``'s per-step ``double_supports``).
 
-Trigger, checked in the last control period of a double support that ends in a lift-off (not
-the final one):
+Triggers, in a double support that ends in a lift-off (not the final one), x along the walk
+(world), ξ the load's DCM (lasers where the gain set reads them):
 
-    ξ_x − x_front < −f · h   (world x along the walk; ξ the load's DCM, lasers where the gain
-                             set reads them; x_front the front ankle as the encoders see it)
+1. behind the schedule, once per step from ``hold_start`` after the touchdown:
+   ξ_x − ξ_x^plan < −f · h; the extension is the robot's lag, the time the plan's DCM (its
+   mean speed v over this double support) takes to cover the error, −(ξ_x − ξ_x^plan) / v
+   (times ``hold_lag_factor``, 1);
+2. at the planned lift-off (its last control period): ξ_x − x_front < −f · h, x_front the
+   front ankle as the encoders see it; the extension is ``hold_increment``, and the check
+   comes again at the new lift-off.
+
+The walker re-plans from the plan's own state at that instant (``WalkingPattern``'s
+``split``: the rest of the double support is a new quintic from there, the later steps
+move by the extension), so the COG reference stays C² and the slower schedule acts at once,
+in y too (a re-plan whose jump went into the stabilizer's offset kept the old lateral
+schedule for 0.5 s: measured, ``params.balance``).
 
 Measured (gravity-aware, the stabilizer on, the 4-step walk): at the planned lift-off the
 nominal walk has ξ_x − x_front = −6 … −19 mm (three lift-offs), a 10 N s backward push late in
