@@ -207,10 +207,12 @@ class Walker:
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
         self._lateral = b.dcm_lateral
-        #: the largest backward hinge lean the sole can carry [rad]: the spring torque
-        #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
+        #: the largest backward lean the front foot follows down [rad]: the hinge's lean
+        #: with the weight on the heel edge, the spring torque k_θ Δq against M g heel
+        #: (belief: 0.059), plus the rear sole's roll onto its heel (``params.balance``)
         bel = cfg.belief
-        self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
+        self._tilt_min = -(bel.mass * bel.gravity * self._heel / bel.k_theta +
+                           b.front_foot_sole_roll)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -666,9 +668,10 @@ class Walker:
             # first 0.2 s in three of seven; after a 10 N s backward push late in single
             # support none in the whole double support). The front foot follows the
             # floor down (never up: that would unload it), by at most the spring's lean with
-            # the weight on the heel edge (``_tilt_min``, a bound for a misread lean; measured:
-            # lowering by the whole lean the lasers see, sole roll included, up to 3 or 5 cm
-            # changed none of nine push cases).
+            # the weight on the heel edge plus the sole's roll (``_tilt_min``; measured:
+            # with the hinge's 0.059 rad alone, 10 N s backward late in single support was
+            # lost even with the lift-off held; with the roll too, 0.18 rad, it walks on;
+            # without the hold the larger bound changed none of nine push cases).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = float(c.origin[0])
