@@ -224,14 +224,26 @@ def test_backward_push_late_in_double_support_needs_the_front_foot_down():
 def test_lift_off_hold_catches_a_backward_push_late_in_single_support():
     """8 N s backward late in single support (the table had 7.5 N s there): lost with the
     lift-off on time — the front foot carries nothing through the double support and the
-    robot rolls over the new sole's outer edge at 5.77 s — caught with the double support
-    extended by the robot's lag behind the schedule (``control.balance.lift_off_hold``).
-    The nominal walk holds no lift-off: its DCM is 6–19 mm behind the front ankle there."""
+    robot rolls over the new sole's outer edge — caught with the double support extended by
+    the robot's lag behind the schedule (``control.balance.lift_off_hold``). The nominal
+    walk holds no lift-off: its DCM is 6–19 mm behind the front ankle there."""
     late = (3.95, -40.0, "x")
     assert _pushed(*late, {"lift_off_hold": False})["fell"]
     s = _pushed(*late)
     assert not s["fell"]
-    assert [h["step"] for h in s["lift_off_holds"]] == [2]
-    assert 0.1 < s["lift_off_holds"][0]["extension_s"] <= 0.4
+    assert s["lift_off_holds"][0]["step"] == 2
+    assert all(0.0 < h["extension_s"] <= 0.4 for h in s["lift_off_holds"])
     nominal = _walk({"gait.steps": 4, "dcm_feedback": True})[1]
     assert not nominal["fell"] and nominal["lift_off_holds"] == []
+
+
+@pytest.mark.slow
+def test_ten_newton_seconds_late_in_single_support_need_the_sole_roll_too():
+    """10 N s there: caught only with the lift-off held *and* the front foot following the
+    rear sole's roll onto its heel (``balance.front_foot_sole_roll`` 0.12 rad; off by
+    default, as it loses 10 N s backward early in single support: ``params.balance``)."""
+    late = (3.95, -50.0, "x")
+    roll = {"front_foot_sole_roll": 0.12}
+    assert _pushed(*late)["fell"]
+    assert _pushed(*late, {**roll, "lift_off_hold": False})["fell"]
+    assert not _pushed(*late, roll)["fell"]

@@ -668,10 +668,11 @@ class Walker:
             # first 0.2 s in three of seven; after a 10 N s backward push late in single
             # support none in the whole double support). The front foot follows the
             # floor down (never up: that would unload it), by at most the spring's lean with
-            # the weight on the heel edge plus the sole's roll (``_tilt_min``; measured:
-            # with the hinge's 0.059 rad alone, 10 N s backward late in single support was
-            # lost even with the lift-off held; with the roll too, 0.18 rad, it walks on;
-            # without the hold the larger bound changed none of nine push cases).
+            # the weight on the heel edge, plus ``balance.front_foot_sole_roll`` of the rear
+            # sole's roll onto its heel (``_tilt_min``; measured: lowering by the whole lean
+            # the lasers see, sole roll included, up to 3 or 5 cm changed none of nine push
+            # cases; with the lift-off held, a roll of 0.12 rad catches 10 N s backward late
+            # in single support and loses it early in single support: ``params.balance``).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = float(c.origin[0])

@@ -166,8 +166,9 @@ Attributes:
     dcm_uses_lasers: the feedback measures the load (lasers) instead of the encoder COG.
     dcm_phases: where the feedback acts: "double", "single" or "both".
     switch_continuity, swing_tilt_compensation, front_foot_follows_lean: see above.
-    front_foot_sole_roll: [rad] the rear sole's roll onto its heel the front foot follows
-        down beyond the hinge's lean (see ``lift_off_hold`` above).
+    front_foot_sole_roll: [rad] the rear sole's roll onto its heel that the front foot
+        follows down beyond the hinge's lean (0: the hinge's alone; see ``lift_off_hold``
+        above).
     double_support_reaction: the reaction force in double support with the stabilizer,
         where the COG law is stable on the pendulum plant (see above).
     dcm_gain: k [rad/s]. dcm_filter_cutoff: ω_f [rad/s]. zmp_margin: [m].
@@ -208,7 +209,7 @@ class BalanceParams(StrictModel):
     switch_continuity: bool = True
     swing_tilt_compensation: bool = True
     front_foot_follows_lean: bool = True
-    front_foot_sole_roll: NonNegative = Field(default=0.12, le=0.5)
+    front_foot_sole_roll: NonNegative = Field(default=0.0, le=0.5)
     double_support_reaction: bool = True
     dcm_gain: NonNegative = Field(default=1.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
