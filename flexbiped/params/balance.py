@@ -17,19 +17,25 @@ set, stabilizer        early single    late single     early double    late doub
 =====================  ==============  ==============  ==============  ==============
 gravity-aware, off     6 / 9 / 3.5     3 / 5 / 8       22 / 3.5 / 11   18.5 / 5.5 / 10.5
 gravity-aware, main    10.5 / 8.5 / 6  3 / 3.5 / 7     22 / 3 / 14     16.5 / 4.5 / 9
-gravity-aware, on      12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
+gravity-aware, pushes  12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
 same, 1 ms delay       12 / 10 / 8     14.5 / 6.5 / 9  24.5 / 5.5 / 14 17 / 10 / 10.5
+gravity-aware, on      13 / 10 / 10    15 / 8.5 / 9    24.5 / 6 / 14   18 / 10 / 10.5
+same, 1 ms delay       12.5 / 10 / 8   14 / 8 / 9      24 / 5.5 / 14   17 / 10 / 10
+same, sole roll 0.12   13 / 9.5 / 10   15 / 10 / 9     24.5 / 6 / 14   18 / 10 / —
 paper, main            13 / 7 / 6      11 / 5.5 / 8.5  23.5 / 0 / 12.5 17.5 / 0 / 12.5
-paper, on              13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
+paper, pushes          13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
+paper, on              PAPERROW
 =====================  ==============  ==============  ==============  ==============
 
-("main": the stabilizer as it was on main 8875dc9; "1 ms delay": ``sim.sensor_delay`` 0.001.)
+("main": the stabilizer as it was on main 8875dc9; "pushes": branch pushes 890d56b, before
+the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
+``sim.sensor_delay`` 0.001; "sole roll 0.12": ``front_foot_sole_roll`` 0.12, "—" not
+measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
-``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
-except late single and early double support backward, which fall at 8 and 10: the table is
-monotonic where it is read). The misses left: backward 7.5 N s late in single and
-6 N s early in double support.
+``push_table.py grid`` (GRIDTEXT). The misses left: backward 8.5 N s late in single and
+6 N s early in double support (10 N s late in single support is caught with
+``front_foot_sole_roll`` 0.12, which loses early single support backward, 9.5).
 
 Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
 figures of this analysis are drawn by ``examples/push_table.py figure``):
@@ -82,21 +88,32 @@ own state: no COG jump), when the load's DCM is behind the plan by more than
 ``hold_fraction`` of the heel (f h = 45 mm; by the lag, error / the plan's DCM speed) or
 behind the front ankle by as much at the planned lift-off (+``hold_increment``); at most
 ``max_hold`` per step. It fires in no double support of the nominal walk at the default
-delay (band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms once (5.39 → 5.37 mm, travel
-0.969 → 0.997). Push table: late single support backward 7.5 → 8.5 N s, forward 13.5 → 15,
-early single support forward 12 → 13; early double support forward 25 → 24.5 and late
-double support sideways 11 → 10.5 (the hold fires in a later step there). Why the two
-backward cells stay short of 10 N s: x is caught (the DCM reaches the front sole at the
-held lift-off), but the robot rolls *laterally*: the rear sole, standing on its heel's inner
-corner while the front foot carries nothing (the lean, cause 1), rolls the robot toward the
-front foot (true COG 5–13 cm beyond the encoder COG, ``dy_g_comp`` saturated at 20 mm), and
-the new support sole stands on its outer edge. Measured and not kept: the hold with the
-lateral DCM feedback in the held double support (no change); the lag doubled or tripled
-(late single support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell);
-``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires in
-every double support of the nominal walk: band RMS 6.18 mm, +32 %); the first version,
-whose re-plan put the COG jump into the stabilizer's offset (the offset kept the old
-lateral schedule for 0.5 s).
+delay (8 steps: band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms delay once (5.39 → 5.36
+mm, travel 0.969 → 1.03). Push table (rows "pushes" → "on" above): late single support
+backward 7.5 → 8.5 N s, forward 13.5 → 15, early single support forward 12 → 13; early
+double support forward 25 → 24.5 and late double support sideways 11 → 10.5 (the hold fires
+in a later step there; both stay far above the targets); paper set backward 8.5 → 9.5 early
+and 7.5 → 9 late in single support.
+
+Why the two backward cells stay short of 10 N s: x is caught (the DCM reaches the front sole
+at the held lift-off), but the robot rolls *laterally*: the rear sole, standing on its heel's
+inner corner while the front foot carries nothing (the lean, cause 1), rolls the robot toward
+the front foot (true COG 5–13 cm beyond the encoder COG, ``dy_g_comp`` saturated at 20 mm),
+and the new support sole stands on its outer edge; early in double support the robot then
+stays on that outer edge through the next single support and the next front foot carries
+nothing either. ``front_foot_sole_roll`` (off): the front foot follows the lean the lasers
+see down beyond the hinge's, by up to 0.12 rad more (they read −43 … −100 mm, 0.09–0.2 rad,
+where the spring had −20 mm): with the hold, 10 N s backward late in single support walks
+on (without the hold it falls, with 0.06 rad too, 0.09 walks), but 10 N s backward early in
+single support falls (0.06 and 0.09 too: the lateral transfer of the held double support
+lags, the COG drifts inward in the next single support). Measured and not kept: the lateral
+DCM feedback in the held double support (no change); the lift-off also held while the
+lateral DCM is more than f of the half width from the front ankle (no cell gained); the lag
+doubled or tripled (late single support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s
+fell); ``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires
+in every double support of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put
+the COG jump into the stabilizer's offset (the offset kept the old lateral schedule for
+0.5 s).
 
 Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
