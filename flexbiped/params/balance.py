@@ -88,8 +88,8 @@ own state: no COG jump), when the load's DCM is behind the plan by more than
 ``hold_fraction`` of the heel (f h = 45 mm; by the lag, error / the plan's DCM speed) or
 behind the front ankle by as much at the planned lift-off (+``hold_increment``); at most
 ``max_hold`` per step. It fires in no double support of the nominal walk at the default
-delay (8 steps: band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms delay once (5.39 → 5.36
-mm, travel 0.969 → 1.03). Push table (rows "pushes" → "on" above): late single support
+delay (8 steps: band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms delay once (5.39 → 5.37
+mm, travel 0.969 → 0.997). Push table (rows "pushes" → "on" above): late single support
 backward 7.5 → 8.5 N s, forward 13.5 → 15, early single support forward 12 → 13; early
 double support forward 25 → 24.5 and late double support sideways 11 → 10.5 (the hold fires
 in a later step there; both stay far above the targets); paper set backward 8.5 → 9.5 early
@@ -108,9 +108,9 @@ on (without the hold it falls, with 0.06 rad too, 0.09 walks), but 10 N s backwa
 single support falls (0.06 and 0.09 too: the lateral transfer of the held double support
 lags, the COG drifts inward in the next single support). Measured and not kept: the lateral
 DCM feedback in the held double support (no change); the lift-off also held while the
-lateral DCM is more than f of the half width from the front ankle (no cell gained); the lag
-doubled or tripled (late single support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s
-fell); ``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires
+lateral DCM is more than f of the half width from the front ankle (none of three backward
+cells gained); the lag doubled or tripled (with a re-plan through the offset: late single
+support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell); ``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires
 in every double support of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put
 the COG jump into the stabilizer's offset (the offset kept the old lateral schedule for
 0.5 s).
