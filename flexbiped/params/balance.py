@@ -110,10 +110,10 @@ lags, the COG drifts inward in the next single support). Measured and not kept: 
 DCM feedback in the held double support (no change); the lift-off also held while the
 lateral DCM is more than f of the half width from the front ankle (none of three backward
 cells gained); the lag doubled or tripled (with a re-plan through the offset: late single
-support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell); ``hold_fraction`` 0.2 (early double support backward 7 and 8 N s caught, but it fires
-in every double support of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put
-the COG jump into the stabilizer's offset (the offset kept the old lateral schedule for
-0.5 s).
+support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell); ``hold_fraction`` 0.2
+(early double support backward 7 and 8 N s caught, but it fires in every double support
+of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put the COG jump into the
+stabilizer's offset (the offset kept the old lateral schedule for 0.5 s).
 
 Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
