@@ -81,7 +81,8 @@ def figure(ctrl: str, over: dict, phase: str, direction: str, impulse: float, pa
     cols, s = pushed_walk(ctrl, phase, direction, impulse, over)
     r = Config().robot.as_designed()
     fell = f"fell at {s['fall_time']:.2f} s" if s["fell"] else "walked on"
-    on = [k for k in ("front_foot_follows_lean", "double_support_reaction", "step_adaptation")
+    on = [k for k in ("front_foot_follows_lean", "double_support_reaction", "step_adaptation",
+                      "lift_off_hold")
           if s["options"].get(k) or over.get(k)]
     title = (f"{ctrl}: {impulse:g} N s {direction} push, {phase.replace('_', ' ')}, {fell}\n"
              f"stabilizer on: {', '.join(on).replace('_', ' ')}")
