@@ -98,3 +98,10 @@ def test_split_re_plan_starts_from_the_given_state_and_stays_c2():
     t_end = ds2.t1
     assert new.sample(t_end).com_pos[0] < old.sample(t_end).com_pos[0] - 0.005  # 6.5 mm
     assert math.isclose(new.duration, old.duration + 0.2)
+
+
+def test_the_walk_has_a_budget():
+    h = LiftOffHold(HEEL, 0.5, 0.1, 0.4, budget=0.25)
+    got = [h.extension(j, 0.0, 0.2) for j in (1, 2, 3, 4)]
+    np.testing.assert_allclose(got, [0.1, 0.1, 0.05, 0.0])
+    assert h.behind_schedule(5, -0.2, 0.3) == 0.0

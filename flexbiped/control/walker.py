@@ -235,7 +235,7 @@ class Walker:
         #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
         #: not with the touchdown-ended swings (they time the swing themselves)
         self.hold = (LiftOffHold(self._heel, b.hold_fraction, b.hold_increment,
-                                 b.max_hold, b.hold_lag_factor)
+                                 b.max_hold, b.hold_lag_factor, max(tail - 0.5, 0.0))
                      if b.dcm_feedback and b.lift_off_hold and self.footsteps is None
                      and not b.terrain_swing else None)
         #: [(t, step, extension [s])] of the lift-offs held back

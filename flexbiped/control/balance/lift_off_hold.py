@@ -38,8 +38,10 @@ nominal: it carried nothing).
 
 Bounds: each firing extends the double support by ``hold_increment`` (0.1 s: a quarter of the
 nominal 0.4 s); a step's double support grows by at most ``max_hold`` (0.4 s: the nominal
-double support doubled; the walk's 1 s of standing after the pattern bounds the sum over a
-walk, which the simulation does not extend). Once the bound is reached the lift-off comes
+double support doubled); the sum over a walk is at most the walker's standing time after
+the pattern less 0.5 s (0.5 s with the default 1 s: the simulation and the walker's table do
+not outlast the planned walk and its tail, and a 100-step walk at 1 ms delay must still end
+at rest). Once the bound is reached the lift-off comes
 whatever the DCM (the walker never stands still by choice).
 """
 
@@ -53,12 +55,16 @@ class LiftOffHold:
         heel: hinge-to-heel length h of the sole (design data) [m].
         fraction: f, the share of the heel the ankle can use in time.
         increment: extension per firing [s]. max_hold: largest extension of one step [s].
+        lag_factor: extension per lag behind the schedule. budget: largest sum over the
+            walk [s].
     """
 
     def __init__(self, heel: float, fraction: float, increment: float, max_hold: float,
-                 lag_factor: float = 1.0):
+                 lag_factor: float = 1.0, budget: float = float("inf")):
         self.margin = fraction * heel
         self.lag_factor = lag_factor
+        #: the largest sum of the extensions over the walk [s]
+        self.budget = budget
         self.increment = increment
         self.max_hold = max_hold
         #: per step: how long its double support was extended so far [s]
@@ -78,7 +84,7 @@ class LiftOffHold:
 
     def _take(self, step: int, want: float) -> float:
         done = self.held.get(step, 0.0)
-        dt = min(want, self.max_hold - done)
+        dt = min(want, self.max_hold - done, self.budget - sum(self.held.values()))
         if dt <= 1e-9:
             return 0.0
         self.held[step] = done + dt
