@@ -24,7 +24,7 @@ same, 1 ms delay       12.5 / 10 / 8   14 / 8 / 9      24 / 5.5 / 14   17 / 10 /
 same, sole roll 0.12   13 / 9.5 / 10   15 / 10 / 9     24.5 / 6 / 14   18 / 10 / —
 paper, main            13 / 7 / 6      11 / 5.5 / 8.5  23.5 / 0 / 12.5 17.5 / 0 / 12.5
 paper, pushes          13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
-paper, on              PAPERROW
+paper, on              13 / 9.5 / 8.5  13 / 9 / 8      26 / 5 / 13.5   16.5 / 8 / 9.5
 =====================  ==============  ==============  ==============  ==============
 
 ("main": the stabilizer as it was on main 8875dc9; "pushes": branch pushes 890d56b, before
@@ -33,7 +33,9 @@ the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
 measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
-``push_table.py grid`` (GRIDTEXT). The misses left: backward 8.5 N s late in single and
+``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
+except late single support backward at 10 and early double support backward at 8 and 10:
+the table is monotonic where it is read). The misses left: backward 8.5 N s late in single and
 6 N s early in double support (10 N s late in single support is caught with
 ``front_foot_sole_roll`` 0.12, which loses early single support backward, 9.5).
 
@@ -93,7 +95,7 @@ mm, travel 0.969 → 0.997). Push table (rows "pushes" → "on" above): late sin
 backward 7.5 → 8.5 N s, forward 13.5 → 15, early single support forward 12 → 13; early
 double support forward 25 → 24.5 and late double support sideways 11 → 10.5 (the hold fires
 in a later step there; both stay far above the targets); paper set backward 8.5 → 9.5 early
-and 7.5 → 9 late in single support.
+and 7.5 → 9 late in single support, late double support backward 8.5 → 8.
 
 Why the two backward cells stay short of 10 N s: x is caught (the DCM reaches the front sole
 at the held lift-off), but the robot rolls *laterally*: the rear sole, standing on its heel's
