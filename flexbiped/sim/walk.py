@@ -34,6 +34,7 @@ from collections.abc import Callable
 import numpy as np
 
 from flexbiped.analysis.plan_metrics import plan_metrics
+from flexbiped.analysis.terrain_metrics import estimate_error
 from flexbiped.analysis.walk_metrics import walk_metrics
 from flexbiped.control.reference import GridReference
 from flexbiped.control.walker import Walker
@@ -160,6 +161,8 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
                            "pelvis_yaw_deg": float(np.degrees(odo.pelvis_yaw))}
     summary["metrics"] = walk_metrics(cols, SETTLE, min(t_end, cols["t"][-1]), g.z_g,
                                       cfg.belief.gravity) if len(x) else {}
+    if len(x):  # the controller's Δx_g against the truth while walking (issue 14; metric only)
+        summary["metrics"].update(estimate_error(cols, SETTLE, min(t_end, cols["t"][-1])))
     return cols, summary, pattern
 
 
