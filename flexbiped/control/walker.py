@@ -427,7 +427,7 @@ class Walker:
         if t + 1.5 * self.dt > t1:  # the last period: is the DCM over the front sole?
             front = float(c.p_f[0] + c.origin[0])  # the front ankle (root: the rear foot)
             dt = self.hold.extension(ph.step, self.dcm[0], front)
-        elif t - t0 >= self.bal.hold_start:  # behind the schedule?
+        elif t - t0 >= self.bal.hold_start and ph.step not in self.hold.lagged:  # late?
             plan, w = self._plan_xy, self.omega
             a = plan[min(round(t0 / self.dt), self.n - 1)]
             b = plan[min(round(t1 / self.dt), self.n - 1)]
