@@ -22,6 +22,7 @@ same, 1 ms delay       12 / 10 / 8     14.5 / 6.5 / 9  24.5 / 5.5 / 14 17 / 10 /
 gravity-aware, on      13 / 10 / 10    15 / 8.5 / 9    24.5 / 6 / 14   18 / 10 / 10.5
 same, 1 ms delay       12.5 / 10 / 8   14 / 8 / 9      24 / 5.5 / 14   17 / 10 / 10
 same, default delay    12.5 / 10 / 8.5 15 / 8.5 / 9    24.5 / 7 / 14   17.5 / 10 / 10.5
+same, no hold          12 / 10 / 8.5   15 / 7 / 9      24.5 / 7 / 14   17.5 / 10 / 11
 same, sole roll 0.12   13 / 9.5 / 10   15 / 10 / 9     24.5 / 6 / 14   18 / 10 / —
 paper, main            13 / 7 / 6      11 / 5.5 / 8.5  23.5 / 0 / 12.5 17.5 / 0 / 12.5
 paper, pushes          13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
@@ -31,14 +32,15 @@ paper, on              13 / 9.5 / 8.5  13 / 9 / 8      26 / 5 / 13.5   16.5 / 8 
 ("main": the stabilizer as it was on main 8875dc9; "pushes": branch pushes 890d56b, before
 the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
 ``sim.sensor_delay`` 0.001 (the rows above it: 0); "default delay": one control period
-(``sim.sensor_delay`` None, after the merge of sensing3); "sole roll 0.12":
+(``sim.sensor_delay`` None, after the merge of sensing3; "no hold": ``lift_off_hold``
+false there); "sole roll 0.12":
 ``front_foot_sole_roll`` 0.12, "—" not measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
 ``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
 except late single support backward at 10 and early double support backward at 8 and 10:
 the table is monotonic where it is read). The misses left: backward 8.5 N s late in single and
-6 N s early in double support (10 N s late in single support is caught with
+6 N s early in double support (7 at the default delay, with or without the hold) (10 N s late in single support is caught with
 ``front_foot_sole_roll`` 0.12, which loses early single support backward, 9.5).
 
 Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
