@@ -33,15 +33,15 @@ paper, on              13 / 9.5 / 8.5  13 / 9 / 8      26 / 5 / 13.5   16.5 / 8 
 the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
 ``sim.sensor_delay`` 0.001 (the rows above it: 0); "default delay": one control period
 (``sim.sensor_delay`` None, after the merge of sensing3; "no hold": ``lift_off_hold``
-false there); "sole roll 0.12":
-``front_foot_sole_roll`` 0.12, "—" not measured.)
+false there); "sole roll 0.12": ``front_foot_sole_roll`` 0.12, "—" not measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
 ``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
 except late single support backward at 10 and early double support backward at 8 and 10:
-the table is monotonic where it is read). The misses left: backward 8.5 N s late in single and
-6 N s early in double support (7 at the default delay, with or without the hold) (10 N s late in single support is caught with
-``front_foot_sole_roll`` 0.12, which loses early single support backward, 9.5).
+the table is monotonic where it is read). The misses left: backward 8.5 N s late in single
+and 6 N s early in double support (7 at the default delay, with or without the hold); 10 N s
+late in single support is caught with ``front_foot_sole_roll`` 0.12, which loses early
+single support backward (9.5).
 
 Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
 figures of this analysis are drawn by ``examples/push_table.py figure``):
