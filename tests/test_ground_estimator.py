@@ -186,3 +186,20 @@ def test_edge_between_tells_a_step_from_a_ramp():
     g._map_h = list(np.tan(np.radians(5.0)) * x)
     assert g.edge_between(0.2, 0.8) == pytest.approx(np.tan(np.radians(5.0)) * 0.04, abs=5e-4)
     assert GroundEstimator(0.001).edge_between(0.0, 1.0) == 0.0
+
+
+@pytest.mark.parametrize("edge", [0.5, 0.5125, 0.77])
+def test_edge_at_finds_a_step_edge_to_the_map_spacing(edge):
+    """A 2 cm step at ``edge`` on the map's 5 mm grid: edge_at puts it within 5 mm (the
+    middle of the windows that read the full height, not the first of them, 2 cm short) and
+    reads its height signed along the scan; a map without an edge: (NaN, 0)."""
+    x = np.arange(0.0, 1.2, 0.005)
+    g = GroundEstimator(0.001)
+    g._map_x, g._map_h = list(x), list(np.where(x >= edge, 0.02, 0.0))
+    at, h = g.edge_at(0.3, 1.0)
+    assert abs(at - edge) <= 0.005 and h == pytest.approx(0.02)
+    at, h = g.edge_at(1.0, 0.3)
+    assert abs(at - edge) <= 0.005 and h == pytest.approx(-0.02)
+    g._map_h = list(np.zeros_like(x))
+    at, h = g.edge_at(0.3, 1.0)
+    assert math.isnan(at) and h == 0.0

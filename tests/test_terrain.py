@@ -193,3 +193,17 @@ def test_must_show_not_yet(spec):
 def test_cli_terrain_swing_option(cli):
     r = cli("walk", "--terrain-swing", "--terrain", "step:0.02@0.765", "--print-config")
     assert r.returncode == 0 and "terrain_swing = true" in r.stdout
+
+
+def test_clear_of_edge_moves_a_straddling_landing_off_the_edge():
+    """The sole (heel 0.09 m, toe 0.13 m) must clear a mapped edge by 1.5 cm: the delayed
+    step up's 4th landing at 0.845 m (edge 0.77 m) moves forward to 0.875 m; a toe over the
+    edge moves back; a sole clear of it, one beyond the 6 cm limit, or no edge: unchanged."""
+    from flexbiped.control.swing import clear_of_edge
+
+    assert clear_of_edge(0.845, 0.77, 0.09, 0.13) == pytest.approx(0.875)
+    assert clear_of_edge(0.65, 0.77, 0.09, 0.13) == pytest.approx(0.625)
+    assert clear_of_edge(0.90, 0.77, 0.09, 0.13) == 0.90
+    assert clear_of_edge(0.60, 0.77, 0.09, 0.13) == 0.60
+    assert clear_of_edge(0.78, 0.77, 0.09, 0.13) == 0.78  # 9.5 cm forward, 13 cm back
+    assert clear_of_edge(0.845, math.nan, 0.09, 0.13) == 0.845

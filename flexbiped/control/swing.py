@@ -96,6 +96,32 @@ CLEARANCE = 0.02
 EDGE_MIN = 0.008
 
 
+#: A landing whose sole would straddle a mapped edge moves so that the sole clears it by
+#: ``EDGE_CLEAR`` [m] (the edge's map position to ±5 mm, the landing's placement to ±1 cm),
+#: by at most ``EDGE_SHIFT`` [m] (:func:`clear_of_edge`).
+EDGE_CLEAR = 0.015
+EDGE_SHIFT = 0.06
+
+
+def clear_of_edge(x: float, edge_x: float, heel: float, toe: float,
+                  clear: float = EDGE_CLEAR, max_shift: float = EDGE_SHIFT) -> float:
+    """The landing x [m] moved off an edge at ``edge_x`` [m] (both along the support sole's
+    x): unchanged if the sole [x − heel, x + toe] [m] clears the edge by ``clear``; else the
+    smaller of the moves forward (heel ``clear`` ahead of the edge) and backward (toe
+    ``clear`` behind it), if it is at most ``max_shift``; else unchanged (NaN ``edge_x``:
+    unchanged). Why: a sole straddling a step edge stands on the bushes of one end only
+    (the others over the riser's void or against its corner) and pivots about that end as
+    the ZMP passes to the other: on the 2 cm step up at 0.77 m with the 1 ms loop delay the
+    4th landing fell 1 cm short (x = 0.845 m), its heel bushes 5 mm behind the edge; as the
+    support foot it rotated heel-down to −0.10 rad and the robot tipped backward."""
+    if math.isnan(edge_x) or not (x - heel - clear < edge_x < x + toe + clear):
+        return x
+    forward = edge_x + heel + clear - x
+    backward = edge_x - toe - clear - x
+    move = forward if forward <= -backward else backward
+    return x + move if abs(move) <= max_shift else x
+
+
 def blend(s: float) -> tuple[float, float, float]:
     """b(s) = 10s³ − 15s⁴ + 6s⁵ on [0, 1] (clamped) and its first two derivatives in s."""
     if s <= 0.0:
@@ -144,6 +170,8 @@ class TerrainSwing:
     #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
     #: landing in single support taken as scrapes (at most this many per swing).
     max_scrapes = 1
+    #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
+    edge_clear = True
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
@@ -156,6 +184,8 @@ class TerrainSwing:
         self.h_map = math.nan
         self.edge = 0.0
         self.events: list[tuple[float, int, str]] = []
+        #: (step, shift [m]) of each landing moved off an edge (:func:`clear_of_edge`)
+        self.edge_moves: list[tuple[int, float]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
 
     def _reset(self, t0: float, z0: float, h: float, pitch: float, T: float, T_ss: float,
@@ -290,10 +320,16 @@ class TerrainSwing:
         buf[14] = 0.0
 
     def _rising(self) -> bool:
-        return self.h - self.z0 > RISE_MIN and self.edge > EDGE_MIN and self.x_move is not None
+        """Up across an edge: the landing (or, where the map misreads the landing's height,
+        the edge itself) lies ``RISE_MIN`` above the start. Why the edge too: on the delayed
+        2 cm step up the map read the upper level 12 mm low (h − z₀ = 9 mm), the swing
+        moved forward low and its toe struck the riser's corner (early touchdown, fall)."""
+        return max(self.h - self.z0, self.edge) > RISE_MIN and self.edge > EDGE_MIN and \
+            self.x_move is not None
 
     def _dropping(self) -> bool:
-        return self.h - self.z0 < -RISE_MIN and self.edge < -EDGE_MIN and \
+        """Down across an edge (the landing or the edge ``RISE_MIN`` below the start)."""
+        return min(self.h - self.z0, self.edge) < -RISE_MIN and self.edge < -EDGE_MIN and \
             self.x_move is not None
 
     def _rise_xy(self, s: float, buf: np.ndarray) -> None:

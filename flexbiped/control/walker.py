@@ -55,7 +55,7 @@ from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.swing import EDGE_MIN, TerrainSwing
+from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -326,6 +326,8 @@ class Walker:
                 use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
                     abs(ts.edge) > EDGE_MIN
                 ts.h = h if use else 0.0
+                if ts.edge_clear and abs(ts.edge) > EDGE_MIN:
+                    ph = self._clear_edge(k, ph, g, x0, x)
                 ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
                 if ts.map_pitch and ahead is not None and behind is not None:
                     ts.pitch = math.atan((ahead - behind) / 0.14)
@@ -348,6 +350,26 @@ class Walker:
                 ts.scrape(t)  # the heel on the upper level before a mapped step down
             else:
                 ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
+        return ph
+
+    def _clear_edge(self, k: int, ph, g, x0: float, x: float):
+        """The swing's landing at x [m] (support frame; from x0) moved off the mapped edge
+        its sole would straddle (``control.swing.clear_of_edge``, the sole's design size):
+        the pattern re-planned from now (later steps translate with it), the swing's
+        height and path re-read. Returns the phase in force."""
+        ts, c = self.terrain, self.controller
+        xe, _ = g.edge_at(x0, x + self._toe + EDGE_CLEAR)
+        new = clear_of_edge(x, xe, self._heel, self._toe)
+        if new == x:
+            return ph
+        _, ly = self.landings[ts.step - 1]
+        self._replan_landing(k, ts.step, (new + float(c.origin[0]), ly))
+        ph = self.pattern.phases[self._idx[k]]
+        ts.x_move = (ph.swing_from, ph.swing_to)
+        ts.edge_moves.append((ts.step, new - x))
+        h = g.height_at(new)
+        if h is not None and ts.h != 0.0:
+            ts.h = h
         return ph
 
     def _terrain_fill(self, t: float, ph) -> None:

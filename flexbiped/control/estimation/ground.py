@@ -212,15 +212,40 @@ class GroundEstimator:
         """The largest change of the mapped ground across ``width`` [m] between x0 and x1
         [m] (support frame), signed (+: up in the direction of x1) [m]; 0 where the beams
         never passed. A step edge of H reads ≈ H; a ramp of slope σ, σ · width (5°: 3.5 mm)."""
+        return self.edge_at(x0, x1, width, 0.01)[1]
+
+    def edge_at(self, x0: float, x1: float, width: float = 0.04, step: float = 0.005
+                ) -> tuple[float, float]:
+        """Where the mapped ground changes most across ``width`` [m] between x0 and x1 [m]
+        (support frame, scanned every ``step`` [m]) and by how much, signed as
+        :meth:`edge_between`: (x [m], change [m]); (NaN, 0) where the beams never passed.
+        A step edge reads its full height over a plateau of windows (each side's median of
+        :meth:`height_at` reads one level while the edge lies within ``width`` / 2 of x):
+        x is the middle of the run of scan points around the largest change that read at
+        least ``0.8`` of it — the edge to about ``step`` (``tests/test_ground_estimator.py``)."""
         lo, hi = min(x0, x1), max(x0, x1)
-        best = 0.0
-        x = lo
-        while x <= hi:
+        n = int(math.floor((hi - lo) / step + 1e-9))
+        xs, cs = [], []
+        for i in range(n + 1):
+            x = lo + i * step
             a, b = self.height_at(x - 0.5 * width), self.height_at(x + 0.5 * width)
-            if a is not None and b is not None and abs(b - a) > abs(best):
-                best = b - a
-            x += 0.01
-        return best if x1 >= x0 else -best
+            xs.append(x)
+            cs.append(math.nan if a is None or b is None else b - a)
+        k = max(range(len(cs)), key=lambda i: -1.0 if math.isnan(cs[i]) else abs(cs[i]),
+                default=None)
+        if k is None or math.isnan(cs[k]) or cs[k] == 0.0:
+            return math.nan, 0.0
+        best = cs[k]
+
+        def strong(i: int) -> bool:
+            return not math.isnan(cs[i]) and cs[i] * best >= 0.8 * best * best
+
+        i0, i1 = k, k
+        while i0 > 0 and strong(i0 - 1):
+            i0 -= 1
+        while i1 < len(cs) - 1 and strong(i1 + 1):
+            i1 += 1
+        return 0.5 * (xs[i0] + xs[i1]), (best if x1 >= x0 else -best)
 
     def reroot(self, t: float, z_landed: float, x_landed: float | None = None) -> None:
         """The support switches at t [s] to the foot that landed at ``x_landed`` [m] (old
