@@ -153,6 +153,11 @@ class TerrainSwing:
     #: lands where the touchdown detector finds the ground).
     map_height = True
     map_pitch = False
+    #: Map slopes below this are taken as level [–] (0.035 ≈ 2°).
+    pitch_min = 0.035
+    #: The COG reference leans along gravity over a pitched support sole (the walker, from
+    #: ``support_pitch``: the landings' map pitches summed).
+    cog_lean = False
     #: Map heights smaller than this are taken as level [m] (the map's ±4 mm on a level walk).
     map_min = 0.01
     #: An early touchdown (or one far from the plan) holds the foot in x, y too.
@@ -170,6 +175,10 @@ class TerrainSwing:
     #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
     #: landing in single support taken as scrapes (at most this many per swing).
     max_scrapes = 1
+    #: A touchdown held above the plan must keep its load this long [s], else the swing goes
+    #: on (:meth:`_unconfirmed`; at most ``max_unloads`` per swing).
+    confirm = 0.03
+    max_unloads = 2
     #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
     edge_clear = True
 
@@ -184,6 +193,9 @@ class TerrainSwing:
         self.h_map = math.nan
         self.edge = 0.0
         self.events: list[tuple[float, int, str]] = []
+        #: The support sole's pitch to the world [rad] (+: toe up), from the map pitches of
+        #: the landings (the walker sums them at each root switch).
+        self.support_pitch = 0.0
         #: (step, shift [m]) of each landing moved off an edge (:func:`clear_of_edge`)
         self.edge_moves: list[tuple[int, float]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
@@ -197,6 +209,7 @@ class TerrainSwing:
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
         self.scrapes = 0
+        self.unloads = 0
         self.x_move = None
         self.lean_at_landing = 0.0
         self._late_z = h
@@ -226,9 +239,12 @@ class TerrainSwing:
         much higher the rigid model puts it than it is (``estimation.ground.sole_lean``;
         see :meth:`shape`). Returns the touchdown's kind the period it is declared
         (``early`` / ``on_time`` / ``late`` / ``lost``), else None."""
+        det = self.detector
+        if self.contact and self._unconfirmed(t, tau_swing, J_swing):
+            self.scrape(t, "unloaded")  # no contact after all: the swing goes on
+            return None
         if self.landed or self.step == 0:
             return None
-        det = self.detector
         before = det.counts()
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
@@ -398,16 +414,33 @@ class TerrainSwing:
             return self.landing[2]
         return self.z_landed
 
-    def scrape(self, t: float) -> None:
+    def scrape(self, t: float, kind: str = "scrape") -> None:
         """The touchdown just declared is no landing (the walker: far from the planned
-        landing in single support): the swing goes on and the detector searches again;
-        the event is counted as ``scrape``."""
+        landing in single support; or :meth:`update`: the load vanished): the swing goes on
+        and the detector searches again; the event is counted as ``kind``."""
         self.contact = self.landed = self.hold_xy = False
         self.landing = None
-        self.scrapes += 1
+        if kind == "scrape":
+            self.scrapes += 1
+        else:
+            self.unloads += 1
         t_e, step, _ = self.events[-1]
-        self.events[-1] = (t_e, step, "scrape")
+        self.events[-1] = (t_e, step, kind)
         self.detector.rearm(t)
+
+    def _unconfirmed(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray) -> bool:
+        """A touchdown held above the plan (:meth:`_held_up`) whose load F̂_z falls below
+        half the detector's threshold within ``confirm`` [s] of its declaration (at most
+        ``max_unloads`` per swing). Why: the rise-first swing's deceleration at the end of
+        its forward move loads the swing leg's DOBs by ≈ 20 N (the threshold) with the foot
+        in the air; on the delayed 2 cm step up the 5th swing was declared landed 23 mm above
+        the upper level and held there, and the robot fell forward over the hanging foot."""
+        det = self.detector
+        if self.unloads >= self.max_unloads or not self._held_up() or \
+                t > det.t_contact + self.confirm or det._base is None:
+            return False
+        f = det.force_estimate(tau_swing, J_swing) - det._base
+        return bool(f[2] < 0.5 * det.threshold)
 
     def _held_up(self) -> bool:
         """The landed foot is held at its touchdown height (``hold_above``: the touchdown,
@@ -418,7 +451,7 @@ class TerrainSwing:
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
-        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0}
+        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0, "unloaded": 0}
         for _, _, kind in self.events:
             out[kind] += 1
         return out

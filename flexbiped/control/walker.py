@@ -305,6 +305,7 @@ class Walker:
             # this period the root switches to the front foot (in c.step): the rear foot
             # starts from the height the front foot landed on, negated (and the ground's pitch)
             z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
@@ -328,9 +329,10 @@ class Walker:
                 ts.h = h if use else 0.0
                 if ts.edge_clear and abs(ts.edge) > EDGE_MIN:
                     ph = self._clear_edge(k, ph, g, x0, x)
-                ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
-                if ts.map_pitch and ahead is not None and behind is not None:
-                    ts.pitch = math.atan((ahead - behind) / 0.14)
+                if ts.map_pitch:  # only where the map is one plane under the whole sole
+                    plane = g.plane_at(x - self._heel, x + self._toe)
+                    if plane is not None and abs(plane[1]) >= ts.pitch_min:
+                        ts.pitch = math.atan(plane[1])
         if ph.kind == "double" and ts.landed and ts.replan and not self._terrain_replanned:
             # the first period of the double support: re-plan from where the foot is
             self._terrain_replanned = True
@@ -381,6 +383,10 @@ class Walker:
         ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
                  self._swing_lean(float(c.p_f[0]), float(c.p_f[1])))
         c.swing_pitch = ts.pitch_offset(t)
+        if ts.cog_lean and ts.support_pitch != 0.0:
+            # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
+            # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
+            buf[3] += self._z_g * math.tan(ts.support_pitch)
         if ph.kind == "double":
             z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z

@@ -208,6 +208,30 @@ class GroundEstimator:
         near.sort()
         return near[len(near) // 2]
 
+    def plane_at(self, x0: float, x1: float, max_residual: float = 0.002,
+                 min_cover: float = 0.8) -> tuple[float, float] | None:
+        """A plane fitted by least squares to the map over [x0, x1] [m] (support frame; a
+        sole's length): (height at the middle [m], slope dz/dx [–]) — or None unless the
+        map covers ``min_cover`` of the span (5 mm grid) and the fit's residual RMS is at
+        most ``max_residual`` [m]: ground that is one smooth plane under the whole sole.
+        Why the gate: the slope of two map heights 14 cm apart read 9° across a 2 cm step
+        edge (the previous ``map_pitch``); a step's two levels fit a plane with a residual
+        of ≈ H/4 (5 mm for 2 cm), a 5° ramp with the map's ±1 mm
+        (``tests/test_ground_estimator.py``)."""
+        lo, hi = min(x0, x1), max(x0, x1)
+        pts = [(xm, h) for xm, h in zip(self._map_x, self._map_h, strict=True)
+               if lo <= xm <= hi]
+        if len(pts) < max(3, min_cover * (hi - lo) / MAP_STEP):
+            return None
+        a = np.array(pts)
+        xc = 0.5 * (lo + hi)
+        A = np.column_stack((np.ones(len(a)), a[:, 0] - xc))
+        coef, *_ = np.linalg.lstsq(A, a[:, 1], rcond=None)
+        res = float(np.sqrt(np.mean((A @ coef - a[:, 1]) ** 2)))
+        if res > max_residual:
+            return None
+        return float(coef[0]), float(coef[1])
+
     def edge_between(self, x0: float, x1: float, width: float = 0.04) -> float:
         """The largest change of the mapped ground across ``width`` [m] between x0 and x1
         [m] (support frame), signed (+: up in the direction of x1) [m]; 0 where the beams
