@@ -203,3 +203,22 @@ def test_edge_at_finds_a_step_edge_to_the_map_spacing(edge):
     g._map_h = list(np.zeros_like(x))
     at, h = g.edge_at(0.3, 1.0)
     assert math.isnan(at) and h == 0.0
+
+
+def test_plane_at_reads_a_ramp_and_refuses_a_step_edge():
+    """Over a sole's 22 cm: a 5° ramp with ±1 mm map noise fits (slope within 0.01, height
+    at the middle within 1 mm); a 2 cm step inside the span is no plane (residual ≈ 1 cm)
+    and neither is a map with gaps (under 80 % covered)."""
+    rng = np.random.default_rng(3)
+    x = np.arange(0.0, 1.2, 0.005)
+    g = GroundEstimator(0.001)
+    slope = np.tan(np.radians(5.0))
+    g._map_x = list(x)
+    g._map_h = list(slope * (x - 0.4) + rng.uniform(-0.001, 0.001, x.size))
+    h, s = g.plane_at(0.6, 0.82)
+    assert s == pytest.approx(slope, abs=0.01) and h == pytest.approx(slope * 0.31, abs=0.001)
+    g._map_h = list(np.where(x >= 0.7, 0.02, 0.0))
+    assert g.plane_at(0.6, 0.82) is None
+    assert g.plane_at(0.2, 0.42) == pytest.approx((0.0, 0.0), abs=1e-12)
+    g._map_x, g._map_h = list(x[::2]), list(np.zeros(x[::2].size))
+    assert g.plane_at(0.2, 0.42) is None

@@ -94,6 +94,11 @@ CLEARANCE = 0.02
 #: Only over an edge: the map's largest height change across 4 cm on the swing's path
 #: beyond this [m] (a 2 cm step reads 16–24 mm; a 5° ramp 3.5 mm).
 EDGE_MIN = 0.008
+#: The edge alone makes a swing rise first (drop last) from this height [m]
+#: (``TerrainSwing.rise_from_edge``): the map's 2 cm steps read 17–20 mm; on the −5° ramp it
+#: showed spurious edges of 13 mm (map artefacts behind the lifted foot), and rising there
+#: tipped the walk (falls at 7.8 s / 8.9 s with the delay) where the flat swing walks.
+EDGE_RISE = 0.015
 
 
 #: A landing whose sole would straddle a mapped edge moves so that the sole clears it by
@@ -179,6 +184,8 @@ class TerrainSwing:
     #: on (:meth:`_unconfirmed`; at most ``max_unloads`` per swing).
     confirm = 0.03
     max_unloads = 2
+    #: Rise first (drop last) where the mapped edge alone is ``RISE_MIN`` high (:meth:`_rising`).
+    rise_from_edge = True
     #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
     edge_clear = True
 
@@ -337,15 +344,22 @@ class TerrainSwing:
 
     def _rising(self) -> bool:
         """Up across an edge: the landing (or, where the map misreads the landing's height,
-        the edge itself) lies ``RISE_MIN`` above the start. Why the edge too: on the delayed
-        2 cm step up the map read the upper level 12 mm low (h − z₀ = 9 mm), the swing
-        moved forward low and its toe struck the riser's corner (early touchdown, fall)."""
-        return max(self.h - self.z0, self.edge) > RISE_MIN and self.edge > EDGE_MIN and \
+        an edge of ``EDGE_RISE`` itself) lies ``RISE_MIN`` above the start. Why the edge
+        too: on the delayed 2 cm step up the map read the upper level 12 mm low
+        (h − z₀ = 9 mm), the swing moved forward low and its toe struck the riser's corner
+        (early touchdown, fall)."""
+        dz = self.h - self.z0
+        if self.rise_from_edge and self.edge >= EDGE_RISE:
+            dz = max(dz, self.edge)
+        return dz > RISE_MIN and self.edge > EDGE_MIN and \
             self.x_move is not None
 
     def _dropping(self) -> bool:
         """Down across an edge (the landing or the edge ``RISE_MIN`` below the start)."""
-        return min(self.h - self.z0, self.edge) < -RISE_MIN and self.edge < -EDGE_MIN and \
+        dz = self.h - self.z0
+        if self.rise_from_edge and self.edge <= -EDGE_RISE:
+            dz = min(dz, self.edge)
+        return dz < -RISE_MIN and self.edge < -EDGE_MIN and \
             self.x_move is not None
 
     def _rise_xy(self, s: float, buf: np.ndarray) -> None:
