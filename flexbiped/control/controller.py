@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbiped.control.command_history import AppliedTorqueHistory
+from flexbiped.control.command_history import AppliedTorqueHistory, exchange_pair
 from flexbiped.control.compiled_step import (
     SATURATED,
     SINGULAR,
@@ -48,6 +48,7 @@ from flexbiped.control.delay_design import cap_pd_gains, design_for_delay
 from flexbiped.control.estimation.fusion import DeflectionFusion
 from flexbiped.control.estimation.ground import GroundEstimator, sole_lean
 from flexbiped.control.estimation.pendulum_model import PendulumPrediction
+from flexbiped.control.fast_call import single_entry_point
 from flexbiped.control.feedforward import PendulumInverse
 from flexbiped.control.filters import PseudoDifferentiator, ScalarLowPass
 from flexbiped.control.heading import HeadingTask
@@ -158,7 +159,7 @@ class Controller:
         # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
         # of the swing foot and the COG (12-17), one vectorised observer.
         self.observer = VelocityDisturbanceObserver(
-            np.r_[np.full(12, c.joint_dob_cutoff),
+            np.r_[np.full(12, self.delay_design.joint_dob_cutoff),  # formula 6
                   self.delay_design.workspace_observer_cutoff],
             self.dt, 18)
         self._u18 = u18 = np.zeros(18)  # last period's inputs [τ/J_n; a6]
@@ -196,6 +197,10 @@ class Controller:
         self._K_fv_ds = np.array(c.K_fv_double_support)
         self._foot_stiff = ScalarLowPass(1.0 / 0.02, self.dt, 1.0)  # 1: K_fp; 0: the DS gains
         self._foot_w = 1.0  # the weight the gains hold
+        #: before this time [s] a double support is a walking one: the non-root foot keeps
+        #: K_fp, K_fv (the walker sets it to the final double support's start with
+        #: ``gait.stiff_walking_double_support``); −inf: compliant in every double support
+        self.stiff_double_support_until = -math.inf
         self._perm = SUPPORT_FIRST["right"]
         self._ankle = int(self._perm[ANKLE_PITCH])  # actuator index of the support ankle
         self._qdd_act = np.zeros(12)
@@ -252,6 +257,10 @@ class Controller:
             if c.ground_estimator != "off" else None
         self._ground_torque = c.ground_estimator == "torque"
         self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
+        #: ``dense_step`` as called (``control.fast_call``: every argument is this
+        #: controller's own float64 buffer, so its types never change after warm-up).
+        self._dense = dense_step
+        self._dense_calls = 0
         #: The swing sole's pitch relative to the support sole that the walker asks [rad]
         #: (toe up +; ``control.swing``: the ground's slope at the landing). 0: parallel.
         self.swing_pitch = 0.0
@@ -383,8 +392,7 @@ class Controller:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
 
-    def _fused(self, t: float, m: Measurement, ok_l: bool, ok_r: bool,
-               geometry: list[list[float]], ref) -> float:
+    def _fused(self, t: float, m: Measurement, ref) -> float:
         """Δx_g [m] from the fusion of encoders, IMU and lasers, the ladder's mode and the
         trust weight β (as :meth:`_deflection`: β rises while the mode is above
         ``encoders``, falls once it has been there longer than the hold time)."""
@@ -393,8 +401,8 @@ class Controller:
         double = ref.phase != "single"
         task = ref.task
         laser = m.laser
-        if self.ground is not None and ok_l and ok_r and t >= t1:  # issue 16, off by default
-            (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = geometry[2:6]
+        if self.ground is not None and t >= t1 and all(m.laser_valid.tolist()):  # issue 16
+            (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = self.kin.vectors[2:6].tolist()
             laser = np.array(self._ground_corrected(t, laser.tolist(), (-zl / ul, -zr / ur),
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
         f.update(t, self.kin.vectors, self.support, laser, m.laser_valid, m.gyro,
@@ -407,30 +415,33 @@ class Controller:
             # the safe stop only for a law that reads the deflection (robust: none to lose)
             lad.update(t, f.n_lasers, f.gyro_alive, f.sigma_dx,
                        calibrated and self.lasers_used)
-        valid = lad.trusted
+        valid = lad.mode != "encoders"  # Ladder.trusted, inline (issue 14: step ≤ 25 µs)
         self.laser_ok = f.lasers_now == 2
         pend = self.pendulum
         if valid:
+            dx = f.dx
             self.dq_ankle = f.dq
             # no extra low-pass: the filter already weighs the lasers against the gyro, and
             # a lag would smear the step of Δx_g at a support switch (the new root's)
-            self._dx_held = self.dx_filter.y = f.dx
+            self._dx_held = self.dx_filter.y = dx
             self._dy_held = -self._z_g * math.tan(f.roll)
             self._last_good_t = t
-            rate = f.dx_rate if f.gyro_alive else (f.dx - self._dx_prev) / self.dt
-            pend.follow(f.dx, rate)
-            self._dx_prev = f.dx
+            rate = f.dx_rate if f.gyro_alive else (dx - self._dx_prev) / self.dt
+            if math.isfinite(dx + rate):  # PendulumPrediction.follow, inline
+                pend.dx, pend.rate = dx, rate
+            self._dx_prev = dx
         elif calibrated and lad.stop:
             # encoders only: the belief's plant from the last trusted state, for the stop
             pend.dx += self.cfg.belief.pendulum_length * f.switch_dtheta
-            dx = pend.predict(geometry[1][0], float(self._a6[3]), double)
+            dx = pend.predict(self.kin.vectors.item(1, 0), float(self._a6[3]), double)
             self._dx_held = self.dx_filter.y = dx
             self.dq_ankle = math.atan(dx / self.cfg.belief.pendulum_length)
             self._dy_held *= 1.0 - self._blend_rate  # no roll estimate: Δy_g fades out
             self._last_good_t = t
             valid = True
         if valid and calibrated:
-            self.beta = min(1.0, self.beta + self._blend_rate)
+            if self.beta < 1.0:
+                self.beta = min(1.0, self.beta + self._blend_rate)
         elif not calibrated or t - self._last_good_t > self._hold_time:
             self.beta = max(0.0, self.beta - self._blend_rate)
         return self._dx_held if calibrated else 0.0
@@ -478,8 +489,10 @@ class Controller:
 
     def _foot_gains(self, ref) -> None:
         """With ``compliant_double_support``: the non-root foot's gains blend (20 ms) to the
-        double-support gains while it stands on the floor, and back at lift-off."""
-        w = self._foot_stiff(1.0 if ref.phase == "single" else 0.0)
+        double-support gains while it stands on the floor, and back at lift-off; stiff in the
+        double supports before ``stiff_double_support_until``."""
+        stiff = ref.phase == "single" or ref.t < self.stiff_double_support_until
+        w = self._foot_stiff(1.0 if stiff else 0.0)
         if abs(w - self._foot_w) > 1e-4:  # only while the blend moves
             K = self._K12
             K[0:3] = self._K_fp_ds + w * (self.K_fp - self._K_fp_ds)
@@ -551,12 +564,12 @@ class Controller:
         kin.update(q_act, self.support)
         self.heading.update(t, kin, m, ref, t >= self.calibrate[0])
 
-        geometry = kin.vectors.tolist()
-        ok_l, ok_r = m.laser_valid.tolist()
+        V = kin.vectors
         if self.fusion is None:
-            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, geometry)
-        else:
-            dx = self._fused(t, m, ok_l, ok_r, geometry, ref)
+            ok_l, ok_r = m.laser_valid.tolist()
+            dx = self._deflection(t, m.laser.tolist(), ok_l, ok_r, V.tolist())
+        else:  # the rows it needs read inside (a whole tolist() costs ≈ 1 µs of 25)
+            dx = self._fused(t, m, ref)
         self.dx_g = dx
         K_r = self._cog_gains()
         if self.compliant_ds:
@@ -576,20 +589,22 @@ class Controller:
         # (relative to the deflection the feed-forward expects).
         reaction = K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
-        q_pitch, q_roll = level_angles_from_row(geometry[6][2], geometry[7][2],
-                                                geometry[8][2])
+        q_pitch, q_roll = level_angles_from_row(V.item(6, 2), V.item(7, 2), V.item(8, 2))
         q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.
         ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
         self._ff_last = ff
-        self._applied.exchange(self._tau_in)
-        self._applied_a6.exchange(self._a6)
+        exchange_pair(self._applied, self._tau_in, self._applied_a6, self._a6)
         q_post = self.heading.posture_angles(q_act, qd_act, self._perm, kin, ref)
         if self.compiled:
             post = self.posture
-            status = dense_step(
+            if self._dense_calls < 2:  # the first real period through the dispatcher
+                self._dense_calls += 1
+                if self._dense_calls == 2:  # then its only compiled version (fast_call)
+                    self._dense = single_entry_point(dense_step)
+            status = self._dense(
                 kin.J, kin.p6, q_post, qd_act, self._perm, task, self._K12, reaction,
                 self._obs_y, self._obs_alpha, self._obs_c, self._u18, self._v18,
                 self.observer.estimate, post.G, post.Kv, post._kp_pitch, post._kp_roll,

@@ -28,6 +28,11 @@ One period, top to bottom (:meth:`Walker.step`):
    stabilizer and a set whose COG law is stable on the pendulum plant, the reaction force
    acts in double support too, as in the paper).
 
+Beyond the paper, off by default (issue 15, cadence; ``gait``): in double support the front
+foot's height follows the lean the lasers see (``landing_lean``) or the plan's share of the
+weight measured by the DOBs (``double_support_load``); the walking double supports keep the
+stiff foot gains (``stiff_walking_double_support``). Off, none of them touches the reference.
+
 The per-period arithmetic of 3 and the reference fill run compiled
 (``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
 adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s
@@ -72,6 +77,11 @@ _PLAN_COLS = [3, 4, 9, 10, 21, 22]
 HOLD_DISTANCE = 0.02
 #: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
 FINAL_YAW_FIX = math.radians(6.0)
+#: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
+#: error moves the front foot by 50 mm/s.
+LOAD_DAMPING = 2000.0
+#: The least load [N] the law asks of the front foot in double support (contact at once).
+LOAD_MIN = 0.0
 
 
 class LiveSample:
@@ -205,6 +215,19 @@ class Walker:
         #: k_θ Δq against the weight on the heel edge, −M g heel / k_θ (belief: −0.059)
         bel = cfg.belief
         self._tilt_min = -bel.mass * bel.gravity * self._heel / bel.k_theta
+        #: the swing height follows the measured lean (``gait.landing_lean``, see ``_fill``)
+        self._lean_landing = bool(self.gait.landing_lean != "off" and
+                                  self.controller.lasers_used)
+        self._lean_swing = self.gait.landing_lean == "swing"
+        self._stiff_ds = bool(self.gait.stiff_walking_double_support)
+        #: the front foot's height follows the planned load share (``gait.double_support_load``)
+        self._load_ds = bool(self.gait.double_support_load)
+        self._weight = float(np.sum(model.body_mass)) * self.g  # design data [N]
+        self._fz_base = None  # the free swing leg's own F̂_z [N] (low-passed in single support)
+        self._fz = 0.0  # the front sole's measured load F̂_z − base [N] (low-passed)
+        self._z_load = 0.0  # the front foot's height offset of the load law [m]
+        self._alpha_base = -math.expm1(-10.0 * dt)
+        self._alpha_fz = -math.expm1(-50.0 * dt)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
         self._last_adapt = -math.inf
         self._adapt_count: dict[int, int] = {}
@@ -240,6 +263,9 @@ class Walker:
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
+                "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
+                "stiff_walking_double_support": self._stiff_ds,
+                "double_support_load": self._load_ds,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
 
@@ -291,6 +317,8 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
+        if self._stiff_ds:  # walking double supports stiff, the final one compliant
+            c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
         if self.terrain is not None:
             self._terrain_fill(t, ph)
@@ -608,7 +636,11 @@ class Walker:
             else:
                 self._swing_fix = None
         c = self.controller
-        if self._tilt_swing and ph.kind == "single" and c.support == ph.support:
+        if self._load_ds and ph.step > 0 and c.support == ph.support:
+            buf[2] += self._load_dz(t, k, ph, buf)
+        if self._lean_landing and ph.step > 0 and c.support == ph.support:
+            buf[2] += self._lean_dz(t, ph, buf[0], buf[1])
+        elif self._tilt_swing and ph.kind == "single" and c.support == ph.support:
             # The whole robot tilts on the support hinge (and rolls on the sole's edge) by
             # what the lasers see and the rigid model does not: a swing foot r ahead of the
             # support sole, in the tilt's direction, is lower than the model believes by
@@ -637,6 +669,79 @@ class Walker:
                 ox = float(c.origin[0])
                 buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
+        """The front foot's height offset [m] that makes it carry the plan's share of the
+        weight in double support (``gait.double_support_load``).
+
+        The plan's ZMP moves from the rear ankle to the front one over the double support;
+        the front sole should carry the share s = (p − r)·(f − r)/|f − r|² ∈ [0, 1] of the
+        weight W (r, f the rear and front soles, p the plan's ZMP; W from the design
+        masses). Measured without it (gravity-aware, 0.6 s + 0.2 s): the front foot stays in
+        the air the whole double support and the rear foot lifts off still carrying
+        170–560 N, which the swing law then drags (the feet slide). Its load is the DOB
+        estimate F̂_z = −(J_fᵀ)⁺ τ̂_load (``estimation.touchdown``) minus the free leg's own
+        (low-passed at 10 rad/s over the swing's middle), low-passed at 50 rad/s; the offset
+        integrates the load error, ż = (F̂_z − s W) / b, b = 2000 N s/m, within
+        [−30, +5] mm; it is reset at each touchdown (the rigid model's floor).
+        """
+        c = self.controller
+        tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
+        if ph.kind == "single":
+            self._z_load = 0.0
+            if 0.3 <= tau <= 0.8:
+                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
+                                     rcond=None)[0][2]
+                self._fz_base = f if self._fz_base is None else \
+                    self._fz_base + self._alpha_base * (f - self._fz_base)
+                self._fz = 0.0
+            return 0.0
+        if self._fz_base is None:
+            return 0.0
+        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
+        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
+        ox, oy, _ = c.origin.tolist()
+        ux, uy = float(c.p_f[0]), float(c.p_f[1])  # rear → front sole (support axes)
+        row = self._rows[k]
+        px, py = c.heading.to_support(row[21] - ox, row[22] - oy)  # rear → the plan's ZMP
+        d2 = ux * ux + uy * uy
+        share = 0.0 if d2 < 1e-6 else min(max((px * ux + py * uy) / d2, 0.0), 1.0)
+        self._z_load += self.dt * (self._fz - max(share * self._weight, LOAD_MIN)) / LOAD_DAMPING
+        self._z_load = min(max(self._z_load, -0.03), 0.005)
+        return self._z_load
+
+    def _lean_dz(self, t: float, ph, x: float, y: float) -> float:
+        """The non-root sole's height correction [m] for the lean (``gait.landing_lean``).
+
+        The whole robot above the support sole tilts by what the lasers see and the rigid
+        model does not: pitch Δx_g / ℓ (eq. 4), roll β Δy / z_g (eq. 1). A sole at (x, y)
+        [m, world], r = (x, y) − the support sole, is then r · tilt *higher* than the model
+        believes when the body leans back or rolls away from it. Measured (gravity-aware,
+        0.35 m steps at 0.8 s + 0.4 s, third touchdown): the front sole 23 mm above the floor
+        at the planned touchdown, the model's 0 mm; the hinge lean −26 mrad (0.35 m × 26 mrad
+        = 9 mm) and the rear sole rolled on its outer edge by 63 mrad (0.16 m × 63 mrad =
+        10 mm; the lasers' roll: 63 mrad). The target moves down by r · tilt (the pitch
+        bounded by the lean the heel can carry, ``_tilt_min``; at most 30 mm), never up: the
+        lasers' deflection jumps by +15 mm when the front foot nears a beam at 0.35 m steps
+        (the true lean does not), and up would unload a foot on the floor. In double support
+        always (the front foot follows the floor down); with ``"swing"`` also ramped in over
+        the swing's second half (a quintic smoothstep, full at touchdown, zero at lift-off).
+        """
+        c = self.controller
+        ox, oy, _ = c.origin.tolist()
+        tilt_x = max(c.dx_g / self._ell, self._tilt_min)
+        tilt_y = c.beta * c.dy_roll / self._z_g
+        rx, ry = c.heading.to_support(x - ox, y - oy)  # (support axes)
+        dz = min(max(tilt_x * rx + tilt_y * ry, -0.03), 0.0)
+        if ph.kind == "double":
+            return dz
+        if not self._lean_swing:
+            return 0.0
+        tau = 2.0 * (t - self.start - ph.t0) / (ph.t1 - ph.t0) - 1.0  # 0 … 1: second half
+        if tau <= 0.0:
+            return 0.0
+        tau = min(tau, 1.0)
+        return dz * tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
 
     # -- step adaptation ------------------------------------------------------------------
     def _adapt(self, t: float, k: int, ph) -> None:
