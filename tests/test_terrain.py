@@ -162,22 +162,24 @@ WALKED = ("slope:-5@0.4", "step:0.02@0.77", "step:-0.02@0.77")
 FALLS = ("slope:5@0.4", "rough:0.01@0.4", "step:0.02@0.4", "step:-0.02@0.4")
 
 
-def _terrain_walk(spec: str) -> dict:
+def _terrain_walk(spec: str, delay: float | None = None) -> dict:
     from flexbiped.analysis.terrain_metrics import walk_case
 
     cfg = with_overrides(CFG, {"terrain": spec, "dcm_feedback": True,
                                "controller.ground_estimator": "torque",
-                               "balance.terrain_swing": True})
+                               "balance.terrain_swing": True, "sim.sensor_delay": delay})
     return walk_case(cfg, "gravity-aware")
 
 
-@pytest.mark.parametrize("spec", WALKED)
-def test_must_show_8_steps_no_fall_90_percent_travel(spec):
+@pytest.mark.parametrize("spec,delay", [(s, None) for s in WALKED] + [("step:0.02@0.77", 0.0)])
+def test_must_show_8_steps_no_fall_90_percent_travel(spec, delay):
     """8/8 steps, no fall, travel ≥ 90 % of the plan, the Δx_g estimate within 5 mm RMS of
-    the truth. Measured (examples/terrain_cases.py): −5° 8/8 103.2 % 2.3 mm; 2 cm up
-    98.9 % 2.8 mm; 2 cm down 98.9 % 2.1 mm."""
-    r = _terrain_walk(spec)
-    assert r["terrain"] == spec
+    the truth, at the default loop delay of one period (and the step up without it: the
+    two used to need contradicting touchdown thresholds). Measured (examples/terrain_cases.py,
+    delay 1 ms / 0): −5° 103.1 % 2.5 mm / 103.1 % 2.3 mm; 2 cm up 98.6 % 2.6 mm /
+    98.7 % 2.5 mm; 2 cm down 99.7 % 3.0 mm / 99.7 % 2.9 mm."""
+    r = _terrain_walk(spec, delay)
+    assert r["terrain"] == spec and r["sensor_delay"] == delay
     assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
     assert r["dx_g_error_rms_m"] <= 0.005
 

@@ -236,6 +236,25 @@ def test_scrape_re_arms_the_detector():
     assert ts.counts()["scrape"] == 1 and ts.landed
 
 
+def test_a_held_touchdown_that_loses_its_load_is_no_landing():
+    """A touchdown 3 cm above the planned landing (held there) whose load vanishes within
+    ``confirm`` (a 15 ms pulse: the swing's own deceleration, not the ground) is withdrawn
+    as ``unloaded``; the swing goes on and the lasting contact at 0.7 s is the landing."""
+    rng = np.random.default_rng(1)
+    J = rng.normal(0.0, 0.3, (3, 6))
+    ts = TerrainSwing(DT)
+    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
+    kinds = []
+    for t in np.arange(0.0, 0.9, DT):
+        F = np.array([0.0, 0.0, -50.0 + (200.0 if 0.5 <= t < 0.515 or t >= 0.7 else 0.0)])
+        k = ts.update(float(t), -J.T @ F, J, (0.0, 0.0, 0.03))
+        if k is not None:
+            kinds.append(k)
+    assert kinds == ["early", "on_time"] and ts.landed and ts._held_up()
+    assert ts.counts()["unloaded"] == 1 and ts.events[0][2] == "unloaded"
+    assert ts.events[1][0] == pytest.approx(0.7 + ts.detector.hold, abs=0.0015)
+
+
 def test_late_touchdown_searches_down_at_bounded_speed_until_contact():
     ts, tr = _contact_swing(0.95)
     t_c = ts.events[0][0]
