@@ -38,22 +38,34 @@ z = 0), as the encoders measure the foot:
    the root, its sole the new z = 0) the COG reference z stays continuous (:meth:`cog_height`).
 
 Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
-balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS):
+balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS; branch
+terrain5 on main 799d841; the default delay is one period, 1 ms):
 
 =================  ======================  =============================
 case               sensor delay 0          sensor delay 0.001 s
 =================  ======================  =============================
-flat               8/8, 98.1 %, 3.0 mm     8/8, 97.9 %, 3.0 mm
-slope:-5@0.4       8/8, 103.2 %, 2.3 mm    8/8, 115.5 %, 2.9 mm
-step:0.02@0.77     8/8, 98.9 %, 2.8 mm     falls 8.54 s (5 steps)
-step:-0.02@0.77    8/8, 98.9 %, 2.1 mm     8/8, 97.4 %, 2.6 mm
-step:±0.02@1.02    8/8, 96.3 / 98.2 %      —
-slope:5@0.4        falls 7.15 s            falls 7.04 s
-rough:0.01@0.4     falls 5.50 s            falls 5.57 s
-step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.60 / 5.52 s
-slope:±5@0.77      falls 8.23 / 7.81 s     —
-rough:0.01@0.77    falls 9.16 s            —
+flat               8/8, 98.1 %, 1.8 mm     8/8, 98.4 %, 1.9 mm
+slope:-5@0.4       8/8, 103.1 %, 2.3 mm    8/8, 103.1 %, 2.5 mm
+step:0.02@0.77     8/8, 98.7 %, 2.5 mm     8/8, 98.6 %, 2.6 mm
+step:-0.02@0.77    8/8, 99.7 %, 2.9 mm     8/8, 99.7 %, 3.0 mm
+slope:5@0.4        falls 7.18 s            falls 7.12 s
+rough:0.01@0.4     falls 5.50 s            falls 5.51 s
+step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.55 / 5.75 s
 =================  ======================  =============================
+
+Why the delayed step up fell (8.54 s) and what fixed it, in order: (1) its 4th landing came
+1 cm short (0.845 m), the heel bushes 5 mm behind the edge at 0.77 m: as support the foot
+stood on its toe bushes and rotated heel-down (−0.10 rad), the robot tipped back — now a
+landing straddling a mapped edge moves off it (:func:`clear_of_edge`: +2.1…2.6 cm there);
+(2) the map then read the 5th landing 12 mm below the upper level, h − z₀ = 9 mm < ``RISE_MIN``:
+the swing moved forward low and its toe struck the riser — now an edge of ``EDGE_RISE``
+alone makes it rise first; (3) the rise-first swing's deceleration loaded the DOBs by 21 N
+with the foot 23 mm up, a touchdown held in the air — now a held touchdown must keep its load
+``confirm`` (``unloaded`` in the counts). The previous ``hold_above`` 12.5 mm cure is not
+needed (it broke the undelayed step down). Tried and dropped: ``map_pitch`` (gated by
+``GroundEstimator.plane_at``) with ``cog_lean`` on the +5° ramp: falls earlier (7.18 s at
+0.4 m, 7.66 s at 0.77 m, against 7.15 / 8.23 s); the final stance on the −5° ramp at 1 ms
+(before the merge of main) tipped forward at 13.5 s, the COG held along the sole normal.
 
 What each choice bought (same table, one switch back): the map's heights on ramps
 (``map_height`` without the edge test): −5° falls at 6.7 s (the map's −13 mm at the first
