@@ -17,19 +17,31 @@ set, stabilizer        early single    late single     early double    late doub
 =====================  ==============  ==============  ==============  ==============
 gravity-aware, off     6 / 9 / 3.5     3 / 5 / 8       22 / 3.5 / 11   18.5 / 5.5 / 10.5
 gravity-aware, main    10.5 / 8.5 / 6  3 / 3.5 / 7     22 / 3 / 14     16.5 / 4.5 / 9
-gravity-aware, on      12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
+gravity-aware, pushes  12 / 10 / 10    13.5 / 7.5 / 9  25 / 6 / 14     18 / 10 / 11
 same, 1 ms delay       12 / 10 / 8     14.5 / 6.5 / 9  24.5 / 5.5 / 14 17 / 10 / 10.5
+gravity-aware, on      13 / 10 / 10    15 / 8.5 / 9    24.5 / 6 / 14   18 / 10 / 10.5
+same, 1 ms delay       12.5 / 10 / 8   14 / 8 / 9      24 / 5.5 / 14   17 / 10 / 10
+same, default delay    12.5 / 10 / 8.5 15 / 8.5 / 9    24.5 / 7 / 14   17.5 / 10 / 10.5
+same, no hold          12 / 10 / 8.5   15 / 7 / 9      24.5 / 7 / 14   17.5 / 10 / 11
+same, sole roll 0.12   13 / 9.5 / 10   15 / 10 / 9     24.5 / 6 / 14   18 / 10 / —
 paper, main            13 / 7 / 6      11 / 5.5 / 8.5  23.5 / 0 / 12.5 17.5 / 0 / 12.5
-paper, on              13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
+paper, pushes          13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.5 / 9.5
+paper, on              13 / 9.5 / 8.5  13 / 9 / 8      26 / 5 / 13.5   16.5 / 8 / 9.5
 =====================  ==============  ==============  ==============  ==============
 
-("main": the stabilizer as it was on main 8875dc9; "1 ms delay": ``sim.sensor_delay`` 0.001.)
+("main": the stabilizer as it was on main 8875dc9; "pushes": branch pushes 890d56b, before
+the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
+``sim.sensor_delay`` 0.001 (the rows above it: 0); "default delay": one control period
+(``sim.sensor_delay`` None, after the merge of sensing3; "no hold": ``lift_off_hold``
+false there); "sole roll 0.12": ``front_foot_sole_roll`` 0.12, "—" not measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
 ``push_table.py grid`` (gravity-aware, on: every cell survives 2, 4, … up to its target
-except late single and early double support backward, which fall at 8 and 10: the table is
-monotonic where it is read). The misses left: backward 7.5 N s late in single and
-6 N s early in double support.
+except late single support backward at 10 and early double support backward at 8 and 10:
+the table is monotonic where it is read). The misses left: backward 8.5 N s late in single
+and 6 N s early in double support (7 at the default delay, with or without the hold); 10 N s
+late in single support is caught with ``front_foot_sole_roll`` 0.12, which loses early
+single support backward (9.5).
 
 Why backward pushes were lost (the logs' true centre of pressure and bush forces; the
 figures of this analysis are drawn by ``examples/push_table.py figure``):
@@ -73,9 +85,41 @@ whole lean the lasers see (3 or 5 cm: no change); clamping Δx_g to the spring's
 reaction force (no change); the front foot lowered until the DOB touchdown estimate sees
 load (everything fell); the swing foot lowered by the backward lean over its descent in
 single support too (early single support and late double support backward then fell;
-nominal band RMS 5.70 mm). What would catch the rest: timing — hold the lift-off until the
-front foot carries the body (a longer double support), which needs per-step durations in
-``pattern.walking_pattern`` (one duration for all steps today); not done.
+nominal band RMS 5.70 mm).
+
+``lift_off_hold`` (step-timing adaptation, ``control.balance.lift_off_hold``; on with the
+stabilizer): the double support is extended, and the rest of the pattern re-planned from the
+shifted timing (``WalkingPattern``'s per-step ``double_supports``, continuing from the plan's
+own state: no COG jump), when the load's DCM is behind the plan by more than
+``hold_fraction`` of the heel (f h = 45 mm; by the lag, error / the plan's DCM speed) or
+behind the front ankle by as much at the planned lift-off (+``hold_increment``); at most
+``max_hold`` per step. It fires in no double support of the nominal walk at the default
+delay (8 steps: band RMS 4.68 mm, travel 0.974, unchanged); at 1 ms delay once (5.39 → 5.37
+mm, travel 0.969 → 0.997). Push table (rows "pushes" → "on" above): late single support
+backward 7.5 → 8.5 N s, forward 13.5 → 15, early single support forward 12 → 13; early
+double support forward 25 → 24.5 and late double support sideways 11 → 10.5 (the hold fires
+in a later step there; both stay far above the targets); paper set backward 8.5 → 9.5 early
+and 7.5 → 9 late in single support, late double support backward 8.5 → 8.
+
+Why the two backward cells stay short of 10 N s: x is caught (the DCM reaches the front sole
+at the held lift-off), but the robot rolls *laterally*: the rear sole, standing on its heel's
+inner corner while the front foot carries nothing (the lean, cause 1), rolls the robot toward
+the front foot (true COG 5–13 cm beyond the encoder COG, ``dy_g_comp`` saturated at 20 mm),
+and the new support sole stands on its outer edge; early in double support the robot then
+stays on that outer edge through the next single support and the next front foot carries
+nothing either. ``front_foot_sole_roll`` (off): the front foot follows the lean the lasers
+see down beyond the hinge's, by up to 0.12 rad more (they read −43 … −100 mm, 0.09–0.2 rad,
+where the spring had −20 mm): with the hold, 10 N s backward late in single support walks
+on (without the hold it falls, with 0.06 rad too, 0.09 walks), but 10 N s backward early in
+single support falls (0.06 and 0.09 too: the lateral transfer of the held double support
+lags, the COG drifts inward in the next single support). Measured and not kept: the lateral
+DCM feedback in the held double support (no change); the lift-off also held while the
+lateral DCM is more than f of the half width from the front ankle (none of three backward
+cells gained); the lag doubled or tripled (with a re-plan through the offset: late single
+support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell); ``hold_fraction`` 0.2
+(early double support backward 7 and 8 N s caught, but it fires in every double support
+of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put the COG jump into the
+stabilizer's offset (the offset kept the old lateral schedule for 0.5 s).
 
 Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
@@ -145,6 +189,9 @@ Attributes:
     dcm_uses_lasers: the feedback measures the load (lasers) instead of the encoder COG.
     dcm_phases: where the feedback acts: "double", "single" or "both".
     switch_continuity, swing_tilt_compensation, front_foot_follows_lean: see above.
+    front_foot_sole_roll: [rad] the rear sole's roll onto its heel that the front foot
+        follows down beyond the hinge's lean (0: the hinge's alone; see ``lift_off_hold``
+        above).
     double_support_reaction: the reaction force in double support with the stabilizer,
         where the COG law is stable on the pendulum plant (see above).
     dcm_gain: k [rad/s]. dcm_filter_cutoff: ω_f [rad/s]. zmp_margin: [m].
@@ -157,6 +204,12 @@ Attributes:
     replan_at_touchdown: an adapted step keeps the current single support's plan and the
         re-planned pattern takes over at touchdown (false: at once).
     max_adaptation: [m].
+    lift_off_hold: step-timing adaptation (``control.balance.lift_off_hold``, see above).
+    hold_fraction: f, the share of the heel behind the plan / the front ankle that
+        triggers it (0.5: ``adaptation_zmp_fraction``'s, the sole share the flexible ankle
+        uses in time). hold_lag_factor: the extension per lag (1: the lag itself).
+    hold_start: no lag check in the first [s] of a double support (the touchdown).
+    hold_increment, max_hold: [s].
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -179,6 +232,7 @@ class BalanceParams(StrictModel):
     switch_continuity: bool = True
     swing_tilt_compensation: bool = True
     front_foot_follows_lean: bool = True
+    front_foot_sole_roll: NonNegative = Field(default=0.0, le=0.5)
     double_support_reaction: bool = True
     dcm_gain: NonNegative = Field(default=1.0, le=50.0)
     dcm_filter_cutoff: Positive = Field(default=25.0, le=500.0)
@@ -197,3 +251,9 @@ class BalanceParams(StrictModel):
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
+    lift_off_hold: bool = True
+    hold_fraction: Positive = Field(default=0.5, le=1.0)
+    hold_lag_factor: Positive = Field(default=1.0, le=10.0)
+    hold_start: NonNegative = Field(default=0.02, le=1.0)
+    hold_increment: Positive = Field(default=0.1, le=1.0)
+    max_hold: NonNegative = Field(default=0.4, le=1.0)
