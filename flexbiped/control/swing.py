@@ -38,22 +38,34 @@ z = 0), as the encoders measure the foot:
    the root, its sole the new z = 0) the COG reference z stays continuous (:meth:`cog_height`).
 
 Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
-balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS):
+balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS; branch
+terrain5 on main 799d841; the default delay is one period, 1 ms):
 
 =================  ======================  =============================
 case               sensor delay 0          sensor delay 0.001 s
 =================  ======================  =============================
-flat               8/8, 98.1 %, 3.0 mm     8/8, 97.9 %, 3.0 mm
-slope:-5@0.4       8/8, 103.2 %, 2.3 mm    8/8, 115.5 %, 2.9 mm
-step:0.02@0.77     8/8, 98.9 %, 2.8 mm     falls 8.54 s (5 steps)
-step:-0.02@0.77    8/8, 98.9 %, 2.1 mm     8/8, 97.4 %, 2.6 mm
-step:±0.02@1.02    8/8, 96.3 / 98.2 %      —
-slope:5@0.4        falls 7.15 s            falls 7.04 s
-rough:0.01@0.4     falls 5.50 s            falls 5.57 s
-step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.60 / 5.52 s
-slope:±5@0.77      falls 8.23 / 7.81 s     —
-rough:0.01@0.77    falls 9.16 s            —
+flat               8/8, 98.1 %, 1.8 mm     8/8, 98.4 %, 1.9 mm
+slope:-5@0.4       8/8, 103.1 %, 2.3 mm    8/8, 103.1 %, 2.5 mm
+step:0.02@0.77     8/8, 98.7 %, 2.5 mm     8/8, 98.6 %, 2.6 mm
+step:-0.02@0.77    8/8, 99.7 %, 2.9 mm     8/8, 99.7 %, 3.0 mm
+slope:5@0.4        falls 7.18 s            falls 7.12 s
+rough:0.01@0.4     falls 5.50 s            falls 5.51 s
+step:±0.02@0.4     falls 5.53 / 5.77 s     falls 5.55 / 5.75 s
 =================  ======================  =============================
+
+Why the delayed step up fell (8.54 s) and what fixed it, in order: (1) its 4th landing came
+1 cm short (0.845 m), the heel bushes 5 mm behind the edge at 0.77 m: as support the foot
+stood on its toe bushes and rotated heel-down (−0.10 rad), the robot tipped back — now a
+landing straddling a mapped edge moves off it (:func:`clear_of_edge`: +2.1…2.6 cm there);
+(2) the map then read the 5th landing 12 mm below the upper level, h − z₀ = 9 mm < ``RISE_MIN``:
+the swing moved forward low and its toe struck the riser — now an edge of ``EDGE_RISE``
+alone makes it rise first; (3) the rise-first swing's deceleration loaded the DOBs by 21 N
+with the foot 23 mm up, a touchdown held in the air — now a held touchdown must keep its load
+``confirm`` (``unloaded`` in the counts). The previous ``hold_above`` 12.5 mm cure is not
+needed (it broke the undelayed step down). Tried and dropped: ``map_pitch`` (gated by
+``GroundEstimator.plane_at``) with ``cog_lean`` on the +5° ramp: falls earlier (7.18 s at
+0.4 m, 7.66 s at 0.77 m, against 7.15 / 8.23 s); the final stance on the −5° ramp at 1 ms
+(before the merge of main) tipped forward at 13.5 s, the COG held along the sole normal.
 
 What each choice bought (same table, one switch back): the map's heights on ramps
 (``map_height`` without the edge test): −5° falls at 6.7 s (the map's −13 mm at the first
@@ -94,6 +106,37 @@ CLEARANCE = 0.02
 #: Only over an edge: the map's largest height change across 4 cm on the swing's path
 #: beyond this [m] (a 2 cm step reads 16–24 mm; a 5° ramp 3.5 mm).
 EDGE_MIN = 0.008
+#: The edge alone makes a swing rise first (drop last) from this height [m]
+#: (``TerrainSwing.rise_from_edge``): the map's 2 cm steps read 17–20 mm; on the −5° ramp it
+#: showed spurious edges of 13 mm (map artefacts behind the lifted foot), and rising there
+#: tipped the walk (falls at 7.8 s / 8.9 s with the delay) where the flat swing walks.
+EDGE_RISE = 0.015
+
+
+#: A landing whose sole would straddle a mapped edge moves so that the sole clears it by
+#: ``EDGE_CLEAR`` [m] (the edge's map position to ±5 mm, the landing's placement to ±1 cm),
+#: by at most ``EDGE_SHIFT`` [m] (:func:`clear_of_edge`).
+EDGE_CLEAR = 0.015
+EDGE_SHIFT = 0.06
+
+
+def clear_of_edge(x: float, edge_x: float, heel: float, toe: float,
+                  clear: float = EDGE_CLEAR, max_shift: float = EDGE_SHIFT) -> float:
+    """The landing x [m] moved off an edge at ``edge_x`` [m] (both along the support sole's
+    x): unchanged if the sole [x − heel, x + toe] [m] clears the edge by ``clear``; else the
+    smaller of the moves forward (heel ``clear`` ahead of the edge) and backward (toe
+    ``clear`` behind it), if it is at most ``max_shift``; else unchanged (NaN ``edge_x``:
+    unchanged). Why: a sole straddling a step edge stands on the bushes of one end only
+    (the others over the riser's void or against its corner) and pivots about that end as
+    the ZMP passes to the other: on the 2 cm step up at 0.77 m with the 1 ms loop delay the
+    4th landing fell 1 cm short (x = 0.845 m), its heel bushes 5 mm behind the edge; as the
+    support foot it rotated heel-down to −0.10 rad and the robot tipped backward."""
+    if math.isnan(edge_x) or not (x - heel - clear < edge_x < x + toe + clear):
+        return x
+    forward = edge_x + heel + clear - x
+    backward = edge_x - toe - clear - x
+    move = forward if forward <= -backward else backward
+    return x + move if abs(move) <= max_shift else x
 
 
 def blend(s: float) -> tuple[float, float, float]:
@@ -127,6 +170,11 @@ class TerrainSwing:
     #: lands where the touchdown detector finds the ground).
     map_height = True
     map_pitch = False
+    #: Map slopes below this are taken as level [–] (0.035 ≈ 2°).
+    pitch_min = 0.035
+    #: The COG reference leans along gravity over a pitched support sole (the walker, from
+    #: ``support_pitch``: the landings' map pitches summed).
+    cog_lean = False
     #: Map heights smaller than this are taken as level [m] (the map's ±4 mm on a level walk).
     map_min = 0.01
     #: An early touchdown (or one far from the plan) holds the foot in x, y too.
@@ -144,6 +192,14 @@ class TerrainSwing:
     #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
     #: landing in single support taken as scrapes (at most this many per swing).
     max_scrapes = 1
+    #: A touchdown held above the plan must keep its load this long [s], else the swing goes
+    #: on (:meth:`_unconfirmed`; at most ``max_unloads`` per swing).
+    confirm = 0.03
+    max_unloads = 2
+    #: Rise first (drop last) where the mapped edge alone is ``RISE_MIN`` high (:meth:`_rising`).
+    rise_from_edge = True
+    #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
+    edge_clear = True
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
@@ -156,6 +212,11 @@ class TerrainSwing:
         self.h_map = math.nan
         self.edge = 0.0
         self.events: list[tuple[float, int, str]] = []
+        #: The support sole's pitch to the world [rad] (+: toe up), from the map pitches of
+        #: the landings (the walker sums them at each root switch).
+        self.support_pitch = 0.0
+        #: (step, shift [m]) of each landing moved off an edge (:func:`clear_of_edge`)
+        self.edge_moves: list[tuple[int, float]] = []
         self._reset(math.nan, 0.0, 0.0, 0.0, math.nan, math.nan, 0.0)
 
     def _reset(self, t0: float, z0: float, h: float, pitch: float, T: float, T_ss: float,
@@ -167,6 +228,7 @@ class TerrainSwing:
         self.landing: tuple[float, float, float] | None = None
         self.hold_xy = False
         self.scrapes = 0
+        self.unloads = 0
         self.x_move = None
         self.lean_at_landing = 0.0
         self._late_z = h
@@ -196,9 +258,12 @@ class TerrainSwing:
         much higher the rigid model puts it than it is (``estimation.ground.sole_lean``;
         see :meth:`shape`). Returns the touchdown's kind the period it is declared
         (``early`` / ``on_time`` / ``late`` / ``lost``), else None."""
+        det = self.detector
+        if self.contact and self._unconfirmed(t, tau_swing, J_swing):
+            self.scrape(t, "unloaded")  # no contact after all: the swing goes on
+            return None
         if self.landed or self.step == 0:
             return None
-        det = self.detector
         before = det.counts()
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
@@ -290,10 +355,23 @@ class TerrainSwing:
         buf[14] = 0.0
 
     def _rising(self) -> bool:
-        return self.h - self.z0 > RISE_MIN and self.edge > EDGE_MIN and self.x_move is not None
+        """Up across an edge: the landing (or, where the map misreads the landing's height,
+        an edge of ``EDGE_RISE`` itself) lies ``RISE_MIN`` above the start. Why the edge
+        too: on the delayed 2 cm step up the map read the upper level 12 mm low
+        (h − z₀ = 9 mm), the swing moved forward low and its toe struck the riser's corner
+        (early touchdown, fall)."""
+        dz = self.h - self.z0
+        if self.rise_from_edge and self.edge >= EDGE_RISE:
+            dz = max(dz, self.edge)
+        return dz > RISE_MIN and self.edge > EDGE_MIN and \
+            self.x_move is not None
 
     def _dropping(self) -> bool:
-        return self.h - self.z0 < -RISE_MIN and self.edge < -EDGE_MIN and \
+        """Down across an edge (the landing or the edge ``RISE_MIN`` below the start)."""
+        dz = self.h - self.z0
+        if self.rise_from_edge and self.edge <= -EDGE_RISE:
+            dz = min(dz, self.edge)
+        return dz < -RISE_MIN and self.edge < -EDGE_MIN and \
             self.x_move is not None
 
     def _rise_xy(self, s: float, buf: np.ndarray) -> None:
@@ -362,16 +440,33 @@ class TerrainSwing:
             return self.landing[2]
         return self.z_landed
 
-    def scrape(self, t: float) -> None:
+    def scrape(self, t: float, kind: str = "scrape") -> None:
         """The touchdown just declared is no landing (the walker: far from the planned
-        landing in single support): the swing goes on and the detector searches again;
-        the event is counted as ``scrape``."""
+        landing in single support; or :meth:`update`: the load vanished): the swing goes on
+        and the detector searches again; the event is counted as ``kind``."""
         self.contact = self.landed = self.hold_xy = False
         self.landing = None
-        self.scrapes += 1
+        if kind == "scrape":
+            self.scrapes += 1
+        else:
+            self.unloads += 1
         t_e, step, _ = self.events[-1]
-        self.events[-1] = (t_e, step, "scrape")
+        self.events[-1] = (t_e, step, kind)
         self.detector.rearm(t)
+
+    def _unconfirmed(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray) -> bool:
+        """A touchdown held above the plan (:meth:`_held_up`) whose load F̂_z falls below
+        half the detector's threshold within ``confirm`` [s] of its declaration (at most
+        ``max_unloads`` per swing). Why: the rise-first swing's deceleration at the end of
+        its forward move loads the swing leg's DOBs by ≈ 20 N (the threshold) with the foot
+        in the air; on the delayed 2 cm step up the 5th swing was declared landed 23 mm above
+        the upper level and held there, and the robot fell forward over the hanging foot."""
+        det = self.detector
+        if self.unloads >= self.max_unloads or not self._held_up() or \
+                t > det.t_contact + self.confirm or det._base is None:
+            return False
+        f = det.force_estimate(tau_swing, J_swing) - det._base
+        return bool(f[2] < 0.5 * det.threshold)
 
     def _held_up(self) -> bool:
         """The landed foot is held at its touchdown height (``hold_above``: the touchdown,
@@ -382,7 +477,7 @@ class TerrainSwing:
 
     def counts(self) -> dict[str, int]:
         """Touchdowns by kind so far (``early``, ``late``, ``on_time``, ``lost``)."""
-        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0}
+        out = {"early": 0, "late": 0, "on_time": 0, "lost": 0, "scrape": 0, "unloaded": 0}
         for _, _, kind in self.events:
             out[kind] += 1
         return out

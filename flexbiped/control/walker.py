@@ -64,7 +64,7 @@ from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.swing import EDGE_MIN, TerrainSwing
+from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -357,6 +357,7 @@ class Walker:
             # this period the root switches to the front foot (in c.step): the rear foot
             # starts from the height the front foot landed on, negated (and the ground's pitch)
             z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._terrain_heights = True
@@ -378,9 +379,12 @@ class Walker:
                 use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
                     abs(ts.edge) > EDGE_MIN
                 ts.h = h if use else 0.0
-                ahead, behind = g.height_at(x + 0.07), g.height_at(x - 0.07)
-                if ts.map_pitch and ahead is not None and behind is not None:
-                    ts.pitch = math.atan((ahead - behind) / 0.14)
+                if ts.edge_clear and abs(ts.edge) > EDGE_MIN:
+                    ph = self._clear_edge(k, ph, g, x0, x)
+                if ts.map_pitch:  # only where the map is one plane under the whole sole
+                    plane = g.plane_at(x - self._heel, x + self._toe)
+                    if plane is not None and abs(plane[1]) >= ts.pitch_min:
+                        ts.pitch = math.atan(plane[1])
         if ph.kind == "double" and ts.landed and ts.replan and not self._terrain_replanned:
             # the first period of the double support: re-plan from where the foot is
             self._terrain_replanned = True
@@ -402,6 +406,26 @@ class Walker:
                 ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
 
+    def _clear_edge(self, k: int, ph, g, x0: float, x: float):
+        """The swing's landing at x [m] (support frame; from x0) moved off the mapped edge
+        its sole would straddle (``control.swing.clear_of_edge``, the sole's design size):
+        the pattern re-planned from now (later steps translate with it), the swing's
+        height and path re-read. Returns the phase in force."""
+        ts, c = self.terrain, self.controller
+        xe, _ = g.edge_at(x0, x + self._toe + EDGE_CLEAR)
+        new = clear_of_edge(x, xe, self._heel, self._toe)
+        if new == x:
+            return ph
+        _, ly = self.landings[ts.step - 1]
+        self._replan_landing(k, ts.step, (new + float(c.origin[0]), ly))
+        ph = self.pattern.phases[self._idx[k]]
+        ts.x_move = (ph.swing_from, ph.swing_to)
+        ts.edge_moves.append((ts.step, new - x))
+        h = g.height_at(new)
+        if h is not None and ts.h != 0.0:
+            ts.h = h
+        return ph
+
     def _terrain_fill(self, t: float, ph) -> None:
         """The swing reference reshaped for the ground, the swing pitch, the COG height."""
         ts, c = self.terrain, self.controller
@@ -411,6 +435,10 @@ class Walker:
         ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
                  self._swing_lean(float(c.p_f[0]), float(c.p_f[1])))
         c.swing_pitch = ts.pitch_offset(t)
+        if ts.cog_lean and ts.support_pitch != 0.0:
+            # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
+            # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
+            buf[3] += self._z_g * math.tan(ts.support_pitch)
         if ph.kind == "double":
             z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z
