@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from flexbiped.control.fast_call import single_entry_point
 from flexbiped.model.names import LASER_SITES, SIDES
 
 
@@ -99,7 +100,12 @@ class BeamOcclusion:
         self.any = False
         self._data = None
         self._views: tuple = ()
+        self._kernel = _occluded
         self.update(mujoco.MjData(model), 0.0)  # compile (or load) now, not at 1 kHz
+        # every argument is this object's own (MjData views of the controller's model, its
+        # arrays, a float): call the one compiled version without the dispatcher's type
+        # resolution (``control.fast_call``; ≈ 1.8 µs → measured in the module note)
+        self._kernel = single_entry_point(_occluded)
 
     def update(self, data: mujoco.MjData, dtheta: float) -> bool:
         """Predict from the rigid model's kinematics in ``data`` (after mj_kinematics) and the
@@ -108,8 +114,9 @@ class BeamOcclusion:
             self._data = data
             self._views = (data.site_xpos, data.site_xmat, data.xpos, data.xmat)
         sx, sm, bx, bm = self._views
-        self.any = bool(_occluded(sx, sm, bx, bm, self._site, self._body, self._lo, self._hi,
-                                  self.margin + self.lever * abs(dtheta), self.occluded))
+        self.any = bool(self._kernel(sx, sm, bx, bm, self._site, self._body, self._lo,
+                                     self._hi, float(self.margin + self.lever * abs(dtheta)),
+                                     self.occluded))
         return self.any
 
 
