@@ -308,3 +308,23 @@ def test_closing_step_ends_with_the_feet_side_by_side():
     assert end.com_pos[0] == pytest.approx(b[-2][0], abs=1e-9)
     assert abs(end.com_vel[0]) < 1e-9 and abs(end.com_pos[1]) < 1e-9
     assert _zmp_margins(close) > 0.03
+
+
+def test_agile_preset_walks_a_fast_long_cell():
+    """``examples/configs/agile_walking.toml`` (the stabilizer without the lift-off hold, the
+    load law, stiff walking double supports, the closing step) walks 1.0 s steps
+    (0.667 + 0.333) × 0.30 m, a cell the default options fall in at step 3 (grid of the
+    README, measured: travel 0.917 of the plan; the preset's grid walks 17 of 25 cells)."""
+    from pathlib import Path
+
+    from flexbiped.params.config import load_config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    preset = Path(__file__).parents[1] / "examples" / "configs" / "agile_walking.toml"
+    cfg = with_overrides(load_config(preset), {
+        "gait.steps": 10, "gait.single_support": 0.6667, "gait.double_support": 0.3333,
+        "gait.step_length": 0.30})
+    assert cfg.balance.dcm_feedback and not cfg.balance.lift_off_hold
+    _, s, _ = run_walk(cfg, "gravity-aware")
+    assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
