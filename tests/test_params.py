@@ -69,3 +69,10 @@ def test_malformed_and_missing_toml(tmp_path):
         load_config(bad)
     with pytest.raises(ConfigError, match="not found"):
         load_config(tmp_path / "missing.toml")
+    # a lone CR is not a TOML newline (tomllib refuses it); reading the file in text mode
+    # would have turned it into LF and accepted an empty config (found by test_fuzz_cli)
+    bad.write_bytes(b"\r")
+    with pytest.raises(ConfigError, match="malformed TOML"):
+        load_config(bad)
+    bad.write_bytes(b"[robot]\r\nfoot_width = 0.12\r\n")  # CRLF is a TOML newline
+    assert load_config(bad).robot.foot_width == 0.12

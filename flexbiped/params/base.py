@@ -38,7 +38,8 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
     if not p.is_file():
         raise ConfigError(f"{what} file not found: {str(p)!r}")
     try:
-        return tomllib.loads(p.read_text(encoding="utf-8"))
+        # bytes, not read_text: universal newlines would turn a lone CR (invalid TOML) into LF
+        return tomllib.loads(p.read_bytes().decode("utf-8"))
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"malformed TOML in {str(p)!r}: {err}") from None
     except UnicodeDecodeError:
