@@ -461,18 +461,7 @@ class Walker:
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
-        pattern = self._make_pattern(self.landings)
-        rows, idx = pattern.sample_many(self._times[k:])
-        old, nrow = self._rows[k], rows[0]
-        for i in (0, 1):
-            dpos, dvel = old[3 + i] - nrow[3 + i], old[9 + i] - nrow[9 + i]
-            self.stabilizer.shift(i, dpos, dvel)
-            if self._base is None:
-                self.estimator.jump(i, dpos, dvel)
-        self._rows[k:] = rows
-        self._idx[k:] = idx
-        self._plan_changed(k)
-        self.pattern = pattern
+        self._replan_pattern(k, self._make_pattern(self.landings))
 
     def _hold_lift_off(self, t: float, k: int, ph):
         """The last period of a double support: extend it (``control.balance.lift_off_hold``)
