@@ -197,6 +197,49 @@ def finish_step(y: Array, perm: Array, J_n: Array, ankle: int, ff: float, tau_ma
     return status
 
 
+@njit(cache=True)
+def encoder_step(q: Array, t: float, q_good: Array, q_good_t: Array, differentiate: bool,
+                 y: Array, alpha: float, gain: float, v: Array, step: Array, qd: Array,
+                 qpos_r: Array, qpos_l: Array) -> bool:  # pragma: no cover - compiled
+    """The encoder part of a period in one call, when every angle is finite: the last good
+    angles and their times, the filtered derivative and the angles into the rigid model's
+    qpos — what ``Controller.step`` did with five NumPy operations and a reduction
+    (≈ 3 µs; issue 14: controller step median ≤ 25 µs).
+
+    Args:
+        q (12,): this period's encoder angles [rad], actuator order (the controller's own
+            float64 buffer). t: time [s].
+        q_good, q_good_t (12,): written, the last finite angles and their times.
+        differentiate: run ``PseudoDifferentiator``'s step on y, v, step (α, gain = α/dt)
+            and copy v into qd (12,); False (the first period): its reset (y = q, v = qd = 0).
+        qpos_r, qpos_l (6,): the right and left leg's angles in the rigid model's qpos
+            (``SupportKinematics``), written.
+    Returns:
+        False, with nothing written, if an angle is not finite (the caller holds it).
+    """
+    for i in range(12):
+        if not np.isfinite(q[i]):
+            return False
+    for i in range(12):
+        x = q[i]
+        q_good[i] = x
+        q_good_t[i] = t
+        if differentiate:  # as PseudoDifferentiator.__call__, element by element
+            d = x - y[i]
+            s = d * alpha
+            step[i] = s
+            y[i] += s
+            v[i] = d * gain
+        else:  # PseudoDifferentiator.reset
+            y[i] = x
+            v[i] = 0.0
+        qd[i] = v[i]
+    for i in range(6):
+        qpos_r[i] = q[i]
+        qpos_l[i] = q[6 + i]
+    return True
+
+
 def singular_system(work: Array) -> tuple[Array, Array]:
     """(A (6, 6), b (6,)) of the last :func:`dense_step` that returned SINGULAR (views)."""
     return work[114:150].reshape((6, 6)), work[150:156]

@@ -40,6 +40,7 @@ from flexbiped.control.compiled_step import (
     SINGULAR,
     WORK_SIZE,
     dense_step,
+    encoder_step,
     finish_step,
     singular_system,
 )
@@ -160,6 +161,12 @@ class Controller:
         #: The delay-aware design in force (``control.delay_design``, formula 5).
         self.delay_design = design_for_delay(cfg, model, q_nominal, self._inertia["right"])
         self.velocity = PseudoDifferentiator(c.velocity_filter_cutoff, self.dt, 12)
+        self._vel_y, self._vel_alpha = self.velocity._lp.y, float(self.velocity._lp.alpha)
+        self._vel_gain = float(self.velocity._gain)
+        self._q_in = np.zeros(12)  # this period's encoder angles (the driver's, copied)
+        #: ``compiled_step.encoder_step`` as called (its single compiled version, loaded
+        #: by the warm-up: every argument is this controller's own buffer; fast_call)
+        self._encoders = encoder_step
         self.dx_filter = ScalarLowPass(c.deflection_filter_cutoff, self.dt)
         # Joint DOBs (channels 0-11, actuator order, u = τ/J_n) and the workspace observers
         # of the swing foot and the COG (12-17), one vectorised observer.
@@ -281,6 +288,10 @@ class Controller:
                    z18.copy(), self.posture.G, self.posture.Kv, 0.0, 0.0, 0.0, 0.0,
                    self.w_inv, 1.0, np.eye(12), np.eye(12), self._ankle, 0.0, self.tau_max,
                    z12.copy(), z12.copy(), np.zeros(WORK_SIZE))
+        z6 = np.zeros(6)
+        encoder_step(z12, 0.0, z12.copy(), z12.copy(), True, z12.copy(), 0.5, 0.5, z12.copy(),
+                     z12.copy(), z12.copy(), z6, z6.copy())
+        self._encoders = single_entry_point(encoder_step)
 
     def options(self) -> dict:
         """The options in force for this controller, as every result must state them: the
@@ -544,21 +555,31 @@ class Controller:
         t = m.t
         ref = self.reference.sample(t)
         self.ref = ref
-        # float64 and C-contiguous, as the compiled step was loaded for (else numba would
-        # compile a new version inside this period)
-        q_act = np.ascontiguousarray(m.q, dtype=np.float64)
-        if math.isfinite(q_act.sum()):  # one reduction: the common case costs ~1 µs
-            self._q_good[:] = q_act
-            self._q_good_t[:] = t
-            self._limp = None
-        else:
-            q_act = self._hold_encoders(t, q_act)
+        # into the controller's own float64 buffer (any dtype or strides the driver has),
+        # the buffer the compiled kernels were loaded for
+        q_act = self._q_in
+        q_act[:] = m.q
         qd_act = self._qd_act
-        if self.support is None:
-            self.velocity.reset(q_act)
-            qd_act[:] = 0.0
+        kin = self.kin
+        if self.compiled and self._encoders(  # all finite: the common case, one call
+                q_act, t, self._q_good, self._q_good_t, self.support is not None,
+                self._vel_y, self._vel_alpha, self._vel_gain, self.velocity.v,
+                self.velocity._step, qd_act, kin._qpos_r, kin._qpos_l):
+            self._limp = None
+            qpos_loaded = True
         else:
-            qd_act[:] = self.velocity(q_act)
+            qpos_loaded = False
+            if math.isfinite(q_act.sum()):
+                self._q_good[:] = q_act
+                self._q_good_t[:] = t
+                self._limp = None
+            else:
+                q_act = self._hold_encoders(t, q_act)
+            if self.support is None:
+                self.velocity.reset(q_act)
+                qd_act[:] = 0.0
+            else:
+                qd_act[:] = self.velocity(q_act)
         if ref.support != self.support:
             if self.ground is not None and self.support is not None:  # the landed sole
                 fx, fy, fz = self.kin.p_f.tolist()  # its true height: less the lean's share
@@ -566,8 +587,7 @@ class Controller:
                                                      self.cfg.belief.pendulum_length,
                                                      self._z_g, fx, fy), fx)
             self._switch_support(ref, q_act, qd_act)
-        kin = self.kin
-        kin.update(q_act, self.support)
+        kin.update(q_act, self.support, qpos_loaded)
         self.heading.update(t, kin, m, ref, t >= self.calibrate[0])
 
         V = kin.vectors

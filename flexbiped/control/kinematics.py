@@ -116,11 +116,14 @@ class SupportKinematics:
         fy = R_s[0, 1] * R_f[0, 0] + R_s[1, 1] * R_f[1, 0] + R_s[2, 1] * R_f[2, 0]
         return pelvis, math.atan2(fy, fx)
 
-    def update(self, q: np.ndarray, support: str) -> None:
-        """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
+    def update(self, q: np.ndarray, support: str, qpos_loaded: bool = False) -> None:
+        """Recompute everything for encoder angles ``q`` (12,) in actuator order
+        (``qpos_loaded``: the caller has already written them into the views
+        ``_qpos_r``, ``_qpos_l``, as ``compiled_step.encoder_step`` does)."""
         m, d = self.model, self.data
-        self._qpos_r[:] = q[0:6]
-        self._qpos_l[:] = q[6:12]
+        if not qpos_loaded:
+            self._qpos_r[:] = q[0:6]
+            self._qpos_l[:] = q[6:12]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         self.support = support
