@@ -424,7 +424,7 @@ class Controller:
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
         f.update(t, self.kin.vectors, self.support, laser, valid, m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid,
-                 self.heading.to_support(task[15].item(), task[16].item()),
+                 self.heading.to_support(task.item(15), task.item(16)),
                  t0 <= t < t1, double)
         calibrated = t >= t1
         lad = self.ladder
@@ -536,7 +536,7 @@ class Controller:
         w = self._ff_weight(1.0 if ref.phase == "single" else 0.0) * self.beta
         if not self.feedforward or w < 1e-6:
             return 0.0
-        x, v, a = task[3].item(), task[9].item(), task[15].item()
+        x, v, a = task.item(3), task.item(9), task.item(15)  # (a[i].item(): 4× slower)
         jerk, snap = self.heading.along_x(getattr(ref, "com_jerk", _NO_DERIVATIVES),
                                           getattr(ref, "com_snap", _NO_DERIVATIVES))
         xm, vm, am = self.inverse.motor_side(x, v, a, jerk, snap)
@@ -652,7 +652,7 @@ class Controller:
             self.tau[self._limp] = 0.0
             self._tau_in[self._limp] = 0.0
         lad = self.ladder
-        return Command(tau=self.tau.copy(), mode=lad.mode, stop=lad.stop)
+        return Command(self.tau.copy(), lad.mode, lad.stop)  # (positional: 0.25 µs less)
 
     def _hold_encoders(self, t: float, q: np.ndarray) -> np.ndarray:
         """A non-finite encoder angle holds that joint's last good value for at most

@@ -134,7 +134,7 @@ class HeadingTask:
             return
         c, s = math.cos(self.odometry.yaw), math.sin(self.odometry.yaw)
         for i in (0, 3, 6, 9, 12, 15):
-            x, y = task[i].item(), task[i + 1].item()
+            x, y = task.item(i), task.item(i + 1)
             task[i] = c * x + s * y
             task[i + 1] = -s * x + c * y
 
@@ -160,11 +160,11 @@ class HeadingTask:
         """The COG command's jerk and snap (world (x, y) [m/s³, m/s⁴]) along the support
         foot's x axis — the axis of the pendulum-inverse feed-forward (``feedforward``); the
         world x ones when idle."""
-        jx, sx = jerk[0].item(), snap[0].item()
+        jx, sx = jerk.item(0), snap.item(0)
         if not self.active:
             return jx, sx
         c, s = math.cos(self.odometry.yaw), math.sin(self.odometry.yaw)
-        return c * jx + s * jerk[1].item(), c * sx + s * snap[1].item()
+        return c * jx + s * jerk.item(1), c * sx + s * snap.item(1)
 
     def posture_angles(self, q_act: np.ndarray, qd_act: np.ndarray, perm: np.ndarray,
                        kin, ref) -> np.ndarray:

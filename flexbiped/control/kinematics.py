@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from flexbiped.control.fast_call import single_entry_point
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES
 
 
@@ -100,7 +101,10 @@ class SupportKinematics:
         self.R_swing_shank = v[6:9].T
         self.J = np.zeros((6, 12))
         self.J_f, self.J_g = self.J[0:3], self.J[3:6]
+        self._rotate = _rotate_into_support_frame
         self.update(np.zeros(12), "right")  # loads the compiled part now, not at 1 kHz
+        # its arguments are this object's buffers and MjData views: the entry point
+        self._rotate = single_entry_point(_rotate_into_support_frame)
         self.support = ""
 
     def yaws(self) -> tuple[float, float]:
@@ -135,8 +139,8 @@ class SupportKinematics:
         # J_s + [ω_s]×(p − p_s) is the Jacobian of p as if p were fixed to the support foot.
         mujoco.mj_jac(m, d, jac_sf, None, p_f, s_body)
         mujoco.mj_jac(m, d, jac_sg, None, com, s_body)
-        _rotate_into_support_frame(self._jac, self._jac_s, sup, swg, R_s, p_s, p_f, com, MT,
-                                   self._beams, self._world, self.J, self.vectors)
+        self._rotate(self._jac, self._jac_s, sup, swg, R_s, p_s, p_f, com, MT, self._beams,
+                     self._world, self.J, self.vectors)
 
 
 @njit(cache=True)

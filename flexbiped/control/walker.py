@@ -724,7 +724,7 @@ class Walker:
             # in single support and loses it early in single support: ``params.balance``).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
-                ox = float(c.origin[0])
+                ox = c.origin.item(0)
                 buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
