@@ -4,6 +4,7 @@ driver's) on Measurements made straight from MuJoCo without ``flexbiped.sim``.""
 
 import ast
 import inspect
+import json
 import math
 import subprocess
 import sys
@@ -186,12 +187,30 @@ def test_example_walks_on_the_exported_mjcf_with_an_identified_belief(tmp_path):
     belief.write_text(belief_to_toml(BeliefParams(stiffness=1190.0, damping=29.5,
                                                   source="a test")), encoding="utf-8")
     res = subprocess.run([sys.executable, str(EXAMPLE), "--scenario", "walk", "--mjcf",
-                          str(tmp_path / "biped.xml"), "--belief", str(belief), "--delay", "1"],
-                         capture_output=True, text=True, timeout=300)
+                          str(tmp_path / "biped.xml"), "--belief", str(belief), "--delay", "1",
+                          "--json"], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout[-500:] + res.stderr
-    assert "belief: a test" in res.stdout
-    travel = float(res.stdout.strip().splitlines()[-1].split()[-2])
-    assert travel > 0.9 * 1.75
+    summary = json.loads(res.stdout)
+    assert "belief: a test" in summary["setup"]
+    assert not summary["fell"]
+    assert summary["planned_distance_m"] == pytest.approx(1.75)
+    assert summary["travel_x_m"] > 0.9 * 1.75
+    assert summary["mode_timeline"] == [[0.0, "two-lasers"]]  # the driver's IMU is valid
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--fault", "laser-leftt@5"], "laser-leftt"),
+    (["--fault", "lasers@soon"], "lasers@soon"),
+    (["--delay", "-1"], "--delay"),
+    (["--terrain", "slope:99@0.4"], "--terrain"),
+    (["--set", "controller.nonsense=1"], "nonsense"),
+    (["--stiffness-scale", "0"], "--stiffness-scale"),
+])
+def test_example_rejects_bad_input_in_one_line(argv, message):
+    res = subprocess.run([sys.executable, str(EXAMPLE), "--scenario", "walk", *argv],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2, res.stdout[-300:] + res.stderr
+    assert message in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
 
 
 def test_example_runs_without_sim():

@@ -67,8 +67,8 @@ def register(app: typer.Typer) -> None:
         push_direction: str = typer.Option(None, "--push-direction",
                                            help="Direction of the push: x or y (world)."),
         stabilizer: bool = typer.Option(None, "--stabilizer/--no-stabilizer",
-                                        help="DCM stabilizer (default on; step "
-                                        "adaptation: balance.step_adaptation)."),
+                                        help="DCM stabilizer (balance.dcm_feedback; default "
+                                        "off; step adaptation: balance.step_adaptation)."),
         belief: BeliefFile = None,
         config: ConfigFile = None,
         out: OutDir = None,
