@@ -153,11 +153,13 @@ def _arguments() -> argparse.Namespace:
     a("--seed", type=int, default=0)
     a("--json", action="store_true", help="one JSON summary on stdout instead of the table")
     args = p.parse_args()
-    for name in ("delay", "duration", "laser_noise", "imu_noise_scale", "stiffness_scale",
-                 "mass_scale", "push_duration"):
+    for name in ("delay", "duration", "laser_noise", "imu_noise_scale", "push_duration"):
         v = getattr(args, name)
-        if v is not None and (not math.isfinite(v) or v < 0 or (name.endswith("scale")
-                                                               and v == 0)):
+        if v is not None and not (math.isfinite(v) and v >= 0):
+            _fail(f"--{name.replace('_', '-')} {v!r}: must be a finite number >= 0")
+    for name in ("stiffness_scale", "mass_scale"):
+        v = getattr(args, name)
+        if not (math.isfinite(v) and v > 0):
             _fail(f"--{name.replace('_', '-')} {v!r}: must be a finite number > 0")
     return args
 
