@@ -20,7 +20,8 @@ Sensor errors added by this driver (its own models, independent of ``flexbiped.s
 
 * encoders: quantised to ``sensors.encoder.counts_per_rev``;
 * lasers: white noise ``--laser-noise`` [m] σ, then the 50 µm resolution, invalid outside
-  0.25–0.75 m or when MuJoCo's rangefinder hits nothing (−1);
+  0.25–0.75 m, when MuJoCo's rangefinder hits nothing (−1), or lost (``--laser-dropout P``:
+  each reading independently with probability P);
 * IMU (a BMI088-class MEMS part, Bosch BST-BMI088-DS001 Table 2/3): gyro noise density
   0.014 °/s/√Hz, a zero-rate offset drawn with σ = 1 °/s per axis; accelerometer noise density
   160 µg/√Hz, a zero-g offset drawn with σ = 20 mg; both × ``--imu-noise-scale``. MuJoCo's
@@ -41,7 +42,8 @@ walk``) or a footstep plan. Usage::
         [--steps N --step-length L --single-support S --double-support S]
         [--plan F | --turn DEG | --arc-radius R | --side-step M | --pause S]
         [--terrain SPEC] [--push-at T --push-force N --push-duration S --push-direction x|y]
-        [--fault NAME@T ...] [--laser-noise M] [--imu-noise-scale X] [--no-imu]
+        [--fault NAME@T ...] [--laser-noise M] [--laser-dropout P] [--imu-noise-scale X]
+        [--no-imu]
         [--stiffness-scale X] [--mass-scale X] [--seed N] [--json]
 
 Exit status: 0 standing at the end, 1 the robot fell, 2 bad input (one line on stderr).
@@ -144,6 +146,8 @@ def _arguments() -> argparse.Namespace:
     a("--push-direction", choices=("x", "y"), default="x")
     a("--fault", action="append", default=[], metavar="NAME@T")
     a("--laser-noise", type=float, default=0.0, help="laser white noise σ [m]")
+    a("--laser-dropout", type=float, default=0.0,
+      help="probability that a laser reading is lost in a period")
     a("--imu-noise-scale", type=float, default=1.0)
     a("--no-imu", action="store_true", help="a driver without an IMU (the paper's sensing)")
     a("--stiffness-scale", type=float, default=1.0,
@@ -157,6 +161,8 @@ def _arguments() -> argparse.Namespace:
         v = getattr(args, name)
         if v is not None and not (math.isfinite(v) and v >= 0):
             _fail(f"--{name.replace('_', '-')} {v!r}: must be a finite number >= 0")
+    if not 0.0 <= args.laser_dropout <= 1.0:
+        _fail(f"--laser-dropout {args.laser_dropout!r}: must be a probability in [0, 1]")
     for name in ("stiffness_scale", "mass_scale"):
         v = getattr(args, name)
         if not (math.isfinite(v) and v > 0):
@@ -306,6 +312,8 @@ def main() -> None:
         for side, i in (("laser-left", 0), ("laser-right", 1)):
             if side in active or "lasers" in active:
                 valid[i] = False
+        if args.laser_dropout > 0:
+            valid &= rng.random(2) >= args.laser_dropout
         m = Measurement(t=t, q=q, laser=np.where(valid, beams, np.nan), laser_valid=valid)
         if imu is not None and "imu" not in active:
             m.gyro, m.accel = imu.read(data)
