@@ -245,7 +245,7 @@ def main() -> None:
     rng = np.random.default_rng(args.seed)
     try:
         plan = plan_from_options(cfg.gait, args.plan, args.turn, args.arc_radius,
-                                 args.side_step, args.pause, args.double_support)
+                                 args.side_step, args.pause, args.double_support, cfg.robot)
     except (ConfigError, ValueError, OSError) as e:
         _fail(str(e).splitlines()[0])
     model = _robot(args, cfg)

@@ -164,6 +164,17 @@ def test_a_turn_too_fast_for_the_soles_is_refused():
     assert fs.turn_plan(G, math.radians(90)).steps  # 8 steps: 12.9 deg per step clears
 
 
+def test_plans_are_checked_against_the_configured_soles():
+    """The 8-step 90 deg turn clears the design soles (0.22 m) but not 0.30 m ones: the
+    walk's plan is checked against the robot it is for, not the design's feet."""
+    from flexbiped.params import RobotParams
+
+    assert fs.plan_from_options(G, turn_deg=90.0, robot=RobotParams()) is not None
+    long_feet = RobotParams().model_copy(update={"foot_length": 0.30, "heel_length": 0.13})
+    with pytest.raises(ConfigError, match="step 2: the sole lands 2 mm"):
+        fs.plan_from_options(G, turn_deg=90.0, robot=long_feet)
+
+
 # -- CLI ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("args, msg", [
     (["--turn", "90", "--side-step", "0.05"], "choose one"),

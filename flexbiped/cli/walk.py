@@ -117,7 +117,7 @@ def register(app: typer.Typer) -> None:
         from flexbiped.pattern.footsteps import plan_from_options
 
         steps_plan = plan_from_options(cfg.gait, plan, turn, arc_radius, side_step, pause,
-                                       double_support)
+                                       double_support, cfg.robot)
         if steps_plan is not None and not steps_plan.is_straight and cfg.balance.terrain_swing:
             from flexbiped.errors import ConfigError
 

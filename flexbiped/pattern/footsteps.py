@@ -261,24 +261,27 @@ def pause_plan(gait: GaitParams, pause: float, at: int | None = None) -> Footste
                                    f"pause(s={_fmt(pause)}, at={at}, steps={n})"))
 
 
-def _sole_corners(pose: tuple[float, float, float]) -> list[tuple[float, float]]:
+def _sole_corners(pose: tuple[float, float, float],
+                  sole: RobotParams = _SOLE) -> list[tuple[float, float]]:
     """The sole's four corners in the world [m] for a foot at (x, y, yaw) [m, m, rad]; the
     sole spans ``heel_length`` behind and ``foot_length − heel_length`` ahead of the sole
-    point, ± ``foot_width``/2 across (the design sole, ``params.robot``)."""
+    point, ± ``foot_width``/2 across (``sole``: the robot's parameters, default the design's)."""
     x, y, yaw = pose
     c, s = math.cos(yaw), math.sin(yaw)
     out = []
-    for u in (-_SOLE.heel_length, _SOLE.foot_length - _SOLE.heel_length):
-        for v in (-0.5 * _SOLE.foot_width, 0.5 * _SOLE.foot_width):
+    for u in (-sole.heel_length, sole.foot_length - sole.heel_length):
+        for v in (-0.5 * sole.foot_width, 0.5 * sole.foot_width):
             out.append((x + c * u - s * v, y + s * u + c * v))
     return out
 
 
-def sole_gap(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+def sole_gap(a: tuple[float, float, float], b: tuple[float, float, float],
+             sole: RobotParams = _SOLE) -> float:
     """Separation of two soles at poses a and b, (x, y, yaw) [m, m, rad]: the largest gap
     along any of the rectangles' edge normals (separating-axis theorem) [m]; ≤ 0 when they
-    overlap (then it is minus the smallest penetration along those axes)."""
-    ca, cb = _sole_corners(a), _sole_corners(b)
+    overlap (then it is minus the smallest penetration along those axes). ``sole``: the
+    robot's parameters (foot length, heel length, width)."""
+    ca, cb = _sole_corners(a, sole), _sole_corners(b, sole)
     best = -math.inf
     for yaw in (a[2], b[2]):
         for nx, ny in ((math.cos(yaw), math.sin(yaw)), (-math.sin(yaw), math.cos(yaw))):
@@ -288,8 +291,9 @@ def sole_gap(a: tuple[float, float, float], b: tuple[float, float, float]) -> fl
     return best
 
 
-def check_plan(plan: FootstepPlan) -> FootstepPlan:
-    """The plan, or ConfigError naming the first impossible step (module docstring)."""
+def check_plan(plan: FootstepPlan, robot: RobotParams = _SOLE) -> FootstepPlan:
+    """The plan, or ConfigError naming the first impossible step (module docstring);
+    ``robot``: whose soles must not collide (default the design robot's)."""
     if not 1 <= len(plan.steps) <= 400:
         raise ConfigError(f"a plan needs 1 to 400 steps, got {len(plan.steps)}")
     if plan.first_support not in _OTHER:
@@ -323,7 +327,7 @@ def check_plan(plan: FootstepPlan) -> FootstepPlan:
             raise ConfigError(f"{where}: yaw differs from the other foot's by "
                               f"{math.degrees(splay):.1f} deg (at most "
                               f"{math.degrees(MAX_SPLAY):.0f})")
-        gap = sole_gap((f.x, f.y, f.yaw), (ox, oy, oyaw))
+        gap = sole_gap((f.x, f.y, f.yaw), (ox, oy, oyaw), robot)
         if gap < SOLE_CLEARANCE:
             raise ConfigError(f"{where}: the sole lands {1000 * gap:.0f} mm from the other "
                               f"foot's (the feet would collide; at least "
@@ -393,11 +397,22 @@ def _number(v: object, src: str, key: str) -> float:
 def plan_from_options(gait: GaitParams, plan_file: str | None = None,
                       turn_deg: float | None = None, arc_radius: float | None = None,
                       side_step: float | None = None, pause: float | None = None,
-                      double_support: float | None = None) -> FootstepPlan | None:
+                      double_support: float | None = None,
+                      robot: RobotParams | None = None) -> FootstepPlan | None:
     """The plan the ``walk`` options name (at most one of them), or None (the straight gait's
     own pattern). ``double_support``: the value given on the command line, if any (the
-    side steps' own default otherwise). Raises ConfigError (one line) for two at once or a
-    bad value."""
+    side steps' own default otherwise); ``robot``: the configured robot, whose soles the plan
+    is checked against too (its feet may be larger than the design's). Raises ConfigError
+    (one line) for two at once or a bad value."""
+    plan = _named_plan(gait, plan_file, turn_deg, arc_radius, side_step, pause, double_support)
+    if plan is not None and robot is not None:
+        check_plan(plan, robot)
+    return plan
+
+
+def _named_plan(gait: GaitParams, plan_file: str | None, turn_deg: float | None,
+                arc_radius: float | None, side_step: float | None, pause: float | None,
+                double_support: float | None) -> FootstepPlan | None:
     given = {name: v for name, v in (("--plan", plan_file), ("--turn", turn_deg),
                                      ("--arc-radius", arc_radius),
                                      ("--side-step", side_step), ("--pause", pause))
