@@ -3,12 +3,12 @@
 
 import numpy as np
 
-from flexbiped.bench.timing import closed_loop, controller_step
+from flexbiped.bench.timing import closed_loop, controller_step, measurements
 from flexbiped.params import Config
 
 if __name__ == "__main__":
     cfg = Config()
-    meas = closed_loop(cfg)["_measurements"]
+    meas = measurements(closed_loop(cfg)["_readings"])
     for compiled in (True, False):
         t = np.asarray(controller_step(cfg, meas, compiled=compiled)[100:]) * 1e6
         print(f"{'compiled' if compiled else 'numpy   '}: median {np.median(t):.1f} us, "

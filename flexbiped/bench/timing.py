@@ -32,16 +32,26 @@ def _stats(samples_s: list[float]) -> tuple[float, float]:
 
 def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
     """Run a walk, timing every control period (sensors, controller, physics, log, the walk's
-    checks) between two observer calls; also keep the walk's measurements for
-    :func:`controller_step`. Returns per-period seconds in ``_periods``."""
+    checks) between two observer calls; also keep the walk's readings for
+    :func:`controller_step` (``_readings``: :func:`measurements` makes them Measurements
+    again). Returns per-period seconds in ``_periods``.
+
+    The readings are kept as tuples of the Measurement's fields, not as the Measurement
+    objects: 13 600 objects that the garbage collector tracks, kept alive, made its older
+    generations run inside the timed walk — the bench's own cost, not the loop's (measured
+    with ``gc.callbacks`` on one walk: 225 young, 21 middle and 2 full collections, 130 ms
+    in all; keeping nothing, as ``flexbiped walk``: 18, 2 and 0, 1.5 ms). A tuple of
+    untracked values (floats, bools, arrays) is untracked by the first young collection."""
     from flexbiped.sim.walk import run_walk
 
     stamps: list[float] = []
-    measurements = []
+    readings = []
 
     def observer(rig, k):
         stamps.append(time.perf_counter())
-        measurements.append(rig.loop.measurement)  # a new object every period: no copy
+        m = rig.loop.measurement  # a new object every period: no copy
+        readings.append((m.t, m.q, m.laser, m.laser_valid, m.gyro, m.accel, m.gyro_valid,
+                         m.accel_valid))  # the order of _FIELDS
 
     t0 = time.perf_counter()
     cols, summary, pattern = run_walk(cfg, controller, observer=observer)
@@ -54,8 +64,18 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
     return {
         "realtime_factor": sim_time / loop_wall,
         "walk_wall_s": wall, "walk_sim_s": sim_time, "walk_fell": summary["fell"],
-        "_periods": list(np.diff(stamps)), "_measurements": measurements,
+        "_periods": list(np.diff(stamps)), "_readings": readings,
     }
+
+
+def measurements(readings: list[tuple]) -> list:
+    """The Measurements of :func:`closed_loop`'s ``_readings``."""
+    from flexbiped.control.measurement import Measurement
+
+    return [Measurement(**dict(zip(_FIELDS, r, strict=True))) for r in readings]
+
+
+_FIELDS = ("t", "q", "laser", "laser_valid", "gyro", "accel", "gyro_valid", "accel_valid")
 
 
 def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
@@ -172,16 +192,19 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         per_run["closed_loop"].append(_stats(r["_periods"])[0])
         rtf.append(r["realtime_factor"])
         runs.append(r)
-        c_all = controller_step(cfg, r["_measurements"], controller)
+        meas = measurements(r["_readings"])
+        c_all = controller_step(cfg, meas, controller)
         longest.append(max(c_all))
         c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
-        w = controller_step(cfg, r["_measurements"], controller, walker=True)[100:]
+        w = controller_step(cfg, meas, controller, walker=True)[100:]
+        del meas  # not alive during the next run's walk (see closed_loop)
         walk += w
         per_run["walker"].append(_stats(w)[0])
     # the NumPy reference path, for comparison: one run only
-    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)[100:]
+    numpy_ctrl = controller_step(cfg, measurements(runs[0]["_readings"]), controller,
+                                 compiled=False)[100:]
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
     out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)
     out["realtime_factor"] = float(np.median(rtf))
