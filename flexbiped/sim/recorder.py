@@ -88,7 +88,7 @@ class Recorder:
             d.time - self.dt, task[3], task[4], pgx + ox, pgy + oy, pgx, c.dx_g, c.dq_ankle,
             push, task[0], task[2], pfx + ox, pfz + oz, c.beta, c.dy_g, float(c.laser_ok),
             0.0 if c.support == "right" else 1.0, 1.0 if c.ref.phase == "double" else 0.0,
-            task[15], c.a6[3].item(),
+            task[15], c.a6.item(3),
         )
         self.tau[k] = c.tau
         self.qpos[k] = d.qpos

@@ -90,7 +90,7 @@ def run_walk(cfg: Config, controller: str, progress: Callable[[float], None] | N
         rig.loop.step()
         if walker is not None:
             st = walker.stabilizer
-            extra[k] = (*walker.dcm, *walker.dcm_ref, *walker.zmp_cmd, *st.offset)
+            extra[k] = (*walker.dcm, *walker.dcm_ref, *walker.zmp_cmd, *st.offset.tolist())
         if rig.loop.blown_up():
             fell, fall_time, reason = True, t, "the physics blew up (MuJoCo reset the state)"
             break
