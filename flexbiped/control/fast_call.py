@@ -9,9 +9,12 @@ arguments and runs the same machine code: :func:`single_entry_point` returns it.
 than one version (someone called the kernel with other argument types) it returns the
 dispatcher itself, which stays correct.
 
-Only for arguments whose types the caller owns: the entry point does not check dtypes or
-strides (an int64 or a strided array would be read as the compiled float64 layout), so a
-kernel fed a robot driver's arrays (the fusion's Measurement readings) keeps the dispatcher.
+Only for arguments whose types the caller owns: the entry point does not check dtypes,
+strides or dimensions (an int64 or a strided array would be read as the compiled float64
+layout), so a kernel fed a robot driver's arrays checks them first and takes the dispatcher
+for anything else (``DeflectionFusion.update``: dtype, ndim and contiguity of the
+Measurement's readings, ≈ 0.05 µs against the dispatcher's ≈ 0.4 µs), or copies them into
+its own buffer (``Controller.step``: the encoder angles).
 """
 
 from __future__ import annotations
