@@ -4,7 +4,7 @@ filtered derivative and the rigid model's qpos in one call) against the NumPy pa
 reading still takes, and the entry points of ``control.fast_call`` (the fusion kernel, the
 support-frame rotation) against numba's dispatcher. For the paper's ``Controller``, for the
 ``Walker`` a driver builds (stabilizer on), and for a driver whose arrays are not the
-controller's own float64 layout (strided views, a list), which must take the checked path."""
+controller's own float64 layout (strided views, lists), which must take the checked path."""
 
 from __future__ import annotations
 
@@ -100,9 +100,10 @@ def test_walker_fast_and_plain_calls_give_identical_commands(walk):
     np.testing.assert_array_equal(fast.dcm, plain.dcm)
 
 
+@pytest.mark.filterwarnings("ignore::numba.NumbaPendingDeprecationWarning")  # a list's typing
 def test_a_driver_with_other_array_layouts_gets_the_same_commands(walk):
-    """Strided readings and a list of angles (a driver's log columns) take the checked
-    path — the dispatcher, which converts — and give the float64 driver's commands."""
+    """Strided readings and lists (a driver's log columns) take the checked path — the
+    dispatcher, which converts — and give the float64 driver's commands."""
     cfg, model, meas = walk
     meas = meas[:1500]  # calibration, then the first steps of the pattern
     odd = []
@@ -110,7 +111,8 @@ def test_a_driver_with_other_array_layouts_gets_the_same_commands(walk):
         laser, gyro, accel = (np.zeros((n, 2)) for n in (2, 3, 3))
         laser[:, 1], gyro[:, 1], accel[:, 1] = m.laser, m.gyro, m.accel
         odd.append(Measurement(t=m.t, q=m.q.tolist(), laser=laser[:, 1],
-                               laser_valid=m.laser_valid, gyro=gyro[:, 1], accel=accel[:, 1],
+                               laser_valid=m.laser_valid.tolist(), gyro=gyro[:, 1],
+                               accel=accel[:, 1],
                                gyro_valid=m.gyro_valid, accel_valid=m.accel_valid))
     a, b = _controller(cfg, model, len(meas)), _controller(cfg, model, len(meas))
     _same_commands(a, b, a, b, meas, odd)

@@ -250,11 +250,15 @@ class DeflectionFusion:
         # compiled version's entry point, without the dispatcher's per-argument typing
         # (≈ 0.3 µs of the 1 kHz step; the entry point reads any array as that layout);
         # anything else through the dispatcher, which checks, converts or compiles.
-        step = self._fast if (
-            laser.dtype is _F64 and gyro.dtype is _F64 and accel.dtype is _F64
-            and valid.dtype is _BOOL and laser.ndim == gyro.ndim == accel.ndim == valid.ndim == 1
-            and laser.flags.c_contiguous and gyro.flags.c_contiguous
-            and accel.flags.c_contiguous and valid.flags.c_contiguous) else fk.fusion_step
+        try:
+            plain = (laser.dtype is _F64 and gyro.dtype is _F64 and accel.dtype is _F64
+                     and valid.dtype is _BOOL
+                     and laser.ndim == gyro.ndim == accel.ndim == valid.ndim == 1
+                     and laser.flags.c_contiguous and gyro.flags.c_contiguous
+                     and accel.flags.c_contiguous and valid.flags.c_contiguous)
+        except AttributeError:  # not arrays (a driver's lists)
+            plain = False
+        step = self._fast if plain else fk.fusion_step
         (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
          self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = step(
             self.S, self.H, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
