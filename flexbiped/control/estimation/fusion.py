@@ -79,8 +79,20 @@ spring, or from 2 k_θ on two), and c_i is the constant of the fit.
 **Stuck beams**: besides the jump and the rigid-motion tests of ``LaserGate``, a beam whose
 reading has stood still for 20 ms while the lasers pulled the roll more than 0.5 mrad away
 from the gyro's integral is stuck (a frozen beam shows up as a roll the gyro does not see);
-the filters then rewind to the period its reading froze, plus the gyro's increments since
-(a 512-period history), so the frozen beam's pull is undone.
+the filters rewind to their whole state (angles, biases, covariances) after the period
+before its reading froze (a 512-period history) and re-predict on the raw gyro readings since
+with the bias of that period, so the frozen beam's pull is undone — and so is what it taught
+the biases: a frozen beam also makes the lasers' innovation one-signed, the bias-step monitor
+re-opens the bias covariance, and the frozen beam then drags the biases (measured on
+``--fault laser-stuck-left@5``: to −0.43 rad/s roll, +0.16 rad/s pitch within 10 ms, before
+the stuck test fires at 5.02 s). Rewinding to the gyro's *bias-corrected* increments, as this
+did before, kept those 8 ms of a wrong bias: +3.6 mrad of roll that one beam cannot see (the
+roll is the gyro's alone on ``laser-imu``), Δy_g off by −2 mm and growing with the roll
+bias's own error (0.3 mrad/s): the lateral sway grew over the last two steps until the robot
+tipped over the left sole's outer edge at 11.78 s, the right beam leaving its range at 11.38 s
+(the ladder's drop to ``imu`` was that fall, not its cause); on a belief with K_g 0.3 N/m
+higher it stood. Now the roll is 0.1 mrad off after the rewind and the walk stands for K_g
+1185–1200 N/m (``tests/test_stuck_beam.py``).
 
 Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
 RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
@@ -183,7 +195,7 @@ class DeflectionFusion:
             Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
         self.Pm = Pm
         self.S = fk.initial_state(imu.gyro_bias_sigma * s)
-        self.H = np.zeros((fk.HISTORY, 4))
+        self.H = np.zeros((fk.HISTORY, fk.H_WIDTH))
         self._cal_done = False
         self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
         self.static_dq = 0.0

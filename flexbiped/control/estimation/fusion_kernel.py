@@ -24,7 +24,8 @@ OFFSET = 31  # two
 CAL_N, CAL_SUM, CAL_T0, CAL_ATA, CAL_ATB = 33, 34, 36, 37, 46  # ATA 9, ATB 6 (3×2)
 INT_P, INT_R, COUNT = 52, 53, 54  # gyro-integrated pitch, roll [rad]; periods run
 INNOV = 55  # two: the lasers' mean innovation of pitch and roll (bias-step monitor)
-STATE_SIZE = 57
+RAW_P, RAW_R, N_OK = 57, 58, 59  # raw gyro integrals [rad] (no bias removed); gyro periods
+STATE_SIZE = 60
 #: Time constant of the innovation mean [s] and its threshold in σ of that mean: a gyro bias
 #: step (the ``imu-bias`` fault, or a knock) makes the laser innovations one-signed; the
 #: bias's covariance is then re-opened to its start-up value, and the lasers re-learn it.
@@ -34,10 +35,17 @@ INNOV_TAU, INNOV_SIGMAS = 0.1, 20.0
 #: frozen beam shows up as a roll the gyro does not see): with the gyro it is found in tens of
 #: milliseconds instead of the rigid-motion test's 0.15 s.
 STUCK_FUSED_T, STUCK_ROLL = 0.02, 5e-4
-#: History of (Θ − ∫, Φ − ∫, b_pitch, b_roll), one row per period (a ring): when a beam is
-#: found stuck, the filters rewind to the moment its reading froze and add the gyro's
-#: increments since, so the frozen beam's pull on the pitch and roll is undone.
+#: History, one row per period (a ring): (Θ − ∫, Φ − ∫) for the stuck test (∫ the
+#: bias-corrected gyro integral, so their change is the sum of the lasers' pulls), then the
+#: filters' whole state after that period — b_pitch, b_roll, Θ, Φ, the *raw* gyro integrals
+#: and the count of gyro periods, both filters' covariances (:data:`H_P`). When a beam is
+#: found stuck, the filters rewind to the period its reading froze and re-predict with the
+#: raw gyro readings since and the bias of that period (:func:`_rewind`), so neither the
+#: frozen beam's pull nor what it taught the bias (through the bias-step monitor) survives.
 HISTORY = 512
+(H_P, H_R, H_BP, H_BR, H_TH, H_PH, H_RAWP, H_RAWR, H_NOK) = range(9)
+H_COV = 9  # six: pitch (p00, p01, p11), roll (p00, p01, p11)
+H_WIDTH = 15
 # -- parameter vector Pm ------------------------------------------------------------------
 (DT, SPACING, ELL, RHO, LOAD_PITCH, WEIGHT, HINGE_H, MG, K_THETA, M_TOT, M_FOOT, X_FOOT,
  VAR_D, HOLD, MIN_LEVER, GATE_W, V_MAX, STUCK_T, STUCK_M, Q_TH, Q_B, Q_FREE, ACC_A, CAL_S1,
@@ -133,15 +141,43 @@ def _gate(S, Hst, i, t, d, pred, gyro_alive, Pm):  # pragma: no cover - compiled
     stuck = t - S[g + 3] >= Pm[STUCK_T] and abs(pred - S[g + 4]) > Pm[STUCK_M]
     if not stuck and gyro_alive and j >= 0 and t - S[g + 3] >= STUCK_FUSED_T:
         # the lasers pulled the roll away from the gyro's while this reading stood still
-        stuck = abs(S[R_TH] - S[INT_R] - Hst[j, 1]) > STUCK_ROLL
+        stuck = abs(S[R_TH] - S[INT_R] - Hst[j, H_R]) > STUCK_ROLL
     if stuck:
         S[g + 5] = 1.0
         if j >= 0:
-            S[P_TH] = Hst[j, 0] + S[INT_P]
-            S[R_TH] = Hst[j, 1] + S[INT_R]
-            S[P_B], S[R_TH + 1] = Hst[j, 2], Hst[j, 3]
+            _rewind(S, Hst, j, ago, Pm)
         return False
     return _jump(S, g, t, d, Pm)
+
+
+@njit(cache=True)
+def _rewind(S, Hst, j, ago, Pm):  # pragma: no cover - compiled
+    """Both filters back to their state after period j (``ago`` periods before this one),
+    then predicted forward on the raw gyro readings since with the bias of period j:
+
+        Θ = Θ_j + (R_now − R_j) − b_j dt n,   n the gyro periods since (R the raw integral)
+        P = Fⁿ P_j Fⁿᵀ + Σ_{i<n} Fⁱ Q Fⁱᵀ,    F = [[1, −dt], [0, 1]], Q = diag(q_θ, q_b):
+        p00 += −2 n dt p01 + n² dt² p11 + n q_θ + dt² q_b n(n−1)(2n−1)/6,
+        p01 += −n dt p11 − dt q_b n(n−1)/2,   p11 += n q_b
+
+    (periods without a gyro add ``Q_FREE`` to p00 instead). The rate and the bias-step
+    monitor's means restart."""
+    dt = Pm[DT]
+    n = S[N_OK] - Hst[j, H_NOK]
+    free = max(0.0, ago - n)
+    qt, qb = Pm[Q_TH], Pm[Q_B]
+    for b, hb, hth, hraw, hc in ((P_TH, H_BP, H_TH, H_RAWP, H_COV),
+                                 (R_TH, H_BR, H_PH, H_RAWR, H_COV + 3)):
+        bias = Hst[j, hb]
+        p00, p01, p11 = Hst[j, hc], Hst[j, hc + 1], Hst[j, hc + 2]
+        raw = S[RAW_P] if b == P_TH else S[RAW_R]
+        S[b] = Hst[j, hth] + (raw - Hst[j, hraw]) - bias * dt * n
+        S[b + 1] = bias
+        S[b + 3] = (p00 - 2.0 * n * dt * p01 + n * n * dt * dt * p11 + n * qt
+                    + dt * dt * qb * n * (n - 1.0) * (2.0 * n - 1.0) / 6.0 + free * Pm[Q_FREE])
+        S[b + 4] = p01 - n * dt * p11 - dt * qb * n * (n - 1.0) / 2.0
+        S[b + 5] = p11 + n * qb
+    S[INNOV], S[INNOV + 1] = 0.0, 0.0
 
 
 @njit(cache=True)
@@ -193,6 +229,9 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     if g_ok:
         S[INT_P] += Pm[DT] * S[P_TH + 2]
         S[INT_R] += Pm[DT] * S[R_TH + 2]
+        S[RAW_P] += Pm[DT] * gyro[1]
+        S[RAW_R] += Pm[DT] * gyro[0]
+        S[N_OK] += 1.0
     gyro_alive = t - S[GYRO_T] <= Pm[HOLD]
     lever = 0.5 * (xl + xr)
     pred0, pred1 = -zl / uz, -zr / uzr
@@ -283,8 +322,13 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
             dq_rate = k * (S[P_RATE] - (th_r - prev) / Pm[DT])
     S[THETA_R], S[SUPPORT] = th_r, sw
     j = int(S[COUNT]) % HISTORY
-    Hst[j, 0], Hst[j, 1] = S[P_TH] - S[INT_P], S[R_TH] - S[INT_R]
-    Hst[j, 2], Hst[j, 3] = S[P_B], S[R_TH + 1]
+    Hst[j, H_P], Hst[j, H_R] = S[P_TH] - S[INT_P], S[R_TH] - S[INT_R]
+    Hst[j, H_BP], Hst[j, H_BR] = S[P_B], S[R_TH + 1]
+    Hst[j, H_TH], Hst[j, H_PH] = S[P_TH], S[R_TH]
+    Hst[j, H_RAWP], Hst[j, H_RAWR], Hst[j, H_NOK] = S[RAW_P], S[RAW_R], S[N_OK]
+    for c in range(3):
+        Hst[j, H_COV + c] = S[P_TH + 3 + c]
+        Hst[j, H_COV + 3 + c] = S[R_TH + 3 + c]
     S[COUNT] += 1.0
     sigma = ell * k * math.sqrt(max(S[P_TH + 3], 0.0))
     return (dx, dq, roll, n_alive, n_now, gyro_alive, sigma, ell * dq_rate, switch, dqs)
