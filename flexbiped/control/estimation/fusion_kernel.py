@@ -25,11 +25,20 @@ CAL_N, CAL_SUM, CAL_T0, CAL_ATA, CAL_ATB = 33, 34, 36, 37, 46  # ATA 9, ATB 6 (3
 INT_P, INT_R, COUNT = 52, 53, 54  # gyro-integrated pitch, roll [rad]; periods run
 INNOV = 55  # two: the lasers' mean innovation of pitch and roll (bias-step monitor)
 RAW_P, RAW_R, N_OK = 57, 58, 59  # raw gyro integrals [rad] (no bias removed); gyro periods
-STATE_SIZE = 60
+SWITCH_T = 60  # the last support switch [s]
+STATE_SIZE = 61
 #: Time constant of the innovation mean [s] and its threshold in σ of that mean: a gyro bias
 #: step (the ``imu-bias`` fault, or a knock) makes the laser innovations one-signed; the
 #: bias's covariance is then re-opened to its start-up value, and the lasers re-learn it.
 INNOV_TAU, INNOV_SIGMAS = 0.1, 20.0
+#: The bias-step monitor rests this long after a support switch [s]: the new root is not yet
+#: flat (measured on the gravity-aware walk: the landed foot still pivots on its toe bushes,
+#: heel up ≈ 1.2 mm, COP on the toe line, for ≈ 0.1 s), so the beams' reading jumps by
+#: ≈ 5–7 mrad against the gyro at every switch — a step in the laser model, not in the gyro.
+#: Without the rest the monitor fired at every switch and 1–3 times more in the next 0.15 s
+#: (20 times in the 8-step walk, never elsewhere), and each time the re-opened bias absorbed
+#: the jump (the pitch bias estimate reached 1.46 rad/s).
+MONITOR_HOLD = 0.3
 #: A beam whose reading has repeated for ``STUCK_FUSED_T`` [s] while the lasers pulled the
 #: roll estimate more than ``STUCK_ROLL`` [rad] away from the gyro's integral is stuck (a
 #: frozen beam shows up as a roll the gyro does not see): with the gyro it is found in tens of
@@ -62,7 +71,7 @@ def initial_state(bias_sigma: float) -> np.ndarray:
         g = GATE + 6 * i
         S[g], S[g + 1], S[g + 2] = math.nan, -math.inf, math.nan
         S[LAST_OK + i] = -math.inf
-    S[GYRO_T] = -math.inf
+    S[GYRO_T] = S[SWITCH_T] = -math.inf
     S[THETA_R], S[SUPPORT], S[CAL_T0] = math.nan, -1.0, math.nan
     return S
 
@@ -109,12 +118,13 @@ def _correct_angle(S, b, z, r):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _laser_correct(S, b, z, r, Pm, gyro_ok):  # pragma: no cover - compiled
-    """:func:`_correct` by a laser reading, with the bias-step monitor (:data:`INNOV`)."""
+def _laser_correct(S, b, z, r, Pm, monitor):  # pragma: no cover - compiled
+    """:func:`_correct` by a laser reading, with the bias-step monitor (:data:`INNOV`) if
+    ``monitor`` (a gyro, and not just after a support switch: :data:`MONITOR_HOLD`)."""
     s = S[b + 3] + r
     e = z - S[b]
     _correct(S, b, z, r)
-    if not gyro_ok:
+    if not monitor:
         return
     i = INNOV + (0 if b == P_TH else 1)
     a = Pm[DT] / INNOV_TAU
@@ -233,6 +243,11 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
         S[RAW_R] += Pm[DT] * gyro[0]
         S[N_OK] += 1.0
     gyro_alive = t - S[GYRO_T] <= Pm[HOLD]
+    sw = float(support)
+    if S[THETA_R] == S[THETA_R] and sw != S[SUPPORT]:
+        S[SWITCH_T] = t
+        S[INNOV], S[INNOV + 1] = 0.0, 0.0
+    monitor = g_ok and t - S[SWITCH_T] >= MONITOR_HOLD
     lever = 0.5 * (xl + xr)
     pred0, pred1 = -zl / uz, -zr / uzr
     use0 = use1 = False
@@ -281,12 +296,12 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     var_d = Pm[VAR_D]
     if n_now == 2:
         droll = (Dr - Dl) / L
-        _laser_correct(S, R_TH, ph_r + droll, var_d * 2.0 / (L * L), Pm, g_ok)
+        _laser_correct(S, R_TH, ph_r + droll, var_d * 2.0 / (L * L), Pm, monitor)
         a0 = _tilt(pred0 - Dl - half * droll, xl, zl, ux, uz, (Dl + half * droll) / lever, h)
         a1 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr, (Dr - half * droll) / lever,
                    h)
         _laser_correct(S, P_TH, th_r + 0.5 * (a0 + a1), var_d / (2.0 * lever * lever), Pm,
-                       g_ok)
+                       monitor)
     elif n_now == 1:
         droll = S[R_TH] - ph_r
         if use0:
@@ -296,7 +311,7 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
             a0 = _tilt(pred1 - Dr + half * droll, xr, zr, uxr, uzr,
                        (Dr - half * droll) / lever, h)
         _laser_correct(S, P_TH, th_r + a0, (var_d + half * half * S[R_TH + 3]) /
-                       (lever * lever), Pm, g_ok)
+                       (lever * lever), Pm, monitor)
     if accel_ok and accel[2] > 5.0 and math.isfinite(accel[0]) and math.isfinite(accel[1]):
         tilt0 = (ax - accel[0]) / accel[2]
         tilt1 = (accel[1] - ay) / accel[2]
@@ -311,7 +326,6 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     dq = k * (S[P_TH] - th_r - phi_load)
     dx = ell * math.tan(dq)
     roll = S[R_TH] - ph_r
-    sw = float(support)
     switch = 0.0
     dq_rate = 0.0
     prev = S[THETA_R]
