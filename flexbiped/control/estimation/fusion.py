@@ -53,7 +53,14 @@ with Δφ from the roll filter.
 * gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
   hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
   a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to
-  its start-up value and the lasers learn the bias again within ≈ 1 s.
+  its start-up value and the lasers learn the bias again within ≈ 1 s. The monitor rests
+  0.3 s after every support switch (``fusion_kernel.MONITOR_HOLD``): the new root still
+  rocks on its toe bushes then, and the beams' reading jumps by 5–7 mrad against the gyro —
+  a step of the laser model, which the monitor took for a bias step at every switch (20
+  times in the 8-step walk; the re-opened bias then swung to 1.46 rad/s). With the rest
+  (``walk --json``, gravity-aware, reproduce's belief): ``--fault lasers@5`` Δx_g error
+  3.0 → 1.0 mm RMS (the IMU-only rung starts from a sane bias), 4 ms delay 1.20 → 0.78 mm;
+  1 ms healthy 0.429 → 0.428 mm.
 
 Without a valid gyro the filter is a random walk on the absolute readings (lasers alone: the
 paper's sensing). The rates: Δθ̇_L = (ω_y − b) − θ̇_r (θ̇_r from successive θ_r); Δẋ_g = ℓ Δθ̇.
