@@ -108,20 +108,61 @@ through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's
 bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
 torque nor by the load), which every sensor sees and the sole-frame truth excludes.
 
-Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met; ``walk --json`` reports
-``metrics.dx_g_error_rms_m`` over the pattern: 0.42 mm at the default 1 ms delay, 0.48 mm
-at 0; measured on the gravity-aware walk against the simulator's hinge, sole and pelvis
-angles, 2.2–12.6 s): the error is no lag (shifting the estimate by ±2–25 ms only raises it)
-and little bias (−0.2 mm); it sits in the first ≈ 0.2 s after each re-rooting (−0.7 to
-−0.9 mm) and in double support (−0.6 mm), ≈ 0.05 mm mid-single-support. Two parts, each
-≈ 1 mrad: (a) Θ against the true pelvis pitch, 1.1 mrad RMS (1.35 in single support) —
-the beams' height change is read as a rotation about the hinge, but the foot turns about
-its bushes and sinks into them; weighting the gyro more (a laser model error of 3 mrad in R)
-brings Θ to 0.31 mrad, yet Δx_g stays at 0.51 mm because of (b): the root foot's own pitch
-(1.3 mrad RMS in single support, 1.8 in double) that (1 + ρ) and φ_load model to 0.87 mrad;
-a least-squares fit on the simulator's truth (hinge angle and rate, normal force, COP)
-still leaves 0.50–0.55 mrad (0.25 mm). Below that needs a measurement of the sole's pitch,
-which none of the controller's sensors gives.
+Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met). ``walk --json`` reports
+``metrics.dx_g_error_rms_m`` over the pattern; gravity-aware 8-step walk on reproduce's
+belief (K_g 1192.97 N/m): 0.43 mm at the default 1 ms delay (mean −0.21 mm), 0.48 mm at 0,
+0.53 at 2 ms, 0.78 at 4 ms. The error is no lag (shifting the estimate by ±1 ms raises
+it to 0.67–0.72 mm) and eq. (4) itself is not it: ℓ tan(true root hinge) matches the truth
+to 0.06 mm. The estimate's hinge angle is off by 0.85 mrad RMS. Where, by phase of the
+step (time since the root switched; the simulator's root-sole forces for the COP; 1 ms):
+
+=============================================  ======  =======  ======  ========  =========
+window                                         time    RMS      mean    share of  root COP
+                                                       [mm]     [mm]    MS error  [mm]
+=============================================  ======  =======  ======  ========  =========
+0–0.1 s after the switch (new root on its      6 %     1.00     −0.73   33 %      +70
+toe line, heel up ≈ 1.2 mm, 5 mrad toe-down)
+0.1–0.25 s single support                      9 %     0.46     −0.40   10 %      +16
+0.25–0.6 s single support                      21 %    0.12     +0.02   2 %       +6
+0.6–0.8 s single support (COP to the heel)     19 %    0.32     −0.12   10 %      −24
+double support, root loaded                    40 %    0.31     −0.20   22 %      −34
+double support, root unloading (< 100 N,       4 %     0.96     −0.60   22 %      −79
+pivoting on its heel line, toe up ≈ 4 mrad)
+=============================================  ======  =======  ======  ========  =========
+
+So two thirds of the squared error is the root foot **pivoting** on one bush line (toe
++0.12 m / heel −0.08 m from the hinge): after each switch the new root still stands on its
+toe bushes, and late in double support the rear root, unloaded by the front foot, rocks on
+its heel. There the foot's pitch is not the bushes' linear response that (1 + ρ) and
+φ_load model (ρΔθ + φ_load: 0.87 mrad RMS off the true sole pitch overall, 1.8 mrad right
+after a switch). What was tried, each on the same recorded run replayed offline or post hoc
+(``walk`` inputs and the simulator's truth), and why it fails:
+
+* the pelvis pitch from the gyro, the beams down-weighted (a laser model error σ of 0.3, 1,
+  3 mrad in R; or 2–30 mrad decaying over 50–200 ms after each switch): Θ gets closer to the
+  true pitch (1.03 → 0.31 mrad RMS) but Δx_g worsens (0.52–0.73 mm). The beams read a
+  pivoting foot's pitch with only (x_s − x_pivot)/l ≈ 0.73 (toe) / 0.82 (heel) of the
+  gyro's weight and its lifted hinge as a backward tilt, which partly cancels the missing
+  foot pitch; with the true pelvis pitch and today's foot model the error is 0.46 mm, with
+  the true pelvis *and* sole pitch 0.09 mm;
+* the foot's pitch from that beams-vs-gyro difference (a pivot state): the difference is
+  λ φ_f with λ = |x_pivot|/l = 0.27 / 0.18, so 0.2 mrad of pelvis-pitch error is 0.75–1.1
+  mrad of foot pitch (0.37–0.55 mm); post hoc even with the true sole height 0.65–0.98 mm;
+* the sole's sinking as a laser term s_z (N_root − N_cal) (s_z 0.3–1.5 µm/N, N from the COG
+  share or the true forces): 0.45–0.55 mm — the sole's height runs from +0.8 to −0.3 mm
+  within one stance at about constant load (the pivot and the contacts' creep, not
+  compression);
+* the joint DOB's support-ankle torque (+ the spring feed-forward) as a hinge reading:
+  2.5 mrad RMS in single support, 3.7 in double — worse than the beams; the pivot's moment
+  balance (hinge torque = N x_pivot − F_x h) needs N to ≈ 1 N (0.18 mrad/N);
+* a static least-squares fit *on the truth* of the hinge against every controller-side
+  signal (laser angle, load share, commanded and measured acceleration, rates): 0.35 mm,
+  an optimistic bound for any static foot model.
+
+Below ≈ 0.35 mm needs a measurement of the sole's contact (a force/COP sensor per foot, or
+the sole's pitch), which none of the controller's sensors gives. Two fixes here did help
+the laser-loss rungs, not the healthy walk: the bias-step monitor's rest after a switch
+(above) and the stuck beam's full rewind.
 """
 
 from __future__ import annotations
