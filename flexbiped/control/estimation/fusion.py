@@ -104,9 +104,9 @@ higher it stood. Now the roll is 0.1 mrad off after the rewind and the walk stan
 Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
 RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
 reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded run replayed
-through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's pitch on its
-bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
-torque nor by the load), which every sensor sees and the sole-frame truth excludes.
+through both, an earlier commit): 0.53 mm RMS (eqs. 1–4: 0.62 mm); the rest is the support
+foot's pitch on its bushes, which every sensor sees and the sole-frame truth excludes (the
+budget below).
 
 Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met). ``walk --json`` reports
 ``metrics.dx_g_error_rms_m`` over the pattern; gravity-aware 8-step walk on reproduce's
