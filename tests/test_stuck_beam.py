@@ -94,3 +94,46 @@ def test_walk_with_a_stuck_beam_stands_for_beliefs_near_the_identified(K_g):
     assert r["travelled_distance"] >= 0.9 * r["planned_distance"]
     assert r["final_mode"] == "laser-imu" and r["safe_stop_time"] is None
     assert r["estimate_error_rms_m"] < 1.5e-3
+
+
+def _one_beam_roll(seconds: float, bias_error: float) -> np.ndarray:
+    """Two beams until 2 s, then the left one lost; the body sways in roll ±30 mrad at
+    0.4 Hz and the roll gyro's bias moves by ``bias_error`` [rad/s] at the loss (what the
+    two beams had learnt is then that far off). An accelerometer reads the true tilt plus
+    white noise of 0.2 m/s² (walking accelerations the command does not predict). Returns
+    the roll error (estimate − truth) [rad] per period."""
+    f = DeflectionFusion(DT, 0.41, B.pendulum_length, B, CFG.sensors.imu, CFG.sensors.laser,
+                         MODEL, CFG.controller.laser_gate, 0.05)
+    V = np.zeros((9, 3))
+    V[0], V[1] = (0.0, 0.2, 0.0), (0.0, 0.0, 0.56)
+    V[2:4] = ((SRC_X, HALF, SRC_Z), (SRC_X, -HALF, SRC_Z))
+    V[4:6] = (0.0, 0.0, -1.0)
+    rng = np.random.default_rng(11)
+    sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
+    n = int(seconds / DT)
+    t = np.arange(n) * DT
+    phi = 0.03 * np.sin(2 * math.pi * 0.4 * np.clip(t - 1.0, 0.0, None))
+    rate = np.gradient(phi, DT)
+    err = np.zeros(n)
+    for k in range(n):
+        d = np.round(_beams(0.0, phi[k]) / 50e-6) * 50e-6
+        ok = np.array([t[k] < 2.0, True])
+        b = -0.006 + (bias_error if t[k] >= 2.0 else 0.0)
+        gyro = np.array([rate[k] + b, 0.0, 0.0]) + sg * rng.standard_normal(3)
+        acc = 9.81 * np.array([0.0, math.sin(phi[k]), math.cos(phi[k])]) + \
+            0.2 * rng.standard_normal(3)
+        f.update(t[k], V, "right", np.where(ok, d, np.nan), ok, gyro, True, acc, True,
+                 (0.0, 0.0), 0.3 <= t[k] < 1.0, False)
+        err[k] = f.S[fk.R_TH] - phi[k]
+    return err
+
+
+def test_one_beam_roll_is_bounded_by_the_accelerometer():
+    """On one beam (``laser-imu``) the roll is the gyro's: here its bias is ≈ 0.6 mrad/s off
+    after the loss (1 s of two-beam learning leaves 0.3, the bias then moves by 0.3; the
+    walk's roll bias was 0.3 mrad/s off when ``laser-stuck-left@5`` hit). The gyro alone
+    drifts to 18 mrad by 30 s; the accelerometer's tilt (a consider update, R = (0.05 rad)²,
+    its roll offset learnt only on two beams) holds the roll within 5 mrad (measured 3.2)."""
+    err = _one_beam_roll(30.0, -3e-4)
+    late = slice(int(20.0 / DT), None)
+    assert np.max(np.abs(err[late])) < 5e-3

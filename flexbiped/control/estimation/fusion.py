@@ -43,13 +43,18 @@ with Δφ from the roll filter.
 * lasers: z = θ_r + Δθ_L(lasers), R = σ_D²/(n l²) for n beams, σ_D² = res²/12 + noise²
   (50 µm quantisation: σ_D = 14.4 µm; at l = 0.44 m two beams give 2.3e-5 rad); one beam adds
   the roll filter's variance (L/2)² P_Φ / l²;
-* accelerometer (only when no laser is alive): tilt z = (a_x − f_x)/f_z, roll (f_y − a_y)/f_z
+* accelerometer (for the pitch when no laser is alive, for the roll when fewer than two
+  are: one beam cannot see the roll): tilt z = (a_x − f_x)/f_z, roll (f_y − a_y)/f_z
   with f the specific force and a the commanded COG acceleration (the pelvis moves with the
-  COG), minus an offset learnt (τ = 2 s) while the lasers were alive (the 20 mg zero-g offset
-  would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does not
-  predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
+  COG), minus an offset learnt (τ = 2 s) while the lasers saw that angle (the 20 mg zero-g
+  offset would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does
+  not predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
   (a Schmidt "consider" update: too coarse to teach the gyro's bias; measured on
-  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update).
+  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update). On one beam the
+  roll was the gyro's alone and drifted with its bias's error (0.3 mrad/s on
+  ``--fault laser-stuck-left@5``: +3.8 mrad by 13 s); with the accelerometer it stays
+  within 1.5 mrad, and the one-beam pitch (which uses that roll) improves: Δx_g error
+  ``laser-left@5`` 0.73 → 0.56 mm, ``laser-stuck-left@5`` 0.72 → 0.57 mm.
 * gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
   hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
   a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to

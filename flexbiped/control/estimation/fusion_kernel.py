@@ -315,11 +315,16 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     if accel_ok and accel[2] > 5.0 and math.isfinite(accel[0]) and math.isfinite(accel[1]):
         tilt0 = (ax - accel[0]) / accel[2]
         tilt1 = (accel[1] - ay) / accel[2]
-        if n_alive > 0:  # learn the accelerometer's offset against the lasers
+        # the offsets are learnt against the lasers where they see the angle (the pitch on
+        # one beam or two, the roll on two); where they do not, the accelerometer bounds
+        # the gyro's drift (one beam cannot see the roll: ``laser-imu``'s roll)
+        if n_alive > 0:
             S[ACC_OFF] += Pm[ACC_A] * (tilt0 - S[P_TH] - S[ACC_OFF])
-            S[ACC_OFF + 1] += Pm[ACC_A] * (tilt1 - S[R_TH] - S[ACC_OFF + 1])
         else:
             _correct_angle(S, P_TH, tilt0 - S[ACC_OFF], Pm[ACC_VAR])
+        if n_alive == 2:
+            S[ACC_OFF + 1] += Pm[ACC_A] * (tilt1 - S[R_TH] - S[ACC_OFF + 1])
+        else:
             _correct_angle(S, R_TH, tilt1 - S[ACC_OFF + 1], Pm[ACC_VAR])
     k = 1.0 / (1.0 + Pm[RHO])
     ell = Pm[ELL]
