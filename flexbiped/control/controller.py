@@ -407,9 +407,14 @@ class Controller:
         task = ref.task
         laser = m.laser
         valid = self._laser_valid
-        if self.ground is not None and t >= t1 and all(valid.tolist()):  # issue 16
+        if self.ground is not None and t >= t1 and any(valid.tolist()):  # issue 16
+            # per beam: while one beam is lost (a swing foot under it), the other one's
+            # edges must still be read as ground — else the fusion's gate, its allowance
+            # grown over the gap, takes a 2 cm step down as 22 mm of Δx_g (measured on
+            # step:-0.02@0.77: the right beam on the swing foot while the left crossed)
             (xl, _, zl), (xr, _, zr), (_, _, ul), (_, _, ur) = self.kin.vectors[2:6].tolist()
-            laser = np.array(self._ground_corrected(t, laser.tolist(), (-zl / ul, -zr / ur),
+            seen = np.where(valid, laser, np.nan).tolist()
+            laser = np.array(self._ground_corrected(t, seen, (-zl / ul, -zr / ur),
                                                     (ul, ur), 0.5 * (xl + xr), f.offset))
         f.update(t, self.kin.vectors, self.support, laser, valid, m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid,
