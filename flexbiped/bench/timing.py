@@ -180,7 +180,7 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, rtf, runs, longest, walk = [], [], [], [], [], [], []
+    mj, loop, ctrl, rtf, runs, longest, walk, longest_w = [], [], [], [], [], [], [], []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": [],
                                        "walker": []}
     for _ in range(repeat):
@@ -198,8 +198,10 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
-        w = controller_step(cfg, meas, controller, walker=True)[100:]
+        w_all = controller_step(cfg, meas, controller, walker=True)
         del meas  # not alive during the next run's walk (see closed_loop)
+        longest_w.append(max(w_all))
+        w = w_all[100:]
         walk += w
         per_run["walker"].append(_stats(w)[0])
     # the NumPy reference path, for comparison: one run only
@@ -217,6 +219,7 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     # included: a robot's period is 1 ms, so this must stay below 1000 µs.
     out["controller_step_max_us"] = 1e6 * max(longest)
     out["controller_step_max_us_runs"] = [round(1e6 * v, 1) for v in longest]
+    out["walker_step_max_us"] = 1e6 * max(longest_w)  # the same for the Walker
     out["controller_step_numpy_us"] = _stats(numpy_ctrl)[0]
     out["closed_loop_over_mj_step"] = out["closed_loop_step_us"] / out["mj_step_us"]
     out["walk_wall_s"] = float(np.median([r["walk_wall_s"] for r in runs]))

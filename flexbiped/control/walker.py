@@ -263,6 +263,18 @@ class Walker:
                      and not b.terrain_swing else None)
         #: [(t, step, extension [s])] of the lift-offs held back
         self.holds: list[tuple[float, int, float]] = []
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load (or compile) the compiled parts of the period now, on throwaway copies, not
+        in the first 1 kHz periods (measured: the first two periods took 3 ms each, numba
+        loading ``fill_reference`` and ``dcm_pair`` from its cache)."""
+        b = self.bal
+        a, e = (DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, self.dt,
+                              b.max_offset) for _ in range(2))
+        a.update_with(e, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (-1.0, 1.0, -1.0, 1.0), True,
+                      (True, True))
+        fill_reference(np.zeros_like(self.sample._buf), self._rows[0].copy(), a._s)
 
 
     # -- what results state -----------------------------------------------------------
