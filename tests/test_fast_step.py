@@ -1,8 +1,8 @@
 """The fast calls of the 1 kHz step against the plain calls they replace, bit for bit, on a
 recorded walk: ``compiled_step.encoder_step`` (the encoders' finite check, last good angles,
 filtered derivative and the rigid model's qpos in one call) against the NumPy path a held
-reading still takes, and the entry points of ``control.fast_call`` (the fusion kernel, the
-support-frame rotation) against numba's dispatcher. For the paper's ``Controller``, for the
+reading still takes, and the entry point of ``control.fast_call`` for the support-frame
+rotation against numba's dispatcher. For the paper's ``Controller``, for the
 ``Walker`` a driver builds (stabilizer on), and for a driver whose arrays are not the
 controller's own float64 layout (strided views, lists), which must take the checked path."""
 
@@ -45,10 +45,9 @@ def _controller(cfg, model, n):
 
 def _plain(c: Controller) -> Controller:
     """The controller with its fast calls replaced by the plain ones: the encoders through
-    NumPy and ``PseudoDifferentiator`` (as when a reading is held), the fusion kernel and the
-    rotation through numba's dispatcher."""
+    NumPy and ``PseudoDifferentiator`` (as when a reading is held), the rotation through
+    numba's dispatcher."""
     c._encoders = lambda *args: False
-    c.fusion._fast = fusion_step
     c.kin._rotate = _rotate_into_support_frame
     return c
 
@@ -72,8 +71,7 @@ def test_the_fast_calls_are_in_force(walk):
     (while each kernel has its one compiled version; another test may have made more)."""
     cfg, model, meas = walk
     c = _controller(cfg, model, len(meas))
-    for fast, kernel in ((c.fusion._fast, fusion_step), (c.kin._rotate,
-                                                          _rotate_into_support_frame),
+    for fast, kernel in ((c.kin._rotate, _rotate_into_support_frame),
                          (c._encoders, encoder_step)):
         assert (fast is not kernel) == (len(kernel.signatures) == 1)
     assert len(encoder_step.signatures) == 1  # nothing else calls it
@@ -102,8 +100,9 @@ def test_walker_fast_and_plain_calls_give_identical_commands(walk):
 
 @pytest.mark.filterwarnings("ignore::numba.NumbaPendingDeprecationWarning")  # a list's typing
 def test_a_driver_with_other_array_layouts_gets_the_same_commands(walk):
-    """Strided readings and lists (a driver's log columns) take the checked path — the
-    dispatcher, which converts — and give the float64 driver's commands."""
+    """Strided readings and lists (a driver's log columns): the encoder angles copied into
+    the controller's buffer, the fusion's readings through numba's dispatcher, which
+    converts — the float64 driver's commands."""
     cfg, model, meas = walk
     meas = meas[:1500]  # calibration, then the first steps of the pattern
     odd = []
@@ -116,4 +115,4 @@ def test_a_driver_with_other_array_layouts_gets_the_same_commands(walk):
                                gyro_valid=m.gyro_valid, accel_valid=m.accel_valid))
     a, b = _controller(cfg, model, len(meas)), _controller(cfg, model, len(meas))
     _same_commands(a, b, a, b, meas, odd)
-    assert any(sig[6].layout == "A" for sig in fusion_step.signatures)  # the checked path
+    assert any(sig[6].layout == "A" for sig in fusion_step.signatures)  # another version

@@ -24,10 +24,12 @@ task reference, its gains and the measured task state are stacked 18-/12-vectors
 eq. (22)–(23) is a handful of array operations; scalar logic (lasers, gains, feed-forward)
 runs on Python floats. The encoders' part (finite check, last good angles, filtered
 derivative, the rigid model's qpos) is one compiled call (``compiled_step.encoder_step``;
-a held reading takes the NumPy path), and the compiled kernels are called through their
-entry points (``control.fast_call``); ``arr.item(i)``, not ``arr[i].item()`` (a NumPy scalar
-first: 4× slower). Measured (``flexbiped bench --repeat 2``, this 2-core machine, the same
-minute): step median 20 µs with the fusion estimator (main 57ebd40: 27.6 µs).
+a held reading takes the NumPy path), and the compiled kernels whose arguments are all
+the controller's own are called through their entry points (``control.fast_call``; the
+fusion's, fed the driver's arrays, keeps the dispatcher); ``arr.item(i)``, not
+``arr[i].item()`` (a NumPy scalar first: 4× slower). Measured (``flexbiped bench
+--repeat 2``, this 2-core machine, the same minute): step median 20 µs with the fusion
+estimator (main 57ebd40: 27.6 µs).
 """
 
 from __future__ import annotations

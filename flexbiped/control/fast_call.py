@@ -11,10 +11,11 @@ dispatcher itself, which stays correct.
 
 Only for arguments whose types the caller owns: the entry point does not check dtypes,
 strides or dimensions (an int64 or a strided array would be read as the compiled float64
-layout), so a kernel fed a robot driver's arrays checks them first and takes the dispatcher
-for anything else (``DeflectionFusion.update``: dtype, ndim and contiguity of the
-Measurement's readings, ≈ 0.05 µs against the dispatcher's ≈ 0.4 µs), or copies them into
-its own buffer (``Controller.step``: the encoder angles).
+layout), so a kernel fed a robot driver's arrays keeps the dispatcher (the fusion's
+Measurement readings) or copies them into its own buffer first (``Controller.step``: the
+encoder angles). Checking the driver's four arrays in Python instead (dtype, ndim and
+contiguity each) costs more than it saves: measured 0.49 µs against the dispatcher's
+0.37 µs for ``fusion_step``'s 16 arguments.
 """
 
 from __future__ import annotations

@@ -178,7 +178,6 @@ import mujoco
 import numpy as np
 
 from flexbiped.control.estimation import fusion_kernel as fk
-from flexbiped.control.fast_call import single_entry_point
 from flexbiped.model.names import SOLE_SITES
 
 #: Accelerometer tilt variance [rad²] (see the module note).
@@ -186,7 +185,6 @@ ACCEL_TILT_VAR = 0.05 ** 2
 #: Time constant of the accelerometer-offset learning [s].
 ACCEL_OFFSET_TAU = 2.0
 _SUPPORT = {"right": 0, "left": 1}
-_F64, _BOOL = np.dtype(np.float64), np.dtype(np.bool_)
 
 
 def foot_masses(model: mujoco.MjModel) -> tuple[float, float, float, float]:
@@ -264,9 +262,6 @@ class DeflectionFusion:
         fk.fusion_step(self.S.copy(), self.H.copy(), Pm, 0.0, V, 0, np.full(2, 0.6),
                        np.ones(2, dtype=bool), np.zeros(3), True, np.array([0.0, 0.0, 9.81]),
                        True, 0.0, 0.0, True, False)
-        #: ``fusion_step`` as called when the driver's readings have the types it was loaded
-        #: for (``control.fast_call``; checked every period in :meth:`update`)
-        self._fast = single_entry_point(fk.fusion_step)
 
     @property
     def offset(self) -> tuple[float, float]:
@@ -311,21 +306,8 @@ class DeflectionFusion:
         """
         if not self._cal_done and not calibrating and self.S[fk.CAL_N] > 0:
             self._solve_calibration()
-        # The driver's arrays as the warm-up's (1-D, float64 / bool, contiguous): the
-        # compiled version's entry point, without the dispatcher's per-argument typing
-        # (≈ 0.3 µs of the 1 kHz step; the entry point reads any array as that layout);
-        # anything else through the dispatcher, which checks, converts or compiles.
-        try:
-            plain = (laser.dtype is _F64 and gyro.dtype is _F64 and accel.dtype is _F64
-                     and valid.dtype is _BOOL
-                     and laser.ndim == gyro.ndim == accel.ndim == valid.ndim == 1
-                     and laser.flags.c_contiguous and gyro.flags.c_contiguous
-                     and accel.flags.c_contiguous and valid.flags.c_contiguous)
-        except AttributeError:  # not arrays (a driver's lists)
-            plain = False
-        step = self._fast if plain else fk.fusion_step
         (self.dx, self.dq, self.roll, self.n_lasers, self.lasers_now, self.gyro_alive,
-         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = step(
+         self.sigma_dx, self.dx_rate, self.switch_dtheta, dqs) = fk.fusion_step(
             self.S, self.H, self.Pm, t, V, _SUPPORT[support], laser, valid, gyro, gyro_ok, accel,
             accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
         if calibrating:
