@@ -717,9 +717,9 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            rx, ry = c.heading.to_support(buf.item(0) - ox, buf.item(1) - oy)  # (support axes)
             dz = tilt_x * rx + tilt_y * ry
-            buf[2] += min(max(dz, 0.0), 0.05)
+            buf[2] = buf.item(2) + min(max(dz, 0.0), 0.05)  # (floats: no NumPy scalars)
         elif self._lower_front and ph.kind == "double":
             # Double support: the front foot is held at its landing in the rear root's rigid
             # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
@@ -737,7 +737,7 @@ class Walker:
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = c.origin.item(0)
-                buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
+                buf[2] = buf.item(2) + max(tilt_x, self._tilt_min) * (buf.item(0) - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
