@@ -460,6 +460,13 @@ class Controller:
             return np.zeros(12)
         return self._J_n @ self._d12
 
+    def support_ankle_torque(self) -> float:
+        """The support ankle pitch's spring torque [N m]: its DOB load torque plus the spring
+        feed-forward it carried (the lean reference of ``estimation.ground``)."""
+        if self._J_n is None:
+            return 0.0
+        return float(self._J_n[self._ankle] @ self._d12) + self._ff_last
+
     def swing_load_torques(self) -> np.ndarray:
         """The non-root leg's :meth:`load_torques`, controller order (hip yaw … ankle roll;
         ``estimation.touchdown``)."""
@@ -475,8 +482,7 @@ class Controller:
         cl, cr = zero if zero is not None else (self.deflection.offset, self.deflection.offset)
         tau = None
         if self._ground_torque and self._J_n is not None:
-            a = self._ankle
-            tau = float(self._J_n[a] @ self._d12) + self._ff_last
+            tau = self.support_ankle_torque()
         self.ground.update(t, (pred[0] - laser[0] - cl, pred[1] - laser[1] - cr), lever, tau)
         return list(self.ground.corrected((laser[0], laser[1]), u_z))
 

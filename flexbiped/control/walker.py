@@ -62,6 +62,7 @@ from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
+from flexbiped.control.estimation.sole_tilt import SoleTilt
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
@@ -79,6 +80,12 @@ _PLAN_COLS = [3, 4, 9, 10, 21, 22]
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
+#: The COG lean over a tilted support sole (``balance.terrain_lean``): the tilt's dead band
+#: [rad] and the largest lean [m].
+LEAN_DEADBAND = 0.015
+LEAN_MAX = 0.08
+#: The lean follows the sole's roll too (y, z_g tan φ).
+LEAN_ROLL = True
 #: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
 FINAL_YAW_FIX = math.radians(6.0)
 #: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
@@ -255,6 +262,10 @@ class Walker:
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
+        #: The support sole's tilt to gravity (``estimation.sole_tilt``; issue 16), or None,
+        #: and the COG lean along the sole it asks [m] (``_terrain_lean``).
+        self.tilt = SoleTilt(dt, self.calibrate) if b.terrain_lean else None
+        self._lean_x = self._lean_y = 0.0
         #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
         #: not with the touchdown-ended swings (they time the swing themselves)
         self.hold = (LiftOffHold(self._heel, b.hold_fraction, b.hold_increment,
@@ -321,6 +332,8 @@ class Walker:
         k = 0 if k < 0 or not math.isfinite(t) else (self.n - 1 if k >= self.n else k)
         ph = self.pattern.phases[self._idx[k]]
         c = self.controller
+        if self.tilt is not None:
+            self._terrain_lean(m)
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
         b = self.bal
@@ -346,6 +359,8 @@ class Walker:
         self._fill(t, k, ph)
         if self.terrain is not None:
             self._terrain_fill(t, ph)
+        if self._lean_x != 0.0 or self._lean_y != 0.0:
+            self._lean_fill()
         return c.step(m)
 
     # -- the swing on unknown ground (control.swing) --------------------------------------
@@ -445,6 +460,36 @@ class Walker:
             buf[11] += vz
             buf[17] += az
 
+    def _terrain_lean(self, m: Measurement) -> None:
+        """The support sole's tilt (``estimation.sole_tilt``, last period's kinematics and
+        ankle torque) and the COG lean it asks: z_g tan ψ [m] along the sole's x, ψ less a
+        dead band of ``LEAN_DEADBAND`` (the estimate's ±13 mrad in double support on the
+        level floor), bounded by ``LEAN_MAX``."""
+        c = self.controller
+        if c.support is None:
+            return
+        kappa = 1.0 / (c.ground.stiffness if c.ground is not None else c.k_theta)
+        tl = self.tilt
+        tl.update(m.t, m.gyro, m.gyro_valid, c.kin.vectors[4], kappa * c.support_ankle_torque())
+        self._lean_x = self._lean_of(tl.pitch)
+        if LEAN_ROLL:
+            self._lean_y = self._lean_of(tl.roll)
+
+    def _lean_of(self, a: float) -> float:
+        """z_g tan(a less the dead band) [m], bounded (:meth:`_terrain_lean`)."""
+        a = math.copysign(max(abs(a) - LEAN_DEADBAND, 0.0), a)
+        return min(max(self._z_g * math.tan(a), -LEAN_MAX), LEAN_MAX)
+
+    def _lean_fill(self) -> None:
+        """The COG reference moved by the lean (world frame: along the support sole's x)."""
+        c, buf = self.controller, self.sample._buf
+        lx, ly = self._lean_x, self._lean_y
+        if c.heading.active:
+            cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
+            lx, ly = cs * lx - sn * ly, sn * lx + cs * ly
+        buf[3] += lx
+        buf[4] += ly
+
     def _swing_lean(self, x: float, y: float) -> float:
         """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the
         set reads no laser): ``estimation.ground.sole_lean``."""
@@ -524,6 +569,7 @@ class Walker:
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
+        gx, gy = gx - self._lean_x, gy - self._lean_y  # over a tilted sole (``terrain_lean``)
         rot = c.heading.active  # a turning plan: the support frame's axes are yawed
         if rot:
             cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)

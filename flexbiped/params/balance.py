@@ -213,6 +213,10 @@ Attributes:
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
+    terrain_lean: beyond the paper (issue 16): the COG along gravity over a tilted support
+        sole — the sole's pitch to the world from the pelvis gyro, the encoders and the
+        ankle torque (``control.estimation.sole_tilt``), the COG reference and the
+        stabilizer's measured COG moved by z_g tan ψ along the sole (``control.walker``).
 """
 
 from typing import Literal
@@ -251,6 +255,7 @@ class BalanceParams(StrictModel):
     max_step_width: Positive = Field(default=0.34, le=1.0)
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
+    terrain_lean: bool = False
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
