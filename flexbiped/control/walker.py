@@ -471,9 +471,9 @@ class Walker:
         kappa = 1.0 / (c.ground.stiffness if c.ground is not None else c.k_theta)
         tl = self.tilt
         tl.update(m.t, m.gyro, m.gyro_valid, c.kin.vectors[4], kappa * c.support_ankle_torque())
-        self._lean_x = self._lean_of(tl.pitch)
+        self._lean_x = self._lean_of(tl.static[0])
         if LEAN_ROLL:
-            self._lean_y = self._lean_of(tl.roll)
+            self._lean_y = self._lean_of(tl.static[1])
 
     def _lean_of(self, a: float) -> float:
         """z_g tan(a less the dead band) [m], bounded (:meth:`_terrain_lean`)."""

@@ -56,11 +56,20 @@ class SoleTilt:
     """
 
     def __init__(self, dt: float, window: tuple[float, float] = (0.3, 1.0),
-                 cutoff: float = 20.0, limit: float = 0.2):
+                 cutoff: float = 20.0, limit: float = 0.2, rate_gate: float = 0.05,
+                 static_cutoff: float = 5.0):
         self.dt = dt
         self.window = window
         self.limit = limit
+        self.rate_gate = rate_gate
         self._a = 1.0 - math.exp(-cutoff * dt)
+        self._a_rate = 1.0 - math.exp(-10.0 * dt)
+        self._a_static = 1.0 - math.exp(-static_cutoff * dt)
+        self.rate = np.zeros(2)  # d/dt of (pitch, roll), low-passed [rad/s]
+        #: (pitch, roll) of a sole at rest on its ground [rad]: follows (:attr:`pitch`,
+        #: :attr:`roll`) by ``static_cutoff`` only while their rates stay below
+        #: ``rate_gate``, else holds (a sole turning over its edge is no ground's slope)
+        self.static = np.zeros(2)
         self._sum = np.zeros(2)  # gyro (ω_x, ω_y) summed over the window [rad/s]
         self._n = 0
         self.bias = np.zeros(2)
@@ -99,5 +108,13 @@ class SoleTilt:
         self.raw_pitch = min(max(th_r + dtheta - self.theta, -lim), lim)
         self.raw_roll = min(max(self.phi - ph_r, -lim), lim)
         a = self._a
+        p0, r0 = self.pitch, self.roll
         self.pitch += a * (self.raw_pitch - self.pitch)
         self.roll += a * (self.raw_roll - self.roll)
+        ar, st = self._a_rate, self.static
+        self.rate[0] += ar * ((self.pitch - p0) / self.dt - self.rate[0])
+        self.rate[1] += ar * ((self.roll - r0) / self.dt - self.rate[1])
+        if abs(self.rate[0]) < self.rate_gate:
+            st[0] += self._a_static * (self.pitch - st[0])
+        if abs(self.rate[1]) < self.rate_gate:
+            st[1] += self._a_static * (self.roll - st[1])
