@@ -69,16 +69,67 @@ def test_the_bound():
     assert st.raw_pitch == pytest.approx(st.limit)
 
 
-def test_level_walk_with_the_lean():
-    """The lean must not break the level walk: 8 steps, no fall, ≥ 90 % of the plan
-    (must-show configuration plus ``balance.terrain_lean``)."""
-    from flexbiped.analysis.terrain_metrics import walk_case
+def _tilt_walk(terrain: str):
+    """One must-show walk (``--stabilizer --ground-estimator torque``, terrain swing) with
+    ``balance.terrain_lean``: its summary and, per period, (t, phase is single, the root's
+    true toe-up pitch and roll from the simulator, the estimate's)."""
+    import mujoco
+
+    from flexbiped.model.names import SOLE_SITES
     from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
 
     cfg = with_overrides(Config(), {
-        "terrain": "flat", "gait.steps": 8, "controller.ground_estimator": "torque",
+        "terrain": terrain, "gait.steps": 8, "controller.ground_estimator": "torque",
         "dcm_feedback": True, "balance.terrain_swing": True, "balance.terrain_lean": True})
-    row = walk_case(cfg)
-    assert not row["fell"]
-    assert row["steps"] == 8
-    assert row["travel_fraction"] >= 0.9
+    rows = []
+
+    def observe(rig, k):
+        walker = rig.loop.controller
+        c = walker.controller
+        if c.support is None:
+            return
+        site = mujoco.mj_name2id(rig.model, mujoco.mjtObj.mjOBJ_SITE,
+                                 SOLE_SITES[1 if c.support == "left" else 0])
+        R = rig.data.site_xmat[site].reshape(3, 3)
+        rows.append((k * DT, c.ref.phase == "single", c.support == "left",
+                     math.atan2(R[2, 0], R[2, 2]), math.atan2(R[2, 1], R[2, 2]),
+                     walker.tilt.pitch, walker.tilt.roll))
+
+    _, summary, _ = run_walk(cfg, "gravity-aware", observer=observe)
+    return summary, np.array(rows, dtype=float)
+
+
+def _single_support_errors(a: np.ndarray) -> tuple[float, float, float]:
+    """RMS and max |pitch error| and RMS roll error [rad] in single support, 0.1 s after
+    each root switch on (the low-pass smooths the switch's jump), after the zero window."""
+    t, single, left = a[:, 0], a[:, 1] > 0.5, a[:, 2]
+    switch = np.r_[True, left[1:] != left[:-1]]
+    last = np.maximum.accumulate(np.where(switch, t, -np.inf))
+    m = single & (t - last > 0.1) & (t > 1.0)
+    ep, er = a[m, 5] - a[m, 3], a[m, 6] - a[m, 4]
+    return float(np.sqrt(np.mean(ep ** 2))), float(np.max(np.abs(ep))), \
+        float(np.sqrt(np.mean(er ** 2)))
+
+
+def test_level_walk_with_the_lean():
+    """The lean must not break the level walk (8 steps, no fall, ≥ 90 % of the plan), and
+    the sole's tilt estimate stays near the truth (measured 4.5 / 10.9 mrad pitch RMS / max,
+    2.5 mrad roll RMS in single support)."""
+    summary, a = _tilt_walk("flat")
+    assert not summary["fell"]
+    assert summary["steps_completed"] == 8
+    assert summary["travelled_distance"] / summary["planned_distance"] >= 0.9
+    rms, worst, roll = _single_support_errors(a)
+    assert rms < 0.007 and worst < 0.02 and roll < 0.005
+
+
+def test_down_ramp_with_the_lean():
+    """−5° from 0.4 m: walks with the lean; the support sole's pitch is read to ≈ 7 mrad RMS
+    in single support (measured 6.7 RMS, 16.9 max) where the truth reaches 0.09–0.12."""
+    summary, a = _tilt_walk("slope:-5@0.4")
+    assert not summary["fell"]
+    assert summary["travelled_distance"] / summary["planned_distance"] >= 0.9
+    rms, worst, _ = _single_support_errors(a)
+    assert rms < 0.01 and worst < 0.03
+    assert np.max(np.abs(a[a[:, 0] > 1.0, 3])) > 0.08  # the truth did tilt: a real test
