@@ -84,6 +84,30 @@ rigid model's relative sole pitch drifted to −0.04…−0.08 rad (the hinges' 
 the walk fell at 5.5 s; shifting the COG reference by z_g tan 5° on the up-ramp (true slope,
 as an oracle): still falls (8.3–8.6 s at 0.77 m).
 
+Why the +5° ramp still falls (branch terrain6, with ``balance.terrain_lean``, which keeps
+the COG over the ankle along gravity on a tilted sole: ``control.walker._terrain_lean``).
+Measured on ``slope:5@0.77`` (the first landing fully on the ramp, no straddle), in order:
+(1) the swing lands 5–7 mm above its plan (the ramp) still descending at ≈ 0.15 m/s and the
+stiff single-support swing law presses it to the plan: 120–300 N for ≈ 40 ms, the rear foot
+unloads for a moment, the COP jumps to the front toe; (2) the front foot bounces off and
+stays off the whole double support (its DOB load ≈ 0; the rigid model has it at z = 0: the
+rear hinge's backward lean, −20 mm Δx_g, puts it ≈ 10 mm higher than the model); (3) with
+the rear sole alone the COP sits on its heel (−83 mm) and its outer edge (+137 mm, margin 0)
+while the plan moves the COG onto the front foot: the rear sole turns toe-up 0.05 rad, the
+lateral DCM overshoots by 45 mm, and at lift-off the landed foot takes the whole load on its
+outer edge and the robot falls outward (7.8–8.1 s). On the level floor the front foot
+carries 80–365 N from 0.2 s into the double support, on its toe's bushes (true COP +120 mm;
+the DOB's τ̂_ankle/F̂_z reads 80–113 mm). Tried and dropped (each: the table's flat, ±5°
+rows; none walked +5°): the landed sole's pitch from the ground's turn after touchdown (the
+encoders' relative pitch 50 ms after it; the level walk fell at 10.2 s); a compliant landed
+pitch in double support (falls at 5 s on the level floor); the sole turned by the DOB's COP
+estimate while it stands on its toe (the front foot carries nothing to estimate on the
+ramp; −5° fell at 6.7 s); the map's pitch through ``plane_at`` (reads −0.08…+0.003 where
+the ramp is +0.087: the map's ±10 mm there); pressing at most 2–4 mm under the contact;
+``hold_above`` 3–5 mm; ``gait.double_support_load`` on the landed height (the compliant
+double-support gains follow its −30 mm command by 7 mm), also with stiff double supports;
+lowering the landed foot by the lean's change in double support (−5° fell at 7.8 s).
+
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
 

@@ -462,9 +462,20 @@ class Walker:
 
     def _terrain_lean(self, m: Measurement) -> None:
         """The support sole's tilt (``estimation.sole_tilt``, last period's kinematics and
-        ankle torque) and the COG lean it asks: z_g tan ψ [m] along the sole's x, ψ less a
-        dead band of ``LEAN_DEADBAND`` (the estimate's ±13 mrad in double support on the
-        level floor), bounded by ``LEAN_MAX``."""
+        ankle torque) and the COG lean it asks (``balance.terrain_lean``): z_g tan ψ [m]
+        along the sole's x and z_g tan φ along its y, from the tilt at rest
+        (``SoleTilt.static``) less a dead band of ``LEAN_DEADBAND`` (the estimate's ±13 mrad
+        in double support on the level floor), bounded by ``LEAN_MAX``. The COG reference
+        moves by it (:meth:`_lean_fill`) and the stabilizer measures the COG less it
+        (``_measured``): both then hold the COG over the ankle along gravity, not along the
+        tilted sole's normal.
+
+        Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
+        balance.terrain_swing=true --set balance.terrain_lean=true``, 8 steps, 1 ms delay):
+        level, −5°, ±2 cm steps at 0.77 m walk as without it (level 98.4 %: the dead band
+        keeps the lean off); the +5° ramp from 0.4 m falls at 7.04 s (without: 7.10 s) with
+        27 % of the plan walked (19 %); from 0.77 m at 8.05 s. Not enough: what still fails
+        there is the first landing on the ramp (``control.swing``'s notes)."""
         c = self.controller
         if c.support is None:
             return

@@ -34,8 +34,20 @@ load and one torque does not give Δθ; gravity-aware, 8 steps, ``--stabilizer
 --ground-estimator torque --set balance.terrain_swing=true``).
 
 The estimate is low-passed (``cutoff``) and bounded (``limit``); :attr:`pitch` and
-:attr:`roll` are 0 until the window has ended or while the gyro is invalid (the integral
-holds: a gap of the gyro leaves ψ as it was).
+:attr:`roll` are 0 until the window has ended; while the gyro is invalid the integral holds
+(a gap of the gyro leaves ψ as it was). In the closed loop (``tests/test_terrain_lean.py``,
+single support from 0.1 s after each root switch, 1 ms delay, with ``terrain_lean``): level
+walk 4.5 / 10.9 mrad pitch RMS / max, roll 2.5 mrad RMS; −5° ramp 6.7 / 16.9 mrad where the
+truth reaches 0.09–0.12 rad; +5° from 0.77 m until 0.5 s before its fall 9.3 / 55 mrad (the
+low-pass lags a sole turning over its heel at 0.3 rad/s).
+
+:attr:`static` (what the walker's lean uses) follows (pitch, roll) only while their rates
+stay below ``rate_gate``: a sole turning over its edge is no slope of the ground, and
+leaning the COG after it is a positive feedback — the foot turns because the ankle asks
+more than the sole's edge can give (the COP at the heel), and the lean asks more still.
+Measured with the ungated lean: the −5° ramp fell at 12.9 s in the final stance (it walks
+with the gate), the +5° ramp from 0.77 m at 7.7 s with the lean at its 80 mm bound as the
+rear sole turned toe-up in double support.
 """
 
 from __future__ import annotations
