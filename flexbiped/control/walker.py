@@ -472,10 +472,11 @@ class Walker:
 
         Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
         balance.terrain_swing=true --set balance.terrain_lean=true``, 8 steps, 1 ms delay):
-        level, −5°, ±2 cm steps at 0.77 m walk as without it (level 98.4 %: the dead band
-        keeps the lean off); the +5° ramp from 0.4 m falls at 7.04 s (without: 7.10 s) with
-        27 % of the plan walked (19 %); from 0.77 m at 8.05 s. Not enough: what still fails
-        there is the first landing on the ramp (``control.swing``'s notes)."""
+        level, ±2 cm steps at 0.77 m walk as without it (level 98.5 %, Δx_g error 1.81 mm:
+        the dead band and the rate gate keep the lean off), −5° walks 95.7 % (103.0 %);
+        the +5° ramp from 0.4 m falls at 7.02 s (without: 7.05 s) with 26.7 % of the plan
+        walked (8.0 %); from 0.77 m at 8.08 s (8.06 s). Not enough: what still fails there
+        is the first landing on the ramp (``control.swing``'s notes)."""
         c = self.controller
         if c.support is None:
             return
