@@ -39,9 +39,10 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
     The readings are kept as tuples of the Measurement's fields, not as the Measurement
     objects: 13 600 objects that the garbage collector tracks, kept alive, made its older
     generations run inside the timed walk — the bench's own cost, not the loop's (measured
-    with ``gc.callbacks`` on one walk: 225 young, 21 middle and 2 full collections, 130 ms
-    in all; keeping nothing, as ``flexbiped walk``: 18, 2 and 0, 1.5 ms). A tuple of
-    untracked values (floats, bools, arrays) is untracked by the first young collection."""
+    with ``gc.callbacks`` inside the loop of an 8-step walk, after a warm-up walk: keeping
+    the Measurements 35 young and 4 middle collections, 19 ms; keeping these tuples 18 and
+    2, 1.6 ms, as keeping nothing). A tuple of untracked values (floats, bools, arrays) is
+    untracked by the first young collection."""
     from flexbiped.sim.walk import run_walk
 
     stamps: list[float] = []
