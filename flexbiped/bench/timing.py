@@ -24,6 +24,14 @@ import numpy as np
 from flexbiped.errors import FlexbipedError
 from flexbiped.params import Config
 
+#: A closed-loop period this long or longer [s] is counted apart (``long_periods``). On a
+#: shared machine these are periods in which the process was preempted (measured on the
+#: 2-core machine shared by five engineers: 10 to 200 per 8-step walk, 1–9 ms each, with the
+#: load; up to 0.8 s added to a 1.1 s loop), while the loop's own first period, its
+#: longest, takes 0.42 ms. ``realtime_factor`` keeps them; ``realtime_factor_short`` leaves
+#: them out (on an idle machine the two agree: check ``long_periods``).
+LONG_PERIOD = 1e-3
+
 
 def _stats(samples_s: list[float]) -> tuple[float, float]:
     a = np.asarray(samples_s) * 1e6
@@ -62,10 +70,17 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
                              f"({summary['fall_reason']}): nothing to time")
     sim_time = float(cols["t"][-1] + cfg.sim.control_period)
     loop_wall = float(stamps[-1] - stamps[0]) * len(stamps) / max(len(stamps) - 1, 1)
+    periods = np.diff(stamps)
+    short = periods[periods < LONG_PERIOD]
     return {
         "realtime_factor": sim_time / loop_wall,
+        # the same without the periods of LONG_PERIOD or more (module note), and those
+        "realtime_factor_short": (cfg.sim.control_period / float(np.mean(short))
+                                  if len(short) else float("nan")),
+        "long_periods": int(len(periods) - len(short)),
+        "long_periods_s": float(np.sum(periods[periods >= LONG_PERIOD])),
         "walk_wall_s": wall, "walk_sim_s": sim_time, "walk_fell": summary["fell"],
-        "_periods": list(np.diff(stamps)), "_readings": readings,
+        "_periods": list(periods), "_readings": readings,
     }
 
 
@@ -229,6 +244,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     for name, values in per_run.items():
         out[f"{name}_us_runs"] = [round(v, 2) for v in values]
     out["realtime_factor_runs"] = [round(v, 2) for v in rtf]
+    out["realtime_factor_short"] = float(np.median([r["realtime_factor_short"] for r in runs]))
+    out["long_periods_runs"] = [r["long_periods"] for r in runs]
+    out["long_periods_s_runs"] = [round(r["long_periods_s"], 3) for r in runs]
     out.update(env_steps(cfg, controller))
     out["machine"] = machine()
     return out
