@@ -1,6 +1,8 @@
 """A support switch: the new root is not yet flat, so the beams' reading jumps against the
 gyro for ≈ 0.1 s; the fused estimator's bias-step monitor (``fusion_kernel.INNOV``) must not
-take that for a step in the gyro bias (synthetic signals with a known bias)."""
+take that for a step in the gyro bias (synthetic signals with a known bias). The rest
+(``monitor_hold``) is off by default (it made the −5° ramp fall in the hand-written driver,
+``fusion_kernel``); these tests check it as an option."""
 
 from __future__ import annotations
 
@@ -20,13 +22,14 @@ _, MODEL = build_model(CFG.robot.as_designed(), CFG.sensors.laser, B.z_g, CFG.si
 SRC_X, SRC_Z, HALF = 0.44, 0.63, 0.205
 
 
-def _run(jump: float, step_bias: float = 0.0, n: int = 4500, bias: float = 0.004):
+def _run(jump: float, step_bias: float = 0.0, n: int = 4500, bias: float = 0.004,
+         hold: float = 0.3):
     """A body pitching ±10 mrad at 1.3 Hz on two beams and a gyro with a pitch ``bias``
     [rad/s] (+ ``step_bias`` from 3.6 s); the root switches right → left at 3 s and the
     beams then read ``jump`` [rad] of extra tilt, decaying with τ = 30 ms (the new root
     rocking flat). Returns (fusion, the bias estimate per period)."""
     f = DeflectionFusion(DT, 0.41, B.pendulum_length, B, CFG.sensors.imu, CFG.sensors.laser,
-                         MODEL, CFG.controller.laser_gate, 0.05)
+                         MODEL, CFG.controller.laser_gate, 0.05, monitor_hold=hold)
     V = np.zeros((9, 3))
     V[0], V[1] = (0.0, 0.2, 0.0), (0.0, 0.0, 0.56)
     V[2:4] = ((SRC_X, HALF, SRC_Z), (SRC_X, -HALF, SRC_Z))
@@ -53,10 +56,12 @@ def _run(jump: float, step_bias: float = 0.0, n: int = 4500, bias: float = 0.004
 def test_a_laser_jump_at_a_switch_is_no_bias_step():
     """A 6 mrad jump of the beams at the switch (as the walk's): the bias estimate stays
     within 3 mrad/s of the truth throughout (measured 1.7: the ordinary update's share of
-    the jump; the monitor rests ``MONITOR_HOLD`` after a switch). Without the rest the
-    monitor re-opened the bias covariance and the estimate swung by 1.4 rad/s."""
+    the jump; the monitor rests 0.3 s after a switch). Without the rest (the default) the
+    monitor re-opens the bias covariance and the estimate swings by ≈ 1.4 rad/s."""
     _, seen = _run(0.006)
     assert np.max(np.abs(seen[2000:] - 0.004)) < 3e-3
+    _, free = _run(0.006, hold=0.0)
+    assert np.max(np.abs(free[2000:] - 0.004)) > 0.1
 
 
 def test_a_bias_step_after_the_rest_is_still_learnt():

@@ -58,8 +58,9 @@ with Δφ from the roll filter.
 * gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
   hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
   a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to
-  its start-up value and the lasers learn the bias again within ≈ 1 s. The monitor rests
-  0.3 s after every support switch (``fusion_kernel.MONITOR_HOLD``): the new root still
+  its start-up value and the lasers learn the bias again within ≈ 1 s. The monitor can rest
+  after every support switch (``monitor_hold``; off by default, see ``fusion_kernel``: a
+  0.3 s rest made the −5° ramp fall in the hand-written driver): the new root still
   rocks on its toe bushes then, and the beams' reading jumps by 5–7 mrad against the gyro —
   a step of the laser model, which the monitor took for a bias step at every switch (20
   times in the 8-step walk; the re-opened bias then swung to 1.46 rad/s). With the rest
@@ -221,7 +222,7 @@ class DeflectionFusion:
 
     def __init__(self, dt: float, spacing: float, ell: float, belief, imu, laser,
                  model: mujoco.MjModel, gate: float, hold: float = 0.05,
-                 min_lever: float = 0.05):
+                 min_lever: float = 0.05, monitor_hold: float = 0.0):
         self.dt, self.L, self.ell = dt, spacing, ell
         s = imu.noise_scale
         m_tot, m_foot, x_foot, h = foot_masses(model)
@@ -240,6 +241,7 @@ class DeflectionFusion:
         Pm[fk.Q_FREE] = 0.5 ** 2 * dt  # no gyro: a random walk that follows ~0.5 rad/s
         Pm[fk.ACC_A], Pm[fk.ACC_VAR] = dt / ACCEL_OFFSET_TAU, ACCEL_TILT_VAR
         Pm[fk.BIAS_VAR0] = (imu.gyro_bias_sigma * s) ** 2
+        Pm[fk.MON_HOLD] = monitor_hold  # the bias-step monitor's rest after a switch [s]
         # the free response of the belief's plant on one / two springs (calibration fit)
         for feet, (i_s, i_w) in ((1, (fk.CAL_S1, fk.CAL_WD1)), (2, (fk.CAL_S2, fk.CAL_WD2))):
             stiff = max(feet * belief.k_theta - M * g * ell, 1e-9) / (ell * ell)  # N/m

@@ -31,14 +31,16 @@ STATE_SIZE = 61
 #: step (the ``imu-bias`` fault, or a knock) makes the laser innovations one-signed; the
 #: bias's covariance is then re-opened to its start-up value, and the lasers re-learn it.
 INNOV_TAU, INNOV_SIGMAS = 0.1, 20.0
-#: The bias-step monitor rests this long after a support switch [s]: the new root is not yet
-#: flat (measured on the gravity-aware walk: the landed foot still pivots on its toe bushes,
-#: heel up ≈ 1.2 mm, COP on the toe line, for ≈ 0.1 s), so the beams' reading jumps by
-#: ≈ 5–7 mrad against the gyro at every switch — a step in the laser model, not in the gyro.
-#: Without the rest the monitor fired at every switch and 1–3 times more in the next 0.15 s
-#: (20 times in the 8-step walk, never elsewhere), and each time the re-opened bias absorbed
-#: the jump (the pitch bias estimate reached 1.46 rad/s).
-MONITOR_HOLD = 0.3
+#: The bias-step monitor may rest ``Pm[MON_HOLD]`` [s] after a support switch
+#: (``DeflectionFusion(monitor_hold=...)``, default 0: no rest): the new root is not yet flat
+#: (measured on the gravity-aware walk: the landed foot still pivots on its toe bushes, heel
+#: up ≈ 1.2 mm, COP on the toe line, for ≈ 0.1 s), so the beams' reading jumps by ≈ 5–7 mrad
+#: against the gyro at every switch — a step in the laser model, not in the gyro. Without
+#: the rest the monitor fires at every switch (20 times in the 8-step walk) and the re-opened
+#: bias absorbs the jump (the pitch bias estimate reached 1.46 rad/s). A 0.3 s rest halved
+#: the error of the IMU-only rung (``--fault lasers@5`` 3.0 → 1.0 mm RMS) but made the −5°
+#: ramp fall at 11.5 s in the hand-written driver (``examples/run_controller_loop.py``,
+#: 2 of 5 IMU seeds; 0.1 s too), so it is off until the switch is modelled properly.
 #: A beam whose reading has repeated for ``STUCK_FUSED_T`` [s] while the lasers pulled the
 #: roll estimate more than ``STUCK_ROLL`` [rad] away from the gyro's integral is stuck (a
 #: frozen beam shows up as a roll the gyro does not see): with the gyro it is found in tens of
@@ -58,8 +60,8 @@ H_WIDTH = 15
 # -- parameter vector Pm ------------------------------------------------------------------
 (DT, SPACING, ELL, RHO, LOAD_PITCH, WEIGHT, HINGE_H, MG, K_THETA, M_TOT, M_FOOT, X_FOOT,
  VAR_D, HOLD, MIN_LEVER, GATE_W, V_MAX, STUCK_T, STUCK_M, Q_TH, Q_B, Q_FREE, ACC_A, CAL_S1,
- CAL_WD1, CAL_S2, CAL_WD2, ACC_VAR, BIAS_VAR0) = range(29)
-PARAM_SIZE = 29
+ CAL_WD1, CAL_S2, CAL_WD2, ACC_VAR, BIAS_VAR0, MON_HOLD) = range(30)
+PARAM_SIZE = 30
 
 
 def initial_state(bias_sigma: float) -> np.ndarray:
@@ -120,7 +122,7 @@ def _correct_angle(S, b, z, r):  # pragma: no cover - compiled
 @njit(cache=True)
 def _laser_correct(S, b, z, r, Pm, monitor):  # pragma: no cover - compiled
     """:func:`_correct` by a laser reading, with the bias-step monitor (:data:`INNOV`) if
-    ``monitor`` (a gyro, and not just after a support switch: :data:`MONITOR_HOLD`)."""
+    ``monitor`` (a gyro, and not just after a support switch: ``Pm[MON_HOLD]``)."""
     s = S[b + 3] + r
     e = z - S[b]
     _correct(S, b, z, r)
@@ -247,7 +249,7 @@ def fusion_step(S, Hst, Pm, t, V, support, laser, valid, gyro, gyro_ok, accel, a
     if S[THETA_R] == S[THETA_R] and sw != S[SUPPORT]:
         S[SWITCH_T] = t
         S[INNOV], S[INNOV + 1] = 0.0, 0.0
-    monitor = g_ok and t - S[SWITCH_T] >= MONITOR_HOLD
+    monitor = g_ok and t - S[SWITCH_T] >= Pm[MON_HOLD]
     lever = 0.5 * (xl + xr)
     pred0, pred1 = -zl / uz, -zr / uzr
     use0 = use1 = False
