@@ -58,6 +58,7 @@ import numpy as np
 from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
+from flexbiped.control.balance.root_load import RootLoadBound
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
@@ -65,6 +66,7 @@ from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
+from flexbiped.model.biped import bush_offsets
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -221,8 +223,10 @@ class Walker:
         #: with the weight on the heel edge, the spring torque k_θ Δq against M g heel
         #: (belief: 0.059), plus the rear sole's roll onto its heel (``params.balance``)
         bel = cfg.belief
-        self._tilt_min = -(bel.mass * bel.gravity * self._heel / bel.k_theta +
-                           b.front_foot_sole_roll)
+        self._tilt_hinge = -bel.mass * bel.gravity * self._heel / bel.k_theta
+        self._tilt_min = self._tilt_hinge - b.front_foot_sole_roll
+        #: ``balance.front_lean_by_root_load``: that lean bounded by the root's load
+        self._lean_by_load = bool(b.front_lean_by_root_load and self._lower_front)
         #: the swing height follows the measured lean (``gait.landing_lean``, see ``_fill``)
         self._lean_landing = bool(self.gait.landing_lean != "off" and
                                   self.controller.lasers_used)
@@ -234,6 +238,15 @@ class Walker:
         self._fz_base = None  # the free swing leg's own F̂_z [N] (low-passed in single support)
         self._fz = 0.0  # the front sole's measured load F̂_z − base [N] (low-passed)
         self._z_load = 0.0  # the front foot's height offset of the load law [m]
+        #: the root hinge's deflection bounded by the root foot's load in the spring
+        #: feed-forward and the reaction force (``balance.root_load_bound``)
+        self.root_bound = None
+        if b.root_load_bound and self.controller.lasers_used:
+            bush = bush_offsets(r)  # the design's contact points, sole frame (x from the hinge)
+            self.root_bound = RootLoadBound(bel.k_theta, -float(bush[:, 0].min()),
+                                            float(bush[:, 0].max()), self._weight,
+                                            self._ell)
+            self.controller.root_bound = self.root_bound
         self._alpha_base = -math.expm1(-10.0 * dt)
         self._alpha_fz = -math.expm1(-50.0 * dt)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
@@ -282,6 +295,8 @@ class Walker:
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
+                "root_load_bound": self.root_bound is not None,
+                "front_lean_by_root_load": self._lean_by_load,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
@@ -341,6 +356,14 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
+        if (self._load_ds or self.root_bound is not None or self._lean_by_load) and \
+                ph.step > 0 and \
+                c.support == ph.support:
+            self._front_load(t, ph)
+        if self.root_bound is not None:  # the root's load: all but what the front carries
+            self.root_bound.root_load = self._weight - (
+                max(self._fz, 0.0) if ph.kind == "double" and c.support == ph.support and
+                self._fz_base is not None else 0.0)
         if self._stiff_ds:  # walking double supports stiff, the final one compliant
             c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
@@ -725,7 +748,7 @@ class Walker:
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = float(c.origin[0])
-                buf[2] += max(tilt_x, self._tilt_min) * (buf[0] - ox)
+                buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
@@ -744,20 +767,11 @@ class Walker:
         [−30, +5] mm; it is reset at each touchdown (the rigid model's floor).
         """
         c = self.controller
-        tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
         if ph.kind == "single":
             self._z_load = 0.0
-            if 0.3 <= tau <= 0.8:
-                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
-                                     rcond=None)[0][2]
-                self._fz_base = f if self._fz_base is None else \
-                    self._fz_base + self._alpha_base * (f - self._fz_base)
-                self._fz = 0.0
             return 0.0
         if self._fz_base is None:
             return 0.0
-        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
-        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
         ox, oy, _ = c.origin.tolist()
         ux, uy = float(c.p_f[0]), float(c.p_f[1])  # rear → front sole (support axes)
         row = self._rows[k]
@@ -767,6 +781,48 @@ class Walker:
         self._z_load += self.dt * (self._fz - max(share * self._weight, LOAD_MIN)) / LOAD_DAMPING
         self._z_load = min(max(self._z_load, -0.03), 0.005)
         return self._z_load
+
+    def _lean_bound(self, ph) -> float:
+        """The largest backward lean [rad] (negative) the front foot follows down in double
+        support: :attr:`_tilt_min`, the hinge's lean with the weight on the heel edge, or
+        with ``balance.front_lean_by_root_load`` the lean with the *root's* load on it,
+        (M_g g l_h / k_θ) · F_root / (M g), F_root = M g − F̂_front (``_front_load``).
+
+        Why: the front foot's target follows the lean the lasers see, which is the rear
+        hinge's *and* the rear sole's roll. For the hinge that is right (the front foot
+        hovers by r Δq), but a roll of the rear sole is then followed one for one: lowering
+        the front foot on the floor by r θ rolls the rear sole by θ, which the lasers add to
+        the lean — the front foot's stiffness, which held the rear sole flat, is cancelled
+        and the roll is free to drift to the bound. Measured (agile preset, 0.30 m at
+        0.533 s + 0.267 s): the rear sole rolled onto its heel by 30–70 mrad in each late
+        double support, the front foot lowered 20–28 mm, the rear foot carrying 0–150 N.
+        The hinge's lean is bounded by the load on its foot (``control.balance.root_load``):
+        once the front foot carries the weight it is on the floor, and the rear hinge holds
+        next to nothing."""
+        if not self._lean_by_load or ph.kind != "double" or self._fz_base is None:
+            return self._tilt_min
+        share = 1.0 - min(max(self._fz, 0.0) / self._weight, 1.0)
+        return share * self._tilt_hinge - self.bal.front_foot_sole_roll
+
+    def _front_load(self, t: float, ph) -> None:
+        """The non-root sole's measured normal load :attr:`_fz` [N] (``_load_dz``,
+        ``balance.root_load_bound``): the DOB estimate F̂_z = −(J_fᵀ)⁺ τ̂_load
+        (``estimation.touchdown``) minus the free swing leg's own (low-passed at 10 rad/s over
+        the swing's middle, τ ∈ [0.3, 0.8]), low-passed at 50 rad/s in double support."""
+        c = self.controller
+        if ph.kind == "single":
+            tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
+            if 0.3 <= tau <= 0.8:
+                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
+                                     rcond=None)[0][2]
+                self._fz_base = f if self._fz_base is None else \
+                    self._fz_base + self._alpha_base * (f - self._fz_base)
+                self._fz = 0.0
+            return
+        if self._fz_base is None:
+            return
+        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
+        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
 
     def _lean_dz(self, t: float, ph, x: float, y: float) -> float:
         """The non-root sole's height correction [m] for the lean (``gait.landing_lean``).
