@@ -59,6 +59,7 @@ from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.root_load import RootLoadBound
+from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.controller import Controller
@@ -88,6 +89,9 @@ FINAL_YAW_FIX = math.radians(6.0)
 LOAD_DAMPING = 2000.0
 #: The least load [N] the law asks of the front foot in double support (contact at once).
 LOAD_MIN = 0.0
+#: ``balance.load_root_switch``: the front foot's measured share of the weight from which it
+#: is the root (the foot that carries more than the other).
+ROOT_SHARE = 0.5
 
 
 class LiveSample:
@@ -247,6 +251,16 @@ class Walker:
                                             float(bush[:, 0].max()), self._weight,
                                             self._ell)
             self.controller.root_bound = self.root_bound
+        #: ``balance.load_root_switch``: the root moves to the front foot in double support
+        #: once it carries :data:`ROOT_SHARE` of the weight (``_fill``); (step, the new root's
+        #: side, the rear foot's world (x, y) held) while it is in force
+        self._load_root = bool(b.load_root_switch and self.footsteps is None and
+                               not b.terrain_swing)
+        self._early_root: tuple | None = None
+        #: the swing ankle's level target with its rate (``gait.swing_level_rate``)
+        cc = cfg.controller
+        self.swing_rate = (SwingAnkleRate(cc.null_Kp[10], cc.null_Kv[10], dt)
+                           if self.gait.swing_level_rate else None)
         self._alpha_base = -math.expm1(-10.0 * dt)
         self._alpha_fz = -math.expm1(-50.0 * dt)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
@@ -297,6 +311,8 @@ class Walker:
                 "double_support_load": self._load_ds,
                 "root_load_bound": self.root_bound is not None,
                 "front_lean_by_root_load": self._lean_by_load,
+                "load_root_switch": self._load_root,
+                "swing_level_rate": self.swing_rate is not None,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
@@ -356,8 +372,15 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
-        if (self._load_ds or self.root_bound is not None or self._lean_by_load) and \
-                ph.step > 0 and \
+        if self._load_root and ph.kind == "double" and 0 < ph.step < self.gait.steps and \
+                c.support == ph.support and self._fz_base is not None and \
+                self._fz >= ROOT_SHARE * self._weight and self._early_root is None:
+            # the front foot carries the body: it becomes the root now (``_fill``); the
+            # rear foot is held where the rigid model has it, on the floor, until lift-off
+            ox, oy, _ = c.origin.tolist()
+            self._early_root = (ph.step, ph.swing, (ox, oy))
+        if (self._load_ds or self.root_bound is not None or self._lean_by_load or
+                self._load_root) and ph.step > 0 and \
                 c.support == ph.support:
             self._front_load(t, ph)
         if self.root_bound is not None:  # the root's load: all but what the front carries
@@ -369,6 +392,9 @@ class Walker:
         self._fill(t, k, ph)
         if self.terrain is not None:
             self._terrain_fill(t, ph)
+        if self.swing_rate is not None:  # (after the terrain swing's pitch, which it adds to)
+            lead = self.swing_rate.offset(c.kin.vectors, c.support)
+            c.swing_pitch = (c.swing_pitch if self.terrain is not None else 0.0) - lead
         return c.step(m)
 
     # -- the swing on unknown ground (control.swing) --------------------------------------
@@ -750,6 +776,17 @@ class Walker:
                 ox = float(c.origin[0])
                 buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
+        er = self._early_root
+        if er is not None:
+            if ph.kind == "double" and ph.step == er[0]:
+                # the front foot is the root: the swing task holds the rear foot
+                s.support = er[1]
+                buf[0], buf[1] = er[2]
+                buf[2] = 0.0
+                buf[6:9] = 0.0
+                buf[12:15] = 0.0
+            else:
+                self._early_root = None
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
         """The front foot's height offset [m] that makes it carry the plan's share of the

@@ -215,6 +215,9 @@ Attributes:
         (``control.balance.root_load``; with or without the stabilizer; off by default).
     front_lean_by_root_load: the backward lean the front foot follows down in double support
         is bounded by the root foot's measured load (``Walker._lean_bound``; off by default).
+    load_root_switch: in double support the kinematic root moves to the front foot once its
+        measured load exceeds half the weight, not at lift-off (``Walker``; straight plans,
+        not with ``terrain_swing``; off by default).
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -264,3 +267,4 @@ class BalanceParams(StrictModel):
     max_hold: NonNegative = Field(default=0.4, le=1.0)
     root_load_bound: bool = False
     front_lean_by_root_load: bool = False
+    load_root_switch: bool = False

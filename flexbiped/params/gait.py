@@ -50,6 +50,10 @@ class GaitParams(StrictModel):
         double_support_load: the front foot's height in double support follows the plan's
             share of the weight (its DOB load estimate against the plan's ZMP;
             ``Walker._load_dz``); off: the swing law holds the landing height.
+        swing_level_rate: the swing ankle's posture law (19) damps the error to its level
+            target's rate, not the joint's velocity (``control.balance.swing_ankle_rate``:
+            at 0.533 s steps the sole lagged 0.17 rad toe-up and its heel landed 100 ms
+            early); off: eq. (19) as the paper.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -70,6 +74,7 @@ class GaitParams(StrictModel):
     landing_lean: Literal["off", "double_support", "swing"] = "off"
     stiff_walking_double_support: bool = False
     double_support_load: bool = False
+    swing_level_rate: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

@@ -1,0 +1,65 @@
+"""The swing ankle's level target with its rate: eq. (19) damping the velocity *error*
+(``gait.swing_level_rate``).
+
+Eq. (19) is φ̈ = K_p (q_cmd − q) − K_v q̇: it damps the joint's velocity, not its error. For
+the swing ankle pitch, q_cmd is the angle that keeps the swing sole parallel to the support
+sole (eq. 20, from the swing shank's orientation), which turns as fast as the swing leg: a
+target moving at rate r is followed with the lag e = (K_v / K_p) r (K_v / K_p = 100 / 1600 =
+62.5 ms, Table I). Measured (agile preset, 0.30 m steps at 0.533 s + 0.267 s, gravity-aware):
+the target turned at up to 3.1 rad/s in the third swing, the ankle lagged it by 0.175 rad
+(0.0625 × 3.1 = 0.19), the sole pitched toe-up by the same 0.17 rad (rigid kinematics and the
+sim's truth agree), and 100 ms before the planned touchdown its heel, 0.09 m behind the sole
+point, met the floor with the sole point still 12 mm up: the swing foot took the weight in
+single support (the support foot unloaded for 60 ms), and the landing's impact started the
+ankle loop's chatter. In the paper's gait (0.8 s, 0.25 m) the same lag is ≈ 0.05 rad.
+
+With the target's rate r̂ (a first-order pseudo-differentiator of the level angle, cut-off
+``cutoff``, restarted at each change of the root), the law becomes K_p (q_cmd − q) + K_v (r̂ −
+q̇) — the same eq. (19) with q_cmd + (K_v / K_p) r̂ as its target. That offset is what
+:meth:`offset` returns; the controller subtracts ``swing_pitch`` from its level angle, so the
+walker hands it the negative. The target's acceleration is left out (its error, q̈_cmd / K_p,
+is ≈ 0.01 rad at 20 rad/s²).
+"""
+
+from __future__ import annotations
+
+import math
+
+from flexbiped.control.posture_constraints import level_angles_from_row
+
+
+class SwingAnkleRate:
+    """The lead (K_v / K_p) r̂ [rad] on the swing ankle pitch's level target.
+
+    Args:
+        kp, kv: the swing ankle pitch's null-space gains K_p^null [1/s²], K_v^null [1/s].
+        dt: the control period [s].
+        cutoff: the pseudo-differentiator's cut-off [rad/s]; 100 rad/s (10 ms) is well
+            below the lag it removes (62.5 ms) and above the posture loop's √K_p = 40 rad/s.
+    """
+
+    def __init__(self, kp: float, kv: float, dt: float, cutoff: float = 100.0):
+        self.lead = kv / kp if kp > 0.0 else 0.0
+        self.inv_kp = 1.0 / kp if kp > 0.0 else 0.0
+        self.acc = 0.0
+        self.alpha = -math.expm1(-cutoff * dt)
+        self.dt = dt
+        self.rate = 0.0
+        self._prev: float | None = None
+        self._support: str | None = None
+
+    def offset(self, vectors, support: str | None) -> float:
+        """(K_v / K_p) r̂ [rad] from the controller's kinematics of the last period
+        (``SupportKinematics.vectors``, rows 6–8: the swing shank's axes)."""
+        if support is None:
+            return 0.0
+        q, _ = level_angles_from_row(vectors.item(6, 2), vectors.item(7, 2),
+                                     vectors.item(8, 2))
+        if support != self._support or self._prev is None:
+            self._support, self._prev, self.rate, self.acc = support, q, 0.0, 0.0
+            return 0.0
+        r0 = self.rate
+        self.rate += self.alpha * ((q - self._prev) / self.dt - self.rate)
+        self.acc += self.alpha * ((self.rate - r0) / self.dt - self.acc)
+        self._prev = q
+        return self.lead * self.rate + self.inv_kp * self.acc
