@@ -393,7 +393,7 @@ class Walker:
         if self.terrain is not None:
             self._terrain_fill(t, ph)
         if self.swing_rate is not None:  # (after the terrain swing's pitch, which it adds to)
-            lead = self.swing_rate.offset(c.kin.vectors, c.support)
+            lead = self.swing_rate.offset(c.kin.vectors, c.support, ph.kind == "single")
             c.swing_pitch = (c.swing_pitch if self.terrain is not None else 0.0) - lead
         return c.step(m)
 

@@ -42,15 +42,20 @@ class SwingAnkleRate:
         self.lead = kv / kp if kp > 0.0 else 0.0
         self.inv_kp = 1.0 / kp if kp > 0.0 else 0.0
         self.acc = 0.0
+        self.weight = 0.0
+        self._alpha_w = -math.expm1(-dt / 0.02)
         self.alpha = -math.expm1(-cutoff * dt)
         self.dt = dt
         self.rate = 0.0
         self._prev: float | None = None
         self._support: str | None = None
 
-    def offset(self, vectors, support: str | None) -> float:
-        """(K_v / K_p) r̂ [rad] from the controller's kinematics of the last period
-        (``SupportKinematics.vectors``, rows 6–8: the swing shank's axes)."""
+    def offset(self, vectors, support: str | None, swinging: bool = True) -> float:
+        """(K_v / K_p) r̂ + â / K_p [rad] from the controller's kinematics of the last period
+        (``SupportKinematics.vectors``, rows 6–8: the swing shank's axes), weighted by a
+        20 ms blend that is 1 while ``swinging`` (single support) and 0 otherwise: on the
+        floor the sole's pitch is the floor's, and the level target turns with the leg
+        over the foot (≈ 1 rad/s in the paper's double support), not with the foot."""
         if support is None:
             return 0.0
         q, _ = level_angles_from_row(vectors.item(6, 2), vectors.item(7, 2),
@@ -59,7 +64,8 @@ class SwingAnkleRate:
             self._support, self._prev, self.rate, self.acc = support, q, 0.0, 0.0
             return 0.0
         r0 = self.rate
+        self.weight += self._alpha_w * ((1.0 if swinging else 0.0) - self.weight)
         self.rate += self.alpha * ((q - self._prev) / self.dt - self.rate)
         self.acc += self.alpha * ((self.rate - r0) / self.dt - self.acc)
         self._prev = q
-        return self.lead * self.rate + self.inv_kp * self.acc
+        return self.weight * (self.lead * self.rate + self.inv_kp * self.acc)
