@@ -262,9 +262,6 @@ class Controller:
             if c.ground_estimator != "off" else None
         self._ground_torque = c.ground_estimator == "torque"
         self._ff_last = 0.0  # the support ankle's spring feed-forward of the last period [N m]
-        #: the root hinge's deflection bounded by the root foot's load (set by the walker:
-        #: ``control.balance.root_load``), or None
-        self.root_bound = None
         #: ``dense_step`` as called (``control.fast_call``: every argument is this
         #: controller's own float64 buffer, so its types never change after warm-up).
         self._dense = dense_step
@@ -600,18 +597,14 @@ class Controller:
             task[4] += self.dy_g
         # The reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as −K_r F_reac
         # (relative to the deflection the feed-forward expects).
-        # (with ``balance.root_load_bound`` the walker bounds the hinge's share by the root
-        # foot's load: ``control.balance.root_load``)
-        dq_s, dx_s = (self.dq_ankle, dx) if self.root_bound is None else \
-            self.root_bound.deflection(self.dq_ankle, dx)
-        reaction = K_r * self._ds_weight(ref) * self.K_g * (dx_s - dx_expected)
+        reaction = K_r * self._ds_weight(ref) * self.K_g * (dx - dx_expected)
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
         q_pitch, q_roll = level_angles_from_row(V.item(6, 2), V.item(7, 2), V.item(8, 2))
         q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.
-        ff = b * self.k_theta * dq_s if self.spring_ff and b > 0.0 else 0.0
+        ff = b * self.k_theta * self.dq_ankle if self.spring_ff and b > 0.0 else 0.0
         self._ff_last = ff
         exchange_pair(self._applied, self._tau_in, self._applied_a6, self._a6)
         q_post = self.heading.posture_angles(q_act, qd_act, self._perm, kin, ref)

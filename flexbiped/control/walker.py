@@ -58,16 +58,14 @@ import numpy as np
 from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
-from flexbiped.control.balance.root_load import RootLoadBound
-from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
+from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
 from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
-from flexbiped.model.biped import bush_offsets
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -89,9 +87,6 @@ FINAL_YAW_FIX = math.radians(6.0)
 LOAD_DAMPING = 2000.0
 #: The least load [N] the law asks of the front foot in double support (contact at once).
 LOAD_MIN = 0.0
-#: ``balance.load_root_switch``: the front foot's measured share of the weight from which it
-#: is the root (the foot that carries more than the other).
-ROOT_SHARE = 0.5
 
 
 class LiveSample:
@@ -242,21 +237,6 @@ class Walker:
         self._fz_base = None  # the free swing leg's own F̂_z [N] (low-passed in single support)
         self._fz = 0.0  # the front sole's measured load F̂_z − base [N] (low-passed)
         self._z_load = 0.0  # the front foot's height offset of the load law [m]
-        #: the root hinge's deflection bounded by the root foot's load in the spring
-        #: feed-forward and the reaction force (``balance.root_load_bound``)
-        self.root_bound = None
-        if b.root_load_bound and self.controller.lasers_used:
-            bush = bush_offsets(r)  # the design's contact points, sole frame (x from the hinge)
-            self.root_bound = RootLoadBound(bel.k_theta, -float(bush[:, 0].min()),
-                                            float(bush[:, 0].max()), self._weight,
-                                            self._ell)
-            self.controller.root_bound = self.root_bound
-        #: ``balance.load_root_switch``: the root moves to the front foot in double support
-        #: once it carries :data:`ROOT_SHARE` of the weight (``_fill``); (step, the new root's
-        #: side, the rear foot's world (x, y) held) while it is in force
-        self._load_root = bool(b.load_root_switch and self.footsteps is None and
-                               not b.terrain_swing)
-        self._early_root: tuple | None = None
         #: the swing ankle's level target with its rate (``gait.swing_level_rate``)
         cc = cfg.controller
         self.swing_rate = (SwingAnkleRate(cc.null_Kp[10], cc.null_Kv[10], dt)
@@ -309,9 +289,7 @@ class Walker:
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
-                "root_load_bound": self.root_bound is not None,
                 "front_lean_by_root_load": self._lean_by_load,
-                "load_root_switch": self._load_root,
                 "swing_level_rate": self.swing_rate is not None,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
@@ -372,21 +350,8 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
-        if self._load_root and ph.kind == "double" and 0 < ph.step < self.gait.steps and \
-                c.support == ph.support and self._fz_base is not None and \
-                self._fz >= ROOT_SHARE * self._weight and self._early_root is None:
-            # the front foot carries the body: it becomes the root now (``_fill``); the
-            # rear foot is held where the rigid model has it, on the floor, until lift-off
-            ox, oy, _ = c.origin.tolist()
-            self._early_root = (ph.step, ph.swing, (ox, oy))
-        if (self._load_ds or self.root_bound is not None or self._lean_by_load or
-                self._load_root) and ph.step > 0 and \
-                c.support == ph.support:
+        if (self._load_ds or self._lean_by_load) and ph.step > 0 and c.support == ph.support:
             self._front_load(t, ph)
-        if self.root_bound is not None:  # the root's load: all but what the front carries
-            self.root_bound.root_load = self._weight - (
-                max(self._fz, 0.0) if ph.kind == "double" and c.support == ph.support and
-                self._fz_base is not None else 0.0)
         if self._stiff_ds:  # walking double supports stiff, the final one compliant
             c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
@@ -776,17 +741,6 @@ class Walker:
                 ox = float(c.origin[0])
                 buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
-        er = self._early_root
-        if er is not None:
-            if ph.kind == "double" and ph.step == er[0]:
-                # the front foot is the root: the swing task holds the rear foot
-                s.support = er[1]
-                buf[0], buf[1] = er[2]
-                buf[2] = 0.0
-                buf[6:9] = 0.0
-                buf[12:15] = 0.0
-            else:
-                self._early_root = None
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
         """The front foot's height offset [m] that makes it carry the plan's share of the
@@ -825,17 +779,22 @@ class Walker:
         with ``balance.front_lean_by_root_load`` the lean with the *root's* load on it,
         (M_g g l_h / k_θ) · F_root / (M g), F_root = M g − F̂_front (``_front_load``).
 
-        Why: the front foot's target follows the lean the lasers see, which is the rear
-        hinge's *and* the rear sole's roll. For the hinge that is right (the front foot
-        hovers by r Δq), but a roll of the rear sole is then followed one for one: lowering
-        the front foot on the floor by r θ rolls the rear sole by θ, which the lasers add to
-        the lean — the front foot's stiffness, which held the rear sole flat, is cancelled
-        and the roll is free to drift to the bound. Measured (agile preset, 0.30 m at
-        0.533 s + 0.267 s): the rear sole rolled onto its heel by 30–70 mrad in each late
-        double support, the front foot lowered 20–28 mm, the rear foot carrying 0–150 N.
-        The hinge's lean is bounded by the load on its foot (``control.balance.root_load``):
-        once the front foot carries the weight it is on the floor, and the rear hinge holds
-        next to nothing."""
+        Why: the lasers see the rear hinge's lean *and* the rear sole's roll on the floor, as
+        one. For the hinge, following it is right (the front foot hovers by r Δq); a roll of
+        the rear sole is then followed one for one: lowering the front foot on the floor by
+        r θ rolls the rear sole by θ more, which the lasers add to the lean. The front foot's
+        stiffness, which held the rear sole flat, is cancelled and the roll drifts to the
+        bound. Measured (agile preset, 0.30 m at 0.533 s + 0.267 s, the sim's truth): in each
+        late double support the rear sole rolled onto its heel by 30–55 mrad (COP on the
+        heel bushes, the rear foot carrying 100–150 N), the estimate read −33 … −37 mm where
+        the hinge held −9 … −11 mm (the error ≈ ℓ × the sole's pitch), and the front foot's
+        target went 20–28 mm below its landing (up to 11 mm of it the load law's).
+
+        The bound: the foot below the hinge is light (1.5 kg of 35), so the hinge's torque is
+        the moment of the foot's contact forces about it, k_θ Δq ≥ −F_root l_h with F_root
+        the root foot's normal load — a lean beyond it is the sole's roll, not the spring's.
+        As the front foot takes the load (the joint DOBs' estimate) the bound closes: a front
+        foot that carries the weight is on the floor and needs no lowering."""
         if not self._lean_by_load or ph.kind != "double" or self._fz_base is None:
             return self._tilt_min
         share = 1.0 - min(max(self._fz, 0.0) / self._weight, 1.0)
@@ -843,7 +802,7 @@ class Walker:
 
     def _front_load(self, t: float, ph) -> None:
         """The non-root sole's measured normal load :attr:`_fz` [N] (``_load_dz``,
-        ``balance.root_load_bound``): the DOB estimate F̂_z = −(J_fᵀ)⁺ τ̂_load
+        ``_lean_bound``): the DOB estimate F̂_z = −(J_fᵀ)⁺ τ̂_load
         (``estimation.touchdown``) minus the free swing leg's own (low-passed at 10 rad/s over
         the swing's middle, τ ∈ [0.3, 0.8]), low-passed at 50 rad/s in double support."""
         c = self.controller

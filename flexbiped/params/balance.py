@@ -210,14 +210,8 @@ Attributes:
         uses in time). hold_lag_factor: the extension per lag (1: the lag itself).
     hold_start: no lag check in the first [s] of a double support (the touchdown).
     hold_increment, max_hold: [s].
-    root_load_bound: the spring feed-forward and the reaction force take the root hinge's
-        deflection only as far as the root foot's measured load can carry it
-        (``control.balance.root_load``; with or without the stabilizer; off by default).
     front_lean_by_root_load: the backward lean the front foot follows down in double support
         is bounded by the root foot's measured load (``Walker._lean_bound``; off by default).
-    load_root_switch: in double support the kinematic root moves to the front foot once its
-        measured load exceeds half the weight, not at lift-off (``Walker``; straight plans,
-        not with ``terrain_swing``; off by default).
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -265,6 +259,4 @@ class BalanceParams(StrictModel):
     hold_start: NonNegative = Field(default=0.02, le=1.0)
     hold_increment: Positive = Field(default=0.1, le=1.0)
     max_hold: NonNegative = Field(default=0.4, le=1.0)
-    root_load_bound: bool = False
     front_lean_by_root_load: bool = False
-    load_root_switch: bool = False

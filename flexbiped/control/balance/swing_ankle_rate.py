@@ -13,12 +13,21 @@ point, met the floor with the sole point still 12 mm up: the swing foot took the
 single support (the support foot unloaded for 60 ms), and the landing's impact started the
 ankle loop's chatter. In the paper's gait (0.8 s, 0.25 m) the same lag is ≈ 0.05 rad.
 
-With the target's rate r̂ (a first-order pseudo-differentiator of the level angle, cut-off
-``cutoff``, restarted at each change of the root), the law becomes K_p (q_cmd − q) + K_v (r̂ −
-q̇) — the same eq. (19) with q_cmd + (K_v / K_p) r̂ as its target. That offset is what
-:meth:`offset` returns; the controller subtracts ``swing_pitch`` from its level angle, so the
-walker hands it the negative. The target's acceleration is left out (its error, q̈_cmd / K_p,
-is ≈ 0.01 rad at 20 rad/s²).
+With the target's rate r̂ and acceleration â (first-order pseudo-differentiators of the level
+angle, cut-off ``cutoff``, restarted at each change of the root), the law becomes
+K_p (q_cmd − q) + K_v (r̂ − q̇) + â — eq. (19) with q_cmd + (K_v r̂ + â) / K_p as its target.
+That offset is what :meth:`offset` returns; the controller subtracts ``swing_pitch`` from its
+level angle, so the walker hands it the negative. Measured on the same cell: the largest sole
+pitch in single support 0.17 rad → 0.02 rad (0.037 rad without â: its error is q̈_cmd / K_p,
+≈ 20 rad/s² / 1600).
+
+In single support only (a 20 ms blend in and out). In double support the swing foot stands on
+the floor and its level target turns with the leg over the foot; there eq. (19)'s damping of
+q̇ resists that turn and the front ankle pushes the body back. Taking the rate there too was
+measured and not kept: every cell of the cadence grid then walked without a fall, but on the
+paper's gait (agile preset, 8 steps) the Δx_g band RMS rose from 3.34 to 11.96 mm (the robot
+leaning forward by 28 mm in every single support, the stabilizer's offset at +30 mm), and with
+the rate in double support alone the default options fell.
 """
 
 from __future__ import annotations
@@ -29,7 +38,7 @@ from flexbiped.control.posture_constraints import level_angles_from_row
 
 
 class SwingAnkleRate:
-    """The lead (K_v / K_p) r̂ [rad] on the swing ankle pitch's level target.
+    """The lead (K_v r̂ + â) / K_p [rad] on the swing ankle pitch's level target.
 
     Args:
         kp, kv: the swing ankle pitch's null-space gains K_p^null [1/s²], K_v^null [1/s].
@@ -55,7 +64,7 @@ class SwingAnkleRate:
         (``SupportKinematics.vectors``, rows 6–8: the swing shank's axes), weighted by a
         20 ms blend that is 1 while ``swinging`` (single support) and 0 otherwise: on the
         floor the sole's pitch is the floor's, and the level target turns with the leg
-        over the foot (≈ 1 rad/s in the paper's double support), not with the foot."""
+        over the foot (module docstring)."""
         if support is None:
             return 0.0
         q, _ = level_angles_from_row(vectors.item(6, 2), vectors.item(7, 2),
