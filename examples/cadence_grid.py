@@ -5,7 +5,9 @@ per cell: fell, steps completed, travel / plan, Δx_g band RMS. Two processes at
     PYTHONPATH=. python examples/cadence_grid.py gravity-aware '{"balance.dcm_feedback": true}' \
         out.json [PERIODS [LENGTHS]]
 
-The overrides are dotted ``Config`` keys (``params.with_overrides``); PERIODS (optional, e.g.
+The overrides are dotted ``Config`` keys (``params.with_overrides``), over the defaults or over
+a preset given as ``"config": FILE`` (e.g. ``'{"config":
+"examples/configs/agile_walking.toml"}'``); PERIODS (optional, e.g.
 ``1.2,0.8``; ``all``: every one) keeps only those step periods (0.8 is the 0.6 s + 0.2 s
 gait); LENGTHS (optional, e.g. ``0.35``) only those step lengths.
 
@@ -149,6 +151,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 
 from flexbiped.params import Config, with_overrides
+from flexbiped.params.config import load_config
 from flexbiped.sim.walk import run_walk
 
 CELLS = [(2 * T / 3, T / 3) for T in (0.6, 0.8, 1.0, 1.2)] + [(0.6, 0.2)]
@@ -157,9 +160,11 @@ LENGTHS = (0.10, 0.20, 0.25, 0.30, 0.35)
 
 def cell(args: tuple) -> tuple:
     ctrl, ss, ds, length, over = args
+    over = dict(over)
+    base = load_config(over.pop("config")) if "config" in over else Config()
     o = {"gait.steps": 10, "gait.single_support": ss, "gait.double_support": ds,
          "gait.step_length": length, **over}
-    _, s, _ = run_walk(with_overrides(Config(), o), ctrl)
+    _, s, _ = run_walk(with_overrides(base, o), ctrl)
     return args, {"fell": s["fell"], "steps": s["steps_completed"],
                   "travel": s["travelled_distance"] / s["planned_distance"],
                   "band_rms_m": s["metrics"].get("dx_g_true_band_rms_m")}

@@ -11,7 +11,8 @@ the target turned at up to 3.1 rad/s in the third swing, the ankle lagged it by 
 sim's truth agree), and 100 ms before the planned touchdown its heel, 0.09 m behind the sole
 point, met the floor with the sole point still 12 mm up: the swing foot took the weight in
 single support (the support foot unloaded for 60 ms), and the landing's impact started the
-ankle loop's chatter. In the paper's gait (0.8 s, 0.25 m) the same lag is ≈ 0.05 rad.
+ankle loop's chatter. On the paper's gait (0.8 s + 0.4 s, 0.25 m, the same preset) the lag
+reaches 0.147 rad.
 
 With the target's rate r̂ and acceleration â (first-order pseudo-differentiators of the level
 angle, cut-off ``cutoff``, restarted at each change of the root), the law becomes
