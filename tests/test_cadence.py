@@ -312,9 +312,10 @@ def test_closing_step_ends_with_the_feet_side_by_side():
 
 def test_agile_preset_walks_a_fast_long_cell():
     """``examples/configs/agile_walking.toml`` (the stabilizer without the lift-off hold, the
-    load law, stiff walking double supports, the closing step) walks 1.0 s steps
-    (0.667 + 0.333) × 0.30 m, a cell the default options fall in at step 3 (grid of the
-    README, measured: travel 0.917 of the plan; the preset's grid walks 17 of 25 cells)."""
+    load law, stiff walking double supports, the closing step, the front foot's lean bounded
+    by the rear foot's load, the swing ankle's rate) walks 1.0 s steps (0.667 + 0.333) ×
+    0.30 m, a cell the default options fall in at step 3 (grid of the README, measured:
+    travel 0.959 of the plan; the preset's grid walks 22 of 25 cells)."""
     from pathlib import Path
 
     from flexbiped.params.config import load_config, with_overrides
@@ -327,4 +328,127 @@ def test_agile_preset_walks_a_fast_long_cell():
     assert cfg.balance.dcm_feedback and not cfg.balance.lift_off_hold
     _, s, _ = run_walk(cfg, "gravity-aware")
     assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+# -- the swing ankle's level target with its rate (gait.swing_level_rate) ------------------
+
+def _level_vectors(theta: float) -> np.ndarray:
+    """Kinematics rows whose level angle (``level_angles_from_row`` of rows 6–8, column 2)
+    is pitch θ, roll 0."""
+    v = np.zeros((9, 3))
+    v[6, 2], v[7, 2], v[8, 2] = math.sin(theta), 0.0, math.cos(theta)
+    return v
+
+
+def test_swing_ankle_rate_removes_the_lag_of_eq_19():
+    """Eq. (19), q̈ = K_p (q_cmd − q) − K_v q̇, follows a target moving at r with the lag
+    (K_v / K_p) r (Table I's swing ankle: 62.5 ms). With the lead of
+    ``control.balance.swing_ankle_rate`` on the target the same law follows it: integrated
+    here on a double integrator (the ankle as the joint DOB makes it), the target a smooth
+    swing-like sweep of 0.6 rad in 0.4 s (peak 2.25 rad/s, as at 0.4 s single supports)."""
+    from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
+
+    kp, kv, dt = 1600.0, 100.0, 0.001
+    T = 0.4
+
+    def target(t):  # a quintic rest-to-rest sweep of 0.6 rad, then held
+        u = min(max(t / T, 0.0), 1.0)
+        return 0.6 * u ** 3 * (10 - 15 * u + 6 * u * u)
+
+    def run(lead: bool) -> float:
+        rate = SwingAnkleRate(kp, kv, dt)
+        q = qd = 0.0
+        worst = 0.0
+        for k in range(int(0.6 / dt)):
+            t = k * dt
+            qc = target(t)
+            off = rate.offset(_level_vectors(qc), "right", True) if lead else 0.0
+            qdd = kp * (qc + off - q) - kv * qd
+            qd += qdd * dt
+            q += qd * dt
+            worst = max(worst, abs(target(t + dt) - q))
+        return worst
+
+    lag, led = run(False), run(True)
+    peak_rate = 0.6 * 1.875 / T  # the quintic's peak rate
+    assert lag == pytest.approx(kv / kp * peak_rate, rel=0.25)  # the lag of eq. (19)
+    assert led < 0.1 * lag  # with the lead: < 10 % of it
+
+
+def test_swing_ankle_rate_restarts_at_a_root_switch_and_fades_on_the_floor():
+    """A new root (the level target jumps with the new swing leg) is no rate; on the floor
+    (``swinging`` false) the lead fades to zero within ~0.1 s."""
+    from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
+
+    rate = SwingAnkleRate(1600.0, 100.0, 0.001)
+    for k in range(200):  # 1 rad/s in single support
+        off = rate.offset(_level_vectors(0.001 * k), "right", True)
+    assert off == pytest.approx(100.0 / 1600.0, rel=0.05)
+    assert rate.offset(_level_vectors(0.5), "left", True) == 0.0  # the jump: no spike
+    for k in range(100):  # the same rate, but the foot on the floor
+        off = rate.offset(_level_vectors(0.5 + 0.001 * k), "left", False)
+    assert abs(off) < 0.01 * 100.0 / 1600.0
+
+
+#: The agile preset (``examples/configs/agile_walking.toml``) on a cadence cell.
+def _preset_walk(ss, ds, length, observer=None, **over):
+    from pathlib import Path
+
+    from flexbiped.params.config import load_config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    preset = Path(__file__).parents[1] / "examples" / "configs" / "agile_walking.toml"
+    cfg = with_overrides(load_config(preset), {
+        "gait.steps": 10, "gait.single_support": ss, "gait.double_support": ds,
+        "gait.step_length": length, **over})
+    return run_walk(cfg, "gravity-aware", observer=observer)[1]
+
+
+def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
+    """The failing cell's mechanism (``Walker._lean_bound``), 0.30 m at 0.533 s + 0.267 s with
+    the preset: following the whole measured lean down (the rear hinge's and the rear sole's
+    roll), the front foot rolls the rear sole onto its heel in the late double supports.
+    The truth: the rear (root) sole's pitch from the simulator in double support, heel down
+    negative, over steps 2–4 (before either walk can fall). Measured: −60 mrad following the
+    whole lean (the walk falls at step 7), −37 mrad with the lean bounded by the rear foot's
+    load (the walk ends); over the whole walk −160 → −41 mrad. The roll that is left comes
+    with the COG law acting through a root foot that is losing its load."""
+    def rolls(on: bool):
+        seen = []
+
+        def obs(rig, k):
+            c = rig.controller
+            if c.ref is None or c.ref.phase != "double" or c.support is None:
+                return
+            R = rig.data.site_xmat[rig.truth.sole[c.support]]
+            seen.append((k, -math.asin(max(-1.0, min(1.0, R[6])))))
+        s = _preset_walk(0.5333, 0.2667, 0.30, obs, **{"balance.front_lean_by_root_load": on})
+        ks = np.array([k for k, _ in seen])
+        pitch = np.array([p for _, p in seen])
+        return s, pitch[(ks > 2000) & (ks < 3800)]
+    s_off, off = rolls(False)
+    s_on, on = rolls(True)
+    print(f"\nrear sole pitch in double support, steps 2-4 [mrad]: whole lean "
+          f"{1e3 * off.min():.0f}, hinge only {1e3 * on.min():.0f}")
+    assert s_off["fell"] and not s_on["fell"]
+    assert off.min() < -0.05
+    assert on.min() > 0.75 * off.min()
+
+
+def test_agile_preset_walks_the_fast_long_cell():
+    """0.30 m at 0.533 s + 0.267 s (0.375 m/s), 10 steps: fell at step 9 with the preset of
+    main 57ebd40; with ``front_lean_by_root_load`` and ``swing_level_rate`` it walks
+    (measured: travel 0.96, band RMS 5.6 mm; the preset's grid 22 of 25)."""
+    s = _preset_walk(0.5333, 0.2667, 0.30)
+    assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+@pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
+                   "beyond 0.20 m (lateral: the new support sole rolls over its outer edge)")
+def test_agile_preset_walks_the_fastest_cadence():
+    """0.25 m at 0.4 s + 0.2 s (0.42 m/s): the preset falls at step 6 (measured)."""
+    s = _preset_walk(0.4, 0.2, 0.25)
+    assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
