@@ -9,6 +9,9 @@ processes at most.
     PYTHONPATH=. python examples/push_table.py figure gravity-aware '{"dcm_feedback": true}' \\
         early_ss back 10 docs/fig_push_walk.png
 
+The overrides may name a preset as ``"config": FILE`` (e.g. ``'{"config":
+"examples/configs/agile_walking.toml"}'``), the defaults otherwise.
+
 ``grid``: survival of every cell on 2, 4, …, 10 N s (fore/aft) and 2, 4, 6 N s (sideways),
 issue 15's targets and the impulses below them: a fall below a table entry shows a
 non-monotonic cell. ``figure``: one pushed walk drawn from above
@@ -23,6 +26,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 
 from flexbiped.params import Config, with_overrides
+from flexbiped.params.config import load_config
 from flexbiped.sim.walk import run_walk
 
 PHASES = {"early_ss": 3.5, "late_ss": 3.95, "early_ds": 4.25, "late_ds": 4.45}
@@ -34,9 +38,11 @@ TARGET = {"fwd": 10.0, "back": 10.0, "side": 6.0}
 def pushed_walk(ctrl: str, phase: str, direction: str, impulse: float, over: dict):
     """(columns, summary) of a 4-step walk pushed for 0.2 s with ``impulse`` [N s]."""
     axis, sign = DIRECTIONS[direction]
+    over = dict(over)
+    base = load_config(over.pop("config")) if "config" in over else Config()
     o = {"gait.steps": 4, "push_at": PHASES[phase], "walk_push_duration": 0.2,
          "walk_push_force": sign * impulse / 0.2, "walk_push_direction": axis, **over}
-    cols, summary, _ = run_walk(with_overrides(Config(), o), ctrl)
+    cols, summary, _ = run_walk(with_overrides(base, o), ctrl)
     return cols, summary
 
 
