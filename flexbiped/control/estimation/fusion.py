@@ -43,17 +43,29 @@ with Δφ from the roll filter.
 * lasers: z = θ_r + Δθ_L(lasers), R = σ_D²/(n l²) for n beams, σ_D² = res²/12 + noise²
   (50 µm quantisation: σ_D = 14.4 µm; at l = 0.44 m two beams give 2.3e-5 rad); one beam adds
   the roll filter's variance (L/2)² P_Φ / l²;
-* accelerometer (only when no laser is alive): tilt z = (a_x − f_x)/f_z, roll (f_y − a_y)/f_z
+* accelerometer (for the pitch when no laser is alive, for the roll when fewer than two
+  are: one beam cannot see the roll): tilt z = (a_x − f_x)/f_z, roll (f_y − a_y)/f_z
   with f the specific force and a the commanded COG acceleration (the pelvis moves with the
-  COG), minus an offset learnt (τ = 2 s) while the lasers were alive (the 20 mg zero-g offset
-  would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does not
-  predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
+  COG), minus an offset learnt (τ = 2 s) while the lasers saw that angle (the 20 mg zero-g
+  offset would be a 0.02 rad tilt); R = (0.05 rad)²: walking accelerations the command does
+  not predict, ~0.5 m/s². It only bounds the gyro's slow drift, and corrects the angle alone
   (a Schmidt "consider" update: too coarse to teach the gyro's bias; measured on
-  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update).
+  ``--fault lasers@5``: 2.2 mm RMS against 2.8 mm with the full update). On one beam the
+  roll was the gyro's alone and drifted with its bias's error (0.3 mrad/s on
+  ``--fault laser-stuck-left@5``: +3.8 mrad by 13 s); with the accelerometer it stays
+  within 1.5 mrad, and the one-beam pitch (which uses that roll) improves: Δx_g error
+  ``laser-left@5`` 0.73 → 0.56 mm, ``laser-stuck-left@5`` 0.72 → 0.57 mm.
 * gyro bias steps (the ``imu-bias`` fault, a knock): the data sheet's bias walk would take
   hours to follow 1 °/s. The lasers' innovation, averaged over 0.1 s, turns one-signed after
   a step (≈ 5e-5 rad for 1 °/s); beyond 20 σ of that average the bias covariance re-opens to
-  its start-up value and the lasers learn the bias again within ≈ 1 s.
+  its start-up value and the lasers learn the bias again within ≈ 1 s. The monitor rests
+  0.3 s after every support switch (``fusion_kernel.MONITOR_HOLD``): the new root still
+  rocks on its toe bushes then, and the beams' reading jumps by 5–7 mrad against the gyro —
+  a step of the laser model, which the monitor took for a bias step at every switch (20
+  times in the 8-step walk; the re-opened bias then swung to 1.46 rad/s). With the rest
+  (``walk --json``, gravity-aware, reproduce's belief): ``--fault lasers@5`` Δx_g error
+  3.0 → 1.0 mm RMS (the IMU-only rung starts from a sane bias), 4 ms delay 1.20 → 0.78 mm;
+  1 ms healthy 0.429 → 0.428 mm.
 
 Without a valid gyro the filter is a random walk on the absolute readings (lasers alone: the
 paper's sensing). The rates: Δθ̇_L = (ω_y − b) − θ̇_r (θ̇_r from successive θ_r); Δẋ_g = ℓ Δθ̇.
@@ -79,30 +91,83 @@ spring, or from 2 k_θ on two), and c_i is the constant of the fit.
 **Stuck beams**: besides the jump and the rigid-motion tests of ``LaserGate``, a beam whose
 reading has stood still for 20 ms while the lasers pulled the roll more than 0.5 mrad away
 from the gyro's integral is stuck (a frozen beam shows up as a roll the gyro does not see);
-the filters then rewind to the period its reading froze, plus the gyro's increments since
-(a 512-period history), so the frozen beam's pull is undone.
+the filters rewind to their whole state (angles, biases, covariances) after the period
+before its reading froze (a 512-period history) and re-predict on the raw gyro readings since
+with the bias of that period, so the frozen beam's pull is undone — and so is what it taught
+the biases: a frozen beam also makes the lasers' innovation one-signed, the bias-step monitor
+re-opens the bias covariance, and the frozen beam then drags the biases (measured on
+``--fault laser-stuck-left@5``: to −0.43 rad/s roll, +0.16 rad/s pitch within 10 ms, before
+the stuck test fires at 5.02 s). Rewinding to the gyro's *bias-corrected* increments, as this
+did before, kept those 8 ms of a wrong bias: +3.6 mrad of roll that one beam cannot see (the
+roll is the gyro's alone on ``laser-imu``), Δy_g off by −2 mm and growing with the roll
+bias's own error (0.3 mrad/s): the lateral sway grew over the last two steps until the robot
+tipped over the left sole's outer edge at 11.78 s, the right beam leaving its range at 11.38 s
+(the ladder's drop to ``imu`` was that fall, not its cause); on a belief with K_g 0.3 N/m
+higher it stood. Now the roll is 0.1 mrad off after the rewind and the walk stands for K_g
+1185–1200 N/m (``tests/test_stuck_beam.py``).
 
 Measured (``flexbiped identify --json``, default world): ``estimator_error_fraction`` =
 RMS(Δx_g est − true)/RMS(true) after the release 0.9 % (eqs. (1)–(4) with the paper's zero
 reference: 10.3 %), bias 0.04 mm (0.49 mm). Walking (8 steps, the same recorded run replayed
-through both): 0.53 mm RMS (eqs. 1–4: 0.62 mm). The rest is the support foot's pitch on its
-bushes (1.4–1.7 mrad RMS while walking, 0.9 mrad of it explained neither by the ankle
-torque nor by the load), which every sensor sees and the sole-frame truth excludes.
+through both, an earlier commit): 0.53 mm RMS (eqs. 1–4: 0.62 mm); the rest is the support
+foot's pitch on its bushes, which every sensor sees and the sole-frame truth excludes (the
+budget below).
 
-Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met; ``walk --json`` reports
-``metrics.dx_g_error_rms_m`` over the pattern: 0.42 mm at the default 1 ms delay, 0.48 mm
-at 0; measured on the gravity-aware walk against the simulator's hinge, sole and pelvis
-angles, 2.2–12.6 s): the error is no lag (shifting the estimate by ±2–25 ms only raises it)
-and little bias (−0.2 mm); it sits in the first ≈ 0.2 s after each re-rooting (−0.7 to
-−0.9 mm) and in double support (−0.6 mm), ≈ 0.05 mm mid-single-support. Two parts, each
-≈ 1 mrad: (a) Θ against the true pelvis pitch, 1.1 mrad RMS (1.35 in single support) —
-the beams' height change is read as a rotation about the hinge, but the foot turns about
-its bushes and sinks into them; weighting the gyro more (a laser model error of 3 mrad in R)
-brings Θ to 0.31 mrad, yet Δx_g stays at 0.51 mm because of (b): the root foot's own pitch
-(1.3 mrad RMS in single support, 1.8 in double) that (1 + ρ) and φ_load model to 0.87 mrad;
-a least-squares fit on the simulator's truth (hinge angle and rate, normal force, COP)
-still leaves 0.50–0.55 mrad (0.25 mm). Below that needs a measurement of the sole's pitch,
-which none of the controller's sensors gives.
+Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met). ``walk --json`` reports
+``metrics.dx_g_error_rms_m`` over the pattern; gravity-aware 8-step walk on reproduce's
+belief (K_g 1192.97 N/m): 0.43 mm at the default 1 ms delay (mean −0.21 mm), 0.48 mm at 0,
+0.53 at 2 ms, 0.78 at 4 ms. The error is no lag (shifting the estimate by ±1 ms raises
+it to 0.67–0.72 mm) and eq. (4) itself is not it: ℓ tan(true root hinge) matches the truth
+to 0.06 mm. The estimate's hinge angle is off by 0.85 mrad RMS. Where, by phase of the
+step (time since the root switched; the simulator's root-sole forces for the COP; 1 ms):
+
+=============================================  ======  =======  ======  ========  =========
+window                                         time    RMS      mean    share of  root COP
+                                                       [mm]     [mm]    MS error  [mm]
+=============================================  ======  =======  ======  ========  =========
+0–0.1 s after the switch (new root on its      6 %     1.00     −0.73   33 %      +70
+toe line, heel up ≈ 1.2 mm, 5 mrad toe-down)
+0.1–0.25 s single support                      9 %     0.46     −0.40   10 %      +16
+0.25–0.6 s single support                      21 %    0.12     +0.02   2 %       +6
+0.6–0.8 s single support (COP to the heel)     19 %    0.32     −0.12   10 %      −24
+double support, root loaded                    40 %    0.31     −0.20   22 %      −34
+double support, root unloading (< 100 N,       4 %     0.96     −0.60   22 %      −79
+pivoting on its heel line, toe up ≈ 4 mrad)
+=============================================  ======  =======  ======  ========  =========
+
+So two thirds of the squared error is the root foot **pivoting** on one bush line (toe
++0.12 m / heel −0.08 m from the hinge): after each switch the new root still stands on its
+toe bushes, and late in double support the rear root, unloaded by the front foot, rocks on
+its heel. There the foot's pitch is not the bushes' linear response that (1 + ρ) and
+φ_load model (ρΔθ + φ_load: 0.87 mrad RMS off the true sole pitch overall, 1.8 mrad right
+after a switch). What was tried, each on the same recorded run replayed offline or post hoc
+(``walk`` inputs and the simulator's truth), and why it fails:
+
+* the pelvis pitch from the gyro, the beams down-weighted (a laser model error σ of 0.3, 1,
+  3 mrad in R; or 2–30 mrad decaying over 50–200 ms after each switch): Θ gets closer to the
+  true pitch (1.03 → 0.31 mrad RMS) but Δx_g worsens (0.52–0.73 mm). The beams read a
+  pivoting foot's pitch with only (x_s − x_pivot)/l ≈ 0.73 (toe) / 0.82 (heel) of the
+  gyro's weight and its lifted hinge as a backward tilt, which partly cancels the missing
+  foot pitch; with the true pelvis pitch and today's foot model the error is 0.46 mm, with
+  the true pelvis *and* sole pitch 0.09 mm;
+* the foot's pitch from that beams-vs-gyro difference (a pivot state): the difference is
+  λ φ_f with λ = |x_pivot|/l = 0.27 / 0.18, so 0.2 mrad of pelvis-pitch error is 0.75–1.1
+  mrad of foot pitch (0.37–0.55 mm); post hoc even with the true sole height 0.65–0.98 mm;
+* the sole's sinking as a laser term s_z (N_root − N_cal) (s_z 0.3–1.5 µm/N, N from the COG
+  share or the true forces): 0.45–0.55 mm — the sole's height runs from +0.8 to −0.3 mm
+  within one stance at about constant load (the pivot and the contacts' creep, not
+  compression);
+* the joint DOB's support-ankle torque (+ the spring feed-forward) as a hinge reading:
+  2.5 mrad RMS in single support, 3.7 in double — worse than the beams; the pivot's moment
+  balance (hinge torque = N x_pivot − F_x h) needs N to ≈ 1 N (0.18 mrad/N);
+* a static least-squares fit *on the truth* of the hinge against every controller-side
+  signal (laser angle, load share, commanded and measured acceleration, rates): 0.35 mm,
+  an optimistic bound for any static foot model.
+
+Below ≈ 0.35 mm needs a measurement of the sole's contact (a force/COP sensor per foot, or
+the sole's pitch), which none of the controller's sensors gives. Two fixes here did help
+the laser-loss rungs, not the healthy walk: the bias-step monitor's rest after a switch
+(above) and the stuck beam's full rewind.
 """
 
 from __future__ import annotations
@@ -183,7 +248,7 @@ class DeflectionFusion:
             Pm[i_s], Pm[i_w] = zeta * wn, wn * math.sqrt(1.0 - zeta * zeta)
         self.Pm = Pm
         self.S = fk.initial_state(imu.gyro_bias_sigma * s)
-        self.H = np.zeros((fk.HISTORY, 4))
+        self.H = np.zeros((fk.HISTORY, fk.H_WIDTH))
         self._cal_done = False
         self.dx = self.dq = self.roll = self.dx_rate = self.switch_dtheta = 0.0
         self.static_dq = 0.0
