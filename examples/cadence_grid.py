@@ -144,6 +144,41 @@ The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m, gravity-aware), Δx_g band R
 default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms, main d32fc31); load + stiff 4.21 mm 0.963
 (0 ms), 4.14 mm 0.960 (1 ms); best (with the closing step) 3.96 mm 0.964 (0 ms), 3.92 mm 0.960
 (1 ms); lean DS 4.72 mm 0.981 (0 ms). Largest |Δx_g| 21.3 → 16.9 mm (load + stiff, 1 ms).
+
+The agile preset (``'{"config": "examples/configs/agile_walking.toml"}'``) after the merge of
+main a18d9b3, 1 ms delay: ``before``: without ``balance.front_lean_by_root_load`` and
+``gait.swing_level_rate`` (18 of 25); ``after``: the preset with both (22 of 25).
+
+    Ts + Td       L     before       after
+    0.4+0.2       0.10  ok .92 1.5   ok .98 1.0
+    0.4+0.2       0.20  F7 .27 4.5   ok .96 1.9
+    0.4+0.2       0.25  F6 .27 4.7   F6 .21 4.0
+    0.4+0.2       0.30  F5 .20 4.7   F9 .93 4.2
+    0.4+0.2       0.35  F6 -.10 4.9  F5 .37 5.9
+    0.533+0.267   0.10  ok .94 1.5   ok .98 1.5
+    0.533+0.267   0.20  ok .92 2.6   ok .97 3.0
+    0.533+0.267   0.25  ok .90 3.9   ok .96 4.4
+    0.533+0.267   0.30  ok .89 6.0   ok .96 5.6
+    0.533+0.267   0.35  F4 .42 7.0   ok .97 6.8
+    0.667+0.333   0.10  ok .96 1.5   ok .99 3.3
+    0.667+0.333   0.20  ok .94 1.9   ok .98 3.5
+    0.667+0.333   0.25  ok .93 2.5   ok .96 3.3
+    0.667+0.333   0.30  ok .91 3.8   ok .96 4.0
+    0.667+0.333   0.35  ok .90 5.3   ok .97 5.1
+    0.8+0.4       0.10  ok .97 2.9   ok .99 3.3
+    0.8+0.4       0.20  ok .93 3.1   ok .98 4.0
+    0.8+0.4       0.25  ok .91 3.4   ok .97 3.6
+    0.8+0.4       0.30  ok .91 3.4   ok .96 3.5
+    0.8+0.4       0.35  ok .91 4.4   ok .96 4.4
+    0.6+0.2       0.10  ok .95 1.2   ok .99 1.3
+    0.6+0.2       0.20  ok .94 2.7   ok .97 2.3
+    0.6+0.2       0.25  ok .95 3.7   ok .96 3.7
+    0.6+0.2       0.30  ok .95 4.6   ok .97 4.7
+    0.6+0.2       0.35  F7 .68 7.4   ok .98 5.7
+    cells that walk         18           22
+
+(``before`` 0.533 s × 0.30 m walks but travels 0.89: it fell at step 9 before the merge; the
+preset's 17 of the README were measured before it.)
 """
 
 import json

@@ -795,8 +795,9 @@ class Walker:
         the root foot's normal load — a lean beyond it is the sole's roll, not the spring's.
         As the front foot takes the load (the joint DOBs' estimate) the bound closes: a front
         foot that carries the weight is on the floor and needs no lowering. Measured on the
-        same cell (with ``gait.swing_level_rate``): the rear sole's worst heel roll in double
-        support −160 → −41 mrad, the walk ends instead of falling at step 7; what is left of
+        same cell (with ``gait.swing_level_rate``): the rear sole's worst heel roll in the
+        double supports of steps 2–4 −60 → −37 mrad (over the whole walk −160 → −41), and the
+        walk ends instead of falling at step 7; what is left of
         the roll comes with the COG law acting through a root foot that is losing its load
         (the workspace observer's estimate reached −5 m/s² there)."""
         if not self._lean_by_load or ph.kind != "double" or self._fz_base is None:
