@@ -34,7 +34,11 @@ One period, top to bottom (:meth:`Walker.step`):
 Beyond the paper, off by default (issue 15, cadence; ``gait``): in double support the front
 foot's height follows the lean the lasers see (``landing_lean``) or the plan's share of the
 weight measured by the DOBs (``double_support_load``); the walking double supports keep the
-stiff foot gains (``stiff_walking_double_support``). Off, none of them touches the reference.
+stiff foot gains (``stiff_walking_double_support``); the swing ankle's posture law follows its
+level target's rate in single support (``swing_level_rate``,
+``control.balance.swing_ankle_rate``). With the stabilizer, the lean the front foot follows
+down is bounded by the rear foot's measured load (``balance.front_lean_by_root_load``,
+:meth:`Walker._lean_bound`). Off, none of them touches the reference.
 
 The per-period arithmetic of 3 and the reference fill run compiled
 (``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
