@@ -6,7 +6,9 @@ adaptation, composed by :class:`flexbiped.control.walker.Walker`.
 * :mod:`.support_polygon` — the box the stabilizer's ZMP must stay in;
 * :mod:`.step_adaptation` — where the swing foot must land when the ZMP is not enough;
 * :mod:`.loop_model` — the combined linear loop (DCM + the COG law on the pendulum plant),
-  for its poles.
+  for its poles;
+* :mod:`.swing_ankle_rate` — the swing ankle's level target with its rate (eq. 19 damping the
+  velocity error; ``gait.swing_level_rate``).
 """
 
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
