@@ -34,7 +34,11 @@ One period, top to bottom (:meth:`Walker.step`):
 Beyond the paper, off by default (issue 15, cadence; ``gait``): in double support the front
 foot's height follows the lean the lasers see (``landing_lean``) or the plan's share of the
 weight measured by the DOBs (``double_support_load``); the walking double supports keep the
-stiff foot gains (``stiff_walking_double_support``). Off, none of them touches the reference.
+stiff foot gains (``stiff_walking_double_support``); the swing ankle's posture law follows its
+level target's rate in single support (``swing_level_rate``,
+``control.balance.swing_ankle_rate``). With the stabilizer, the lean the front foot follows
+down is bounded by the rear foot's measured load (``balance.front_lean_by_root_load``,
+:meth:`Walker._lean_bound`). Off, none of them touches the reference.
 
 The per-period arithmetic of 3 and the reference fill run compiled
 (``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
@@ -60,6 +64,7 @@ from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
+from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
 from flexbiped.control.controller import Controller
 from flexbiped.control.estimation.ground import sole_lean
 from flexbiped.control.estimation.sole_tilt import SoleTilt
@@ -228,8 +233,10 @@ class Walker:
         #: with the weight on the heel edge, the spring torque k_θ Δq against M g heel
         #: (belief: 0.059), plus the rear sole's roll onto its heel (``params.balance``)
         bel = cfg.belief
-        self._tilt_min = -(bel.mass * bel.gravity * self._heel / bel.k_theta +
-                           b.front_foot_sole_roll)
+        self._tilt_hinge = -bel.mass * bel.gravity * self._heel / bel.k_theta
+        self._tilt_min = self._tilt_hinge - b.front_foot_sole_roll
+        #: ``balance.front_lean_by_root_load``: that lean bounded by the root's load
+        self._lean_by_load = bool(b.front_lean_by_root_load and self._lower_front)
         #: the swing height follows the measured lean (``gait.landing_lean``, see ``_fill``)
         self._lean_landing = bool(self.gait.landing_lean != "off" and
                                   self.controller.lasers_used)
@@ -241,6 +248,10 @@ class Walker:
         self._fz_base = None  # the free swing leg's own F̂_z [N] (low-passed in single support)
         self._fz = 0.0  # the front sole's measured load F̂_z − base [N] (low-passed)
         self._z_load = 0.0  # the front foot's height offset of the load law [m]
+        #: the swing ankle's level target with its rate (``gait.swing_level_rate``)
+        cc = cfg.controller
+        self.swing_rate = (SwingAnkleRate(cc.null_Kp[10], cc.null_Kv[10], dt)
+                           if self.gait.swing_level_rate else None)
         self._alpha_base = -math.expm1(-10.0 * dt)
         self._alpha_fz = -math.expm1(-50.0 * dt)
         self._swing_fix: tuple | None = None  # (t0, t1, coeffs x, coeffs y)
@@ -305,6 +316,8 @@ class Walker:
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
+                "front_lean_by_root_load": self._lean_by_load,
+                "swing_level_rate": self.swing_rate is not None,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
@@ -366,6 +379,8 @@ class Walker:
             ph = self.pattern.phases[self._idx[k]]
         if self.terrain is not None:
             ph = self._terrain_swing(t, k, ph)
+        if (self._load_ds or self._lean_by_load) and ph.step > 0 and c.support == ph.support:
+            self._front_load(t, ph)
         if self._stiff_ds:  # walking double supports stiff, the final one compliant
             c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
@@ -373,6 +388,9 @@ class Walker:
             self._terrain_fill(t, ph)
         if self._lean_x != 0.0 or self._lean_y != 0.0:
             self._lean_fill()
+        if self.swing_rate is not None:  # (after the terrain swing's pitch, which it adds to)
+            lead = self.swing_rate.offset(c.kin.vectors, c.support, ph.kind == "single")
+            c.swing_pitch = (c.swing_pitch if self.terrain is not None else 0.0) - lead
         return c.step(m)
 
     # -- the swing on unknown ground (control.swing) --------------------------------------
@@ -795,7 +813,7 @@ class Walker:
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
                 ox = c.origin.item(0)
-                buf[2] = buf.item(2) + max(tilt_x, self._tilt_min) * (buf.item(0) - ox)
+                buf[2] = buf.item(2) + max(tilt_x, self._lean_bound(ph)) * (buf.item(0) - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
@@ -814,20 +832,11 @@ class Walker:
         [−30, +5] mm; it is reset at each touchdown (the rigid model's floor).
         """
         c = self.controller
-        tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
         if ph.kind == "single":
             self._z_load = 0.0
-            if 0.3 <= tau <= 0.8:
-                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
-                                     rcond=None)[0][2]
-                self._fz_base = f if self._fz_base is None else \
-                    self._fz_base + self._alpha_base * (f - self._fz_base)
-                self._fz = 0.0
             return 0.0
         if self._fz_base is None:
             return 0.0
-        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
-        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
         ox, oy, _ = c.origin.tolist()
         ux, uy = float(c.p_f[0]), float(c.p_f[1])  # rear → front sole (support axes)
         row = self._rows[k]
@@ -837,6 +846,58 @@ class Walker:
         self._z_load += self.dt * (self._fz - max(share * self._weight, LOAD_MIN)) / LOAD_DAMPING
         self._z_load = min(max(self._z_load, -0.03), 0.005)
         return self._z_load
+
+    def _lean_bound(self, ph) -> float:
+        """The largest backward lean [rad] (negative) the front foot follows down in double
+        support: :attr:`_tilt_min`, the hinge's lean with the weight on the heel edge, or
+        with ``balance.front_lean_by_root_load`` the lean with the *root's* load on it,
+        (M_g g l_h / k_θ) · F_root / (M g), F_root = M g − F̂_front (``_front_load``).
+
+        Why: the lasers see the rear hinge's lean *and* the rear sole's roll on the floor, as
+        one. For the hinge, following it is right (the front foot hovers by r Δq); a roll of
+        the rear sole is then followed one for one: lowering the front foot on the floor by
+        r θ rolls the rear sole by θ more, which the lasers add to the lean. The front foot's
+        stiffness, which held the rear sole flat, is cancelled and the roll drifts to the
+        bound. Measured (agile preset, 0.30 m at 0.533 s + 0.267 s, the sim's truth): in each
+        late double support the rear sole rolled onto its heel by 30–55 mrad (COP on the
+        heel bushes, the rear foot carrying 100–150 N), the estimate read −33 … −37 mm where
+        the hinge held −9 … −11 mm (the error ≈ ℓ × the sole's pitch), and the front foot's
+        target went 20–28 mm below its landing (up to 11 mm of it the load law's).
+
+        The bound: the foot below the hinge is light (1.5 kg of 35), so the hinge's torque is
+        the moment of the foot's contact forces about it, k_θ Δq ≥ −F_root l_h with F_root
+        the root foot's normal load — a lean beyond it is the sole's roll, not the spring's.
+        As the front foot takes the load (the joint DOBs' estimate) the bound closes: a front
+        foot that carries the weight is on the floor and needs no lowering. Measured on the
+        same cell (with ``gait.swing_level_rate``): the rear sole's worst heel roll in the
+        double supports of steps 2–4 −60 → −37 mrad (over the whole walk −160 → −41), and the
+        walk ends instead of falling at step 7; what is left of
+        the roll comes with the COG law acting through a root foot that is losing its load
+        (the workspace observer's estimate reached −5 m/s² there)."""
+        if not self._lean_by_load or ph.kind != "double" or self._fz_base is None:
+            return self._tilt_min
+        share = 1.0 - min(max(self._fz, 0.0) / self._weight, 1.0)
+        return share * self._tilt_hinge - self.bal.front_foot_sole_roll
+
+    def _front_load(self, t: float, ph) -> None:
+        """The non-root sole's measured normal load :attr:`_fz` [N] (``_load_dz``,
+        ``_lean_bound``): the DOB estimate F̂_z = −(J_fᵀ)⁺ τ̂_load
+        (``estimation.touchdown``) minus the free swing leg's own (low-passed at 10 rad/s over
+        the swing's middle, τ ∈ [0.3, 0.8]), low-passed at 50 rad/s in double support."""
+        c = self.controller
+        if ph.kind == "single":
+            tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
+            if 0.3 <= tau <= 0.8:
+                f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(),
+                                     rcond=None)[0][2]
+                self._fz_base = f if self._fz_base is None else \
+                    self._fz_base + self._alpha_base * (f - self._fz_base)
+                self._fz = 0.0
+            return
+        if self._fz_base is None:
+            return
+        f = -np.linalg.lstsq(c.kin.J_f[:, 6:12].T, c.swing_load_torques(), rcond=None)[0][2]
+        self._fz += self._alpha_fz * (f - self._fz_base - self._fz)
 
     def _lean_dz(self, t: float, ph, x: float, y: float) -> float:
         """The non-root sole's height correction [m] for the lean (``gait.landing_lean``).

@@ -210,6 +210,8 @@ Attributes:
         uses in time). hold_lag_factor: the extension per lag (1: the lag itself).
     hold_start: no lag check in the first [s] of a double support (the touchdown).
     hold_increment, max_hold: [s].
+    front_lean_by_root_load: the backward lean the front foot follows down in double support
+        is bounded by the root foot's measured load (``Walker._lean_bound``; off by default).
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).
@@ -262,3 +264,4 @@ class BalanceParams(StrictModel):
     hold_start: NonNegative = Field(default=0.02, le=1.0)
     hold_increment: Positive = Field(default=0.1, le=1.0)
     max_hold: NonNegative = Field(default=0.4, le=1.0)
+    front_lean_by_root_load: bool = False
