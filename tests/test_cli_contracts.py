@@ -174,7 +174,8 @@ def test_model_json_and_mjcf(runs):
 
 def test_bench_json(runs):
     d = _json(runs["bench"][0])
-    for k in ("mj_step_us", "closed_loop_step_us", "controller_step_us", "realtime_factor"):
+    for k in ("mj_step_us", "closed_loop_step_us", "controller_step_us", "realtime_factor",
+              "walker_step_us", "walker_stabilizer_step_us"):
         assert k in d and math.isfinite(d[k]) and d[k] > 0, k
     assert "walk_process_wall_s" not in d  # --no-process
     assert d["repeat"] == 1 and len(d["closed_loop_us_runs"]) == 1

@@ -197,8 +197,12 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
     mj, loop, ctrl, rtf, runs, longest, walk, longest_w = [], [], [], [], [], [], [], []
+    stab: list[float] = []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": [],
-                                       "walker": []}
+                                       "walker": [], "walker_stabilizer": []}
+    # issue 15's line: the Walker with the DCM stabilizer on, replaying the same readings
+    cfg_stab = cfg.model_copy(update={"balance": cfg.balance.model_copy(
+        update={"dcm_feedback": True})})
     for _ in range(repeat):
         s = bare_mj_step(cfg)
         mj += s
@@ -215,6 +219,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
         w_all = controller_step(cfg, meas, controller, walker=True)
+        s_all = controller_step(cfg_stab, meas, controller, walker=True)[100:]
+        stab += s_all
+        per_run["walker_stabilizer"].append(_stats(s_all)[0])
         del meas  # not alive during the next run's walk (see closed_loop)
         longest_w.append(max(w_all))
         w = w_all[100:]
@@ -231,6 +238,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     # the walker (what a driver calls; the stabilizer on with ``balance.dcm_feedback``)
     out["walker_step_us"], out["walker_step_p99_us"] = _stats(walk)
     out["walker_dcm_feedback"] = cfg.balance.dcm_feedback
+    # the same readings through a Walker with balance.dcm_feedback on (the readings come from
+    # the walk above, so its step adaptation acts only where that walk's DCM asks for it)
+    out["walker_stabilizer_step_us"], out["walker_stabilizer_step_p99_us"] = _stats(stab)
     # The longest single step of each walk, its first period and every support switch
     # included: a robot's period is 1 ms, so this must stay below 1000 µs.
     out["controller_step_max_us"] = 1e6 * max(longest)
