@@ -10,16 +10,7 @@ import math
 
 import numpy as np
 import pytest
-
-from flexbiped.control.estimation.fusion import DeflectionFusion
-from flexbiped.model.biped import build_model
-from flexbiped.params import Config
-
-DT = 0.001
-CFG = Config()
-B = CFG.belief
-_, MODEL = build_model(CFG.robot.as_designed(), CFG.sensors.laser, B.z_g, CFG.sim.timestep)
-SRC_X, SRC_Z, HALF = 0.44, 0.63, 0.205
+from synthetic_fusion import CFG, DT, SRC_X, SRC_Z, design_vectors, new_fusion
 
 
 def _run(jump: float, step_bias: float = 0.0, n: int = 4500, bias: float = 0.004,
@@ -28,12 +19,8 @@ def _run(jump: float, step_bias: float = 0.0, n: int = 4500, bias: float = 0.004
     [rad/s] (+ ``step_bias`` from 3.6 s); the root switches right → left at 3 s and the
     beams then read ``jump`` [rad] of extra tilt, decaying with τ = 30 ms (the new root
     rocking flat). Returns (fusion, the bias estimate per period)."""
-    f = DeflectionFusion(DT, 0.41, B.pendulum_length, B, CFG.sensors.imu, CFG.sensors.laser,
-                         MODEL, CFG.controller.laser_gate, 0.05, monitor_hold=hold)
-    V = np.zeros((9, 3))
-    V[0], V[1] = (0.0, 0.2, 0.0), (0.0, 0.0, 0.56)
-    V[2:4] = ((SRC_X, HALF, SRC_Z), (SRC_X, -HALF, SRC_Z))
-    V[4:6] = (0.0, 0.0, -1.0)
+    f = new_fusion(hold)
+    V = design_vectors()
     rng = np.random.default_rng(7)
     sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
     t = np.arange(n) * DT

@@ -10,18 +10,11 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_fusion import CFG, DT, HALF, SRC_X, SRC_Z, design_vectors, new_fusion
 
 from flexbiped.control.estimation import fusion_kernel as fk
-from flexbiped.control.estimation.fusion import DeflectionFusion
-from flexbiped.model.biped import build_model
-from flexbiped.params import Config, with_overrides
+from flexbiped.params import with_overrides
 from flexbiped.report import sensing_runs
-
-DT = 0.001
-CFG = Config()
-B = CFG.belief
-_, MODEL = build_model(CFG.robot.as_designed(), CFG.sensors.laser, B.z_g, CFG.sim.timestep)
-SRC_X, SRC_Z, HALF = 0.44, 0.63, 0.205  # rigid beam sources [m] (straight down)
 
 
 def _beams(alpha: float, phi: float) -> np.ndarray:
@@ -34,12 +27,8 @@ def _walk_like(freeze: float, n: int = 5000, bias=(0.004, -0.006), pitch_hz: flo
     ±30 mrad at 0.4 Hz (the walk's sway; its pitch rate reaches 0.25 rad/s); the left beam
     holds its reading from ``freeze`` [s] on. Returns (fusion, t, true roll, est roll, the
     biases before the freeze)."""
-    f = DeflectionFusion(DT, 0.41, B.pendulum_length, B, CFG.sensors.imu, CFG.sensors.laser,
-                         MODEL, CFG.controller.laser_gate, 0.05)
-    V = np.zeros((9, 3))
-    V[0], V[1] = (0.0, 0.2, 0.0), (0.0, 0.0, 0.56)
-    V[2:4] = ((SRC_X, HALF, SRC_Z), (SRC_X, -HALF, SRC_Z))
-    V[4:6] = (0.0, 0.0, -1.0)
+    f = new_fusion()
+    V = design_vectors()
     rng = np.random.default_rng(5)
     sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
     t = np.arange(n) * DT
@@ -102,12 +91,8 @@ def _one_beam_roll(seconds: float, bias_error: float) -> np.ndarray:
     two beams had learnt is then that far off). An accelerometer reads the true tilt plus
     white noise of 0.2 m/s² (walking accelerations the command does not predict). Returns
     the roll error (estimate − truth) [rad] per period."""
-    f = DeflectionFusion(DT, 0.41, B.pendulum_length, B, CFG.sensors.imu, CFG.sensors.laser,
-                         MODEL, CFG.controller.laser_gate, 0.05)
-    V = np.zeros((9, 3))
-    V[0], V[1] = (0.0, 0.2, 0.0), (0.0, 0.0, 0.56)
-    V[2:4] = ((SRC_X, HALF, SRC_Z), (SRC_X, -HALF, SRC_Z))
-    V[4:6] = (0.0, 0.0, -1.0)
+    f = new_fusion()
+    V = design_vectors()
     rng = np.random.default_rng(11)
     sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
     n = int(seconds / DT)
