@@ -224,6 +224,21 @@ class TerrainSwing:
     rise_from_edge = True
     #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
     edge_clear = True
+    #: In the double support the COG rise follows the late search's depth until the foot
+    #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height.
+    cog_follows_search = False
+    #: Keep the landed foot loaded in the double support (:meth:`keep_contact`): while its
+    #: DOB load F̂_z (low-passed) stays below ``RELOWER_LOAD`` [N] the foot's height command
+    #: goes down at ``RELOWER_SPEED`` [m/s], by at most ``RELOWER_MAX`` [m] (held, not
+    #: raised, once loaded).
+    relower = False
+    RELOWER_LOAD = 10.0
+    RELOWER_SPEED = 0.05
+    RELOWER_MAX = 0.015
+    #: Soft touchdown (:meth:`_soft`): the last ``SOFT_BAND`` [m] of the planned descent at a
+    #: constant speed that reaches the landing at the planned touchdown.
+    soft_landing = False
+    SOFT_BAND = 0.01
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
@@ -257,6 +272,9 @@ class TerrainSwing:
         self.lean_at_landing = 0.0
         self._late_z = h
         self.z_extension = 0.0
+        self.z_relower = 0.0  # the double support's re-lowering (``relower``) [m]
+        self._fz_lp = 0.0  # the landed foot's low-passed F̂_z − base [N]
+        self._soft_t: float | None = None  # when the plan's descent crosses h + SOFT_BAND
 
     # -- the walker's calls ------------------------------------------------------------------
     def lift_off(self, t: float, step: int, z0: float, h: float, T: float, T_ss: float,
@@ -291,6 +309,7 @@ class TerrainSwing:
         before = det.counts()
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
+            self._fz_lp = det.threshold  # loaded at the touchdown (``keep_contact``)
             self.landing = tuple(float(v) for v in foot)
             self.lean_at_landing = lean
             after = det.counts()
@@ -306,6 +325,31 @@ class TerrainSwing:
             self.events.append((t, self.step, "lost"))
             return "lost"
         return None
+
+    def keep_contact(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
+                     double: bool) -> None:
+        """``relower``: in the double support after a touchdown, lower the landed foot's
+        height command while it carries less than ``RELOWER_LOAD`` (its DOB load F̂_z less the
+        free swing's, ``estimation.touchdown``, low-passed at 50 rad/s: the 600 rad/s DOB's
+        1 ms spikes are no load; it starts at the detector's threshold at the touchdown: only a
+        load lost after the touchdown lowers the foot).
+
+        Why: on the +5° ramp (terrain6's trace at 0.77 m) and on the 2 cm step down the
+        landed foot bounced off and stayed in the air through the double support: it is held
+        at the rigid model's height of its touchdown in the rear (root) foot's frame, and the
+        rear hinge's backward lean and the rear sole's toe-up turn lift it by ≈ 10 mm in the
+        world. The bound: the hinge lean the heel carries, M g · heel / k_θ = 0.059 rad
+        (``walker._tilt_min``), over 0.25 m steps ≈ 15 mm; the speed 0.05 m/s covers it in
+        0.3 s of the 0.4 s double support, and meets the floor at a third of the swing's
+        planned landing speed at 6 mm (0.14 m/s)."""
+        if not (self.relower and double and self.contact) or self.detector._base is None:
+            return
+        det = self.detector
+        f = float((det.force_estimate(tau_swing, J_swing) - det._base)[2])
+        self._fz_lp += -math.expm1(-50.0 * self.dt) * (f - self._fz_lp)
+        if self._fz_lp < self.RELOWER_LOAD:
+            self.z_relower = max(self.z_relower - self.RELOWER_SPEED * self.dt,
+                                 -self.RELOWER_MAX)
 
     # -- the reference ------------------------------------------------------------------------
     def shape(self, t: float, buf: np.ndarray, single: bool,
@@ -329,14 +373,15 @@ class TerrainSwing:
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
+            dz = 0.0 if single else self.z_relower  # ``relower`` (double support)
             if self._held_up():
                 if not self.hold_xy and single and t < self.T and \
                         (self._rising() or self._dropping()):
                     self._rise_xy((t - self.t0) / self.T_ss, buf)
-                buf[2], buf[8], buf[14] = z, 0.0, 0.0
+                buf[2], buf[8], buf[14] = z + dz, 0.0, 0.0
                 return
             if not (single and t < self.T):  # near the planned landing: lands there
-                buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                buf[2], buf[8], buf[14] = self.h + dz, 0.0, 0.0
                 return
             if self.hold_xy:
                 buf[2], buf[8], buf[14] = z, 0.0, 0.0
@@ -370,6 +415,8 @@ class TerrainSwing:
             buf[2] += self.z0 + dz * b + (w * min(lean, 0.0) if self.lean_descent else 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
+            if self.soft_landing and s > 0.5:
+                self._soft(t, buf)
             return
         # late: past the planned touchdown without contact, search downward
         ext = min(self.descend_speed * max(t - self.T, 0.0), self.max_extension)
@@ -377,6 +424,28 @@ class TerrainSwing:
         buf[2] = self.h - ext
         buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
         buf[14] = 0.0
+
+    def _soft(self, t: float, buf: np.ndarray) -> None:
+        """``soft_landing``: the descent's last ``SOFT_BAND`` above the landing h at the
+        constant speed v = band / (T − t_b) that reaches h at the planned touchdown T (t_b:
+        the period the planned descent crosses h + band):
+        z = max(z_plan, h + band − v (t − t_b)). The plan's lift 256 H s⁴(1 − s)⁴ (H =
+        45 mm, T_ss = 0.8 s) crosses 10 mm above the landing at s ≈ 0.77, 0.18 s before T:
+        v ≈ 0.054 m/s, where the plan meets ground 6 mm above it at 0.14 m/s. Bound of the
+        impact: the swing shank and foot (≈ 1.5 kg of the design masses) stopped from v
+        carry m v ≈ 0.08 N s instead of 0.2 N s."""
+        band, h = self.SOFT_BAND, self.h
+        if self._soft_t is None:  # the period the planned descent crosses h + band
+            if buf[2] > h + band:
+                return
+            self._soft_t = t
+        t_b = self._soft_t
+        if t < t_b or self.T - t_b < 1e-3:
+            return
+        v = band / (self.T - t_b)
+        z_line = h + band - v * (t - t_b)
+        if z_line > buf[2]:
+            buf[2], buf[8], buf[14] = z_line, -v, 0.0
 
     def _rising(self) -> bool:
         """Up across an edge: the landing (or, where the map misreads the landing's height,
@@ -440,12 +509,27 @@ class TerrainSwing:
         from t_ds0 lasting T_ds [s] toward the landed foot's height [m] (support frame, the
         encoders' at its landing, where it is held; ``z_front`` instead if given): at the
         root switch the COG reference z relative to the new root is then continuous (to the
-        few millimetres the held foot moves); 0 before a landing."""
+        few millimetres the held foot moves); 0 before a landing.
+
+        With ``cog_follows_search``, before the landing the rise goes toward the late
+        search's current depth h − e(t) (``z_extension``) instead of 0: the landing (at that
+        depth, to the swing law's tracking error) then changes nothing, where before the
+        COG reference stepped by the landed height times b(σ_l) the period the foot landed.
+        Measured without it on the +5° ramp from 0.4 m (0 and 1 ms): the late search gave up
+        0.3 s into the 0.4 s double support with the foot 30 mm below the plan, the COG
+        reference stepped down by 30 mm × b(0.75) = 27 mm in one period, the legs pulled the
+        body down faster than it falls, and both feet left the ground for 70 ms (then
+        1320 N at the landing)."""
         if self.landing is None:
-            return 0.0, 0.0, 0.0
+            if not (self.cog_follows_search and self.step > 0 and self.z_extension > 0.0):
+                return 0.0, 0.0, 0.0
+            h, vh = self.h - self.z_extension, (-self.descend_speed
+                                                if self.z_extension < self.max_extension
+                                                else 0.0)
+        else:
+            h, vh = (self.z_front if z_front is None else z_front), 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = self.z_front if z_front is None else z_front
-        return h * b, h * db / T_ds, h * ddb / T_ds ** 2
+        return h * b, h * db / T_ds + vh * b, h * ddb / T_ds ** 2 + 2.0 * vh * db / T_ds
 
     @property
     def z_landed(self) -> float:

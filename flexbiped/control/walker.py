@@ -409,8 +409,9 @@ class Walker:
                 self._replan_landing(k, ts.step, new)
                 ph = self.pattern.phases[self._idx[k]]
         fx, fy, fz = c.p_f.tolist()
-        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
-                         self._swing_lean(fx, fy))
+        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
+        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self._swing_lean(fx, fy))
+        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
