@@ -108,6 +108,45 @@ the ramp is +0.087: the map's ±10 mm there); pressing at most 2–4 mm under th
 double-support gains follow its −30 mm command by 7 mm), also with stiff double supports;
 lowering the landed foot by the lean's change in double support (−5° fell at 7.8 s).
 
+Branch terrain7 (on main d5d65c8): why the +5° ramp from 0.4 m falls, traced at 0 and 1 ms
+(the same): the 2nd landing (x = 0.375 m) straddles the ramp's start (toe on the ramp, sole
+toe-up 0.027–0.043 rad) and in its double support carries 0–20 N for 0.15 s; as the support
+foot in the 3rd step its COP sits on the heel edge (−81 mm) from mid-single-support, the COG
+stalls (0.32–0.34 m against 0.32–0.40 m on the level floor) and the sole turns toe-up about
+its heel, 0.043 → 0.074 rad at the touchdown, 0.166 rad at the end of the search. The 3rd
+swing (the first onto the ramp) ends 34 mm above the ground's 20 mm in the world and never
+touches: the late search lowers it 30 mm in the rear sole's frame while the sole's turn
+raises it as fast (world z 34 → 37 mm); the search gives up (``lost``) at 0.3 s, and the COG
+rise then stepped down by 27 mm in one period (:meth:`cog_height`): both feet left the
+ground for 70 ms. Not the front-foot bounce of the 0.77 m trace above: there is no contact.
+
+Three switches, each off (class attributes; measured with the table's command, 8 steps, GA,
+fell / travel; base = all off, as main):
+
+===================  ================  ================  ================  ================
+case, delay 0 / 1ms  base              cog_follows_      relower           soft_landing
+                                       search
+===================  ================  ================  ================  ================
+flat                 98.1 / 98.5 %     98.2 / 98.6 %     97.6 / 100.1 %    99.5 / 99.5 %
+slope:5@0.4          7.16 / 7.05 s     6.67 / 6.66 s     6.77 / 6.91 s     6.68 / 6.65 s
+slope:-5@0.4         103.0 / 103.0 %   103.1 % / 11.53 s 7.72 / 7.61 s     7.61 / 7.78 s
+rough:0.01@0.4       5.50 / 5.51 s     5.50 / 5.51 s     5.55 / 5.56 s     5.54 / 5.52 s
+step:0.02@0.77       98.6 / 99.3 %     98.4 / 99.2 %     105.2 / 98.6 %    99.4 / 99.7 %
+step:-0.02@0.77      99.7 / 99.7 %     99.2 / 99.7 %     98.6 / 97.3 %     99.3 / 99.5 %
+===================  ================  ================  ================  ================
+
+``cog_follows_search`` removes the 70 ms flight (the +5° walk travels 31 % of the plan, not
+15 %, but falls at 6.7 s: the rear sole's turn, above) and tips the −5° ramp's final stance
+at 1 ms (11.53 s). ``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5°
+ramp the 4th landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load
+0.2 s into the double support, is lowered 4 mm more onto the toe, and as the support foot
+rolls over it (7.7 s). ``soft_landing`` delays the touchdowns (flat: 7 of 8 late, against 1)
+and the −5° ramp falls at 7.6–7.8 s. None of the three reaches the +5° ramp's cause: the
+rear sole straddling the ramp's start. Next, not built: treat a slope change under the sole
+like an edge (:func:`clear_of_edge`, from the map's slope change) or hold the COG over the
+heel's limit (the COP at the heel edge for 0.3 s of single support is measurable from the
+DOB's ankle torque, ``SoleTilt``).
+
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
 
@@ -428,12 +467,11 @@ class TerrainSwing:
     def _soft(self, t: float, buf: np.ndarray) -> None:
         """``soft_landing``: the descent's last ``SOFT_BAND`` above the landing h at the
         constant speed v = band / (T − t_b) that reaches h at the planned touchdown T (t_b:
-        the period the planned descent crosses h + band):
-        z = max(z_plan, h + band − v (t − t_b)). The plan's lift 256 H s⁴(1 − s)⁴ (H =
-        45 mm, T_ss = 0.8 s) crosses 10 mm above the landing at s ≈ 0.77, 0.18 s before T:
-        v ≈ 0.054 m/s, where the plan meets ground 6 mm above it at 0.14 m/s. Bound of the
-        impact: the swing shank and foot (≈ 1.5 kg of the design masses) stopped from v
-        carry m v ≈ 0.08 N s instead of 0.2 N s."""
+        the period the planned descent crosses h + band): z = max(z_plan, h + band −
+        v (t − t_b)). The plan's lift 256 H s⁴(1 − s)⁴ (H = 45 mm, T_ss = 0.8 s) crosses
+        10 mm at 0.176 s before T: v = 0.057 m/s, where the plan meets ground 6–7 mm above
+        it at ≈ 0.14 m/s; the impact impulse m v of the swing leg's effective mass m scales
+        by 0.4 (``tests/test_touchdown.py``)."""
         band, h = self.SOFT_BAND, self.h
         if self._soft_t is None:  # the period the planned descent crosses h + band
             if buf[2] > h + band:
