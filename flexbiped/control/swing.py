@@ -142,7 +142,26 @@ ramp the 4th landing comes down on its toe (−0.175 rad, the ramp −0.087), lo
 0.2 s into the double support, is lowered 4 mm more onto the toe, and as the support foot
 rolls over it (7.7 s). ``soft_landing`` delays the touchdowns (flat: 7 of 8 late, against 1)
 and the −5° ramp falls at 7.6–7.8 s. None of the three reaches the +5° ramp's cause: the
-rear sole straddling the ramp's start. Next, not built: treat a slope change under the sole
+rear sole straddling the ramp's start. IMU seeds 0–3 (``--set sim.seed=N``, 1 ms): with all
+off flat, −5°, ±2 cm walk on every seed (98.4–98.6 %, 103.0 %, 98.5–99.3 %, 98.2–99.7 %);
++5° falls at 7.05 s on each, rough at 5.51 / 7.25 / 5.19 / 7.16 s; ``cog_follows_search``
+the same but −5° at seed 0 (11.53 s; seeds 1–3 walk) and +5° at 6.66 s, 31.5 % on each.
+
+Also tried and dropped here (branch terrain7): (1) the landed foot's ankle roll following
+its DOB roll torque from the touchdown, φ̇ = −(τ̂₅ − τ̂_free) / b, |φ| ≤ 0.06 rad (a
+``swing_roll`` beside ``swing_pitch`` in the controller): b = 30 N m s/rad: the level walk
+fell at 7.0 s — in double support the landed ankle carries the lateral weight transfer's
+torque (up to 14 N m at 330 N: the plan's COP 43 mm off the ankle), which the law took for
+the ground's roll and ran to −0.044 rad; gated to loads below 60–100 N it did nothing for
+rough (5.62–5.78 s at 0.4 m, 9.2–9.7 s at 0.77 m) and b ≤ 10 tipped the level walk again;
+the other sign fell at 4.8 s on every case. (2) The sole tilt's rate gate opened
+(``SoleTilt`` rate_gate 0.05 → 0.2 rad/s, ``terrain_lean``): +5° from 0.4 m falls at 8.09 s
+(5 steps, 40 %), others 6.3–7.4 s: the lean comes 0.4 s late either way — the damage is
+done at 4.65–4.75 s, when the straddling sole, lifted onto its toe (its heel 5 mm above the
+floor: it carried 0–20 N for the first 0.15 s of its double support), takes the weight on
+its toe tip (COP +120 mm) and settles heel-down 0.019 → 0.035 rad, decelerating the COG;
+its COP is on the heel from 5.1 s. (3) ``balance.lift_off_hold`` with the terrain swing:
+no lift-off held, unchanged. Next, not built: treat a slope change under the sole
 like an edge (:func:`clear_of_edge`, from the map's slope change) or hold the COG over the
 heel's limit (the COP at the heel edge for 0.3 s of single support is measurable from the
 DOB's ankle torque, ``SoleTilt``).
