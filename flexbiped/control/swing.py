@@ -120,32 +120,40 @@ raises it as fast (world z 34 → 37 mm); the search gives up (``lost``) at 0.3 
 rise then stepped down by 27 mm in one period (:meth:`cog_height`): both feet left the
 ground for 70 ms. Not the front-foot bounce of the 0.77 m trace above: there is no contact.
 
-Three switches, each off (class attributes; measured with the table's command, 8 steps, GA,
-fell / travel; base = all off, as main):
+Three switches, each off (class attributes; measured after the merge of main cc7d7a5 with
+the table's command, 8 steps, GA, fell / travel; base = all off, as main):
 
 ===================  ================  ================  ================  ================
 case, delay 0 / 1ms  base              cog_follows_      relower           soft_landing
                                        search
 ===================  ================  ================  ================  ================
-flat                 98.1 / 98.5 %     98.2 / 98.6 %     97.6 / 100.1 %    99.5 / 99.5 %
-slope:5@0.4          7.16 / 7.05 s     6.67 / 6.66 s     6.77 / 6.91 s     6.68 / 6.65 s
-slope:-5@0.4         103.0 / 103.0 %   103.1 % / 11.53 s 7.72 / 7.61 s     7.61 / 7.78 s
+flat                 98.1 / 98.5 %     98.1 / 98.5 %     97.7 / 100.4 %    99.5 / 99.5 %
+slope:5@0.4          7.11 / 7.07 s     6.68 / 6.67 s     6.89 / 6.94 s     6.68 / 6.63 s
+slope:-5@0.4         103.1 / 103.1 %   103.0 / 103.0 %   7.72 / 7.61 s     7.62 / 7.73 s
 rough:0.01@0.4       5.50 / 5.51 s     5.50 / 5.51 s     5.55 / 5.56 s     5.54 / 5.52 s
-step:0.02@0.77       98.6 / 99.3 %     98.4 / 99.2 %     105.2 / 98.6 %    99.4 / 99.7 %
-step:-0.02@0.77      99.7 / 99.7 %     99.2 / 99.7 %     98.6 / 97.3 %     99.3 / 99.5 %
+step:0.02@0.77       98.7 / 98.4 %     98.5 / 99.2 %     98.8 / 98.6 %     99.5 / 99.7 %
+step:-0.02@0.77      98.5 / 99.7 %     99.7 / 99.7 %     97.5 / 103.6 %    99.7 / 99.5 %
 ===================  ================  ================  ================  ================
 
-``cog_follows_search`` removes the 70 ms flight (the +5° walk travels 31 % of the plan, not
-15 %, but falls at 6.7 s: the rear sole's turn, above) and tips the −5° ramp's final stance
-at 1 ms (11.53 s). ``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5°
-ramp the 4th landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load
-0.2 s into the double support, is lowered 4 mm more onto the toe, and as the support foot
-rolls over it (7.7 s). ``soft_landing`` delays the touchdowns (flat: 7 of 8 late, against 1)
-and the −5° ramp falls at 7.6–7.8 s. None of the three reaches the +5° ramp's cause: the
-rear sole straddling the ramp's start. IMU seeds 0–3 (``--set sim.seed=N``, 1 ms): with all
-off flat, −5°, ±2 cm walk on every seed (98.4–98.6 %, 103.0 %, 98.5–99.3 %, 98.2–99.7 %);
-+5° falls at 7.05 s on each, rough at 5.51 / 7.25 / 5.19 / 7.16 s; ``cog_follows_search``
-the same but −5° at seed 0 (11.53 s; seeds 1–3 walk) and +5° at 6.66 s, 31.5 % on each.
+``cog_follows_search`` removes the 70 ms flight: the +5° walk travels 31 % of the plan, not
+8–13 %, but still falls (6.7 s: the rear sole's turn, above); level, −5°, ±2 cm unchanged
+to 0.8 % (Δx_g error 1.82 against 1.84 mm level); IMU seeds 0–3 (``--set sim.seed=N``,
+1 ms) walk level, −5°, ±2 cm on each (98.5–98.6 %, 103.0–103.1 %, 98.5–99.7 %), as with it
+off (98.3–98.7 %, 103.1 %, 98.4–99.7 %); +5° 6.67 s on each (off: 7.05–7.07 s), rough
+5.51 / 6.71 / 5.20 / 8.45 s (off: 5.51 / 6.69 / 5.20 / 8.71 s). The hand-written driver
+(``examples/run_controller_loop.py --scenario walk --stabilizer --terrain T --set
+controller.ground_estimator=torque --set balance.terrain_swing=true --seed N``, N = 0–3,
+the switch set on the class): level 98.4–99.0 %, −5° 104.3–104.6 %, ±2 cm 99.8–101.7 %
+walk on every seed, +5° falls at 6.67 s (31.5 %; off 7.05–7.07 s, 4.7–5.5 %). Off by the
+rule (it changes the level walk, slightly) — the lead may turn it on. Before the merge (main
+d5d65c8) it tipped the −5° ramp's final stance at 1 ms (11.53 s): the fusion's bias-step
+rest main has since made an option (82bb439) did the same to that stance in the driver.
+``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5° ramp the 4th
+landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load 0.2 s into the
+double support, is lowered 4 mm more onto the toe, and as the support foot rolls over it
+(7.7 s). ``soft_landing`` delays the touchdowns (level: 7 of 8 late, against 1) and the −5°
+ramp falls at 7.6–7.7 s. None of the three reaches the +5° ramp's cause: the rear sole
+straddling the ramp's start.
 
 Also tried and dropped here (branch terrain7): (1) the landed foot's ankle roll following
 its DOB roll torque from the touchdown, φ̇ = −(τ̂₅ − τ̂_free) / b, |φ| ≤ 0.06 rad (a
