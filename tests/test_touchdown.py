@@ -380,3 +380,18 @@ def test_soft_landing_descends_the_last_band_at_the_bounded_speed():
     assert v.max() == pytest.approx(0.057, abs=0.002)
     assert z[-1] == pytest.approx(0.0, abs=1e-9)
     assert np.max(np.abs(np.diff(z))) < 0.22 * DT  # continuous (the plan's peak 0.21 m/s)
+
+
+def test_cog_follows_search_is_a_config_switch_in_the_options():
+    """``balance.terrain_cog_follows_search`` reaches the walker's TerrainSwing and its
+    options (off by default, on only with ``terrain_swing``)."""
+    from flexbiped.control.gain_sets import gain_set
+    from flexbiped.control.walker import Walker
+    from flexbiped.params import Config, with_overrides
+    for on in (False, True):
+        cfg = with_overrides(Config(), {"balance.terrain_swing": True, "dcm_feedback": True,
+                                        "balance.terrain_cog_follows_search": on})
+        w = Walker(cfg, gain_set("gravity-aware", cfg), compiled=False)
+        assert w.terrain.cog_follows_search is on
+        assert w.options()["terrain_cog_follows_search"] is on
+    assert TerrainSwing(DT).cog_follows_search is False

@@ -143,11 +143,12 @@ off (98.3–98.7 %, 103.1 %, 98.4–99.7 %); +5° 6.67 s on each (off: 7.05–7.
 5.51 / 6.71 / 5.20 / 8.45 s (off: 5.51 / 6.69 / 5.20 / 8.71 s). The hand-written driver
 (``examples/run_controller_loop.py --scenario walk --stabilizer --terrain T --set
 controller.ground_estimator=torque --set balance.terrain_swing=true --seed N``, N = 0–3,
-the switch set on the class): level 98.4–99.0 %, −5° 104.3–104.6 %, ±2 cm 99.8–101.7 %
-walk on every seed, +5° falls at 6.67 s (31.5 %; off 7.05–7.07 s, 4.7–5.5 %). Off by the
-rule (it changes the level walk, slightly) — the lead may turn it on. Before the merge (main
-d5d65c8) it tipped the −5° ramp's final stance at 1 ms (11.53 s): the fusion's bias-step
-rest main has since made an option (82bb439) did the same to that stance in the driver.
+``--set balance.terrain_cog_follows_search=true``): level 98.4–99.0 %, −5° 104.3–104.6 %,
+±2 cm 99.8–101.7 % walk on every seed, +5° falls at 6.67 s (31.5 %; off 7.05–7.07 s,
+4.7–5.5 %). Off by the rule (it changes the level walk, slightly) — the lead may turn it on.
+Before the merge (main d5d65c8) it tipped the −5° ramp's final stance at 1 ms (11.53 s): the
+fusion's bias-step rest main has since made an option (82bb439) did the same to that stance
+in the driver.
 ``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5° ramp the 4th
 landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load 0.2 s into the
 double support, is lowered 4 mm more onto the toe, and as the support foot rolls over it
@@ -291,7 +292,8 @@ class TerrainSwing:
     #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
     edge_clear = True
     #: In the double support the COG rise follows the late search's depth until the foot
-    #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height.
+    #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height
+    #: (the walker sets it from ``balance.terrain_cog_follows_search``).
     cog_follows_search = False
     #: Keep the landed foot loaded in the double support (:meth:`keep_contact`): while its
     #: DOB load F̂_z (low-passed) stays below ``RELOWER_LOAD`` [N] the foot's height command

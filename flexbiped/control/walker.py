@@ -271,6 +271,8 @@ class Walker:
         self.stopped_at: float | None = None
         #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
+        if self.terrain is not None and b.terrain_cog_follows_search:
+            self.terrain.cog_follows_search = True
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
         #: The support sole's tilt to gravity (``estimation.sole_tilt``; issue 16), or None,
@@ -301,6 +303,8 @@ class Walker:
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
+                "terrain_cog_follows_search": bool(self.terrain is not None and
+                                                   self.terrain.cog_follows_search),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,

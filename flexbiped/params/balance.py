@@ -219,6 +219,10 @@ Attributes:
         sole — the sole's pitch to the world from the pelvis gyro, the encoders and the
         ankle torque (``control.estimation.sole_tilt``), the COG reference and the
         stabilizer's measured COG moved by z_g tan ψ along the sole (``control.walker``).
+    terrain_cog_follows_search: with ``terrain_swing``, in double support the COG height
+        follows the late search's depth until the foot lands (``TerrainSwing.
+        cog_follows_search``; off: it steps by the landed height at a landing inside the
+        double support).
 """
 
 from typing import Literal
@@ -258,6 +262,7 @@ class BalanceParams(StrictModel):
     max_adaptation: Positive = Field(default=0.25, le=1.0)
     terrain_swing: bool = False
     terrain_lean: bool = False
+    terrain_cog_follows_search: bool = False
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
