@@ -287,6 +287,18 @@ class Walker:
                      and not b.terrain_swing else None)
         #: [(t, step, extension [s])] of the lift-offs held back
         self.holds: list[tuple[float, int, float]] = []
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load (or compile) the compiled parts of the period now, on throwaway copies, not
+        in the first 1 kHz periods (measured: the first two periods took 3 ms each, numba
+        loading ``fill_reference`` and ``dcm_pair`` from its cache)."""
+        b = self.bal
+        a, e = (DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, self.dt,
+                              b.max_offset) for _ in range(2))
+        a.update_with(e, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (-1.0, 1.0, -1.0, 1.0), True,
+                      (True, True))
+        fill_reference(np.zeros_like(self.sample._buf), self._rows[0].copy(), a._s)
 
 
     # -- what results state -----------------------------------------------------------
@@ -786,9 +798,9 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            rx, ry = c.heading.to_support(buf.item(0) - ox, buf.item(1) - oy)  # (support axes)
             dz = tilt_x * rx + tilt_y * ry
-            buf[2] += min(max(dz, 0.0), 0.05)
+            buf[2] = buf.item(2) + min(max(dz, 0.0), 0.05)  # (floats: no NumPy scalars)
         elif self._lower_front and ph.kind == "double":
             # Double support: the front foot is held at its landing in the rear root's rigid
             # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
@@ -805,8 +817,8 @@ class Walker:
             # in single support and loses it early in single support: ``params.balance``).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
-                ox = float(c.origin[0])
-                buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
+                ox = c.origin.item(0)
+                buf[2] = buf.item(2) + max(tilt_x, self._lean_bound(ph)) * (buf.item(0) - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
