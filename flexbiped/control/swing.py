@@ -108,6 +108,73 @@ the ramp is +0.087: the map's ±10 mm there); pressing at most 2–4 mm under th
 double-support gains follow its −30 mm command by 7 mm), also with stiff double supports;
 lowering the landed foot by the lean's change in double support (−5° fell at 7.8 s).
 
+Branch terrain7 (on main d5d65c8): why the +5° ramp from 0.4 m falls, traced at 0 and 1 ms
+(the same): the 2nd landing (x = 0.375 m) straddles the ramp's start (toe on the ramp, sole
+toe-up 0.027–0.043 rad) and in its double support carries 0–20 N for 0.15 s; as the support
+foot in the 3rd step its COP sits on the heel edge (−81 mm) from mid-single-support, the COG
+stalls (0.32–0.34 m against 0.32–0.40 m on the level floor) and the sole turns toe-up about
+its heel, 0.043 → 0.074 rad at the touchdown, 0.166 rad at the end of the search. The 3rd
+swing (the first onto the ramp) ends 34 mm above the ground's 20 mm in the world and never
+touches: the late search lowers it 30 mm in the rear sole's frame while the sole's turn
+raises it as fast (world z 34 → 37 mm); the search gives up (``lost``) at 0.3 s, and the COG
+rise then stepped down by 27 mm in one period (:meth:`cog_height`): both feet left the
+ground for 70 ms. Not the front-foot bounce of the 0.77 m trace above: there is no contact.
+
+Three switches, each off (class attributes; measured after the merge of main cc7d7a5 with
+the table's command, 8 steps, GA, fell / travel; base = all off, as main):
+
+===================  ================  ================  ================  ================
+case, delay 0 / 1ms  base              cog_follows_      relower           soft_landing
+                                       search
+===================  ================  ================  ================  ================
+flat                 98.1 / 98.5 %     98.1 / 98.5 %     97.7 / 100.4 %    99.5 / 99.5 %
+slope:5@0.4          7.11 / 7.07 s     6.68 / 6.67 s     6.89 / 6.94 s     6.68 / 6.63 s
+slope:-5@0.4         103.1 / 103.1 %   103.0 / 103.0 %   7.72 / 7.61 s     7.62 / 7.73 s
+rough:0.01@0.4       5.50 / 5.51 s     5.50 / 5.51 s     5.55 / 5.56 s     5.54 / 5.52 s
+step:0.02@0.77       98.7 / 98.4 %     98.5 / 99.2 %     98.8 / 98.6 %     99.5 / 99.7 %
+step:-0.02@0.77      98.5 / 99.7 %     99.7 / 99.7 %     97.5 / 103.6 %    99.7 / 99.5 %
+===================  ================  ================  ================  ================
+
+``cog_follows_search`` removes the 70 ms flight: the +5° walk travels 31 % of the plan, not
+8–13 %, but still falls (6.7 s: the rear sole's turn, above); level, −5°, ±2 cm unchanged
+to 0.8 % (Δx_g error 1.82 against 1.84 mm level); IMU seeds 0–3 (``--set sim.seed=N``,
+1 ms) walk level, −5°, ±2 cm on each (98.5–98.6 %, 103.0–103.1 %, 98.5–99.7 %), as with it
+off (98.3–98.7 %, 103.1 %, 98.4–99.7 %); +5° 6.67 s on each (off: 7.05–7.07 s), rough
+5.51 / 6.71 / 5.20 / 8.45 s (off: 5.51 / 6.69 / 5.20 / 8.71 s). The hand-written driver
+(``examples/run_controller_loop.py --scenario walk --stabilizer --terrain T --set
+controller.ground_estimator=torque --set balance.terrain_swing=true --seed N``, N = 0–3,
+``--set balance.terrain_cog_follows_search=true``): level 98.4–99.0 %, −5° 104.3–104.6 %,
+±2 cm 99.8–101.7 % walk on every seed, +5° falls at 6.67 s (31.5 %; off 7.05–7.07 s,
+4.7–5.5 %). Off by the rule (it changes the level walk, slightly) — the lead may turn it on.
+Before the merge (main d5d65c8) it tipped the −5° ramp's final stance at 1 ms (11.53 s): the
+fusion's bias-step rest main has since made an option (82bb439) did the same to that stance
+in the driver.
+``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5° ramp the 4th
+landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load 0.2 s into the
+double support, is lowered 4 mm more onto the toe, and as the support foot rolls over it
+(7.7 s). ``soft_landing`` delays the touchdowns (level: 7 of 8 late, against 1) and the −5°
+ramp falls at 7.6–7.7 s. None of the three reaches the +5° ramp's cause: the rear sole
+straddling the ramp's start.
+
+Also tried and dropped here (branch terrain7): (1) the landed foot's ankle roll following
+its DOB roll torque from the touchdown, φ̇ = −(τ̂₅ − τ̂_free) / b, |φ| ≤ 0.06 rad (a
+``swing_roll`` beside ``swing_pitch`` in the controller): b = 30 N m s/rad: the level walk
+fell at 7.0 s — in double support the landed ankle carries the lateral weight transfer's
+torque (up to 14 N m at 330 N: the plan's COP 43 mm off the ankle), which the law took for
+the ground's roll and ran to −0.044 rad; gated to loads below 60–100 N it did nothing for
+rough (5.62–5.78 s at 0.4 m, 9.2–9.7 s at 0.77 m) and b ≤ 10 tipped the level walk again;
+the other sign fell at 4.8 s on every case. (2) The sole tilt's rate gate opened
+(``SoleTilt`` rate_gate 0.05 → 0.2 rad/s, ``terrain_lean``): +5° from 0.4 m falls at 8.09 s
+(5 steps, 40 %), others 6.3–7.4 s: the lean comes 0.4 s late either way — the damage is
+done at 4.65–4.75 s, when the straddling sole, lifted onto its toe (its heel 5 mm above the
+floor: it carried 0–20 N for the first 0.15 s of its double support), takes the weight on
+its toe tip (COP +120 mm) and settles heel-down 0.019 → 0.035 rad, decelerating the COG;
+its COP is on the heel from 5.1 s. (3) ``balance.lift_off_hold`` with the terrain swing:
+no lift-off held, unchanged. Next, not built: treat a slope change under the sole
+like an edge (:func:`clear_of_edge`, from the map's slope change) or hold the COG over the
+heel's limit (the COP at the heel edge for 0.3 s of single support is measurable from the
+DOB's ankle torque, ``SoleTilt``).
+
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
 
@@ -224,6 +291,22 @@ class TerrainSwing:
     rise_from_edge = True
     #: Landings moved off mapped edges (:func:`clear_of_edge`; the walker).
     edge_clear = True
+    #: In the double support the COG rise follows the late search's depth until the foot
+    #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height
+    #: (the walker sets it from ``balance.terrain_cog_follows_search``).
+    cog_follows_search = False
+    #: Keep the landed foot loaded in the double support (:meth:`keep_contact`): while its
+    #: DOB load F̂_z (low-passed) stays below ``RELOWER_LOAD`` [N] the foot's height command
+    #: goes down at ``RELOWER_SPEED`` [m/s], by at most ``RELOWER_MAX`` [m] (held, not
+    #: raised, once loaded).
+    relower = False
+    RELOWER_LOAD = 10.0
+    RELOWER_SPEED = 0.05
+    RELOWER_MAX = 0.015
+    #: Soft touchdown (:meth:`_soft`): the last ``SOFT_BAND`` [m] of the planned descent at a
+    #: constant speed that reaches the landing at the planned touchdown.
+    soft_landing = False
+    SOFT_BAND = 0.01
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
@@ -257,6 +340,9 @@ class TerrainSwing:
         self.lean_at_landing = 0.0
         self._late_z = h
         self.z_extension = 0.0
+        self.z_relower = 0.0  # the double support's re-lowering (``relower``) [m]
+        self._fz_lp = 0.0  # the landed foot's low-passed F̂_z − base [N]
+        self._soft_t: float | None = None  # when the plan's descent crosses h + SOFT_BAND
 
     # -- the walker's calls ------------------------------------------------------------------
     def lift_off(self, t: float, step: int, z0: float, h: float, T: float, T_ss: float,
@@ -291,6 +377,7 @@ class TerrainSwing:
         before = det.counts()
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
+            self._fz_lp = det.threshold  # loaded at the touchdown (``keep_contact``)
             self.landing = tuple(float(v) for v in foot)
             self.lean_at_landing = lean
             after = det.counts()
@@ -306,6 +393,31 @@ class TerrainSwing:
             self.events.append((t, self.step, "lost"))
             return "lost"
         return None
+
+    def keep_contact(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
+                     double: bool) -> None:
+        """``relower``: in the double support after a touchdown, lower the landed foot's
+        height command while it carries less than ``RELOWER_LOAD`` (its DOB load F̂_z less the
+        free swing's, ``estimation.touchdown``, low-passed at 50 rad/s: the 600 rad/s DOB's
+        1 ms spikes are no load; it starts at the detector's threshold at the touchdown: only a
+        load lost after the touchdown lowers the foot).
+
+        Why: on the +5° ramp (terrain6's trace at 0.77 m) and on the 2 cm step down the
+        landed foot bounced off and stayed in the air through the double support: it is held
+        at the rigid model's height of its touchdown in the rear (root) foot's frame, and the
+        rear hinge's backward lean and the rear sole's toe-up turn lift it by ≈ 10 mm in the
+        world. The bound: the hinge lean the heel carries, M g · heel / k_θ = 0.059 rad
+        (``walker._tilt_min``), over 0.25 m steps ≈ 15 mm; the speed 0.05 m/s covers it in
+        0.3 s of the 0.4 s double support, and meets the floor at a third of the swing's
+        planned landing speed at 6 mm (0.14 m/s)."""
+        if not (self.relower and double and self.contact) or self.detector._base is None:
+            return
+        det = self.detector
+        f = float((det.force_estimate(tau_swing, J_swing) - det._base)[2])
+        self._fz_lp += -math.expm1(-50.0 * self.dt) * (f - self._fz_lp)
+        if self._fz_lp < self.RELOWER_LOAD:
+            self.z_relower = max(self.z_relower - self.RELOWER_SPEED * self.dt,
+                                 -self.RELOWER_MAX)
 
     # -- the reference ------------------------------------------------------------------------
     def shape(self, t: float, buf: np.ndarray, single: bool,
@@ -329,14 +441,15 @@ class TerrainSwing:
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
+            dz = 0.0 if single else self.z_relower  # ``relower`` (double support)
             if self._held_up():
                 if not self.hold_xy and single and t < self.T and \
                         (self._rising() or self._dropping()):
                     self._rise_xy((t - self.t0) / self.T_ss, buf)
-                buf[2], buf[8], buf[14] = z, 0.0, 0.0
+                buf[2], buf[8], buf[14] = z + dz, 0.0, 0.0
                 return
             if not (single and t < self.T):  # near the planned landing: lands there
-                buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
+                buf[2], buf[8], buf[14] = self.h + dz, 0.0, 0.0
                 return
             if self.hold_xy:
                 buf[2], buf[8], buf[14] = z, 0.0, 0.0
@@ -370,6 +483,8 @@ class TerrainSwing:
             buf[2] += self.z0 + dz * b + (w * min(lean, 0.0) if self.lean_descent else 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
+            if self.soft_landing and s > 0.5:
+                self._soft(t, buf)
             return
         # late: past the planned touchdown without contact, search downward
         ext = min(self.descend_speed * max(t - self.T, 0.0), self.max_extension)
@@ -377,6 +492,27 @@ class TerrainSwing:
         buf[2] = self.h - ext
         buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
         buf[14] = 0.0
+
+    def _soft(self, t: float, buf: np.ndarray) -> None:
+        """``soft_landing``: the descent's last ``SOFT_BAND`` above the landing h at the
+        constant speed v = band / (T − t_b) that reaches h at the planned touchdown T (t_b:
+        the period the planned descent crosses h + band): z = max(z_plan, h + band −
+        v (t − t_b)). The plan's lift 256 H s⁴(1 − s)⁴ (H = 45 mm, T_ss = 0.8 s) crosses
+        10 mm at 0.176 s before T: v = 0.057 m/s, where the plan meets ground 6–7 mm above
+        it at ≈ 0.14 m/s; the impact impulse m v of the swing leg's effective mass m scales
+        by 0.4 (``tests/test_touchdown.py``)."""
+        band, h = self.SOFT_BAND, self.h
+        if self._soft_t is None:  # the period the planned descent crosses h + band
+            if buf[2] > h + band:
+                return
+            self._soft_t = t
+        t_b = self._soft_t
+        if t < t_b or self.T - t_b < 1e-3:
+            return
+        v = band / (self.T - t_b)
+        z_line = h + band - v * (t - t_b)
+        if z_line > buf[2]:
+            buf[2], buf[8], buf[14] = z_line, -v, 0.0
 
     def _rising(self) -> bool:
         """Up across an edge: the landing (or, where the map misreads the landing's height,
@@ -440,12 +576,27 @@ class TerrainSwing:
         from t_ds0 lasting T_ds [s] toward the landed foot's height [m] (support frame, the
         encoders' at its landing, where it is held; ``z_front`` instead if given): at the
         root switch the COG reference z relative to the new root is then continuous (to the
-        few millimetres the held foot moves); 0 before a landing."""
+        few millimetres the held foot moves); 0 before a landing.
+
+        With ``cog_follows_search``, before the landing the rise goes toward the late
+        search's current depth h − e(t) (``z_extension``) instead of 0: the landing (at that
+        depth, to the swing law's tracking error) then changes nothing, where before the
+        COG reference stepped by the landed height times b(σ_l) the period the foot landed.
+        Measured without it on the +5° ramp from 0.4 m (0 and 1 ms): the late search gave up
+        0.3 s into the 0.4 s double support with the foot 30 mm below the plan, the COG
+        reference stepped down by 30 mm × b(0.75) = 27 mm in one period, the legs pulled the
+        body down faster than it falls, and both feet left the ground for 70 ms (then
+        1320 N at the landing)."""
         if self.landing is None:
-            return 0.0, 0.0, 0.0
+            if not (self.cog_follows_search and self.step > 0 and self.z_extension > 0.0):
+                return 0.0, 0.0, 0.0
+            h, vh = self.h - self.z_extension, (-self.descend_speed
+                                                if self.z_extension < self.max_extension
+                                                else 0.0)
+        else:
+            h, vh = (self.z_front if z_front is None else z_front), 0.0
         b, db, ddb = blend((t - t_ds0) / T_ds)
-        h = self.z_front if z_front is None else z_front
-        return h * b, h * db / T_ds, h * ddb / T_ds ** 2
+        return h * b, h * db / T_ds + vh * b, h * ddb / T_ds ** 2 + 2.0 * vh * db / T_ds
 
     @property
     def z_landed(self) -> float:

@@ -271,6 +271,8 @@ class Walker:
         self.stopped_at: float | None = None
         #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
+        if self.terrain is not None and b.terrain_cog_follows_search:
+            self.terrain.cog_follows_search = True
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
         #: The support sole's tilt to gravity (``estimation.sole_tilt``; issue 16), or None,
@@ -313,6 +315,8 @@ class Walker:
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
+                "terrain_cog_follows_search": bool(self.terrain is not None and
+                                                   self.terrain.cog_follows_search),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
@@ -439,8 +443,9 @@ class Walker:
                 self._replan_landing(k, ts.step, new)
                 ph = self.pattern.phases[self._idx[k]]
         fx, fy, fz = c.p_f.tolist()
-        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
-                         self._swing_lean(fx, fy))
+        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
+        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self._swing_lean(fx, fy))
+        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
