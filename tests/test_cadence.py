@@ -445,10 +445,127 @@ def test_agile_preset_walks_the_fast_long_cell():
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
 
 
+def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence():
+    """0.30 m at 0.4 s + 0.2 s (0.5 m/s), 10 steps: the preset without step adaptation falls
+    at step 9; with it (``balance.step_adaptation``, in the preset since branch cadence4) the
+    load's DCM lag moves the landings: steps 3, 4, 6 and 8 are shortened by 3.3–6.1 cm (the
+    load lags the plan, ``examples/cadence_grid.py``), steps 9 and 10 land 3.6 and 4.9 cm
+    wider, never narrower than the plan's width (the crossover constraint; within 1 mm, the
+    width is kept from the support foot's measured position). Measured: travel 0.95, band
+    RMS 3.6 mm."""
+    s = _preset_walk(0.4, 0.2, 0.30)
+    assert s["options"]["step_adaptation"]
+    assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+    planned = np.array(s["landings_planned"])
+    landed = np.array(s["landings"])
+    assert len(s["adaptations"]) > 0
+    assert np.all(np.sign(landed[:, 1]) == np.sign(planned[:, 1]))
+    assert np.all(np.abs(landed[:, 1]) >= np.abs(planned[:, 1]) - 0.001)
+    assert np.abs(landed[:, 1]).max() > 0.1  # widened
+    assert np.diff(landed[:9, 0]).min() < 0.27  # shortened (planned 0.30; 9, 10 close)
+    s_off = _preset_walk(0.4, 0.2, 0.30, **{"balance.step_adaptation": False})
+    assert s_off["fell"]
+
+
 @pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
-                   "beyond 0.20 m (lateral: the new support sole rolls over its outer edge)")
+                   "at 0.25 m and 0.35 m (the swing leg's momentum leans the body back on the "
+                   "hinge; the load lags the plan and the robot falls sideways)")
 def test_agile_preset_walks_the_fastest_cadence():
-    """0.25 m at 0.4 s + 0.2 s (0.42 m/s): the preset falls at step 6 (measured)."""
+    """0.25 m at 0.4 s + 0.2 s (0.42 m/s): the preset falls at step 7 (measured; step 6
+    without step adaptation)."""
     s = _preset_walk(0.4, 0.2, 0.25)
     assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+def _touchdowns(cols) -> np.ndarray:
+    """Indices of the first double-support period after each single support."""
+    single = np.asarray(cols["phase"]) == "single"
+    return np.where(single[:-1] & ~single[1:])[0] + 1
+
+
+def test_swing_follows_lean_lands_without_a_jump_and_loads_sooner():
+    """``gait.swing_follows_lean`` at 0.25 m, 0.4 s + 0.2 s with the preset: the swing's height
+    target follows the rear hinge's backward lean down over the swing's second half, so it
+    meets the double support's front-foot lowering (``front_foot_follows_lean``) without a
+    jump, and the front sole takes its first 20 N sooner. The truth: the sim's contact forces.
+    Measured at touchdowns 2–4: the target's jump −6.0 / −12.7 / −14.8 mm → −0.1 / −0.5 /
+    0.0 mm; the first 20 N 63 / 61 / 108 ms → 25 / 21 / 85 ms after touchdown (the walk still
+    falls: the cause is the swing leg's momentum, ``examples/cadence_grid.py``)."""
+    from pathlib import Path
+
+    from flexbiped.params.config import load_config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    preset = Path(__file__).parents[1] / "examples" / "configs" / "agile_walking.toml"
+
+    def measure(on: bool):
+        cfg = with_overrides(load_config(preset), {
+            "gait.steps": 10, "gait.single_support": 0.4, "gait.double_support": 0.2,
+            "gait.step_length": 0.25, "gait.swing_follows_lean": on})
+        cols, s, _ = run_walk(cfg, "gravity-aware")
+        assert s["options"]["swing_follows_lean"] is on
+        jumps, delays = [], []
+        ph, t, z = np.asarray(cols["phase"]), cols["t"], cols["z_swing_cmd"]
+        for i in _touchdowns(cols)[1:4]:
+            front = "left" if cols["support"][i] == "right" else "right"
+            j = i
+            while cols[f"{front}_fz"][j] < 20.0 and ph[j] == "double":
+                j += 1
+            jumps.append(z[i] - z[i - 1])
+            delays.append(t[j] - t[i])
+        return np.array(jumps), np.array(delays)
+    j_off, d_off = measure(False)
+    j_on, d_on = measure(True)
+    print(f"\ntarget jump at touchdown [mm]: {np.round(1e3 * j_off, 1)} -> "
+          f"{np.round(1e3 * j_on, 1)}; first 20 N [ms]: {np.round(1e3 * d_off)} -> "
+          f"{np.round(1e3 * d_on)}")
+    assert np.all(j_off < -0.004)
+    assert np.all(np.abs(j_on) < 0.002)
+    assert d_on.mean() < d_off.mean() - 0.02
+
+
+def test_swing_leg_momentum_puts_the_cop_behind_the_lipm_zmp_at_fast_cadence():
+    """The cause of the lean at touchdown at 0.4 s + 0.2 s (preset, 0.25 m): in the second
+    half of single support the true COP sits 50–76 mm behind the LIPM ZMP of the true COM,
+    c − (z/(g + z̈)) c̈ (the swing leg's −L̇_y/(M g), ``pattern.swing_momentum``: ∝ L/T_s²),
+    up to the heel edge (−80 mm), and the hinge leans back with it. The truth: the sim's COM
+    and contact forces (c̈ by a Savitzky–Golay fit over 41 ms). Measured (steps 2–4, the most
+    negative over τ = 0.75 … 1 of each single support): −56 / −78 / −75 mm, Δx_g at touchdown
+    −12 / −21 / −22 mm; on the paper's gait (0.8 s + 0.4 s) −30 / −35 / −36 mm and
+    −7 / −9 / −9 mm (4× the swing's acceleration, 2.2× the shift: the COP meets the heel)."""
+    from pathlib import Path
+
+    from scipy.signal import savgol_filter
+
+    from flexbiped.params.config import load_config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    preset = Path(__file__).parents[1] / "examples" / "configs" / "agile_walking.toml"
+
+    def shift(ss, ds, steps):
+        cfg = with_overrides(load_config(preset), {
+            "gait.steps": steps, "gait.single_support": ss, "gait.double_support": ds,
+            "gait.step_length": 0.25})
+        cols, _, _ = run_walk(cfg, "gravity-aware")
+        t, x, z = cols["t"], cols["x_com_true"], cols["z_com_true"]
+        dt = t[1] - t[0]
+        xa = savgol_filter(x, 41, 3, deriv=2, delta=dt)
+        za = savgol_filter(z, 41, 3, deriv=2, delta=dt)
+        d = cols["x_cop_true"] - (x - z * xa / (9.81 + za))
+        single = np.asarray(cols["phase"]) == "single"
+        lo = np.where(~single[:-1] & single[1:])[0] + 1
+        worst, lean = [], []
+        for i0, i1 in zip(lo[1:4], _touchdowns(cols)[1:4], strict=True):
+            n = i1 - i0
+            worst.append(np.nanmin(d[i0 + int(0.75 * n):i1]))
+            lean.append(cols["dx_g_true"][i1])
+        return np.array(worst), np.array(lean)
+    fast, lean_fast = shift(0.4, 0.2, 10)
+    slow, lean_slow = shift(0.8, 0.4, 8)
+    print(f"\nCOP - LIPM ZMP, late single support [mm]: 0.4 s {np.round(1e3 * fast)}, "
+          f"0.8 s {np.round(1e3 * slow)}; dx_g at touchdown {np.round(1e3 * lean_fast)}, "
+          f"{np.round(1e3 * lean_slow)}")
+    assert np.all(fast < -0.05) and fast.mean() < 1.8 * slow.mean() < 0.0
+    assert lean_fast.max() < -0.01 and lean_fast.mean() < 1.5 * lean_slow.mean()

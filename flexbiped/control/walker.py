@@ -225,6 +225,8 @@ class Walker:
         self._ell, self._z_g = cfg.belief.pendulum_length, cfg.belief.z_g
         self._tilt_swing = bool(b.dcm_feedback and b.swing_tilt_compensation and
                                 self.controller.lasers_used)
+        #: the swing also lands down by the backward lean (``gait.swing_follows_lean``)
+        self._swing_down = bool(self._tilt_swing and self.gait.swing_follows_lean)
         r = cfg.robot.as_designed()  # design data: the sole's size
         self._heel, self._toe = r.heel_length, r.foot_length - r.heel_length
         self._half_w = 0.5 * r.foot_width
@@ -306,6 +308,7 @@ class Walker:
                 "double_support_load": self._load_ds,
                 "front_lean_by_root_load": self._lean_by_load,
                 "swing_level_rate": self.swing_rate is not None,
+                "swing_follows_lean": self._swing_down,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None}
@@ -782,8 +785,12 @@ class Walker:
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
             rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
-            dz = tilt_x * rx + tilt_y * ry
-            buf[2] += min(max(dz, 0.0), 0.05)
+            if self._swing_down:  # the backward lean too, down (``_swing_down_dz``)
+                buf[2] += min(max(max(tilt_x, 0.0) * rx + tilt_y * ry, 0.0), 0.05)
+                buf[2] += self._swing_down_dz(t, ph, tilt_x, rx)
+            else:
+                dz = tilt_x * rx + tilt_y * ry
+                buf[2] += min(max(dz, 0.0), 0.05)
         elif self._lower_front and ph.kind == "double":
             # Double support: the front foot is held at its landing in the rear root's rigid
             # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
@@ -803,6 +810,32 @@ class Walker:
                 ox = float(c.origin[0])
                 buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _swing_down_dz(self, t: float, ph, tilt_x: float, rx: float) -> float:
+        """The swing sole's height offset [m] (≤ 0) for the support hinge's backward lean
+        (``gait.swing_follows_lean``): max(Δx_g/ℓ, :attr:`_tilt_min`) · r for a sole r ahead
+        of the support ankle, blended in over the swing's second half by the quintic
+        smoothstep (0 at mid-swing, 1 at touchdown).
+
+        Why: the rigid model's floor is the support sole's plane; with the body leaning back
+        on the hinge by Δq the real floor r ahead is r Δq lower. At touchdown the double
+        support's law (``balance.front_foot_follows_lean``, :meth:`_fill`) lowers the front
+        foot by the same max(Δx_g/ℓ, bound) · r, so the target is continuous there; without
+        this the swing target jumps down by it at touchdown and the foot, which reached the
+        model's floor on time, hangs above the real one. Measured (agile preset, 0.4 s +
+        0.2 s × 0.25 m, the sim's truth): the hinge leaned back from 0 to −24 mrad over the
+        last 150 ms of each single support, the sole hung 5–7 mm above the floor at the
+        planned touchdown and took its first 20 N 61–108 ms into the 200 ms double support;
+        with this option 21–85 ms. The cells still fall, and the grid loses two cells
+        (``examples/cadence_grid.py``): off in the preset."""
+        if tilt_x >= 0.0 or rx <= 0.0:
+            return 0.0
+        tau = 2.0 * (t - self.start - ph.t0) / (ph.t1 - ph.t0) - 1.0  # 0 … 1: second half
+        if tau <= 0.0:
+            return 0.0
+        tau = min(tau, 1.0)
+        return max(tilt_x, self._tilt_min) * rx * tau * tau * tau * (
+            10.0 + tau * (-15.0 + 6.0 * tau))
 
     def _load_dz(self, t: float, k: int, ph, buf: np.ndarray) -> float:
         """The front foot's height offset [m] that makes it carry the plan's share of the

@@ -54,6 +54,16 @@ class GaitParams(StrictModel):
             target's rate, not the joint's velocity (``control.balance.swing_ankle_rate``:
             at 0.533 s steps the sole lagged 0.17 rad toe-up and its heel landed 100 ms
             early); off: eq. (19) as the paper.
+        swing_follows_lean: with the stabilizer's ``balance.swing_tilt_compensation``, the
+            swing sole's height target also moves *down* by the support hinge's backward lean,
+            r · Δx_g / ℓ (r the sole's distance ahead of the support ankle; bounded by the lean
+            the heel can carry, as the front foot's in double support), blended in over the
+            swing's second half, so that it is continuous at touchdown with the double
+            support's ``balance.front_foot_follows_lean``. Measured (agile preset, 0.4 s +
+            0.2 s × 0.25 m): the hinge leans back by 12–24 mrad over the last 150 ms of single
+            support, the sole reached the rigid model's floor on time and hung there 5–7 mm
+            above the real one, and took its first 20 N 61–112 ms into the 200 ms double
+            support (``control.walker``, ``Walker._fill``). Off: raised only, as before.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -75,6 +85,7 @@ class GaitParams(StrictModel):
     stiff_walking_double_support: bool = False
     double_support_load: bool = False
     swing_level_rate: bool = False
+    swing_follows_lean: bool = False
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 
