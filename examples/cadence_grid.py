@@ -179,6 +179,51 @@ main a18d9b3, 1 ms delay: ``before``: without ``balance.front_lean_by_root_load`
 
 (``before`` 0.533 s × 0.30 m walks but travels 0.89: it fell at step 9 before the merge; the
 preset's 17 of the README were measured before it.)
+
+Branch cadence4 (main cc7d7a5, 1 ms): ``before``: the preset as it was (22 of 25); ``adapt``:
+with ``balance.step_adaptation`` (now in the preset: 23); ``follow``: the preset with
+``gait.swing_follows_lean`` (20; off); ``DS tilt``: a trial, not kept. It moved the COG
+reference forward in the walking double supports by z_g θ, θ the rear frame's tilt from the
+front sole's kinematic height −z_f / x_f, once the front sole carries 50 N (22; the paper's
+gait 6.66 mm).
+
+    Ts + Td       L     before       adapt        follow       DS tilt
+    0.4+0.2       0.10  ok .98 1.0   ok .98 1.0   ok .99 1.1   ok .97 1.2
+    0.4+0.2       0.20  ok .96 1.9   ok .96 1.9   F10 .94 3.4  ok .93 2.0
+    0.4+0.2       0.25  F6 .32 4.3   F7 .07 3.9   F6 .34 5.2   ok .95 2.9
+    0.4+0.2       0.30  F9 1.04 4.3  ok .95 3.6   F7 .57 3.3   F6 .33 7.9
+    0.4+0.2       0.35  F6 .45 5.9   F6 .26 6.0   F5 .33 6.6   F5 .33 5.9
+    0.533+0.267   0.10  ok .98 1.5   ok .98 1.5   ok .98 2.5   ok .97 4.9
+    0.533+0.267   0.20  ok .97 3.0   ok .97 3.0   ok .96 3.4   ok .95 4.5
+    0.533+0.267   0.25  ok .96 4.4   ok .96 4.0   ok .96 4.6   ok .95 5.4
+    0.533+0.267   0.30  ok .96 5.6   ok .96 5.1   ok .97 5.6   ok .96 6.8
+    0.533+0.267   0.35  ok .97 6.8   ok .97 6.8   F6 .65 7.5   F10 .96 9.3
+    0.667+0.333   0.10  ok .99 3.3   ok .99 3.3   ok .98 2.8   ok .98 7.4
+    0.667+0.333   0.20  ok .98 3.5   ok .98 3.5   ok .98 3.2   ok .96 6.3
+    0.667+0.333   0.25  ok .96 3.3   ok .96 3.3   ok .96 3.1   ok .95 6.8
+    0.667+0.333   0.30  ok .96 4.0   ok .96 4.0   ok .96 4.2   ok .96 7.5
+    0.667+0.333   0.35  ok .97 5.1   ok .97 5.1   ok .97 5.2   ok .97 8.4
+    0.8+0.4       0.10  ok .99 3.4   ok .99 3.4   ok .98 3.3   ok .99 6.9
+    0.8+0.4       0.20  ok .98 3.9   ok .98 3.9   ok .98 4.5   ok .98 6.7
+    0.8+0.4       0.25  ok .97 3.6   ok .97 3.6   ok .97 4.1   ok .97 6.9
+    0.8+0.4       0.30  ok .96 3.5   ok .96 3.5   ok .97 4.0   ok .97 7.8
+    0.8+0.4       0.35  ok .97 4.3   ok .97 4.3   ok .97 4.7   ok .97 8.4
+    0.6+0.2       0.10  ok .99 1.3   ok .99 1.3   ok .98 0.8   ok .98 2.0
+    0.6+0.2       0.20  ok .97 2.3   ok .97 2.0   ok .98 2.6   ok .96 2.0
+    0.6+0.2       0.25  ok .96 3.7   ok .96 2.8   ok .97 3.8   ok .95 3.2
+    0.6+0.2       0.30  ok .97 4.7   ok .96 4.0   ok .97 4.7   ok .97 4.5
+    0.6+0.2       0.35  ok .98 5.7   ok .97 5.0   ok .98 5.5   ok .97 6.2
+    cells that walk         22           23           20           22
+
+Why the 0.4 s cells fall (the preset, 0.25 m; ``tests/test_cadence.py``). The swing leg's
+momentum puts the true COP 56–78 mm behind the LIPM ZMP of the true COM late in single
+support (on the heel edge; the paper's gait 30–36 mm). The hinge then leans back: Δx_g
+−12 … −22 mm at touchdown. The rear root's frame is tilted by that lean and the heel roll,
+and the encoder COG jumps back by 36–39 mm at each lift-off: the load is that far behind
+the plan. The load's DCM error at lift-off grows −30, −58, −82, −97, −133 mm until the robot
+falls sideways. Step adaptation shortens the steps (the 0.30 m cell: steps 3, 4, 6, 8 by
+3.3–6.1 cm) and widens the last two (3.6, 4.9 cm). The swing-momentum pattern
+(``gait.swing_momentum``, also at 30 % and 60 %) made the three cells fall sooner.
 """
 
 import json

@@ -212,7 +212,7 @@ def test_cadence_options_are_off_by_default_and_reported():
     from flexbiped.params import Config
     g = Config().gait
     assert g.landing_lean == "off" and not g.double_support_load
-    assert not g.stiff_walking_double_support
+    assert not g.stiff_walking_double_support and not g.swing_follows_lean
 
 
 # -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------
@@ -413,7 +413,8 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
     negative, over steps 2–4 (before either walk can fall). Measured: −60 mrad following the
     whole lean (the walk falls at step 7), −37 mrad with the lean bounded by the rear foot's
     load (the walk ends); over the whole walk −160 → −41 mrad. The roll that is left comes
-    with the COG law acting through a root foot that is losing its load."""
+    with the COG law acting through a root foot that is losing its load. (The preset as it
+    was then: without ``balance.step_adaptation``.)"""
     def rolls(on: bool):
         seen = []
 
@@ -423,7 +424,8 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
                 return
             R = rig.data.site_xmat[rig.truth.sole[c.support]]
             seen.append((k, -math.asin(max(-1.0, min(1.0, R[6])))))
-        s = _preset_walk(0.5333, 0.2667, 0.30, obs, **{"balance.front_lean_by_root_load": on})
+        s = _preset_walk(0.5333, 0.2667, 0.30, obs, **{"balance.front_lean_by_root_load": on,
+                                                       "balance.step_adaptation": False})
         ks = np.array([k for k, _ in seen])
         pitch = np.array([p for _, p in seen])
         return s, pitch[(ks > 2000) & (ks < 3800)]

@@ -168,7 +168,11 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   gravity-aware, after the merge of the fault ladder), the stabilizer survived 14 without
   adaptation, 13 with it (re-planning at once), 12 re-planning at touchdown
   (``replan_at_touchdown``): the adapted steps move (see ``docs/fig_push_walk.png``) but do
-  not yet catch more pushes than the ankle and the COG law.
+  not yet catch more pushes than the ankle and the COG law. In the agile preset it is on
+  (branch cadence4): at 0.4 s + 0.2 s the load lags the plan by the hinge's lean at every
+  lift-off, and the adapted steps (shorter, the last ones wider) walk 0.30 m there (the grid
+  22 → 23 of 25; the paper's gait unchanged; the preset's push table within ±2.5 N s per
+  cell, backward late in single support still 8 N s: README).
 * Step adaptation (``control.balance.step_adaptation``): the load's DCM error predicted at
   touchdown under the ankle's DCM law within ``adaptation_zmp_fraction`` of the sole (0.5:
   the flexible ankle does not reach the edge quickly) moves the landing when it exceeds

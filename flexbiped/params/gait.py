@@ -62,8 +62,10 @@ class GaitParams(StrictModel):
             support's ``balance.front_foot_follows_lean``. Measured (agile preset, 0.4 s +
             0.2 s × 0.25 m): the hinge leans back by 12–24 mrad over the last 150 ms of single
             support, the sole reached the rigid model's floor on time and hung there 5–7 mm
-            above the real one, and took its first 20 N 61–112 ms into the 200 ms double
-            support (``control.walker``, ``Walker._fill``). Off: raised only, as before.
+            above the real one, and took its first 20 N 61–108 ms into the 200 ms double
+            support; with it 21–85 ms, but the cells still fall and the grid loses two
+            (20 of 25: ``examples/cadence_grid.py``), so it is not in the agile preset
+            (``control.walker``, ``Walker._swing_down_dz``). Off: raised only, as before.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
