@@ -24,6 +24,14 @@ import numpy as np
 from flexbiped.errors import FlexbipedError
 from flexbiped.params import Config
 
+#: A closed-loop period this long or longer [s] is counted apart (``long_periods``). On a
+#: shared machine these are periods in which the process was preempted (measured on the
+#: 2-core machine shared by five engineers: 10 to 200 per 8-step walk, 1–9 ms each, with the
+#: load; up to 0.8 s added to a 1.1 s loop), while the loop's own first period, its
+#: longest, takes 0.42 ms. ``realtime_factor`` keeps them; ``realtime_factor_short`` leaves
+#: them out (on an idle machine the two agree: check ``long_periods``).
+LONG_PERIOD = 1e-3
+
 
 def _stats(samples_s: list[float]) -> tuple[float, float]:
     a = np.asarray(samples_s) * 1e6
@@ -32,16 +40,27 @@ def _stats(samples_s: list[float]) -> tuple[float, float]:
 
 def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
     """Run a walk, timing every control period (sensors, controller, physics, log, the walk's
-    checks) between two observer calls; also keep the walk's measurements for
-    :func:`controller_step`. Returns per-period seconds in ``_periods``."""
+    checks) between two observer calls; also keep the walk's readings for
+    :func:`controller_step` (``_readings``: :func:`measurements` makes them Measurements
+    again). Returns per-period seconds in ``_periods``.
+
+    The readings are kept as tuples of the Measurement's fields, not as the Measurement
+    objects: 13 600 objects that the garbage collector tracks, kept alive, made its older
+    generations run inside the timed walk — the bench's own cost, not the loop's (measured
+    with ``gc.callbacks`` inside the loop of an 8-step walk, after a warm-up walk: keeping
+    the Measurements 35 young and 4 middle collections, 19 ms; keeping these tuples 18 and
+    2, 1.6 ms, as keeping nothing). A tuple of untracked values (floats, bools, arrays) is
+    untracked by the first young collection."""
     from flexbiped.sim.walk import run_walk
 
     stamps: list[float] = []
-    measurements = []
+    readings = []
 
     def observer(rig, k):
         stamps.append(time.perf_counter())
-        measurements.append(rig.loop.measurement)  # a new object every period: no copy
+        m = rig.loop.measurement  # a new object every period: no copy
+        readings.append((m.t, m.q, m.laser, m.laser_valid, m.gyro, m.accel, m.gyro_valid,
+                         m.accel_valid))  # the order of _FIELDS
 
     t0 = time.perf_counter()
     cols, summary, pattern = run_walk(cfg, controller, observer=observer)
@@ -51,11 +70,28 @@ def closed_loop(cfg: Config, controller: str = "gravity-aware") -> dict:
                              f"({summary['fall_reason']}): nothing to time")
     sim_time = float(cols["t"][-1] + cfg.sim.control_period)
     loop_wall = float(stamps[-1] - stamps[0]) * len(stamps) / max(len(stamps) - 1, 1)
+    periods = np.diff(stamps)
+    short = periods[periods < LONG_PERIOD]
     return {
         "realtime_factor": sim_time / loop_wall,
+        # the same without the periods of LONG_PERIOD or more (module note), and those
+        "realtime_factor_short": (cfg.sim.control_period / float(np.mean(short))
+                                  if len(short) else float("nan")),
+        "long_periods": int(len(periods) - len(short)),
+        "long_periods_s": float(np.sum(periods[periods >= LONG_PERIOD])),
         "walk_wall_s": wall, "walk_sim_s": sim_time, "walk_fell": summary["fell"],
-        "_periods": list(np.diff(stamps)), "_measurements": measurements,
+        "_periods": list(periods), "_readings": readings,
     }
+
+
+def measurements(readings: list[tuple]) -> list:
+    """The Measurements of :func:`closed_loop`'s ``_readings``."""
+    from flexbiped.control.measurement import Measurement
+
+    return [Measurement(**dict(zip(_FIELDS, r, strict=True))) for r in readings]
+
+
+_FIELDS = ("t", "q", "laser", "laser_valid", "gyro", "accel", "gyro_valid", "accel_valid")
 
 
 def controller_step(cfg: Config, measurements: list, controller: str = "gravity-aware",
@@ -160,9 +196,13 @@ def machine() -> dict:
 def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> dict:
     """Every timing of ``flexbiped bench`` in one run (``repeat`` times each, pooled)."""
     out: dict = {"controller": controller, "steps": cfg.gait.steps, "repeat": repeat}
-    mj, loop, ctrl, rtf, runs, longest, walk = [], [], [], [], [], [], []
+    mj, loop, ctrl, rtf, runs, longest, walk, longest_w = [], [], [], [], [], [], [], []
+    stab: list[float] = []
     per_run: dict[str, list[float]] = {"mj_step": [], "closed_loop": [], "controller": [],
-                                       "walker": []}
+                                       "walker": [], "walker_stabilizer": []}
+    # issue 15's line: the Walker with the DCM stabilizer on, replaying the same readings
+    cfg_stab = cfg.model_copy(update={"balance": cfg.balance.model_copy(
+        update={"dcm_feedback": True})})
     for _ in range(repeat):
         s = bare_mj_step(cfg)
         mj += s
@@ -172,16 +212,24 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
         per_run["closed_loop"].append(_stats(r["_periods"])[0])
         rtf.append(r["realtime_factor"])
         runs.append(r)
-        c_all = controller_step(cfg, r["_measurements"], controller)
+        meas = measurements(r["_readings"])
+        c_all = controller_step(cfg, meas, controller)
         longest.append(max(c_all))
         c = c_all[100:]  # the statistics leave the first 100 periods (caches warming) out
         ctrl += c
         per_run["controller"].append(_stats(c)[0])
-        w = controller_step(cfg, r["_measurements"], controller, walker=True)[100:]
+        w_all = controller_step(cfg, meas, controller, walker=True)
+        s_all = controller_step(cfg_stab, meas, controller, walker=True)[100:]
+        stab += s_all
+        per_run["walker_stabilizer"].append(_stats(s_all)[0])
+        del meas  # not alive during the next run's walk (see closed_loop)
+        longest_w.append(max(w_all))
+        w = w_all[100:]
         walk += w
         per_run["walker"].append(_stats(w)[0])
     # the NumPy reference path, for comparison: one run only
-    numpy_ctrl = controller_step(cfg, runs[0]["_measurements"], controller, compiled=False)[100:]
+    numpy_ctrl = controller_step(cfg, measurements(runs[0]["_readings"]), controller,
+                                 compiled=False)[100:]
     out["mj_step_us"], out["mj_step_p99_us"] = _stats(mj)
     out["closed_loop_step_us"], out["closed_loop_step_p99_us"] = _stats(loop)
     out["realtime_factor"] = float(np.median(rtf))
@@ -190,10 +238,14 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     # the walker (what a driver calls; the stabilizer on with ``balance.dcm_feedback``)
     out["walker_step_us"], out["walker_step_p99_us"] = _stats(walk)
     out["walker_dcm_feedback"] = cfg.balance.dcm_feedback
+    # the same readings through a Walker with balance.dcm_feedback on (the readings come from
+    # the walk above, so its step adaptation acts only where that walk's DCM asks for it)
+    out["walker_stabilizer_step_us"], out["walker_stabilizer_step_p99_us"] = _stats(stab)
     # The longest single step of each walk, its first period and every support switch
     # included: a robot's period is 1 ms, so this must stay below 1000 µs.
     out["controller_step_max_us"] = 1e6 * max(longest)
     out["controller_step_max_us_runs"] = [round(1e6 * v, 1) for v in longest]
+    out["walker_step_max_us"] = 1e6 * max(longest_w)  # the same for the Walker
     out["controller_step_numpy_us"] = _stats(numpy_ctrl)[0]
     out["closed_loop_over_mj_step"] = out["closed_loop_step_us"] / out["mj_step_us"]
     out["walk_wall_s"] = float(np.median([r["walk_wall_s"] for r in runs]))
@@ -202,6 +254,9 @@ def run_all(cfg: Config, controller: str = "gravity-aware", repeat: int = 3) -> 
     for name, values in per_run.items():
         out[f"{name}_us_runs"] = [round(v, 2) for v in values]
     out["realtime_factor_runs"] = [round(v, 2) for v in rtf]
+    out["realtime_factor_short"] = float(np.median([r["realtime_factor_short"] for r in runs]))
+    out["long_periods_runs"] = [r["long_periods"] for r in runs]
+    out["long_periods_s_runs"] = [round(r["long_periods_s"], 3) for r in runs]
     out.update(env_steps(cfg, controller))
     out["machine"] = machine()
     return out

@@ -9,9 +9,13 @@ arguments and runs the same machine code: :func:`single_entry_point` returns it.
 than one version (someone called the kernel with other argument types) it returns the
 dispatcher itself, which stays correct.
 
-Only for arguments whose types the caller owns: the entry point does not check dtypes or
-strides (an int64 or a strided array would be read as the compiled float64 layout), so a
-kernel fed a robot driver's arrays (the fusion's Measurement readings) keeps the dispatcher.
+Only for arguments whose types the caller owns: the entry point does not check dtypes,
+strides or dimensions (an int64 or a strided array would be read as the compiled float64
+layout), so a kernel fed a robot driver's arrays keeps the dispatcher (the fusion's
+Measurement readings) or copies them into its own buffer first (``Controller.step``: the
+encoder angles). Checking the driver's four arrays in Python instead (dtype, ndim and
+contiguity each) costs more than it saves: measured 0.49 µs against the dispatcher's
+0.37 µs for ``fusion_step``'s 16 arguments.
 """
 
 from __future__ import annotations

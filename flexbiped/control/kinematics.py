@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from flexbiped.control.fast_call import single_entry_point
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES, PELVIS, SOLE_SITES
 
 
@@ -100,7 +101,10 @@ class SupportKinematics:
         self.R_swing_shank = v[6:9].T
         self.J = np.zeros((6, 12))
         self.J_f, self.J_g = self.J[0:3], self.J[3:6]
+        self._rotate = _rotate_into_support_frame
         self.update(np.zeros(12), "right")  # loads the compiled part now, not at 1 kHz
+        # its arguments are this object's buffers and MjData views: the entry point
+        self._rotate = single_entry_point(_rotate_into_support_frame)
         self.support = ""
 
     def yaws(self) -> tuple[float, float]:
@@ -116,11 +120,14 @@ class SupportKinematics:
         fy = R_s[0, 1] * R_f[0, 0] + R_s[1, 1] * R_f[1, 0] + R_s[2, 1] * R_f[2, 0]
         return pelvis, math.atan2(fy, fx)
 
-    def update(self, q: np.ndarray, support: str) -> None:
-        """Recompute everything for encoder angles ``q`` (12,) in actuator order."""
+    def update(self, q: np.ndarray, support: str, qpos_loaded: bool = False) -> None:
+        """Recompute everything for encoder angles ``q`` (12,) in actuator order
+        (``qpos_loaded``: the caller has already written them into the views
+        ``_qpos_r``, ``_qpos_l``, as ``compiled_step.encoder_step`` does)."""
         m, d = self.model, self.data
-        self._qpos_r[:] = q[0:6]
-        self._qpos_l[:] = q[6:12]
+        if not qpos_loaded:
+            self._qpos_r[:] = q[0:6]
+            self._qpos_l[:] = q[6:12]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         self.support = support
@@ -132,8 +139,8 @@ class SupportKinematics:
         # J_s + [ω_s]×(p − p_s) is the Jacobian of p as if p were fixed to the support foot.
         mujoco.mj_jac(m, d, jac_sf, None, p_f, s_body)
         mujoco.mj_jac(m, d, jac_sg, None, com, s_body)
-        _rotate_into_support_frame(self._jac, self._jac_s, sup, swg, R_s, p_s, p_f, com, MT,
-                                   self._beams, self._world, self.J, self.vectors)
+        self._rotate(self._jac, self._jac_s, sup, swg, R_s, p_s, p_f, com, MT, self._beams,
+                     self._world, self.J, self.vectors)
 
 
 @njit(cache=True)

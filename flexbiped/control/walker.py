@@ -273,6 +273,8 @@ class Walker:
         self.stopped_at: float | None = None
         #: Touchdown-ended swings on unknown ground (``control.swing``; issue 16), or None.
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
+        if self.terrain is not None and b.terrain_cog_follows_search:
+            self.terrain.cog_follows_search = True
         self._terrain_heights = False  # the swing's heights still to be read (new frame)
         self._terrain_replanned = False  # this swing's landing re-planned (double support)
         #: The support sole's tilt to gravity (``estimation.sole_tilt``; issue 16), or None,
@@ -287,6 +289,18 @@ class Walker:
                      and not b.terrain_swing else None)
         #: [(t, step, extension [s])] of the lift-offs held back
         self.holds: list[tuple[float, int, float]] = []
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load (or compile) the compiled parts of the period now, on throwaway copies, not
+        in the first 1 kHz periods (measured: the first two periods took 3 ms each, numba
+        loading ``fill_reference`` and ``dcm_pair`` from its cache)."""
+        b = self.bal
+        a, e = (DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, self.dt,
+                              b.max_offset) for _ in range(2))
+        a.update_with(e, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (-1.0, 1.0, -1.0, 1.0), True,
+                      (True, True))
+        fill_reference(np.zeros_like(self.sample._buf), self._rows[0].copy(), a._s)
 
 
     # -- what results state -----------------------------------------------------------
@@ -303,6 +317,8 @@ class Walker:
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
                 "terrain_swing": b.terrain_swing,
+                "terrain_cog_follows_search": bool(self.terrain is not None and
+                                                   self.terrain.cog_follows_search),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
@@ -430,8 +446,9 @@ class Walker:
                 self._replan_landing(k, ts.step, new)
                 ph = self.pattern.phases[self._idx[k]]
         fx, fy, fz = c.p_f.tolist()
-        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
-                         self._swing_lean(fx, fy))
+        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
+        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self._swing_lean(fx, fy))
+        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = self.landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
@@ -784,13 +801,13 @@ class Walker:
             ox, oy, _ = c.origin.tolist()
             tilt_x = c.dx_g / self._ell  # hinge pitch [rad], Δx_g = ℓ Δq
             tilt_y = c.beta * c.dy_roll / self._z_g  # roll [rad] (eq. 1), as a lateral lean
-            rx, ry = c.heading.to_support(buf[0] - ox, buf[1] - oy)  # (support axes)
+            rx, ry = c.heading.to_support(buf.item(0) - ox, buf.item(1) - oy)  # (support axes)
             if self._swing_down:  # the backward lean too, down (``_swing_down_dz``)
-                buf[2] += min(max(max(tilt_x, 0.0) * rx + tilt_y * ry, 0.0), 0.05)
-                buf[2] += self._swing_down_dz(t, ph, tilt_x, rx)
+                dz = min(max(max(tilt_x, 0.0) * rx + tilt_y * ry, 0.0), 0.05)
+                buf[2] = buf.item(2) + dz + self._swing_down_dz(t, ph, tilt_x, rx)
             else:
                 dz = tilt_x * rx + tilt_y * ry
-                buf[2] += min(max(dz, 0.0), 0.05)
+                buf[2] = buf.item(2) + min(max(dz, 0.0), 0.05)  # (floats: no NumPy scalars)
         elif self._lower_front and ph.kind == "double":
             # Double support: the front foot is held at its landing in the rear root's rigid
             # frame; with the body leaning back on the rear hinge (Δx_g < 0, typically −8 to
@@ -807,8 +824,8 @@ class Walker:
             # in single support and loses it early in single support: ``params.balance``).
             tilt_x = c.dx_g / self._ell
             if tilt_x < 0.0:
-                ox = float(c.origin[0])
-                buf[2] += max(tilt_x, self._lean_bound(ph)) * (buf[0] - ox)
+                ox = c.origin.item(0)
+                buf[2] = buf.item(2) + max(tilt_x, self._lean_bound(ph)) * (buf.item(0) - ox)
         s.t, s.phase, s.support = t, ph.kind, ph.support
 
     def _swing_down_dz(self, t: float, ph, tilt_x: float, rx: float) -> float:
