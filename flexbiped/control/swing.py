@@ -27,8 +27,8 @@ z = 0), as the encoders measure the foot:
    landing and the foot follows the plan down onto it, pressing as on the level floor. x, y
    go on along the plan (``hold_early_xy`` off: holding x, y at an early heel strike left the
    foot 4.5 cm short on the −5° ramp and tipped the robot over its toe). Across a mapped edge
-   down, a touchdown in single support farther than ``walker.HOLD_DISTANCE`` from the landing
-   is a *scrape* (the heel on the upper level): the detector re-arms (:meth:`scrape`).
+   down, a touchdown in single support farther than ``terrain_walk.HOLD_DISTANCE`` from the
+   landing is a *scrape* (the heel on the upper level): the detector re-arms (:meth:`scrape`).
 3. **Late touchdown** (no contact at the planned touchdown T): the swing goes on downward at
    ``descend_speed`` (at most ``max_extension`` below the planned landing, for at most
    ``late_limit``) until the contact, then as 2. After the limit the foot is held where it is.
@@ -85,7 +85,7 @@ the walk fell at 5.5 s; shifting the COG reference by z_g tan 5° on the up-ramp
 as an oracle): still falls (8.3–8.6 s at 0.77 m).
 
 Why the +5° ramp still falls (branch terrain6, with ``balance.terrain_lean``, which keeps
-the COG over the ankle along gravity on a tilted sole: ``control.walker._terrain_lean``).
+the COG over the ankle along gravity on a tilted sole: ``control.balance.terrain_lean``).
 Measured on ``slope:5@0.77`` (the first landing fully on the ramp, no straddle), in order:
 (1) the swing lands 5–7 mm above its plan (the ramp) still descending at ≈ 0.15 m/s and the
 stiff single-support swing law presses it to the plan: 120–300 N for ≈ 40 ms, the rear foot
@@ -280,7 +280,7 @@ class TerrainSwing:
     replan = True
     #: The COG height and the next start follow the foot's touchdown height (encoders).
     front_from_contact = False
-    #: Touchdowns declared farther than the walker's ``HOLD_DISTANCE`` from the planned
+    #: Touchdowns declared farther than ``terrain_walk.HOLD_DISTANCE`` from the planned
     #: landing in single support taken as scrapes (at most this many per swing).
     max_scrapes = 1
     #: A touchdown held above the plan must keep its load this long [s], else the swing goes

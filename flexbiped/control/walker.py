@@ -40,6 +40,11 @@ level target's rate in single support (``swing_level_rate``,
 down is bounded by the rear foot's measured load (``balance.front_lean_by_root_load``,
 :meth:`Walker._lean_bound`). Off, none of them touches the reference.
 
+On unknown ground (issue 16, off by default), two collaborators the walker owns and calls in
+the period: the touchdown-ended swings (``balance.terrain_swing``,
+``control.terrain_walk.TerrainWalk`` around ``control.swing.TerrainSwing``) and the COG lean
+over a tilted support sole (``balance.terrain_lean``, ``control.balance.terrain_lean``).
+
 The per-period arithmetic of 3 and the reference fill run compiled
 (``control.balance.dcm_kernel``; the Python reference stays in ``DcmStabilizer``): the walker
 adds ≈ 6.5 µs to the controller's step (was ≈ 23 µs; ``flexbiped bench``'s
@@ -65,12 +70,12 @@ from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
 from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
+from flexbiped.control.balance.terrain_lean import TerrainLean
 from flexbiped.control.controller import Controller
-from flexbiped.control.estimation.ground import sole_lean
-from flexbiped.control.estimation.sole_tilt import SoleTilt
 from flexbiped.control.heading import yawed_support_box
 from flexbiped.control.measurement import Command, Measurement
-from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
+from flexbiped.control.swing import TerrainSwing
+from flexbiped.control.terrain_walk import TerrainWalk
 from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
@@ -82,15 +87,6 @@ from flexbiped.pattern.walking_pattern import WalkingPattern
 START = 1.0
 #: Plan-row columns the stabilizer reads each period: COG x, y, its velocity x, y, ZMP x, y.
 _PLAN_COLS = [3, 4, 9, 10, 21, 22]
-#: A swing that touches down farther than this from its planned landing [m] is held where it
-#: touched (``control.swing``), not finished along the plan on the ground.
-HOLD_DISTANCE = 0.02
-#: The COG lean over a tilted support sole (``balance.terrain_lean``): the tilt's dead band
-#: [rad] and the largest lean [m].
-LEAN_DEADBAND = 0.015
-LEAN_MAX = 0.08
-#: The lean follows the sole's roll too (y, z_g tan φ).
-LEAN_ROLL = True
 #: Largest correction of the last step's swing yaw [rad] (:meth:`Walker._last_step_yaw`).
 FINAL_YAW_FIX = math.radians(6.0)
 #: The double-support load law's damping b [N s/m] (``Walker._load_dz``): a 100 N load
@@ -275,12 +271,14 @@ class Walker:
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
         if self.terrain is not None and b.terrain_cog_follows_search:
             self.terrain.cog_follows_search = True
-        self._terrain_heights = False  # the swing's heights still to be read (new frame)
-        self._terrain_replanned = False  # this swing's landing re-planned (double support)
-        #: The support sole's tilt to gravity (``estimation.sole_tilt``; issue 16), or None,
-        #: and the COG lean along the sole it asks [m] (``_terrain_lean``).
-        self.tilt = SoleTilt(dt, self.calibrate) if b.terrain_lean else None
-        self._lean_x = self._lean_y = 0.0
+        #: The walker's side of those swings (``control.terrain_walk``), or None.
+        self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
+                                         start, self._heel, self._toe, self._ell, self._z_g)
+                             if self.terrain is not None else None)
+        #: The COG lean over a tilted support sole (``control.balance.terrain_lean``; issue
+        #: 16), or None; ``tilt`` its sole-tilt estimate (``estimation.sole_tilt``), or None.
+        self.lean = TerrainLean(dt, self.calibrate, self._z_g) if b.terrain_lean else None
+        self.tilt = self.lean.tilt if self.lean is not None else None
         #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
         #: not with the touchdown-ended swings (they time the swing themselves)
         self.hold = (LiftOffHold(self._heel, b.hold_fraction, b.hold_increment,
@@ -364,8 +362,9 @@ class Walker:
         k = 0 if k < 0 or not math.isfinite(t) else (self.n - 1 if k >= self.n else k)
         ph = self.pattern.phases[self._idx[k]]
         c = self.controller
-        if self.tilt is not None:
-            self._terrain_lean(m)
+        lean = self.lean
+        if lean is not None:
+            lean.update(m, c)
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
         b = self.bal
@@ -384,179 +383,35 @@ class Walker:
                 c.support == ph.support:  # (at lift-off the root switches in c.step)
             self._adapt(t, k, ph)
             ph = self.pattern.phases[self._idx[k]]
-        if self.terrain is not None:
-            ph = self._terrain_swing(t, k, ph)
+        tw = self.terrain_walk
+        if tw is not None:
+            ph = tw.update(t, k, ph, self.landings)
         if (self._load_ds or self._lean_by_load) and ph.step > 0 and c.support == ph.support:
             self._front_load(t, ph)
         if self._stiff_ds:  # walking double supports stiff, the final one compliant
             c.stiff_double_support_until = self.pattern.phases[-1].t0 + self.start
         self._fill(t, k, ph)
-        if self.terrain is not None:
-            self._terrain_fill(t, ph)
-        if self._lean_x != 0.0 or self._lean_y != 0.0:
-            self._lean_fill()
+        if tw is not None:
+            tw.fill(t, ph, self.sample._buf)
+        if lean is not None and (lean.x != 0.0 or lean.y != 0.0):
+            lean.fill(self.sample._buf, c.heading)
         if self.swing_rate is not None:  # (after the terrain swing's pitch, which it adds to)
             lead = self.swing_rate.offset(c.kin.vectors, c.support, ph.kind == "single")
             c.swing_pitch = (c.swing_pitch if self.terrain is not None else 0.0) - lead
         return c.step(m)
 
-    # -- the swing on unknown ground (control.swing) --------------------------------------
-    def _terrain_swing(self, t: float, k: int, ph):
-        """Lift-off, the landing's height and pitch from the ground estimate, touchdown;
-        an actual landing off the plan re-plans the pattern. Returns the phase in force."""
-        ts, c = self.terrain, self.controller
-        if ph.kind == "single" and ph.step != ts.step:
-            # this period the root switches to the front foot (in c.step): the rear foot
-            # starts from the height the front foot landed on, negated (and the ground's pitch)
-            z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
-            ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
-            ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
-                        pitch0=-prev, move=(ph.swing_from, ph.swing_to))
-            self._terrain_heights = True
-            self._terrain_replanned = False
-            return ph
-        if ts.step == 0 or ph.step != ts.step or c.support != ph.support:
-            return ph
-        if self._terrain_heights:  # the new root is in place: its frame's ground map
-            self._terrain_heights = False
-            g = c.ground
-            if g is not None:
-                x = self.landings[ts.step - 1][0] - float(c.origin[0])
-                h = g.height_at(x)
-                ts.h_map = math.nan if h is None else h
-                x0 = float(c.p_f[0])  # the lifted foot, new support frame
-                ts.edge = g.edge_between(x0, x)
-                # the map's landing height only across an edge (on ramps and rough ground
-                # the flat plan in the support frame did better: see control.swing)
-                use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
-                    abs(ts.edge) > EDGE_MIN
-                ts.h = h if use else 0.0
-                if ts.edge_clear and abs(ts.edge) > EDGE_MIN:
-                    ph = self._clear_edge(k, ph, g, x0, x)
-                if ts.map_pitch:  # only where the map is one plane under the whole sole
-                    plane = g.plane_at(x - self._heel, x + self._toe)
-                    if plane is not None and abs(plane[1]) >= ts.pitch_min:
-                        ts.pitch = math.atan(plane[1])
-        if ph.kind == "double" and ts.landed and ts.replan and not self._terrain_replanned:
-            # the first period of the double support: re-plan from where the foot is
-            self._terrain_replanned = True
-            new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
-            old = self.landings[ts.step - 1]
-            if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
-                self._replan_landing(k, ts.step, new)
-                ph = self.pattern.phases[self._idx[k]]
-        fx, fy, fz = c.p_f.tolist()
-        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
-        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self._swing_lean(fx, fy))
-        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
-        if kind is not None:  # touched away from the planned landing: no dragging it there
-            lx, ly = self.landings[ts.step - 1]
-            far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
-            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes \
-                    and ts.edge < -EDGE_MIN:
-                ts.scrape(t)  # the heel on the upper level before a mapped step down
-            else:
-                ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
-        return ph
-
-    def _clear_edge(self, k: int, ph, g, x0: float, x: float):
-        """The swing's landing at x [m] (support frame; from x0) moved off the mapped edge
-        its sole would straddle (``control.swing.clear_of_edge``, the sole's design size):
-        the pattern re-planned from now (later steps translate with it), the swing's
-        height and path re-read. Returns the phase in force."""
-        ts, c = self.terrain, self.controller
-        xe, _ = g.edge_at(x0, x + self._toe + EDGE_CLEAR)
-        new = clear_of_edge(x, xe, self._heel, self._toe)
-        if new == x:
-            return ph
-        _, ly = self.landings[ts.step - 1]
-        self._replan_landing(k, ts.step, (new + float(c.origin[0]), ly))
-        ph = self.pattern.phases[self._idx[k]]
-        ts.x_move = (ph.swing_from, ph.swing_to)
-        ts.edge_moves.append((ts.step, new - x))
-        h = g.height_at(new)
-        if h is not None and ts.h != 0.0:
-            ts.h = h
-        return ph
-
-    def _terrain_fill(self, t: float, ph) -> None:
-        """The swing reference reshaped for the ground, the swing pitch, the COG height."""
-        ts, c = self.terrain, self.controller
-        if ts.step == 0 or ph.step != ts.step:
-            return
-        buf = self.sample._buf
-        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
-                 self._swing_lean(float(c.p_f[0]), float(c.p_f[1])))
-        c.swing_pitch = ts.pitch_offset(t)
-        if ts.cog_lean and ts.support_pitch != 0.0:
-            # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
-            # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
-            buf[3] += self._z_g * math.tan(ts.support_pitch)
-        if ph.kind == "double":
-            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
-            buf[5] += z
-            buf[11] += vz
-            buf[17] += az
-
-    def _terrain_lean(self, m: Measurement) -> None:
-        """The support sole's tilt (``estimation.sole_tilt``, last period's kinematics and
-        ankle torque) and the COG lean it asks (``balance.terrain_lean``): z_g tan ψ [m]
-        along the sole's x and z_g tan φ along its y, from the tilt at rest
-        (``SoleTilt.static``) less a dead band of ``LEAN_DEADBAND`` (the estimate's ±13 mrad
-        in double support on the level floor), bounded by ``LEAN_MAX``. The COG reference
-        moves by it (:meth:`_lean_fill`) and the stabilizer measures the COG less it
-        (``_measured``): both then hold the COG over the ankle along gravity, not along the
-        tilted sole's normal.
-
-        Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
-        balance.terrain_swing=true --set balance.terrain_lean=true``, 8 steps, 1 ms delay):
-        level, ±2 cm steps at 0.77 m walk as without it (level 98.5 %, Δx_g error 1.81 mm:
-        the dead band and the rate gate keep the lean off), −5° walks 95.7 % (103.0 %);
-        the +5° ramp from 0.4 m falls at 7.02 s (without: 7.05 s) with 26.7 % of the plan
-        walked (8.0 %); from 0.77 m at 8.08 s (8.06 s). Not enough: what still fails there
-        is the first landing on the ramp (``control.swing``'s notes)."""
-        c = self.controller
-        if c.support is None:
-            return
-        kappa = 1.0 / (c.ground.stiffness if c.ground is not None else c.k_theta)
-        tl = self.tilt
-        tl.update(m.t, m.gyro, m.gyro_valid, c.kin.vectors[4], kappa * c.support_ankle_torque())
-        self._lean_x = self._lean_of(tl.static[0])
-        if LEAN_ROLL:
-            self._lean_y = self._lean_of(tl.static[1])
-
-    def _lean_of(self, a: float) -> float:
-        """z_g tan(a less the dead band) [m], bounded (:meth:`_terrain_lean`)."""
-        a = math.copysign(max(abs(a) - LEAN_DEADBAND, 0.0), a)
-        return min(max(self._z_g * math.tan(a), -LEAN_MAX), LEAN_MAX)
-
-    def _lean_fill(self) -> None:
-        """The COG reference moved by the lean (world frame: along the support sole's x)."""
-        c, buf = self.controller, self.sample._buf
-        lx, ly = self._lean_x, self._lean_y
-        if c.heading.active:
-            cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
-            lx, ly = cs * lx - sn * ly, sn * lx + cs * ly
-        buf[3] += lx
-        buf[4] += ly
-
-    def _swing_lean(self, x: float, y: float) -> float:
-        """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the
-        set reads no laser): ``estimation.ground.sole_lean``."""
-        c = self.controller
-        if not c.lasers_used:
-            return 0.0
-        return sole_lean(c.dx_g, c.beta * c.dy_roll, self._ell, self._z_g, x, y)
-
-    def _replan_landing(self, k: int, j: int, new: tuple[float, float]) -> None:
+    # -- re-planning ----------------------------------------------------------------------
+    def _replan_landing(self, k: int, j: int, new: tuple[float, float]):
         """The pattern re-planned from now with step ``j`` landed at ``new`` (x, y) [m]
-        (world; later steps translate with it); the COG jump goes into the offset."""
+        (world; later steps translate with it); the COG jump goes into the offset. Returns
+        the phase in force at index k (``control.terrain_walk``'s re-plan)."""
         lx, ly = self.landings[j - 1]
         dx, dy = new[0] - lx, new[1] - ly
         for i in range(j - 1, len(self.landings)):
             x, y = self.landings[i]
             self.landings[i] = (x + dx, y + dy)
         self._replan_pattern(k, self._make_pattern(self.landings))
+        return self.pattern.phases[self._idx[k]]
 
     def _hold_lift_off(self, t: float, k: int, ph):
         """The last period of a double support: extend it (``control.balance.lift_off_hold``)
@@ -619,7 +474,9 @@ class Walker:
         c = self.controller
         ox, oy, _ = c.origin.tolist()
         gx, gy, _ = c.p_g.tolist()
-        gx, gy = gx - self._lean_x, gy - self._lean_y  # over a tilted sole (``terrain_lean``)
+        lean = self.lean
+        if lean is not None:  # over a tilted sole (``control.balance.terrain_lean``)
+            gx, gy = gx - lean.x, gy - lean.y
         rot = c.heading.active  # a turning plan: the support frame's axes are yawed
         if rot:
             cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)

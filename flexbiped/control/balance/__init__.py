@@ -8,7 +8,9 @@ adaptation, composed by :class:`flexbiped.control.walker.Walker`.
 * :mod:`.loop_model` — the combined linear loop (DCM + the COG law on the pendulum plant),
   for its poles;
 * :mod:`.swing_ankle_rate` — the swing ankle's level target with its rate (eq. 19 damping the
-  velocity error; ``gait.swing_level_rate``).
+  velocity error; ``gait.swing_level_rate``);
+* :mod:`.terrain_lean` — the COG over the ankle along gravity on a tilted support sole
+  (``balance.terrain_lean``).
 """
 
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer

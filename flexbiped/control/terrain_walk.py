@@ -1,0 +1,170 @@
+"""The walker's side of the swing on unknown ground (``balance.terrain_swing``; issue 16).
+
+:class:`~flexbiped.control.swing.TerrainSwing` owns one swing's state machine (lift-off, the
+landing's height and pitch, the DOB touchdown, the reference it reshapes). What it needs from
+the walk, and what the walk needs from it, happens here, once per period in
+:meth:`TerrainWalk.update` (before the reference fill) and :meth:`TerrainWalk.fill` (after
+it): at the root switch the rear foot starts from the height the front foot landed on; once
+the new root is in place the ground map (``estimation.ground``) gives the landing's height,
+the edge the sole would straddle (the landing moved off it, the pattern re-planned) and the
+pitch; an actual landing off the plan re-plans the pattern from where the foot is; a
+touchdown far from the planned landing holds the foot where it touched (or, before a mapped
+step down, scrapes on). The plan itself stays the walker's: it is re-planned through the
+``replan`` callback the walker hands over (``Walker._replan_landing``).
+
+Nothing here reads the simulator: the controller's state (``control.controller``), the
+walker's landings and the sole's design size.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from flexbiped.control.estimation.ground import sole_lean
+from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
+
+if TYPE_CHECKING:
+    from flexbiped.control.controller import Controller
+
+#: A swing that touches down farther than this from its planned landing [m] is held where it
+#: touched (``control.swing``), not finished along the plan on the ground.
+HOLD_DISTANCE = 0.02
+
+#: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
+#: (x, y) [m] (world); returns the phase in force at k.
+Replan = Callable[[int, int, tuple[float, float]], object]
+
+
+class TerrainWalk:
+    """The touchdown-ended swings on unknown ground, as the walker runs them.
+
+    Args:
+        swing: the swing's state machine (``control.swing.TerrainSwing``).
+        controller: the whole-body controller the walker owns (its root, kinematics, ground
+            map, DOB torques and laser deflections are read; its ``swing_pitch`` written).
+        replan: the walker's re-plan of one landing (:data:`Replan`).
+        start: standing time before the pattern starts [s] (pattern time = t − start).
+        heel, toe: the sole's length behind and ahead of the ankle [m] (design data).
+        ell, z_g: the belief's pendulum length and COG height [m] (``sole_lean``, the COG
+            lean over a pitched root sole).
+    """
+
+    def __init__(self, swing: TerrainSwing, controller: Controller, replan: Replan,
+                 start: float, heel: float, toe: float, ell: float, z_g: float) -> None:
+        self.swing = swing
+        self.c = controller
+        self._replan = replan
+        self.start = start
+        self._heel, self._toe = heel, toe
+        self._ell, self._z_g = ell, z_g
+        self._heights = False  # the swing's heights still to be read (new frame)
+        self._replanned = False  # this swing's landing re-planned (double support)
+
+    def update(self, t: float, k: int, ph, landings: list[tuple[float, float]]):
+        """Lift-off, the landing's height and pitch from the ground estimate, touchdown;
+        an actual landing off the plan re-plans the pattern. ``landings``: the walker's
+        current landing (x, y) [m] (world) of each step. Returns the phase in force."""
+        ts, c = self.swing, self.c
+        if ph.kind == "single" and ph.step != ts.step:
+            # this period the root switches to the front foot (in c.step): the rear foot
+            # starts from the height the front foot landed on, negated (and the ground's pitch)
+            z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
+            ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
+            ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
+                        pitch0=-prev, move=(ph.swing_from, ph.swing_to))
+            self._heights = True
+            self._replanned = False
+            return ph
+        if ts.step == 0 or ph.step != ts.step or c.support != ph.support:
+            return ph
+        if self._heights:  # the new root is in place: its frame's ground map
+            self._heights = False
+            g = c.ground
+            if g is not None:
+                x = landings[ts.step - 1][0] - float(c.origin[0])
+                h = g.height_at(x)
+                ts.h_map = math.nan if h is None else h
+                x0 = float(c.p_f[0])  # the lifted foot, new support frame
+                ts.edge = g.edge_between(x0, x)
+                # the map's landing height only across an edge (on ramps and rough ground
+                # the flat plan in the support frame did better: see control.swing)
+                use = h is not None and ts.map_height and abs(h) >= ts.map_min and \
+                    abs(ts.edge) > EDGE_MIN
+                ts.h = h if use else 0.0
+                if ts.edge_clear and abs(ts.edge) > EDGE_MIN:
+                    ph = self._clear_edge(k, ph, g, x0, x, landings)
+                if ts.map_pitch:  # only where the map is one plane under the whole sole
+                    plane = g.plane_at(x - self._heel, x + self._toe)
+                    if plane is not None and abs(plane[1]) >= ts.pitch_min:
+                        ts.pitch = math.atan(plane[1])
+        if ph.kind == "double" and ts.landed and ts.replan and not self._replanned:
+            # the first period of the double support: re-plan from where the foot is
+            self._replanned = True
+            new = (float(c.p_f[0] + c.origin[0]), float(c.p_f[1] + c.origin[1]))
+            old = landings[ts.step - 1]
+            if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
+                ph = self._replan(k, ts.step, new)
+        fx, fy, fz = c.p_f.tolist()
+        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
+        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self.sole_lean(fx, fy))
+        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
+        if kind is not None:  # touched away from the planned landing: no dragging it there
+            lx, ly = landings[ts.step - 1]
+            far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
+            if far > HOLD_DISTANCE and ph.kind == "single" and ts.scrapes < ts.max_scrapes \
+                    and ts.edge < -EDGE_MIN:
+                ts.scrape(t)  # the heel on the upper level before a mapped step down
+            else:
+                ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
+        return ph
+
+    def _clear_edge(self, k: int, ph, g, x0: float, x: float,
+                    landings: list[tuple[float, float]]):
+        """The swing's landing at x [m] (support frame; from x0) moved off the mapped edge
+        its sole would straddle (``control.swing.clear_of_edge``, the sole's design size):
+        the pattern re-planned from now (later steps translate with it), the swing's
+        height and path re-read. Returns the phase in force."""
+        ts, c = self.swing, self.c
+        xe, _ = g.edge_at(x0, x + self._toe + EDGE_CLEAR)
+        new = clear_of_edge(x, xe, self._heel, self._toe)
+        if new == x:
+            return ph
+        _, ly = landings[ts.step - 1]
+        ph = self._replan(k, ts.step, (new + float(c.origin[0]), ly))
+        ts.x_move = (ph.swing_from, ph.swing_to)
+        ts.edge_moves.append((ts.step, new - x))
+        h = g.height_at(new)
+        if h is not None and ts.h != 0.0:
+            ts.h = h
+        return ph
+
+    def fill(self, t: float, ph, buf: np.ndarray) -> None:
+        """The swing reference reshaped for the ground, the swing pitch, the COG height
+        (``buf``: the walker's reference sample, ``LiveSample._buf``, filled this period)."""
+        ts, c = self.swing, self.c
+        if ts.step == 0 or ph.step != ts.step:
+            return
+        ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
+                 self.sole_lean(float(c.p_f[0]), float(c.p_f[1])))
+        c.swing_pitch = ts.pitch_offset(t)
+        if ts.cog_lean and ts.support_pitch != 0.0:
+            # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
+            # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
+            buf[3] += self._z_g * math.tan(ts.support_pitch)
+        if ph.kind == "double":
+            z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
+            buf[5] += z
+            buf[11] += vz
+            buf[17] += az
+
+    def sole_lean(self, x: float, y: float) -> float:
+        """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the
+        set reads no laser): ``estimation.ground.sole_lean``."""
+        c = self.c
+        if not c.lasers_used:
+            return 0.0
+        return sole_lean(c.dx_g, c.beta * c.dy_roll, self._ell, self._z_g, x, y)
