@@ -18,7 +18,7 @@ off, ``sim.sensor_delay`` set to 0.001 s unless said). Per cell: ``ok`` (no fall
 (the front foot keeps K_fp in the walking double supports, compliant only in the final one);
 ``+close``: and ``gait.closing_step``; ``lean DS``: ``gait.landing_lean = "double_support"``;
 ``load``: ``gait.double_support_load`` (the front foot's height follows the plan's share of the
-weight, ``Walker._load_dz``); ``load+stiff``; ``best``: load + stiff + closing step; ``best 0
+weight, ``FrontFoot.load_dz``); ``load+stiff``; ``best``: load + stiff + closing step; ``best 0
 ms``: the same at zero delay. ``*``: measured before the merge of main da80f63 (pushes, turning
 plans; the default column was 3 both before and after, load + stiff + close 13 before).
 

@@ -173,7 +173,7 @@ def test_load_law_moves_the_weight_onto_the_front_foot():
     """At 0.6 s + 0.2 s × 0.25 m the front foot hovers through the double support by default
     (the rigid model puts it on the floor; the body leans back on the rear hinge and rolls on
     the rear sole), and the rear foot lifts off carrying the weight. With the load law
-    (``Walker._load_dz``) the front foot carries most of it by the lift-off. The truth is the
+    (``FrontFoot.load_dz``) the front foot carries most of it by the lift-off. The truth is the
     simulator's bush forces (``right_fz``, ``left_fz``): the front foot's share of the two
     feet's load over the last 20 ms of each double support after the first step. Measured
     (1 ms delay): default 0.00, 0.08, then the fall at step 3; with the load law and the stiff
@@ -406,7 +406,7 @@ def _preset_walk(ss, ds, length, observer=None, **over):
 
 
 def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
-    """The failing cell's mechanism (``Walker._lean_bound``), 0.30 m at 0.533 s + 0.267 s with
+    """The failing cell's mechanism (``FrontFoot.lean_bound``), 0.30 m at 0.533 s + 0.267 s with
     the preset: following the whole measured lean down (the rear hinge's and the rear sole's
     roll), the front foot rolls the rear sole onto its heel in the late double supports.
     The truth: the rear (root) sole's pitch from the simulator in double support, heel down

@@ -407,7 +407,7 @@ class TerrainSwing:
         at the rigid model's height of its touchdown in the rear (root) foot's frame, and the
         rear hinge's backward lean and the rear sole's toe-up turn lift it by ≈ 10 mm in the
         world. The bound: the hinge lean the heel carries, M g · heel / k_θ = 0.059 rad
-        (``walker._tilt_min``), over 0.25 m steps ≈ 15 mm; the speed 0.05 m/s covers it in
+        (``FrontFoot.tilt_min``), over 0.25 m steps ≈ 15 mm; the speed 0.05 m/s covers it in
         0.3 s of the 0.4 s double support, and meets the floor at a third of the swing's
         planned landing speed at 6 mm (0.14 m/s)."""
         if not (self.relower and double and self.contact) or self.detector._base is None:

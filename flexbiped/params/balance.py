@@ -215,7 +215,7 @@ Attributes:
     hold_start: no lag check in the first [s] of a double support (the touchdown).
     hold_increment, max_hold: [s].
     front_lean_by_root_load: the backward lean the front foot follows down in double support
-        is bounded by the root foot's measured load (``Walker._lean_bound``; off by default).
+        is bounded by the root foot's measured load (``FrontFoot.lean_bound``; off by default).
     terrain_swing: beyond the paper (issue 16): touchdown-ended swings on ground the pattern
         does not know (``control.swing``: DOB touchdown, landing height and pitch from the
         ground estimate, the COG height following the landed foot).

@@ -37,7 +37,7 @@ class GaitParams(StrictModel):
             by side) instead of ``step_length`` ahead of it (the paper's: the walk ends
             midway between two footprints ``step_length`` apart).
         landing_lean: the non-root sole's height follows the lean the lasers measure
-            (``control.walker``, ``Walker._lean_dz``): the rigid model ignores the support
+            (``balance.front_foot.FrontFoot.lean_dz``): the rigid model ignores the support
             hinge's deflection and the sole's roll on its edge, so the front foot hovers
             5–25 mm above the floor at the planned touchdown (measured) and the load crosses
             late. ``"double_support"``: in double support the front foot follows the floor
@@ -49,7 +49,7 @@ class GaitParams(StrictModel):
             in every double support.
         double_support_load: the front foot's height in double support follows the plan's
             share of the weight (its DOB load estimate against the plan's ZMP;
-            ``Walker._load_dz``); off: the swing law holds the landing height.
+            ``FrontFoot.load_dz``); off: the swing law holds the landing height.
         swing_level_rate: the swing ankle's posture law (19) damps the error to its level
             target's rate, not the joint's velocity (``control.balance.swing_ankle_rate``:
             at 0.533 s steps the sole lagged 0.17 rad toe-up and its heel landed 100 ms
@@ -65,7 +65,7 @@ class GaitParams(StrictModel):
             above the real one, and took its first 20 N 61–108 ms into the 200 ms double
             support; with it 21–85 ms, but the cells still fall and the grid loses two
             (20 of 25: ``examples/cadence_grid.py``), so it is not in the agile preset
-            (``control.walker``, ``Walker._swing_down_dz``). Off: raised only, as before.
+            (``balance.front_foot.FrontFoot.swing_down_dz``). Off: raised only, as before.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """

@@ -99,7 +99,7 @@ Branch cadence2 (measured at ``sim.sensor_delay`` 0.001 s; grid in ``examples/ca
   at 0.35 m × 0.8 s + 0.4 s the front sole was 23 mm high at touchdown, 9 mm from the lean
   (−26 mrad) and 10 mm from the rear sole rolled 63 mrad on its outer edge.
   ``double_support_load`` closes the loop on the load instead: the front foot's height
-  follows the plan's share of the weight, measured by the DOB (``Walker._load_dz``). With it
+  follows the plan's share of the weight, measured by the DOB (``FrontFoot.load_dz``). With it
   the rear foot's true load at lift-off falls from 170–580 N to 0–135 N at 0.6 s + 0.2 s ×
   0.25 m (``tests/test_cadence.py``), and with the stiff walking double support and the
   closing step 12/25 cells walk (13 at zero delay), the 0.6 s + 0.2 s gait up to 0.25 m.
