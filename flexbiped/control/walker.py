@@ -216,6 +216,8 @@ class Walker:
         self._pending: tuple | None = None  # (touchdown index, the unadapted plan's row)
         self._pending_offset_done = False
         self._ell, self._z_g = cfg.belief.pendulum_length, cfg.belief.z_g
+        #: the swing height follows the tilt the lasers see (``balance.swing_tilt_compensation``,
+        #: ``FrontFoot.swing_tilt``)
         self._tilt_swing = bool(b.dcm_feedback and b.swing_tilt_compensation and
                                 self.controller.lasers_used)
         #: the swing also lands down by the backward lean (``gait.swing_follows_lean``)
