@@ -327,61 +327,6 @@ def test_cog_follows_the_late_search_and_does_not_step_at_the_landing():
     assert z_on[-1] == pytest.approx(ts.landing[2], abs=1e-4)
 
 
-def _ds_load_swing(load: float):
-    """A touchdown at 0.75 s (on time), then a double support from 0.8 s in which the landed
-    foot carries ``load`` [N] above the free leg's own; returns the re-lowering per period."""
-    rng = np.random.default_rng(0)
-    J = rng.normal(0.0, 0.3, (3, 6))
-    ts = TerrainSwing(DT)
-    ts.relower = True
-    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
-    out = []
-    for t in np.arange(0.0, 1.3, DT):
-        buf = _buf_at(ts, float(t), single=t < 0.8, origin=(1.0, 0.0))
-        extra = 0.0 if t < 0.75 else (200.0 if t < 0.8 else load)
-        tau = -J.T @ np.array([0.0, 0.0, -50.0 + extra])
-        ts.update(float(t), tau, J, (buf[0] - 1.0, buf[1], buf[2]))
-        ts.keep_contact(float(t), tau, J, t >= 0.8)
-        out.append((float(t), ts.z_relower, buf[2]))
-    return ts, np.array(out)
-
-
-def test_a_landed_foot_that_loses_its_load_is_lowered_at_bounded_speed():
-    ts, tr = _ds_load_swing(0.0)  # load lost at the double support's start
-    assert ts.contact
-    assert tr[tr[:, 0] < 0.8, 1].max() == 0.0  # nothing in single support
-    rate = -np.diff(tr[:, 1]) / DT
-    assert rate.max() == pytest.approx(ts.RELOWER_SPEED, rel=1e-6)
-    assert tr[-1, 1] == pytest.approx(-ts.RELOWER_MAX, abs=1e-12)
-    assert tr[-1, 2] == pytest.approx(ts.h - ts.RELOWER_MAX, abs=1e-12)  # in the reference
-    # the low-pass (50 rad/s) from the 20 N at the touchdown crosses 10 N after ln 2/50 s
-    t_first = tr[np.argmax(tr[:, 1] < 0.0), 0]
-    assert t_first == pytest.approx(0.8 + math.log(2.0) / 50.0, abs=0.003)
-    ts, tr = _ds_load_swing(150.0)  # loaded: never lowered
-    assert tr[:, 1].min() == 0.0
-
-
-def test_soft_landing_descends_the_last_band_at_the_bounded_speed():
-    """The pattern's lift 256 H s⁴(1 − s)⁴ (H = 45 mm, 0.8 s): with ``soft_landing`` the last
-    10 mm take v = band / (T − t_b) ≈ 0.057 m/s and end on the landing at T."""
-    ts = TerrainSwing(DT)
-    ts.soft_landing = True
-    ts.lift_off(0.0, 1, 0.0, 0.0, T=0.8, T_ss=0.8)
-    z = []
-    for t in np.arange(0.0, 0.8 + 1e-9, DT):
-        s = t / 0.8
-        buf = np.zeros(25)
-        buf[2] = 256.0 * 0.045 * s ** 4 * (1.0 - s) ** 4
-        ts.shape(float(t), buf, True)
-        z.append(buf[2])
-    z = np.array(z)
-    band = (z <= ts.SOFT_BAND + 1e-12) & (np.arange(len(z)) > 400)
-    v = -np.diff(z)[band[1:] & band[:-1]] / DT  # periods wholly inside the band
-    assert v.max() == pytest.approx(0.057, abs=0.002)
-    assert z[-1] == pytest.approx(0.0, abs=1e-9)
-    assert np.max(np.abs(np.diff(z))) < 0.22 * DT  # continuous (the plan's peak 0.21 m/s)
-
-
 def test_cog_follows_search_is_a_config_switch_in_the_options():
     """``balance.terrain_cog_follows_search`` reaches the walker's TerrainSwing and its
     options (off by default, on only with ``terrain_swing``)."""

@@ -120,8 +120,10 @@ raises it as fast (world z 34 → 37 mm); the search gives up (``lost``) at 0.3 
 rise then stepped down by 27 mm in one period (:meth:`cog_height`): both feet left the
 ground for 70 ms. Not the front-foot bounce of the 0.77 m trace above: there is no contact.
 
-Three switches, each off (class attributes; measured after the merge of main cc7d7a5 with
-the table's command, 8 steps, GA, fell / travel; base = all off, as main):
+Three switches, each off (measured after the merge of main cc7d7a5 with the table's
+command, 8 steps, GA, fell / travel; base = all off, as main). ``relower`` and
+``soft_landing`` made the −5° ramp fall and were removed after the measurement (branch
+terrain7 has them):
 
 ===================  ================  ================  ================  ================
 case, delay 0 / 1ms  base              cog_follows_      relower           soft_landing
@@ -295,19 +297,6 @@ class TerrainSwing:
     #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height
     #: (the walker sets it from ``balance.terrain_cog_follows_search``).
     cog_follows_search = False
-    #: Keep the landed foot loaded in the double support (:meth:`keep_contact`): while its
-    #: DOB load F̂_z (low-passed) stays below ``RELOWER_LOAD`` [N] the foot's height command
-    #: goes down at ``RELOWER_SPEED`` [m/s], by at most ``RELOWER_MAX`` [m] (held, not
-    #: raised, once loaded).
-    relower = False
-    RELOWER_LOAD = 10.0
-    RELOWER_SPEED = 0.05
-    RELOWER_MAX = 0.015
-    #: Soft touchdown (:meth:`_soft`): the last ``SOFT_BAND`` [m] of the planned descent at a
-    #: constant speed that reaches the landing at the planned touchdown.
-    soft_landing = False
-    SOFT_BAND = 0.01
-
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
         self.dt = dt
@@ -340,9 +329,6 @@ class TerrainSwing:
         self.lean_at_landing = 0.0
         self._late_z = h
         self.z_extension = 0.0
-        self.z_relower = 0.0  # the double support's re-lowering (``relower``) [m]
-        self._fz_lp = 0.0  # the landed foot's low-passed F̂_z − base [N]
-        self._soft_t: float | None = None  # when the plan's descent crosses h + SOFT_BAND
 
     # -- the walker's calls ------------------------------------------------------------------
     def lift_off(self, t: float, step: int, z0: float, h: float, T: float, T_ss: float,
@@ -377,7 +363,6 @@ class TerrainSwing:
         before = det.counts()
         if det.update(t, tau_swing, J_swing, self.T):
             self.contact = self.landed = True
-            self._fz_lp = det.threshold  # loaded at the touchdown (``keep_contact``)
             self.landing = tuple(float(v) for v in foot)
             self.lean_at_landing = lean
             after = det.counts()
@@ -393,31 +378,6 @@ class TerrainSwing:
             self.events.append((t, self.step, "lost"))
             return "lost"
         return None
-
-    def keep_contact(self, t: float, tau_swing: np.ndarray, J_swing: np.ndarray,
-                     double: bool) -> None:
-        """``relower``: in the double support after a touchdown, lower the landed foot's
-        height command while it carries less than ``RELOWER_LOAD`` (its DOB load F̂_z less the
-        free swing's, ``estimation.touchdown``, low-passed at 50 rad/s: the 600 rad/s DOB's
-        1 ms spikes are no load; it starts at the detector's threshold at the touchdown: only a
-        load lost after the touchdown lowers the foot).
-
-        Why: on the +5° ramp (terrain6's trace at 0.77 m) and on the 2 cm step down the
-        landed foot bounced off and stayed in the air through the double support: it is held
-        at the rigid model's height of its touchdown in the rear (root) foot's frame, and the
-        rear hinge's backward lean and the rear sole's toe-up turn lift it by ≈ 10 mm in the
-        world. The bound: the hinge lean the heel carries, M g · heel / k_θ = 0.059 rad
-        (``FrontFoot.tilt_min``), over 0.25 m steps ≈ 15 mm; the speed 0.05 m/s covers it in
-        0.3 s of the 0.4 s double support, and meets the floor at a third of the swing's
-        planned landing speed at 6 mm (0.14 m/s)."""
-        if not (self.relower and double and self.contact) or self.detector._base is None:
-            return
-        det = self.detector
-        f = float((det.force_estimate(tau_swing, J_swing) - det._base)[2])
-        self._fz_lp += -math.expm1(-50.0 * self.dt) * (f - self._fz_lp)
-        if self._fz_lp < self.RELOWER_LOAD:
-            self.z_relower = max(self.z_relower - self.RELOWER_SPEED * self.dt,
-                                 -self.RELOWER_MAX)
 
     # -- the reference ------------------------------------------------------------------------
     def shape(self, t: float, buf: np.ndarray, single: bool,
@@ -441,15 +401,14 @@ class TerrainSwing:
                 buf[0], buf[1] = x + origin[0], y + origin[1]
                 buf[6:8] = 0.0
                 buf[12:14] = 0.0
-            dz = 0.0 if single else self.z_relower  # ``relower`` (double support)
             if self._held_up():
                 if not self.hold_xy and single and t < self.T and \
                         (self._rising() or self._dropping()):
                     self._rise_xy((t - self.t0) / self.T_ss, buf)
-                buf[2], buf[8], buf[14] = z + dz, 0.0, 0.0
+                buf[2], buf[8], buf[14] = z, 0.0, 0.0
                 return
             if not (single and t < self.T):  # near the planned landing: lands there
-                buf[2], buf[8], buf[14] = self.h + dz, 0.0, 0.0
+                buf[2], buf[8], buf[14] = self.h, 0.0, 0.0
                 return
             if self.hold_xy:
                 buf[2], buf[8], buf[14] = z, 0.0, 0.0
@@ -483,8 +442,6 @@ class TerrainSwing:
             buf[2] += self.z0 + dz * b + (w * min(lean, 0.0) if self.lean_descent else 0.0)
             buf[8] += dz * db * r
             buf[14] += dz * ddb * r * r
-            if self.soft_landing and s > 0.5:
-                self._soft(t, buf)
             return
         # late: past the planned touchdown without contact, search downward
         ext = min(self.descend_speed * max(t - self.T, 0.0), self.max_extension)
@@ -492,27 +449,6 @@ class TerrainSwing:
         buf[2] = self.h - ext
         buf[8] = -self.descend_speed if ext < self.max_extension else 0.0
         buf[14] = 0.0
-
-    def _soft(self, t: float, buf: np.ndarray) -> None:
-        """``soft_landing``: the descent's last ``SOFT_BAND`` above the landing h at the
-        constant speed v = band / (T − t_b) that reaches h at the planned touchdown T (t_b:
-        the period the planned descent crosses h + band): z = max(z_plan, h + band −
-        v (t − t_b)). The plan's lift 256 H s⁴(1 − s)⁴ (H = 45 mm, T_ss = 0.8 s) crosses
-        10 mm at 0.176 s before T: v = 0.057 m/s, where the plan meets ground 6–7 mm above
-        it at ≈ 0.14 m/s; the impact impulse m v of the swing leg's effective mass m scales
-        by 0.4 (``tests/test_touchdown.py``)."""
-        band, h = self.SOFT_BAND, self.h
-        if self._soft_t is None:  # the period the planned descent crosses h + band
-            if buf[2] > h + band:
-                return
-            self._soft_t = t
-        t_b = self._soft_t
-        if t < t_b or self.T - t_b < 1e-3:
-            return
-        v = band / (self.T - t_b)
-        z_line = h + band - v * (t - t_b)
-        if z_line > buf[2]:
-            buf[2], buf[8], buf[14] = z_line, -v, 0.0
 
     def _rising(self) -> bool:
         """Up across an edge: the landing (or, where the map misreads the landing's height,

@@ -109,9 +109,8 @@ class TerrainWalk:
             if math.hypot(new[0] - old[0], new[1] - old[1]) > 0.005:
                 ph = self._replan(k, ts.step, new)
         fx, fy, fz = c.p_f.tolist()
-        tau_sw, J_sw = c.swing_load_torques(), c.kin.J_f[:, 6:12]
-        kind = ts.update(t, tau_sw, J_sw, (fx, fy, fz), self.sole_lean(fx, fy))
-        ts.keep_contact(t, tau_sw, J_sw, ph.kind == "double")
+        kind = ts.update(t, c.swing_load_torques(), c.kin.J_f[:, 6:12], (fx, fy, fz),
+                         self.sole_lean(fx, fy))
         if kind is not None:  # touched away from the planned landing: no dragging it there
             lx, ly = landings[ts.step - 1]
             far = math.hypot(lx - fx - float(c.origin[0]), ly - fy - float(c.origin[1]))
