@@ -8,13 +8,12 @@ number. Compare two trees in the same minute: the machine is shared."""
 
 from __future__ import annotations
 
-import gc
 import sys
 import time
 
 import numpy as np
 
-from flexbiped.bench.timing import closed_loop, measurements
+from flexbiped.bench.timing import closed_loop, measurements, timed_steps
 from flexbiped.control.compiled_step import dense_step
 from flexbiped.control.controller import Controller
 from flexbiped.control.fast_call import single_entry_point
@@ -72,14 +71,7 @@ if __name__ == "__main__":
     # the controller takes dense_step's entry point after two periods: take it now
     c._dense, c._dense_calls = single_entry_point(dense_step), 2
     wrap(c, "_dense", "dense_step", samples)
-    steps = []
-    gc.collect()
-    gc.freeze()
-    for m in meas:
-        t0 = pc()
-        top.step(m)
-        steps.append(pc() - t0)
-    gc.unfreeze()
+    steps = timed_steps(top, meas)
     print(f"{type(top).__name__}.step (all wrapped): median {np.median(steps[100:]) * 1e6:.2f} us")
     for label, v in samples.items():
         print(f"  {label:32s} {np.median(v) * 1e6:6.2f} us  ({len(v) / len(meas):.2f} per step)")

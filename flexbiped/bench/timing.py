@@ -119,12 +119,17 @@ def controller_step(cfg: Config, measurements: list, controller: str = "gravity-
                              cfg.sim.control_period, len(measurements))
         ctrl = Controller(cfg, gain_set(controller, cfg), ref, model=model,
                           calibrate=(0.3, SETTLE - 0.1), compiled=compiled)
+    return timed_steps(ctrl, measurements)
+
+
+def timed_steps(ctrl, measurements: list) -> list[float]:
+    """Seconds per ``ctrl.step(m)``, every measurement in order. As a real-time driver does
+    after its set-up, every object alive now is moved out of the garbage collector's reach:
+    without it a full collection walks the recorded walk's ~14 000 measurements inside some
+    period (measured: 8–12 ms steps); with it the collector only sees what the steps
+    themselves allocate."""
     times = []
     pc = time.perf_counter
-    # As a real-time driver does after its set-up: move every object alive now out of the
-    # garbage collector's reach. Without it a full collection walks the recorded walk's
-    # ~14 000 measurements inside some period (measured: 8–12 ms steps); with it the
-    # collector only sees what the steps themselves allocate.
     gc.collect()
     gc.freeze()
     for m in measurements:
