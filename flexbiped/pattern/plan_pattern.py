@@ -37,7 +37,7 @@ from flexbiped.params import GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan, _wrap
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, rest_to_rest
-from flexbiped.pattern.walking_pattern import _jerk_snap, _plan_axis, _poly3
+from flexbiped.pattern.walking_pattern import Phase, _jerk_snap, _plan_axis, _poly3
 
 _OTHER = {"right": "left", "left": "right"}
 #: Names of the yaw columns after the 27 of the straight pattern's rows.
@@ -48,7 +48,7 @@ ROW_SIZE = 27 + len(YAW_COLUMNS)
 
 
 @dataclass(frozen=True)
-class PlanPhase:
+class PlanPhase(Phase):
     """One phase of a plan's timeline (the fields of ``walking_pattern.Phase`` plus yaw).
 
     Attributes:
@@ -58,15 +58,6 @@ class PlanPhase:
         support_yaw, swing_yaw_from, swing_yaw_to: the feet's yaws [rad] (world).
     """
 
-    kind: str
-    t0: float
-    t1: float
-    step: int
-    support: str
-    swing: str
-    support_xy: tuple[float, float]
-    swing_from: tuple[float, float]
-    swing_to: tuple[float, float]
     support_yaw: float
     swing_yaw_from: float
     swing_yaw_to: float
