@@ -83,6 +83,7 @@ from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
 from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
+from flexbiped.pattern.swing_profile import sole_margin_profile, sole_rooms
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
@@ -165,6 +166,17 @@ class Walker:
         #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
         self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
                                else None)
+        #: g/ℓ and z_g/g for the swing-momentum pattern's consistent feed-forward
+        #: (:meth:`_swing_feedforward`), or None
+        self._swing_ff = ((cfg.belief.gravity / cfg.belief.pendulum_length,
+                           self.gait.z_g / self.g)
+                          if self.swing_momentum is not None and
+                          self.gait.swing_momentum_feedforward else None)
+        #: the swing foot's forward profile (``gait.swing_profile``, ``pattern.swing_profile``)
+        self.swing_shape = None
+        if self.gait.swing_profile == "sole_margins":
+            self.swing_shape = sole_margin_profile(*sole_rooms(cfg.robot.as_designed(),
+                                                               cfg.balance.zmp_margin))
         #: per step but the last: its double support's duration [s] (the lift-off hold)
         self._ds = [self.gait.double_support] * max(self.gait.steps - 1, 0)
         self.pattern = self._make_pattern()
@@ -319,7 +331,8 @@ class Walker:
                 "swing_follows_lean": self._swing_down,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
-                "swing_momentum": self.swing_momentum is not None}
+                "swing_momentum": self.swing_momentum is not None,
+                "swing_profile": self.gait.swing_profile}
 
     def _plan_changed(self, k: int) -> None:
         """The plan rows from index k on changed: refresh the Python floats the period reads
@@ -342,7 +355,8 @@ class Walker:
         if self.footsteps is None:
             ds = self._ds if len(self._ds) == max(self.gait.steps - 1, 0) else \
                 self._ds[:max(self.gait.steps - 1, 0)]
-            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum, ds, split)
+            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum, ds, split,
+                                  self.swing_shape)
         plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
         if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
             plan = plan.with_final_double_support(self.gait.final_double_support)
@@ -638,6 +652,8 @@ class Walker:
                     buf[12 + i] += a
             else:
                 self._swing_fix = None
+        if self._swing_ff is not None and ph.kind == "single":
+            self._swing_feedforward(row, buf)
         # the non-root sole's height on the real floor (``control.balance.front_foot``)
         c, ff = self.controller, self.front_foot
         if self._load_ds and ph.step > 0 and c.support == ph.support:
@@ -649,6 +665,35 @@ class Walker:
         elif self._lower_front and ph.kind == "double":
             ff.follow_lean(ph, buf)  # down by the backward lean, bounded
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _swing_feedforward(self, row: np.ndarray, buf: np.ndarray) -> None:
+        """The swing-momentum pattern's feed-forward through the flexible ankle, made
+        consistent with it (``gait.swing_momentum_feedforward``).
+
+        The controller's pendulum inverse (``control.feedforward``) turns the COG reference
+        into the motor side as x_m = (M ẍ + K_g x) / (K_g + M g/ℓ): it assumes that whatever
+        the COG's LIPM ZMP x − (z_g/g) ẍ is, the spring carries it — true for the paper's
+        pattern, whose LIPM ZMP is the ankle (the hinge). The swing-momentum pattern puts the
+        COG's LIPM ZMP d = L̇_y/(M g) off the ankle *so that* the spring carries nothing (the
+        total ZMP, the COP, stays on the ankle: ``pattern.swing_momentum``). Fed to the
+        inverse as it is, it asks the spring for the deflection −(M g/ℓ) d / (K_g + M g/ℓ)
+        (≈ −20 mm for d = 60 mm): the motor side moves back against the load — the measured
+        failure of that pattern ("the motor-side COG lagged the corrected pattern by 20 mm,
+        then surged", README). The spring's real load is the COG's LIPM ZMP *minus* d:
+        M ẍ_l = K_g (x_m − x_l) + (M g/ℓ)(x_m − d). Its inverse is the controller's with ẍ
+        replaced by ẍ + (g/ℓ) d (jerk and snap by the derivatives, ḋ = ẋ − (z_g/g) x⁽³⁾ and
+        d̈ = ẍ − (z_g/g) x⁽⁴⁾ in single support, where the pattern's total ZMP is the fixed
+        ankle): then x_m = x, the motor side follows the pattern and the spring stays
+        unloaded. Adds those terms to the reference's x acceleration, jerk and snap (world
+        frame; the plan's row, not the stabilizer's offsets). While the controller blends
+        its feed-forward in after lift-off (20 ms), a share of (g/ℓ) d acts as a plain
+        acceleration command.
+        """
+        gl, k = self._swing_ff
+        d = row[3] - k * row[15] - row[21]
+        buf[15] += gl * d
+        buf[21] += gl * (row[9] - k * row[23])
+        buf[23] += gl * (row[15] - k * row[25])
 
     # -- step adaptation ------------------------------------------------------------------
     def _adapt(self, t: float, k: int, ph) -> None:

@@ -33,6 +33,11 @@ class GaitParams(StrictModel):
         swing_momentum: the COG pattern corrected for the swing leg's angular momentum so
             that the total ZMP stays on the ankle (``pattern.swing_momentum``; coefficients
             from the controller's rigid model). Off: the paper's LIPM pattern.
+        swing_momentum_feedforward: with ``swing_momentum``, the controller's feed-forward
+            through the flexible ankle is told that the pattern's COG ZMP shift d is the
+            swing's, not the spring's (``Walker._swing_feedforward``): the motor side then
+            follows the pattern. Off: the pendulum inverse as for the paper's pattern (it
+            asks the spring for −(M g/ℓ) d / (K_g + M g/ℓ)).
         closing_step: the last step lands beside the previous footprint (the feet end side
             by side) instead of ``step_length`` ahead of it (the paper's: the walk ends
             midway between two footprints ``step_length`` apart).
@@ -66,6 +71,12 @@ class GaitParams(StrictModel):
             support; with it 21–85 ms, but the cells still fall and the grid loses two
             (20 of 25: ``examples/cadence_grid.py``), so it is not in the agile preset
             (``balance.front_foot.FrontFoot.swing_down_dz``). Off: raised only, as before.
+        swing_profile: the swing foot's forward profile in single support. ``"quintic"``
+            (default): the rest-to-rest quintic, the paper's. ``"sole_margins"``: its peak
+            acceleration and deceleration in the ratio of the COP's room toe-ward and heel-ward
+            of the ankle (``pattern.swing_profile``; the walker's pattern, from the sole's
+            design data): the late-swing deceleration that puts the COP on the heel bushes at
+            0.4 s single supports 25 % smaller.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
@@ -82,12 +93,14 @@ class GaitParams(StrictModel):
     lateral_amplitude: NonNegative | None = Field(default=None, le=0.3)
     lateral_zmp_inset: NonNegative | None = Field(default=None, le=0.1)
     swing_momentum: bool = False
+    swing_momentum_feedforward: bool = True
     closing_step: bool = False
     landing_lean: Literal["off", "double_support", "swing"] = "off"
     stiff_walking_double_support: bool = False
     double_support_load: bool = False
     swing_level_rate: bool = False
     swing_follows_lean: bool = False
+    swing_profile: Literal["quintic", "sole_margins"] = "quintic"
     z_g: Positive = Field(default=0.56, le=2.0)
     first_support: str = "right"
 

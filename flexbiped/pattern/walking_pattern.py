@@ -67,6 +67,7 @@ from flexbiped.pattern.lateral import lateral_zmp_inset, periodic_lateral_amplit
 from flexbiped.pattern.lipm import GRAVITY, lipm_omega
 from flexbiped.pattern.polynomials import lift, poly_eval, quintic_map, rest_to_rest
 from flexbiped.pattern.swing_momentum import SwingMomentum, particular_solution
+from flexbiped.pattern.swing_profile import scaled_profile
 
 _OTHER = {"right": "left", "left": "right"}
 _GAUSS = np.polynomial.legendre.leggauss(12)
@@ -316,6 +317,9 @@ class WalkingPattern:
         split: (step j, t_s [s], (x, ẋ, ẍ), (y, ẏ, ÿ)): the double support after step j
             continues from that COG state at t_s (two phases; the re-plan of a held lift-off
             starts from the state the plan had then, so the COG reference stays continuous).
+        swing_shape: the swing foot's normalised forward profile
+            (``pattern.swing_profile.sole_margin_profile``; ``gait.swing_profile``), or None:
+            the rest-to-rest quintic.
 
     Attributes:
         duration: length of the walk [s].
@@ -329,8 +333,12 @@ class WalkingPattern:
                  landings: list[tuple[float, float]] | None = None,
                  swing_momentum: SwingMomentum | None = None,
                  double_supports: list[float] | None = None,
-                 split: tuple[int, float, tuple, tuple] | None = None) -> None:
+                 split: tuple[int, float, tuple, tuple] | None = None,
+                 swing_shape: tuple[float, ...] | None = None) -> None:
         self.gait = gait
+        #: the swing foot's normalised forward profile (``pattern.swing_profile``), or None
+        #: (the rest-to-rest quintic, the paper's)
+        self.swing_shape = swing_shape
         self.gravity = gravity
         self.omega = lipm_omega(gait.z_g, gravity)
         self.footprints, self.phases = _timeline(
@@ -360,7 +368,7 @@ class WalkingPattern:
             P = np.polynomial.polynomial
             for j, ph in enumerate(singles):
                 T = ph.t1 - ph.t0
-                ax = P.polyder(rest_to_rest(T, ph.swing_from[0], ph.swing_to[0]), 2)
+                ax = P.polyder(self._swing_x(T, ph), 2)
                 az = P.polyder(lift(T, gait.foot_height), 2)
                 n = max(len(ax), len(az))
                 d = swing_momentum.zmp_offset(np.pad(ax, (0, n - len(ax))),
@@ -407,7 +415,7 @@ class WalkingPattern:
             T = ph.t1 - ph.t0
             if ph.kind == "single":
                 (cx, dx), py, (cy, dy), part, shift = next(singles_xy)
-                swing = (rest_to_rest(T, ph.swing_from[0], ph.swing_to[0]),
+                swing = (self._swing_x(T, ph),
                          rest_to_rest(T, ph.swing_from[1], ph.swing_to[1]),
                          lift(T, gait.foot_height))
                 # x: the particular solution (and its derivatives up to the 4th) and the ZMP
@@ -423,6 +431,12 @@ class WalkingPattern:
             else:
                 qx, qy = next(doubles_xy)
                 self._compiled.append((False, ph, ph.t0, qx, qy, None))
+
+    def _swing_x(self, T: float, ph: Phase) -> tuple[float, ...]:
+        """The swing foot's forward move over a single support of T [s]."""
+        if self.swing_shape is None:
+            return rest_to_rest(T, ph.swing_from[0], ph.swing_to[0])
+        return scaled_profile(self.swing_shape, T, ph.swing_from[0], ph.swing_to[0])
 
     @staticmethod
     def _midlines(singles: list[Phase]) -> list[float]:
