@@ -425,7 +425,8 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
             R = rig.data.site_xmat[rig.truth.sole[c.support]]
             seen.append((k, -math.asin(max(-1.0, min(1.0, R[6])))))
         s = _preset_walk(0.5333, 0.2667, 0.30, obs, **{"balance.front_lean_by_root_load": on,
-                                                       "balance.step_adaptation": False})
+                                                       "balance.step_adaptation": False,
+                                                       "gait.swing_momentum": False})
         ks = np.array([k for k, _ in seen])
         pitch = np.array([p for _, p in seen])
         return s, pitch[(ks > 2000) & (ks < 3800)]
@@ -454,8 +455,10 @@ def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence()
     load lags the plan, ``examples/cadence_grid.py``), steps 9 and 10 land 3.6 and 4.9 cm
     wider, never narrower than the plan's width (the crossover constraint; within 1 mm, the
     width is kept from the support foot's measured position). Measured: travel 0.95, band
-    RMS 3.6 mm."""
-    s = _preset_walk(0.4, 0.2, 0.30)
+    RMS 3.6 mm. (The preset as it was then, without ``gait.swing_momentum``: with it the
+    cell walks, travel 0.97.)"""
+    old = {"gait.swing_momentum": False}
+    s = _preset_walk(0.4, 0.2, 0.30, **old)
     assert s["options"]["step_adaptation"]
     assert not s["fell"] and s["steps_completed"] == 10
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
@@ -466,19 +469,75 @@ def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence()
     assert np.all(np.abs(landed[:, 1]) >= np.abs(planned[:, 1]) - 0.001)
     assert np.abs(landed[:, 1]).max() > 0.1  # widened
     assert np.diff(landed[:9, 0]).min() < 0.27  # shortened (planned 0.30; 9, 10 close)
-    s_off = _preset_walk(0.4, 0.2, 0.30, **{"balance.step_adaptation": False})
+    s_off = _preset_walk(0.4, 0.2, 0.30, **{"balance.step_adaptation": False, **old})
+    assert s_off["fell"]
+
+
+def test_agile_preset_walks_the_fastest_cadence():
+    """0.25 m at 0.4 s + 0.2 s (0.42 m/s), 10 steps: with the swing-momentum pattern and its
+    consistent feed-forward (``gait.swing_momentum``, in the preset since branch cadence5) it
+    walks (measured: travel 0.966, band RMS 3.2 mm); without them the preset fell at step 7
+    (step 6 without step adaptation either)."""
+    s = _preset_walk(0.4, 0.2, 0.25)
+    assert s["options"]["swing_momentum"]
+    assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+    s_off = _preset_walk(0.4, 0.2, 0.25, **{"gait.swing_momentum": False})
     assert s_off["fell"]
 
 
 @pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
-                   "at 0.25 m and 0.35 m (the swing leg's momentum leans the body back on the "
-                   "hinge; the load lags the plan and the robot falls sideways)")
-def test_agile_preset_walks_the_fastest_cadence():
-    """0.25 m at 0.4 s + 0.2 s (0.42 m/s): the preset falls at step 7 (measured; step 6
-    without step adaptation)."""
-    s = _preset_walk(0.4, 0.2, 0.25)
+                   "× 0.35 m (step 7): the sole still stands on its heel bushes late in "
+                   "single support")
+def test_agile_preset_walks_the_fastest_longest_cell():
+    """0.35 m at 0.4 s + 0.2 s (0.58 m/s): the preset falls at step 7 (measured; step 6
+    without the swing-momentum pattern)."""
+    s = _preset_walk(0.4, 0.2, 0.35)
     assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+def test_swing_momentum_feedforward_keeps_the_spring_unloaded():
+    """The cause of the swing-momentum pattern's failure, and its fix
+    (``pattern.swing_momentum.feedforward_terms``). The controller's pendulum inverse
+    (``control.feedforward``) reads the COG's LIPM ZMP as spring load. The swing-momentum
+    pattern puts that ZMP d off the ankle so that the spring carries nothing, and the
+    inverse fed it as it is moves the motor side back by (M g/ℓ) d/(K_g + M g/ℓ). With the
+    terms added, it puts the motor side on the pattern. The truth: the inverse of the
+    linear plant, where the spring force K_g (x_m − x) is what the LIPM with the swing's ZMP
+    shift leaves: with ℓ = z_g (so that the plain LIPM needs no spring force either) that is
+    zero, x_m = x, ẋ_m = ẋ, ẍ_m = ẍ, to rounding."""
+    from flexbiped.control.feedforward import PendulumInverse
+    from flexbiped.pattern.swing_momentum import SwingMomentum, feedforward_terms
+    M, K, g = 30.0, 1200.0, 9.81
+    sm = SwingMomentum(-1.776, -0.542, 35.0)
+    gait = GaitParams(steps=6, single_support=0.4, double_support=0.2, step_length=0.25)
+    p = WalkingPattern(gait, g, swing_momentum=sm)
+    rows, idx = p.sample_many(np.arange(0.0, p.duration, 0.001))
+    inv = PendulumInverse(M, K, gait.z_g, g)  # ℓ = z_g: the plain LIPM loads no spring
+    worst_fixed, worst_plain, worst_d = 0.0, 0.0, 0.0
+    for r, i in zip(rows, idx, strict=True):
+        if p.phases[i].kind != "single":
+            continue
+        da, dj, ds = feedforward_terms(r, g / gait.z_g, gait.z_g / g, K / M)
+        x = r[3] - r[18]  # relative to the support ankle, as the controller's support frame
+        xm, vm, am = inv.motor_side(x, r[9], r[15] + da, r[23] + dj, r[25] + ds)
+        worst_fixed = max(worst_fixed, abs(xm - x), abs(vm - r[9]), abs(am - r[15]))
+        xm0, _, _ = inv.motor_side(x, r[9], r[15], r[23], r[25])
+        d = r[3] - gait.z_g / g * r[15] - r[21]
+        worst_d = max(worst_d, abs(d))
+        den = K + M * g / gait.z_g
+        assert xm0 - x == pytest.approx(-(M * g / gait.z_g) * d / den, abs=1e-9)
+        worst_plain = max(worst_plain, abs(xm0 - x))
+    assert worst_fixed < 1e-9
+    assert worst_d > 0.05  # the swing's shift at 0.4 s × 0.25 m (model: ≈ 93 mm peak)
+    assert worst_plain > 0.015  # what the inverse asked of the spring without the terms
+    plain = WalkingPattern(gait, g)  # the paper's pattern: no terms at all
+    rows, idx = plain.sample_many(np.arange(0.0, plain.duration, 0.01))
+    single = [plain.phases[i].kind == "single" for i in idx]
+    terms = np.array([feedforward_terms(r, g / 0.5, gait.z_g / g, K / M)
+                      for r in rows[single]])
+    np.testing.assert_allclose(terms, 0.0, atol=1e-9)
 
 
 def _touchdowns(cols) -> np.ndarray:
@@ -494,7 +553,8 @@ def test_swing_follows_lean_lands_without_a_jump_and_loads_sooner():
     jump, and the front sole takes its first 20 N sooner. The truth: the sim's contact forces.
     Measured at touchdowns 2–4: the target's jump −6.0 / −12.7 / −14.8 mm → −0.1 / −0.5 /
     0.0 mm; the first 20 N 63 / 61 / 108 ms → 25 / 21 / 85 ms after touchdown (the walk still
-    falls: the cause is the swing leg's momentum, ``examples/cadence_grid.py``)."""
+    falls: the cause is the swing leg's momentum, ``examples/cadence_grid.py``). The preset
+    without ``gait.swing_momentum``, as it was then."""
     from pathlib import Path
 
     from flexbiped.params.config import load_config, with_overrides
@@ -505,7 +565,8 @@ def test_swing_follows_lean_lands_without_a_jump_and_loads_sooner():
     def measure(on: bool):
         cfg = with_overrides(load_config(preset), {
             "gait.steps": 10, "gait.single_support": 0.4, "gait.double_support": 0.2,
-            "gait.step_length": 0.25, "gait.swing_follows_lean": on})
+            "gait.step_length": 0.25, "gait.swing_follows_lean": on,
+            "gait.swing_momentum": False})
         cols, s, _ = run_walk(cfg, "gravity-aware")
         assert s["options"]["swing_follows_lean"] is on
         jumps, delays = [], []
@@ -536,7 +597,8 @@ def test_swing_leg_momentum_puts_the_cop_behind_the_lipm_zmp_at_fast_cadence():
     and contact forces (c̈ by a Savitzky–Golay fit over 41 ms). Measured (steps 2–4, the most
     negative over τ = 0.75 … 1 of each single support): −56 / −78 / −75 mm, Δx_g at touchdown
     −12 / −21 / −22 mm; on the paper's gait (0.8 s + 0.4 s) −30 / −35 / −36 mm and
-    −7 / −9 / −9 mm (4× the swing's acceleration, 2.2× the shift: the COP meets the heel)."""
+    −7 / −9 / −9 mm (4× the swing's acceleration, 2.2× the shift: the COP meets the heel).
+    The preset without ``gait.swing_momentum`` (the LIPM pattern, whose COP this is)."""
     from pathlib import Path
 
     from scipy.signal import savgol_filter
@@ -549,7 +611,7 @@ def test_swing_leg_momentum_puts_the_cop_behind_the_lipm_zmp_at_fast_cadence():
     def shift(ss, ds, steps):
         cfg = with_overrides(load_config(preset), {
             "gait.steps": steps, "gait.single_support": ss, "gait.double_support": ds,
-            "gait.step_length": 0.25})
+            "gait.step_length": 0.25, "gait.swing_momentum": False})
         cols, _, _ = run_walk(cfg, "gravity-aware")
         t, x, z = cols["t"], cols["x_com_true"], cols["z_com_true"]
         dt = t[1] - t[0]
@@ -571,3 +633,39 @@ def test_swing_leg_momentum_puts_the_cop_behind_the_lipm_zmp_at_fast_cadence():
           f"{np.round(1e3 * lean_slow)}")
     assert np.all(fast < -0.05) and fast.mean() < 1.8 * slow.mean() < 0.0
     assert lean_fast.max() < -0.01 and lean_fast.mean() < 1.5 * lean_slow.mean()
+
+
+# -- the swing's forward profile shaped by the sole (gait.swing_profile) -------------------
+
+def test_sole_margin_profile_splits_the_swing_acceleration_by_the_rooms():
+    """``pattern.swing_profile``: rest to rest (position 0 → 1, zero velocity and
+    acceleration at both ends), monotonic, and its peak acceleration and deceleration in
+    the ratio of the COP's rooms toe-ward and heel-ward (the default sole: 100 and 60 mm
+    with the 20 mm margin). The deceleration 25 % below the quintic's 5.77 (4.33), the
+    acceleration above it (7.22); equal rooms give the symmetric minimax (within 3 % of the
+    quintic). Scaled to a phase it moves p0 → p1 in T."""
+    from flexbiped.params import Config
+    from flexbiped.pattern.polynomials import poly_eval
+    from flexbiped.pattern.swing_profile import scaled_profile, sole_margin_profile, sole_rooms
+    P = np.polynomial.polynomial
+    toe, heel = sole_rooms(Config().robot.as_designed(), 0.02)
+    assert (toe, heel) == pytest.approx((0.10, 0.06))
+    c = sole_margin_profile(toe, heel)
+    s = np.linspace(0.0, 1.0, 4001)
+    p, v, a = (P.polyval(s, P.polyder(c, n)) for n in (0, 1, 2))
+    assert p[0] == pytest.approx(0.0, abs=1e-12) and p[-1] == pytest.approx(1.0, abs=1e-9)
+    for end in (0, -1):
+        assert abs(v[end]) < 1e-9 and abs(a[end]) < 1e-9
+    assert v.min() > -1e-9
+    assert a.max() / toe == pytest.approx(-a.min() / heel, rel=0.01)  # both rooms alike
+    assert -a.min() == pytest.approx(4.33, abs=0.05)
+    assert -a.min() < 0.8 * 10 * math.sqrt(3) / 3  # the quintic's peak: 5.774
+    sym = sole_margin_profile(1.0, 1.0)
+    a_sym = P.polyval(s, P.polyder(sym, 2))
+    assert a_sym.max() == pytest.approx(-a_sym.min(), rel=0.01)
+    assert a_sym.max() == pytest.approx(5.774, rel=0.03)
+    k = scaled_profile(c, 0.4, 0.1, 0.6)
+    assert poly_eval(k, 0.0)[0] == pytest.approx(0.1)
+    assert poly_eval(k, 0.4) == pytest.approx((0.6, 0.0, 0.0), abs=1e-9)
+    with pytest.raises(ValueError):
+        sole_margin_profile(0.1, 0.0)

@@ -82,7 +82,7 @@ from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
-from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
+from flexbiped.pattern.swing_momentum import feedforward_terms, swing_momentum_coefficients
 from flexbiped.pattern.swing_profile import sole_margin_profile, sole_rooms
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
@@ -169,7 +169,7 @@ class Walker:
         #: g/ℓ and z_g/g for the swing-momentum pattern's consistent feed-forward
         #: (:meth:`_swing_feedforward`), or None
         self._swing_ff = ((cfg.belief.gravity / cfg.belief.pendulum_length,
-                           self.gait.z_g / self.g)
+                           self.gait.z_g / self.g, cfg.belief.stiffness / cfg.belief.mass)
                           if self.swing_momentum is not None and
                           self.gait.swing_momentum_feedforward else None)
         #: the swing foot's forward profile (``gait.swing_profile``, ``pattern.swing_profile``)
@@ -668,32 +668,19 @@ class Walker:
 
     def _swing_feedforward(self, row: np.ndarray, buf: np.ndarray) -> None:
         """The swing-momentum pattern's feed-forward through the flexible ankle, made
-        consistent with it (``gait.swing_momentum_feedforward``).
-
-        The controller's pendulum inverse (``control.feedforward``) turns the COG reference
-        into the motor side as x_m = (M ẍ + K_g x) / (K_g + M g/ℓ): it assumes that whatever
-        the COG's LIPM ZMP x − (z_g/g) ẍ is, the spring carries it — true for the paper's
-        pattern, whose LIPM ZMP is the ankle (the hinge). The swing-momentum pattern puts the
-        COG's LIPM ZMP d = L̇_y/(M g) off the ankle *so that* the spring carries nothing (the
-        total ZMP, the COP, stays on the ankle: ``pattern.swing_momentum``). Fed to the
-        inverse as it is, it asks the spring for the deflection −(M g/ℓ) d / (K_g + M g/ℓ)
-        (≈ −20 mm for d = 60 mm): the motor side moves back against the load — the measured
-        failure of that pattern ("the motor-side COG lagged the corrected pattern by 20 mm,
-        then surged", README). The spring's real load is the COG's LIPM ZMP *minus* d:
-        M ẍ_l = K_g (x_m − x_l) + (M g/ℓ)(x_m − d). Its inverse is the controller's with ẍ
-        replaced by ẍ + (g/ℓ) d (jerk and snap by the derivatives, ḋ = ẋ − (z_g/g) x⁽³⁾ and
-        d̈ = ẍ − (z_g/g) x⁽⁴⁾ in single support, where the pattern's total ZMP is the fixed
-        ankle): then x_m = x, the motor side follows the pattern and the spring stays
-        unloaded. Adds those terms to the reference's x acceleration, jerk and snap (world
-        frame; the plan's row, not the stabilizer's offsets). While the controller blends
-        its feed-forward in after lift-off (20 ms), a share of (g/ℓ) d acts as a plain
-        acceleration command.
-        """
-        gl, k = self._swing_ff
-        d = row[3] - k * row[15] - row[21]
-        buf[15] += gl * d
-        buf[21] += gl * (row[9] - k * row[23])
-        buf[23] += gl * (row[15] - k * row[25])
+        consistent with it (``gait.swing_momentum_feedforward``;
+        ``pattern.swing_momentum.feedforward_terms``): the reference's x acceleration, jerk
+        and snap gain the terms that make the controller's pendulum inverse read the
+        pattern's COG ZMP shift d as the swing leg's, not as spring load; the motor side then
+        follows the pattern and the spring stays unloaded. Without it the inverse moved the
+        motor side back by ≈ 0.33 d (the measured failure of ``gait.swing_momentum``: "the
+        motor-side COG lagged the corrected pattern by 20 mm, then surged", README). While
+        the controller blends its feed-forward in after lift-off (20 ms), a share of
+        (g/ℓ) d acts as a plain acceleration command."""
+        da, dj, ds = feedforward_terms(row, *self._swing_ff)
+        buf[15] += da
+        buf[21] += dj
+        buf[23] += ds
 
     # -- step adaptation ------------------------------------------------------------------
     def _adapt(self, t: float, k: int, ph) -> None:

@@ -71,6 +71,39 @@ class SwingMomentum:
             self.mass * gravity)
 
 
+def feedforward_terms(row, g_over_ell: float, zg_over_g: float, k_over_m: float
+                      ) -> tuple[float, float, float]:
+    """What the pendulum inverse must be fed on top of the COG's x acceleration, jerk and
+    snap so that it reads the swing-momentum pattern's ZMP shift as the swing's, not the
+    spring's.
+
+    The controller's inverse of the flexible ankle (``control.feedforward``),
+    x_m = (M ẍ + K_g x)/(K_g + M g/ℓ) and its derivatives, holds when the spring carries the
+    COG's whole LIPM ZMP x − (z_g/g) ẍ (the paper's pattern: the ankle). This pattern puts
+    that ZMP d off the ankle so that the spring carries nothing (the module docstring): the
+    spring's load is M ẍ_l = K_g (x_m − x_l) + (M g/ℓ)(x_m − d), whose inverse is the
+    controller's plus (M g/ℓ)(d, ḋ, d̈)/(K_g + M g/ℓ) on (x_m, ẋ_m, ẍ_m). Fed d as spring
+    load, the inverse moves the motor side back by (M g/ℓ) d/(K_g + M g/ℓ) (≈ 0.33 d with
+    eq. (5)'s belief; 20–30 mm at 0.4 s × 0.25 m). The inputs that give exactly that
+    (position and velocity unchanged): δẍ = (g/ℓ) d, δx⁽³⁾ = (g/ℓ) ḋ and
+    δx⁽⁴⁾ = (g/ℓ) d̈ − (K_g/M) δẍ (ẍ_m = (M x⁽⁴⁾ + K_g ẍ)/(…) takes δẍ through K_g too).
+
+    Args:
+        row: a single-support row of ``WalkingPattern.sample_many`` (COG x 3, ẋ 9, ẍ 15,
+            ZMP 21, jerk 23, snap 25; world frame, the plan's own: no stabilizer offsets).
+        g_over_ell: g/ℓ [1/s²], k_over_m: K_g/M [1/s²] of the belief; zg_over_g: z_g/g of
+            the pattern [s²].
+    Returns:
+        (δẍ, δx⁽³⁾, δx⁽⁴⁾) [m/s², m/s³, m/s⁴], with d = x − (z_g/g) ẍ − p,
+        ḋ = ẋ − (z_g/g) x⁽³⁾, d̈ = ẍ − (z_g/g) x⁽⁴⁾ (the total ZMP p is the fixed ankle in
+        single support). Zero for the paper's pattern.
+    """
+    k = zg_over_g
+    da = g_over_ell * (row[3] - k * row[15] - row[21])
+    return (da, g_over_ell * (row[9] - k * row[23]),
+            g_over_ell * (row[15] - k * row[25]) - k_over_m * da)
+
+
 def swing_momentum_coefficients(model, side: str = "left") -> SwingMomentum:
     """A_x, A_z and M from a rigid MuJoCo model of the robot at its nominal keyframe.
 
