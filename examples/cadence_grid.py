@@ -223,7 +223,51 @@ and the encoder COG jumps back by 36–39 mm at each lift-off: the load is that 
 the plan. The load's DCM error at lift-off grows −30, −58, −82, −97, −133 mm until the robot
 falls sideways. Step adaptation shortens the steps (the 0.30 m cell: steps 3, 4, 6, 8 by
 3.3–6.1 cm) and widens the last two (3.6, 4.9 cm). The swing-momentum pattern
-(``gait.swing_momentum``, also at 30 % and 60 %) made the three cells fall sooner.
+(``gait.swing_momentum``, also at 30 % and 60 %) made the three cells fall sooner: the
+controller's feed-forward through the ankle read the pattern's COG ZMP shift as spring load
+and moved the motor side back (next table).
+
+Branch cadence5 (main af51667, 1 ms): ``before``: the preset as it was (23 of 25);
+``after``: with ``gait.swing_momentum`` and its consistent feed-forward
+(``gait.swing_momentum_feedforward``, ``pattern.swing_momentum.feedforward_terms``; now in
+the preset: 24); ``profile``: the preset as it was with ``gait.swing_profile =
+"sole_margins"`` (``pattern.swing_profile``: the swing's peak deceleration 25 % lower; 23,
+off). Also measured: the swing-momentum pattern with the old feed-forward at 0.4 s falls at
+0.25 m (step 6) and 0.35 m (step 5); the preset with ``balance.dcm_uses_lasers`` 22 (walks
+0.4 s × 0.25 m, loses 0.4 s × 0.30 m and 0.533 s × 0.35 m, band RMS 4.5–6.5 mm at 1.2 s);
+the new preset with the profile at 0.4 s × 0.35 m falls after 10 steps (travel 1.00,
+sideways over the last support sole: the closing step never takes load).
+
+    Ts + Td       L     before       after        profile
+    0.4+0.2       0.10  ok .98 1.0   ok .96 2.3   ok .98 1.3
+    0.4+0.2       0.20  ok .96 1.9   ok .95 2.7   ok .96 2.3
+    0.4+0.2       0.25  F7 .07 3.9   ok .95 3.0   F7 -.15 5.0
+    0.4+0.2       0.30  ok .95 3.6   ok .97 3.3   ok .96 4.3
+    0.4+0.2       0.35  F6 .26 6.0   F8 .10 6.1   F5 .29 5.0
+    0.533+0.267   0.10  ok .98 1.5   ok .98 1.4   ok .98 1.9
+    0.533+0.267   0.20  ok .97 3.0   ok .98 4.1   ok .97 3.9
+    0.533+0.267   0.25  ok .96 4.0   ok .97 4.4   ok .96 5.5
+    0.533+0.267   0.30  ok .96 5.1   ok .97 5.4   ok .96 6.9
+    0.533+0.267   0.35  ok .97 6.8   ok .98 6.4   ok .96 8.2
+    0.667+0.333   0.10  ok .99 3.3   ok .98 0.8   ok .98 3.3
+    0.667+0.333   0.20  ok .98 3.5   ok .98 1.1   ok .98 3.6
+    0.667+0.333   0.25  ok .96 3.3   ok .96 3.3   ok .96 4.0
+    0.667+0.333   0.30  ok .96 4.0   ok .96 4.1   ok .96 5.1
+    0.667+0.333   0.35  ok .97 5.1   ok .97 5.2   ok .97 6.4
+    0.8+0.4       0.10  ok .99 3.4   ok .99 1.7   ok .99 3.2
+    0.8+0.4       0.20  ok .98 3.9   ok .99 1.6   ok .98 3.7
+    0.8+0.4       0.25  ok .97 3.6   ok .97 1.3   ok .97 3.5
+    0.8+0.4       0.30  ok .96 3.5   ok .96 2.4   ok .96 3.9
+    0.8+0.4       0.35  ok .97 4.3   ok .96 3.1   ok .97 4.8
+    0.6+0.2       0.10  ok .99 1.3   ok .97 3.2   ok .98 1.7
+    0.6+0.2       0.20  ok .97 2.0   ok .96 4.1   ok .97 3.3
+    0.6+0.2       0.25  ok .96 2.8   ok .96 5.1   ok .96 4.4
+    0.6+0.2       0.30  ok .96 4.0   ok .98 6.3   ok .97 5.7
+    0.6+0.2       0.35  ok .97 5.0   ok .98 6.8   ok .97 7.0
+    cells that walk     23           24           23
+
+The paper's gait (8 steps) with the preset: travel 0.9715, band RMS 1.30 mm (before: 0.971,
+3.47 mm).
 """
 
 import json

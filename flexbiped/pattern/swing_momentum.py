@@ -39,6 +39,13 @@ a polynomial d is c_p = Σ_k d^(2k) / ω^(2k) (finite: d has degree 6), plus the
 c cosh ωτ + (d/ω) sinh ωτ — so that the *total* ZMP (the COG's minus the swing's) stays on
 the support ankle. Only x (sagittal) is corrected; the lateral counterpart L̇_x/(M g) from the
 foot's lift at ±0.08…0.16 m is ≈ 2 mm.
+
+**Its feed-forward through the ankle** (:func:`feedforward_terms`; the walker adds them with
+``gait.swing_momentum_feedforward``). The controller's pendulum inverse reads the COG's LIPM
+ZMP as spring load; fed this pattern as it is, it moves the motor side back by ≈ 0.33 d and
+the pattern fails (measured, branch cadence4: the 0.4 s cells fell sooner than with the
+LIPM pattern). With the terms the motor side follows the pattern; the agile preset then
+walks 24 of the 25 cadence cells (``examples/cadence_grid.py``).
 """
 
 from __future__ import annotations
