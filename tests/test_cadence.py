@@ -213,6 +213,7 @@ def test_cadence_options_are_off_by_default_and_reported():
     g = Config().gait
     assert g.landing_lean == "off" and not g.double_support_load
     assert not g.stiff_walking_double_support and not g.swing_follows_lean
+    assert not g.swing_momentum and g.swing_profile == "quintic"
 
 
 # -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------
