@@ -166,11 +166,12 @@ class Walker:
         #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
         self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
                                else None)
-        #: g/ℓ and z_g/g for the swing-momentum pattern's consistent feed-forward
-        #: (:meth:`_swing_feedforward`), or None
+        #: (g/ℓ, z_g/g, K_g/M) of the swing-momentum pattern's consistent feed-forward
+        #: (:meth:`_swing_feedforward`; the straight gait's pattern carries the momentum, a
+        #: footstep plan's does not), or None
         self._swing_ff = ((cfg.belief.gravity / cfg.belief.pendulum_length,
                            self.gait.z_g / self.g, cfg.belief.stiffness / cfg.belief.mass)
-                          if self.swing_momentum is not None and
+                          if self.swing_momentum is not None and self.footsteps is None and
                           self.gait.swing_momentum_feedforward else None)
         #: the swing foot's forward profile (``gait.swing_profile``, ``pattern.swing_profile``)
         self.swing_shape = None
@@ -332,6 +333,7 @@ class Walker:
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
                 "swing_momentum": self.swing_momentum is not None,
+                "swing_momentum_feedforward": self._swing_ff is not None,
                 "swing_profile": self.gait.swing_profile}
 
     def _plan_changed(self, k: int) -> None:

@@ -32,7 +32,8 @@ class GaitParams(StrictModel):
             Measured there: helps some fast cadences, breaks the paper's timing; off.
         swing_momentum: the COG pattern corrected for the swing leg's angular momentum so
             that the total ZMP stays on the ankle (``pattern.swing_momentum``; coefficients
-            from the controller's rigid model). Off: the paper's LIPM pattern.
+            from the controller's rigid model; the straight gait only, not footstep plans).
+            Off: the paper's LIPM pattern.
         swing_momentum_feedforward: with ``swing_momentum``, the controller's feed-forward
             through the flexible ankle is told that the pattern's COG ZMP shift d is the
             swing's, not the spring's (``Walker._swing_feedforward``): the motor side then
@@ -76,7 +77,9 @@ class GaitParams(StrictModel):
             acceleration and deceleration in the ratio of the COP's room toe-ward and heel-ward
             of the ankle (``pattern.swing_profile``; the walker's pattern, from the sole's
             design data): the late-swing deceleration that puts the COP on the heel bushes at
-            0.4 s single supports 25 % smaller.
+            0.4 s single supports 25 % smaller. Measured (agile preset): the same 23 of 25
+            cadence cells walk; with ``swing_momentum`` 0.4 s × 0.35 m walks its 10 steps
+            but falls in the final stance. Not in the preset.
         z_g: COG height of the LIPM [m].
         first_support: the support foot of the first single support ("right" as the paper).
     """
