@@ -214,6 +214,8 @@ def test_cadence_options_are_off_by_default_and_reported():
     assert g.landing_lean == "off" and not g.double_support_load
     assert not g.stiff_walking_double_support and not g.swing_follows_lean
     assert not g.swing_momentum and g.swing_profile == "quintic"
+    b = Config().balance
+    assert not b.load_share_from_zmp_cmd and not b.adaptation_swing_momentum
 
 
 # -- the swing leg's angular momentum (pattern.swing_momentum) ----------------------------

@@ -70,7 +70,7 @@ from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.front_foot import FrontFoot
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.loop_model import cog_law_growth
-from flexbiped.control.balance.step_adaptation import StepAdapter
+from flexbiped.control.balance.step_adaptation import StepAdapter, swing_terms
 from flexbiped.control.balance.swing_ankle_rate import SwingAnkleRate
 from flexbiped.control.balance.terrain_lean import TerrainLean
 from flexbiped.control.controller import Controller
@@ -221,6 +221,12 @@ class Walker:
         self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
                                        b.max_offset, compiled=compiled)
         self.adapter = StepAdapter(b, self.omega)
+        #: A_x/(M g) [s²] of the swing leg's momentum for step adaptation's prediction
+        #: (``balance.adaptation_swing_momentum``), or None
+        self._adapt_swing = None
+        if b.dcm_feedback and b.step_adaptation and b.adaptation_swing_momentum:
+            sm = self.swing_momentum or swing_momentum_coefficients(model)
+            self._adapt_swing = sm.a_x / (sm.mass * self.g)
         self._box = (-1.0, 1.0, -1.0, 1.0)
         #: (k0, rows from k0, k1, step, landing): the plan of an adapted step as it stood at
         #: its start, which the estimator measures against until touchdown (index k1)
@@ -248,6 +254,11 @@ class Walker:
         self._stiff_ds = bool(self.gait.stiff_walking_double_support)
         #: the front foot's height follows the planned load share (``gait.double_support_load``)
         self._load_ds = bool(self.gait.double_support_load)
+        #: ``balance.load_share_from_zmp_cmd``: the load law's share from the ZMP the
+        #: stabilizer asks for (``_fill``); a scratch row for it
+        self._share_from_cmd = bool(self._load_ds and b.dcm_feedback and
+                                    b.load_share_from_zmp_cmd)
+        self._zmp_row = np.zeros(self._rows.shape[1])
         #: the non-root foot's height laws (``control.balance.front_foot``; see ``_fill``)
         bel = cfg.belief
         self.front_foot = FrontFoot(
@@ -318,6 +329,8 @@ class Walker:
                 "dcm_phases": b.dcm_phases, "dcm_uses_lasers": b.dcm_uses_lasers,
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
+                "adaptation_swing_momentum": self._adapt_swing is not None,
+                "load_share_from_zmp_cmd": self._share_from_cmd,
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "front_foot_follows_lean": self._lower_front,
                 "double_support_reaction": self.ds_reaction,
@@ -659,6 +672,9 @@ class Walker:
         # the non-root sole's height on the real floor (``control.balance.front_foot``)
         c, ff = self.controller, self.front_foot
         if self._load_ds and ph.step > 0 and c.support == ph.support:
+            if self._share_from_cmd and ph.kind == "double":
+                row = self._zmp_row
+                row[21], row[22] = self.zmp_cmd
             buf[2] += ff.load_dz(ph, row)
         if self._lean_landing and ph.step > 0 and c.support == ph.support:
             buf[2] += ff.lean_dz(t, ph, buf[0], buf[1])
@@ -706,9 +722,13 @@ class Walker:
         base = self._step_landing[1]
         b = self.bal
         w_min = None if b.allow_narrowing else max(b.min_step_width, self.gait.step_width)
+        swing = None
+        if self._adapt_swing is not None:
+            swing = swing_terms(self._adapt_swing, self.omega, t1 - t,
+                                self._swing_departure(t, k, j))
         new = self.adapter.propose(t1 - t, tuple(est.dcm_error), room, base,
                                    self.landings[j - 1], self.original_landings[j - 1],
-                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0, w_min)
+                                   (ox, oy), 1.0 if ph.swing == "left" else -1.0, w_min, swing)
         if new is None:
             return
         if not self.bal.replan_at_touchdown and (self._base is None or self._base[3] != j):
@@ -720,6 +740,21 @@ class Walker:
         self._last_adapt = t
         self._adapt_count[j] = self._adapt_count.get(j, 0) + 1
         self.adaptations.append((t, j, new))
+
+    def _swing_departure(self, t: float, k: int, j: int) -> tuple[float, float, float]:
+        """The commanded swing's x departure (x, ẋ, ẍ) from the plan at step ``j``'s start,
+        at row k (the re-planned pattern plus the correction quintic); zero before the step's
+        first adaptation."""
+        base = self._base
+        if base is None or base[3] != j:
+            return (0.0, 0.0, 0.0)
+        row, b = self._rows[k], base[1][min(max(k - base[0], 0), len(base[1]) - 1)]
+        p, v, a = row[0] - b[0], row[6] - b[6], row[12] - b[12]
+        fix = self._swing_fix
+        if fix is not None and t < fix[1]:
+            fp, fv, fa = poly_eval(fix[2], t - fix[0])
+            p, v, a = p + fp, v + fv, a + fa
+        return (p, v, a)
 
     def _stop(self, t: float, k: int, ph) -> None:
         """The safe stop: re-plan the walk to end after the current step (its landing

@@ -203,6 +203,25 @@ Attributes:
     step_adaptation: move footsteps (true) or keep the plan's.
     adaptation_threshold: [m]. adaptation_min_remaining, adaptation_start: [s].
     adaptation_zmp_fraction: share of the sole the prediction lets the ankle use.
+    adaptation_swing_momentum: the prediction counts the DCM the swing foot's own move to
+        the new landing costs (its braking moves the DCM back by κ = 0.09–0.26 of the
+        shortening; ``control.balance.step_adaptation``). Measured (branch cadence6, agile
+        preset, 10 N s backward early in single support): step 2 lands at 0.195 m instead
+        of 0.213 m and the robot still falls (5.91 s); not in the preset.
+    load_share_from_zmp_cmd: with ``gait.double_support_load``, the front foot's share of
+        the weight in double support follows the ZMP the stabilizer asks for (the plan's
+        ZMP plus its offset δp) instead of the plan's ZMP: the lever rule of the ZMP the
+        feedback wants, so that the load law does not move the COP forward on the plan's
+        schedule while the DCM is behind (``Walker._fill``). Measured (branch cadence6,
+        agile preset, 10 N s backward early in single support, the sim's truth): with the
+        plan's share the front foot took 58 → 272 N over the double support after the
+        adapted step while the true DCM stood at 0.08–0.10 m, 2–5 cm *behind* the rear ankle
+        (0.123 m); the COP went from the rear heel (0.046 m) to 0.114 m, ahead of the DCM,
+        and held it back (0.073 → 0.105 m). The rear foot lifted off with the DCM 3 cm
+        behind the front sole's heel, and the robot fell backward in the next single
+        support (5.91 s). With the share from δp the COP stays on the rear heel for the
+        first half (0.042–0.065 m), the DCM reaches 0.147 m at the lift-off (over the front
+        sole) and the walk goes on.
     max_step_length, max_step_back: [m]. min_step_width, max_step_width: [m].
     allow_narrowing: adapted steps may be narrower than the plan's width (to min_step_width).
     replan_at_touchdown: an adapted step keeps the current single support's plan and the
@@ -254,6 +273,8 @@ class BalanceParams(StrictModel):
     max_offset: Positive = Field(default=0.15, le=1.0)
     step_adaptation: bool = False
     adaptation_threshold: NonNegative = Field(default=0.03, le=0.5)
+    adaptation_swing_momentum: bool = False
+    load_share_from_zmp_cmd: bool = False
     adaptation_min_remaining: NonNegative = Field(default=0.12, le=2.0)
     adaptation_start: NonNegative = Field(default=0.15, le=2.0)
     adaptation_zmp_fraction: Positive = Field(default=0.5, le=1.0)
