@@ -266,6 +266,39 @@ sideways over the last support sole: the closing step never takes load).
     0.6+0.2       0.35  ok .97 5.0   ok .98 6.8   ok .97 7.0
     cells that walk     23           24           23
 
+Branch cadence6 (main fd0ad7d, 1 ms): ``before``: the preset as it was (cadence5's ``after``);
+``share``: with ``balance.load_share_from_zmp_cmd`` (the load law's share from the
+stabilizer's ZMP; now in the preset: 24). Also measured: the preset with
+``balance.dcm_uses_lasers`` 23 (loses 0.6 s + 0.2 s × 0.35 m: it falls after its 10 steps).
+
+    Ts + Td       L     before       share
+    0.4+0.2       0.10  ok .96 2.3   ok .96 2.3
+    0.4+0.2       0.20  ok .95 2.7   ok .95 2.9
+    0.4+0.2       0.25  ok .95 3.0   ok .97 3.1
+    0.4+0.2       0.30  ok .97 3.3   ok 1.01 3.7
+    0.4+0.2       0.35  F8 .10 6.1   F10 .86 6.7
+    0.533+0.267   0.10  ok .98 1.4   ok .98 1.1
+    0.533+0.267   0.20  ok .98 4.1   ok .98 4.1
+    0.533+0.267   0.25  ok .97 4.4   ok .98 4.9
+    0.533+0.267   0.30  ok .97 5.4   ok .98 5.8
+    0.533+0.267   0.35  ok .98 6.4   ok .99 6.7
+    0.667+0.333   0.10  ok .98 0.8   ok .98 0.8
+    0.667+0.333   0.20  ok .98 1.1   ok .98 2.3
+    0.667+0.333   0.25  ok .96 3.3   ok .96 3.6
+    0.667+0.333   0.30  ok .96 4.1   ok .97 4.3
+    0.667+0.333   0.35  ok .97 5.2   ok .98 5.3
+    0.8+0.4       0.10  ok .99 1.7   ok .99 2.0
+    0.8+0.4       0.20  ok .99 1.6   ok .99 1.4
+    0.8+0.4       0.25  ok .97 1.3   ok .98 1.4
+    0.8+0.4       0.30  ok .96 2.4   ok .97 2.4
+    0.8+0.4       0.35  ok .96 3.1   ok .97 3.2
+    0.6+0.2       0.10  ok .97 3.2   ok .97 3.3
+    0.6+0.2       0.20  ok .96 4.1   ok .96 4.6
+    0.6+0.2       0.25  ok .96 5.1   ok .97 5.5
+    0.6+0.2       0.30  ok .98 6.3   ok .98 6.6
+    0.6+0.2       0.35  ok .98 6.8   ok .99 7.2
+    cells that walk     24           24
+
 The paper's gait (8 steps) with the preset: travel 0.9715, band RMS 1.30 mm (before: 0.971,
 3.47 mm).
 """

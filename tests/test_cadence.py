@@ -490,11 +490,12 @@ def test_agile_preset_walks_the_fastest_cadence():
 
 
 @pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
-                   "× 0.35 m (step 7): the sole still stands on its heel bushes late in "
-                   "single support")
+                   "× 0.35 m, in the final stance after its 10 steps (branch cadence6; the "
+                   "closing step adapted out to the widest step)")
 def test_agile_preset_walks_the_fastest_longest_cell():
-    """0.35 m at 0.4 s + 0.2 s (0.58 m/s): the preset falls at step 7 (measured; step 6
-    without the swing-momentum pattern)."""
+    """0.35 m at 0.4 s + 0.2 s (0.58 m/s): the preset falls at 8.86 s, in the final double
+    support, travel 0.86 (measured, branch cadence6; step 8 before
+    ``balance.load_share_from_zmp_cmd``, step 6 without the swing-momentum pattern)."""
     s = _preset_walk(0.4, 0.2, 0.35)
     assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
