@@ -38,8 +38,11 @@ stiff foot gains (``stiff_walking_double_support``); the swing ankle's posture l
 level target's rate in single support (``swing_level_rate``,
 ``control.balance.swing_ankle_rate``). With the stabilizer, the lean the front foot follows
 down is bounded by the rear foot's measured load (``balance.front_lean_by_root_load``,
-``FrontFoot.lean_bound``; the front foot's laws: ``control.balance.front_foot``). Off,
-none of them touches the reference.
+``FrontFoot.lean_bound``; the front foot's laws: ``control.balance.front_foot``), the load
+law's share follows the ZMP the stabilizer asks for, not the plan's
+(``balance.load_share_from_zmp_cmd``: the front foot takes no weight the DCM cannot carry
+yet), and step adaptation's prediction counts the swing foot's own braking
+(``balance.adaptation_swing_momentum``). Off, none of them touches the reference.
 
 On unknown ground (issue 16, off by default), two collaborators the walker owns and calls in
 the period: the touchdown-ended swings (``balance.terrain_swing``,
