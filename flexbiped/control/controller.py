@@ -283,6 +283,9 @@ class Controller:
         #: The swing sole's pitch relative to the support sole that the walker asks [rad]
         #: (toe up +; ``control.swing``: the ground's slope at the landing). 0: parallel.
         self.swing_pitch = 0.0
+        #: The swing sole's roll relative to the support sole [rad] (left side up +;
+        #: ``control.balance.landing_compliance``). 0: parallel.
+        self.swing_roll = 0.0
         if compiled:
             self._warm_up()
 
@@ -639,6 +642,7 @@ class Controller:
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
         q_pitch, q_roll = level_angles_from_row(V.item(6, 2), V.item(7, 2), V.item(8, 2))
         q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
+        q_roll += self.swing_roll  # the landed sole's roll (balance.landing_compliance)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.

@@ -68,6 +68,7 @@ import numpy as np
 from flexbiped.control.balance.dcm_kernel import fill_reference
 from flexbiped.control.balance.dcm_stabilizer import DcmStabilizer
 from flexbiped.control.balance.front_foot import FrontFoot
+from flexbiped.control.balance.landing_compliance import LandingCompliance
 from flexbiped.control.balance.lift_off_hold import LiftOffHold
 from flexbiped.control.balance.loop_model import cog_law_growth
 from flexbiped.control.balance.step_adaptation import StepAdapter
@@ -273,6 +274,14 @@ class Walker:
         #: 16), or None; ``tilt`` its sole-tilt estimate (``estimation.sole_tilt``), or None.
         self.lean = TerrainLean(dt, self.calibrate, self._z_g) if b.terrain_lean else None
         self.tilt = self.lean.tilt if self.lean is not None else None
+        #: The landed sole's roll onto its ground (``control.balance.landing_compliance``;
+        #: the bushes' lateral half spacing and the weight from the design data)
+        self.landing = None
+        if b.landing_compliance:
+            from flexbiped.model.biped import bush_offsets
+            w = float(np.max(bush_offsets(cfg.robot.as_designed())[:, 1]))
+            self.landing = LandingCompliance(self.controller, dt, start, w,
+                                             float(np.sum(model.body_mass)) * self.g)
         #: step-timing adaptation (``control.balance.lift_off_hold``): straight plans only,
         #: not with the touchdown-ended swings (they time the swing themselves)
         self.hold = (LiftOffHold(self._heel, b.hold_fraction, b.hold_increment,
@@ -389,6 +398,8 @@ class Walker:
             tw.fill(t, ph, self.sample._buf)
         if lean is not None and (lean.x != 0.0 or lean.y != 0.0):
             lean.fill(self.sample._buf, c.heading)
+        if self.landing is not None:
+            self.landing.update(t, ph, c.support == ph.support)
         if self.swing_rate is not None:  # (after the terrain swing's pitch, which it adds to)
             lead = self.swing_rate.offset(c.kin.vectors, c.support, ph.kind == "single")
             c.swing_pitch = (c.swing_pitch if self.terrain is not None else 0.0) - lead

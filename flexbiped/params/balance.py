@@ -223,6 +223,9 @@ Attributes:
         sole — the sole's pitch to the world from the pelvis gyro, the encoders and the
         ankle torque (``control.estimation.sole_tilt``), the COG reference and the
         stabilizer's measured COG moved by z_g tan ψ along the sole (``control.walker``).
+    landing_compliance: beyond the paper (issue 16): in double support the landed ankle's roll
+        turns its sole onto the ground while the DOB's COP estimate sits on one edge
+        (``control.balance.landing_compliance``).
     terrain_cog_follows_search: with ``terrain_swing``, in double support the COG height
         follows the late search's depth until the foot lands (``TerrainSwing.
         cog_follows_search``; off: it steps by the landed height at a landing inside the
@@ -267,6 +270,7 @@ class BalanceParams(StrictModel):
     terrain_swing: bool = False
     terrain_lean: bool = False
     terrain_cog_follows_search: bool = False
+    landing_compliance: bool = False
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)

@@ -1,0 +1,138 @@
+"""The landed foot's roll finds the ground in double support (``balance.landing_compliance``;
+issue 16, rough ground).
+
+Why (traced on ``rough:0.01@0.4``, seed 0, gravity-aware, 1 ms; the sim's truth, for the
+notes only): the second landing (right sole at x = 0.373 m) has its four bushes over ground at
++0.9 (toe-inner), −5.5 (toe-outer), 0, 0 mm (heel): no plane holds all four, a rigid sole
+stands on one of two tripods, A (toe-inner, heel-inner, heel-outer: level) or C (toe-inner,
+toe-outer, heel-outer: rolled 0.064 rad inner-up, pitched 0.028 toe-down), and rocks from one
+to the other by 0.072 rad about the diagonal heel-outer–toe-inner when its centre of pressure
+crosses it. It landed on the toe-inner bush alone (COP +120, +51 mm, after 0.17 s of double
+support at 0 N), settled on A, and as the weight came onto it (4.48–4.60 s) rocked to C — with
+the stiff leg holding the sole to the body the whole robot rolled with it: sole roll 0.024 →
+0.069 rad at lift-off, true COG −84 mm at −0.33 m/s where the level walk has −58 mm at
+−0.21 m/s; the true DCM (≈ −163 mm) lay 28 mm beyond the sole's outer edge (−135 mm) at
+lift-off, and the robot rolled over that edge in the next single support (roll 0.2 rad at
+5.0 s, fall at 5.5 s). The encoders see none of it (the roll is in the contact, not in a
+joint): the stabilizer's DCM read −105 mm.
+
+The law: in double support the non-root (landed) ankle's roll target moves by δ (sole roll,
+left side up +) at δ̇ = e / b, e = F̂_z (y − clip(y, −w_c, w_c)), y = τ̂_roll / F̂_z the
+DOB's lateral centre of pressure of the landed sole and w_c = ``DEAD_FRACTION`` of the bushes'
+half spacing w: only a sole whose load sits on one edge (the other side's bushes in the air:
+|y| ≥ w_c) turns, toward its ground, until its other side touches and y comes back inside —
+the sole turns, not the body, and the roll it took stays in the ankle joint, where the
+encoders (and the COG law) see it. F̂_z = −(J_fᵀ)⁺ τ̂ less the free leg's own, and τ̂_roll
+less the free leg's, both from the swing's middle (as ``FrontFoot.measure_load``).
+
+The rate: an edge carries at most e_max = F̂_z (w − w_c); the sole must turn onto its ground
+faster than the body would roll with it (0.2 rad/s measured above) but its ankle posture
+servo (K_p = 4900 s⁻², 70 rad/s, ``controller.null_Kp``) must follow: b = e_max / ω_turn
+with ω_turn = 0.5 rad/s at the weight W: b = W (w − w_c) / 0.5. When the other side touches,
+y leaves the dead band and δ stops within one servo lag (0.5 rad/s / 70 rad/s ≈ 7 mrad, under
+1 mm at the sole's edge) — no loop closes through the stiff bushes. |δ| ≤ ``LIMIT`` (the
+ground's ±1 cm over the 0.1 m bush spacing); δ returns to 0 at lift-off (the landed sole is
+the new root; the new swing sole starts level on its ground). F_y h (the lateral force times
+the roll axis' height) enters τ̂_roll as a COP error: ≈ 35 N × 0.06 m ≈ 2 N m, 6 mm at 330 N.
+
+Nothing here reads the simulator: the DOB torques, the rigid Jacobian, design data.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from flexbiped.control.controller import Controller
+
+#: The dead band's share of the bushes' half spacing w: |y| < DEAD_FRACTION w carries no turn.
+DEAD_FRACTION = 0.8
+#: The sole's turn rate on one edge under the whole weight [rad/s] (b = W w (1 − f) / rate).
+TURN_RATE = 0.5
+#: Bound of the roll offset [rad] (±1 cm of ground over the 0.1 m bush spacing).
+LIMIT = 0.1
+#: The least load [N] the landed sole's COP is read at.
+LOAD_MIN = 30.0
+#: Index of the ankle roll in ``Controller.swing_load_torques`` (hip yaw … ankle roll).
+_ROLL = 5
+
+
+class LandingCompliance:
+    """The landed ankle's roll offset δ [rad] (sole roll, left side up +) in double support.
+
+    Args:
+        controller: the whole-body controller (its non-root DOB torques and J_f are read; its
+            ``swing_roll`` written).
+        dt: control period [s].
+        start: standing time before the pattern [s].
+        half_spacing: the bushes' lateral half spacing w [m] (design data).
+        weight: the robot's weight W [N] (design masses).
+        sign: +1 or −1, the DOB roll torque's sign against the COP's +y (see :meth:`cop_y`).
+
+    Attributes:
+        delta: the roll offset the last :meth:`update` asked [rad].
+        y: the landed sole's lateral COP estimate [m] (NaN below ``LOAD_MIN``).
+        fz: its load estimate [N].
+    """
+
+    def __init__(self, controller: Controller, dt: float, start: float, half_spacing: float,
+                 weight: float, sign: float = -1.0) -> None:
+        self.c = controller
+        self.dt, self.start = dt, start
+        self.w = half_spacing
+        self.w_c = DEAD_FRACTION * half_spacing
+        self.b = weight * (half_spacing - self.w_c) / TURN_RATE
+        self.sign = sign
+        self.delta = 0.0
+        self.y = math.nan
+        self.fz = 0.0
+        self._root = None
+        self._base = None  # the free leg's (F_z, τ_roll), low-passed over the swing's middle
+        self._alpha = -math.expm1(-10.0 * dt)
+
+    def _wrench(self) -> tuple[float, float]:
+        c = self.c
+        tau = c.swing_load_torques()
+        fz = -float(np.linalg.lstsq(c.kin.J_f[:, 6:12].T, tau, rcond=None)[0][2])
+        return fz, float(tau[_ROLL])
+
+    def update(self, t: float, ph, root_is_rear: bool) -> float:
+        """One period: the offset δ [rad] for phase ``ph``; also written to the controller's
+        ``swing_roll``. ``root_is_rear``: the controller's root is still the rear foot (the
+        double support before the root switch)."""
+        c = self.c
+        if c.support != self._root:  # the root switched: the landed sole is the root now
+            self._root = c.support
+            self.delta = 0.0
+        if ph.kind == "single":
+            self.delta = 0.0
+            self.y = math.nan
+            tau = (t - self.start - ph.t0) / (ph.t1 - ph.t0)
+            if 0.3 <= tau <= 0.8:
+                fz, tr = self._wrench()
+                if self._base is None:
+                    self._base = [fz, tr]
+                else:
+                    self._base[0] += self._alpha * (fz - self._base[0])
+                    self._base[1] += self._alpha * (tr - self._base[1])
+        elif not root_is_rear or self._base is None:
+            self.delta = 0.0
+        else:
+            fz, tr = self._wrench()
+            fz -= self._base[0]
+            tr -= self._base[1]
+            self.fz = fz
+            if fz < LOAD_MIN:
+                self.y = math.nan
+            else:
+                y = self.sign * tr / fz
+                self.y = y
+                y = min(max(y, -self.w), self.w)  # (no COP beyond the bushes: F_y h, noise)
+                e = fz * (y - min(max(y, -self.w_c), self.w_c))
+                rate = min(max(e / self.b, -TURN_RATE), TURN_RATE)
+                self.delta = min(max(self.delta + self.dt * rate, -LIMIT), LIMIT)
+        c.swing_roll = self.delta
+        return self.delta
