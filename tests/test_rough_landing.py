@@ -31,10 +31,16 @@ class _Ctrl:
         self.kin = SimpleNamespace(J_f=J)
         self.support = "left"
         self.swing_roll = 0.0
+        self.lateral_tilt_gate = 1.0
         self.tau = np.zeros(6)
+        self.root_tau = np.zeros(6)  # the root leg's load torques (hip yaw … ankle roll)
+        self._perm = np.arange(12)  # actuator order = support first (root leg 0–5)
 
     def swing_load_torques(self):
         return self.tau.copy()
+
+    def load_torques(self):
+        return np.concatenate([self.root_tau, self.tau])
 
     def load(self, fz: float, y: float) -> None:
         """The landed sole carries fz [N] at lateral COP y [m] (sole axes, left +): the DOB
@@ -114,6 +120,20 @@ def test_no_turn_after_the_root_switch_in_double_support():
     assert law.delta == 0.0
 
 
+@pytest.mark.parametrize("y, share", [(0.0, 0.0), (0.8 * W, 0.0), (0.9 * W, 0.5),
+                                      (-W, 1.0), (2 * W, 1.0)])
+def test_lateral_tilt_compensation_only_by_the_root_soles_share_on_its_edge(y, share):
+    c = _Ctrl()
+    law = _law(c)
+    c.root_tau[5] = -WEIGHT * y  # single support: the root carries the weight at COP y
+    law.update(2.0, SimpleNamespace(kind="single", t0=1.4, t1=2.2), True)
+    assert c.lateral_tilt_gate == pytest.approx(share, abs=1e-9)
+    c.load(0.5 * WEIGHT, 0.0)  # double support: the root carries W less the landed sole's
+    c.root_tau[5] = -0.5 * WEIGHT * y
+    law.update(2.3, DOUBLE, True)
+    assert c.lateral_tilt_gate == pytest.approx(share, abs=1e-9)
+
+
 def _lift_off_roll(on: bool) -> tuple[bool, float, list[float]]:
     """Flat walk, 4 steps: fell, travel fraction, the true roll of each landed sole at its
     lift-off [rad] (|roll|, steps 2–4)."""
@@ -139,8 +159,8 @@ def _lift_off_roll(on: bool) -> tuple[bool, float, list[float]]:
 
 def test_level_walk_lands_flat():
     """Measured (1 ms delay, 4 steps): without the law the landed soles stand on their outer
-    edge at lift-off, rolled 0.021 and 0.027 rad; with it 0.002 and 0.001 rad, and the walk
-    walks (98.8 % of the plan)."""
+    edge at lift-off, rolled 0.021 and 0.027 rad; with it 0.008 and 0.007 rad, and the walk
+    walks (98.9 % of the plan)."""
     fell0, _, off = _lift_off_roll(False)
     fell1, travel, on = _lift_off_roll(True)
     assert not fell0 and not fell1 and travel > 0.9

@@ -286,6 +286,8 @@ class Controller:
         #: The swing sole's roll relative to the support sole [rad] (left side up +;
         #: ``control.balance.landing_compliance``). 0: parallel.
         self.swing_roll = 0.0
+        #: The share of ``lateral_tilt_compensation`` in force, 0…1 (the walker's; 1: all).
+        self.lateral_tilt_gate = 1.0
         if compiled:
             self._warm_up()
 
@@ -634,7 +636,7 @@ class Controller:
             # Δy_g, unseen by the encoders; the y command follows it (bounded, β-weighted)
             # instead of pulling the encoder COG back against the tipping.
             lim = self.lateral_tilt_limit
-            self.dy_g = self.beta * max(-lim, min(lim, self._dy_held))
+            self.dy_g = self.beta * self.lateral_tilt_gate * max(-lim, min(lim, self._dy_held))
             task[4] += self.dy_g
         # The reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as −K_r F_reac
         # (relative to the deflection the feed-forward expects).

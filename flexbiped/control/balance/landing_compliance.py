@@ -28,12 +28,56 @@ less the free leg's, both from the swing's middle (as ``FrontFoot.measure_load``
 The rate: an edge carries at most e_max = F̂_z (w − w_c); the sole must turn onto its ground
 faster than the body would roll with it (0.2 rad/s measured above) but its ankle posture
 servo (K_p = 4900 s⁻², 70 rad/s, ``controller.null_Kp``) must follow: b = e_max / ω_turn
-with ω_turn = 0.5 rad/s at the weight W: b = W (w − w_c) / 0.5. When the other side touches,
-y leaves the dead band and δ stops within one servo lag (0.5 rad/s / 70 rad/s ≈ 7 mrad, under
-1 mm at the sole's edge) — no loop closes through the stiff bushes. |δ| ≤ ``LIMIT`` (the
-ground's ±1 cm over the 0.1 m bush spacing); δ returns to 0 at lift-off (the landed sole is
-the new root; the new swing sole starts level on its ground). F_y h (the lateral force times
-the roll axis' height) enters τ̂_roll as a COP error: ≈ 35 N × 0.06 m ≈ 2 N m, 6 mm at 330 N.
+with ω_turn = ``TURN_RATE`` = 0.5 rad/s at the weight W: b = W (w − w_c) / 0.5, and the rate
+is bounded by it (an estimate beyond the bushes — F_y h, noise — counts as on the edge: an
+unbounded rate rocked a sole standing on its toe from corner to corner on the −5° ramp).
+When the other side touches, y leaves the dead band and δ stops within one servo lag
+(0.5 rad/s / 70 rad/s ≈ 7 mrad, under 1 mm at the sole's edge): no loop closes through the
+stiff bushes. |δ| ≤ ``LIMIT`` (the ground's ±1 cm over the 0.1 m bush spacing); δ returns to
+0 at the root switch (the landed sole is the new root; the new swing sole starts on its
+ground). F_y h (the lateral force times the roll axis' height) enters τ̂_roll as a COP error:
+≈ 35 N × 0.06 m ≈ 2 N m, 6 mm at 330 N. The DOB's COP reads the truth's sign reversed (the
+roll load torque is −F_z y; measured: −45 mm for +50 mm on the level floor), ``sign``.
+
+With it (``GATE_TILT``) the controller's ``lateral_tilt_compensation`` — the y command moved
+by −z_g tan(roll) of the whole robot, for a sole tipping on its edge (``params.controller``,
+empirical) — acts only by the root sole's share on its edge (:meth:`edge_share`): a sole the
+law has put on its ground tips on no edge, and on tilted ground (the second landing above
+stands on C, 0.064 rad) the compensation took the ground's tilt for a tip and moved the COG
+command 20 mm (its bound) outward, over the edge. Without the gate, the law alone: the −5°
+ramp fell on every seed at 1 ms; the compensation off altogether (``controller.
+lateral_tilt_compensation=false``, with the law): level and ±2 cm walk, −5° falls at
+7.6–7.9 s on every seed; the compensation off without the law: the level walk falls
+(7.8–7.9 s at 0 ms).
+
+Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
+balance.terrain_swing=true [--set balance.landing_compliance=true] --set sim.seed=N``, N =
+0–3 — the seed also draws the heightfield —, 8 steps, gravity-aware; travel or fall time;
+delay 0 / 1 ms):
+
+=================  ======================================  =================================
+case               off (main)                              on
+=================  ======================================  =================================
+flat  0 ms         98.1 % on each seed                     99.0 % on each
+flat  1 ms         98.3–98.7 %                             99.1 % on each
+−5°@0.4  0 ms      103.0–103.1 %                           104.2–105.2 %
+−5°@0.4  1 ms      103.1 %                                 103.3, 103.3 %, falls 7.78, 7.92 s
+±2 cm@0.77  0 ms   98.4–99.1 %                             99.8 % on each
+±2 cm@0.77  1 ms   98.4–99.7 %                             99.7–99.9 %
+rough@0.4  0 ms    falls 5.50 / 6.65 / 5.20 / 8.30 s       8.33 / 6.95 / 7.71 / 11.65 s
+rough@0.4  1 ms    falls 5.51 / 6.69 / 5.20 / 8.71 s       6.34 / 7.32 / 7.75 / 11.36 s
+rough@0.77 0 ms    falls 9.14 / 9.43 / 9.14 / 7.78 s       9.05 / 9.23 / 9.31 / 9.56 s
+rough@0.77 1 ms    falls 9.12 / 9.44 / 9.04 / 7.84 s       9.04 / 9.19 / 9.05 / 9.07 s
+=================  ======================================  =================================
+
++5°@0.4 and ±2 cm@0.4 fall off and on (on: 6.71–6.77 s, 5.48–5.55 s, 5.82–5.84 s; off:
+7.05–7.17, 5.53–5.54, 5.75–5.77 s). Δx_g error RMS on the level floor 1.49–1.60 mm (off
+1.73–2.16). The level walk changes (the landed soles no longer stand on their outer edge at
+lift-off: rolled 0.021–0.027 rad off, 0.007–0.008 on, ``tests/test_rough_landing.py``; the
+law alone, before the gate, cut the peak lateral COG excursion of the next support from −81
+to −73 mm), so the option is off by default; −5° at 1 ms falls for two seeds of four
+(sagittal: the support sole tips over its toe, 0.15 → 0.5 rad, as the ramp's walk does with
+the compensation off), and no rough walk reaches the plan's end standing.
 
 Nothing here reads the simulator: the DOB torques, the rigid Jacobian, design data.
 """
@@ -56,6 +100,9 @@ TURN_RATE = 0.5
 LIMIT = 0.1
 #: The least load [N] the landed sole's COP is read at.
 LOAD_MIN = 30.0
+#: The controller's lateral tilt compensation acts only by the root sole's share on its edge
+#: (:meth:`LandingCompliance.edge_share`).
+GATE_TILT = True
 #: Index of the ankle roll in ``Controller.swing_load_torques`` (hip yaw … ankle roll).
 _ROLL = 5
 
@@ -85,6 +132,7 @@ class LandingCompliance:
         self.w = half_spacing
         self.w_c = DEAD_FRACTION * half_spacing
         self.b = weight * (half_spacing - self.w_c) / TURN_RATE
+        self.weight = weight
         self.sign = sign
         self.delta = 0.0
         self.y = math.nan
@@ -135,4 +183,17 @@ class LandingCompliance:
                 rate = min(max(e / self.b, -TURN_RATE), TURN_RATE)
                 self.delta = min(max(self.delta + self.dt * rate, -LIMIT), LIMIT)
         c.swing_roll = self.delta
+        if GATE_TILT:
+            c.lateral_tilt_gate = self.edge_share(ph)
         return self.delta
+
+    def edge_share(self, ph) -> float:
+        """How far the root sole's DOB COP sits on its lateral edge, 0…1: 0 inside the dead
+        band w_c, 1 at the bushes (w); the controller's ``lateral_tilt_compensation`` acts by
+        that share (``GATE_TILT``). The root carries the weight W in single support, W less
+        the landed sole's F̂_z in double support."""
+        c = self.c
+        tau = float(c.load_torques()[c._perm[_ROLL]])
+        fz = self.weight - (max(self.fz, 0.0) if ph.kind == "double" else 0.0)
+        y = abs(tau) / max(fz, LOAD_MIN)
+        return min(max((y - self.w_c) / (self.w - self.w_c), 0.0), 1.0)
