@@ -297,6 +297,13 @@ class TerrainSwing:
     #: lands (:meth:`cog_height`), not 0 until the landing and then the landed height
     #: (the walker sets it from ``balance.terrain_cog_follows_search``).
     cog_follows_search = False
+    #: The landing's sole pitch from a line fitted to the map's single-support samples
+    #: under the landing sole (``GroundEstimator.line_at``; the walker, each period of the
+    #: swing's first ``LANDING_PITCH_UNTIL``), the map turned into each new support frame
+    #: by the landed pitch (``GroundEstimator.turn``); the walker sets it from
+    #: ``balance.terrain_landing_pitch`` (:mod:`control.terrain_walk`).
+    landing_pitch = False
+
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):
         self.dt = dt

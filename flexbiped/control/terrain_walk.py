@@ -34,6 +34,12 @@ if TYPE_CHECKING:
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
 
+#: The landing pitch (``TerrainSwing.landing_pitch``) is read from the map over the first
+#: ``LANDING_PITCH_UNTIL`` of the single support and moves toward it at most
+#: ``LANDING_PITCH_RATE`` [rad/s] (the swing sole's pitch target blends toward it).
+LANDING_PITCH_UNTIL = 0.6
+LANDING_PITCH_RATE = 0.5
+
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
 Replan = Callable[[int, int, tuple[float, float]], object]
@@ -62,6 +68,9 @@ class TerrainWalk:
         self._heel, self._toe = heel, toe
         self._ell, self._z_g = ell, z_g
         self._heights = False  # the swing's heights still to be read (new frame)
+        self._turn = 0.0  # the new root's landed pitch (the map turns by it)
+        #: (t, step, fitted slope [–]) of the landing-pitch reads (telemetry)
+        self.pitch_reads: list[tuple[float, int, float]] = []
         self._replanned = False  # this swing's landing re-planned (double support)
 
     def update(self, t: float, k: int, ph, landings: list[tuple[float, float]]):
@@ -74,6 +83,7 @@ class TerrainWalk:
             # starts from the height the front foot landed on, negated (and the ground's pitch)
             z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
+            self._turn = prev
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._heights = True
@@ -84,6 +94,8 @@ class TerrainWalk:
         if self._heights:  # the new root is in place: its frame's ground map
             self._heights = False
             g = c.ground
+            if g is not None and ts.landing_pitch:
+                g.turn(self._turn)
             if g is not None:
                 x = landings[ts.step - 1][0] - float(c.origin[0])
                 h = g.height_at(x)
@@ -101,6 +113,11 @@ class TerrainWalk:
                     plane = g.plane_at(x - self._heel, x + self._toe)
                     if plane is not None and abs(plane[1]) >= ts.pitch_min:
                         ts.pitch = math.atan(plane[1])
+        if c.ground is not None:
+            c.ground.single = ph.kind == "single"
+            if ts.landing_pitch and ph.kind == "single" and ts.landing is None and \
+                    t < ts.t0 + LANDING_PITCH_UNTIL * ts.T_ss:
+                self._landing_pitch(t, c.ground, landings)
         if ph.kind == "double" and ts.landed and ts.replan and not self._replanned:
             # the first period of the double support: re-plan from where the foot is
             self._replanned = True
@@ -120,6 +137,33 @@ class TerrainWalk:
             else:
                 ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
+
+    def _landing_pitch(self, t: float, g, landings: list[tuple[float, float]]) -> None:
+        """The swing's landing pitch ``TerrainSwing.pitch`` [rad] (relative to the support
+        sole, toe up +) toward atan of the slope of the map's single-support line under the
+        landing sole (``GroundEstimator.line_at`` over the sole's design length), 0 where
+        that lies within ``TerrainSwing.pitch_min`` of level, by at most
+        ``LANDING_PITCH_RATE`` [rad/s]; unchanged where the map holds no such line.
+
+        Why: the swing plans a sole parallel to the support sole. The first landing on a
+        5° ramp then comes down on its toe tip, its heel 14–19 mm above the ramp
+        (``slope:5@1.0``: sole pitch 0.022 rad at the touchdown, the ramp 0.087): it carries
+        0–60 N in its double support, and as the support foot stands on its toe for 0.15 s
+        (true COP +120 mm, the COG 60 mm behind the ankle: ≈ 3 m/s² backward) — the COG
+        stalls and falls back over the heel. The beams pass over the landing's heel in the
+        previous step's single support and over its toe early in this one (0.44 m ahead of
+        the feet), so the fit is there in the swing's first quarter; the rate keeps the
+        pitch target continuous (the swing law tracks it in 0.2 s)."""
+        ts, c = self.swing, self.c
+        x = landings[ts.step - 1][0] - float(c.origin[0])
+        line = g.line_at(x - self._heel, x + self._toe)
+        if line is None:
+            return
+        slope = line[1]
+        self.pitch_reads.append((t, ts.step, slope))
+        target = math.atan(slope) if abs(math.atan(slope)) >= ts.pitch_min else 0.0
+        step = LANDING_PITCH_RATE * ts.dt
+        ts.pitch += min(max(target - ts.pitch, -step), step)
 
     def _clear_edge(self, k: int, ph, g, x0: float, x: float,
                     landings: list[tuple[float, float]]):

@@ -265,6 +265,8 @@ class Walker:
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
         if self.terrain is not None and b.terrain_cog_follows_search:
             self.terrain.cog_follows_search = True
+        if self.terrain is not None and b.terrain_landing_pitch:
+            self.terrain.landing_pitch = True
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
                                          start, self._heel, self._toe, self._ell, self._z_g)
@@ -311,6 +313,8 @@ class Walker:
                 "terrain_swing": b.terrain_swing,
                 "terrain_cog_follows_search": bool(self.terrain is not None and
                                                    self.terrain.cog_follows_search),
+                "terrain_landing_pitch": bool(self.terrain is not None and
+                                              self.terrain.landing_pitch),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,

@@ -227,6 +227,8 @@ Attributes:
         follows the late search's depth until the foot lands (``TerrainSwing.
         cog_follows_search``; off: it steps by the landed height at a landing inside the
         double support).
+    terrain_landing_pitch: with ``terrain_swing``, the landing sole pitched to the line the
+        map's single-support samples give under it (``TerrainWalk._landing_pitch``).
 """
 
 from typing import Literal
@@ -267,6 +269,7 @@ class BalanceParams(StrictModel):
     terrain_swing: bool = False
     terrain_lean: bool = False
     terrain_cog_follows_search: bool = False
+    terrain_landing_pitch: bool = False
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)

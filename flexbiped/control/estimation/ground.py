@@ -185,7 +185,11 @@ class GroundEstimator:
         #: The landed sole's height used at the last re-rooting [m].
         self.z_landed = 0.0
         self._map_x: list[float] = []  # the map: beam spots (support frame) [m] ...
-        self._map_h: list[float] = []  # ... and the ground there above the sole [m]
+        self._map_h: list[float] = []  # ... and the ground there above the sole [m] ...
+        self._map_s: list[bool] = []  # ... and whether it was taken in single support
+        #: The walk is in single support this period (the walker sets it; each map sample
+        #: records it: :meth:`line_at` reads single-support samples only).
+        self.single = True
 
     @property
     def stiffness(self) -> float:
@@ -231,6 +235,50 @@ class GroundEstimator:
         if res > max_residual:
             return None
         return float(coef[0]), float(coef[1])
+
+    def line_at(self, x0: float, x1: float, margin: float = 0.03, end_samples: int = 3
+                ) -> tuple[float, float] | None:
+        """A line fitted by least squares to the map's *single-support* samples over
+        [x0 − margin, x1 + margin] [m] (support frame; a sole's length and a margin):
+        (height at the middle of [x0, x1] [m], slope dz/dx [–]); None unless each end
+        third of the span (with its margin) holds ``end_samples`` of them.
+
+        Why single support only: in double support the rear (support) sole turns toe-up
+        about its heel by 0.01–0.02 rad (the rigid model keeps it flat), which lifts the
+        beams' sources by that times their ≈ 0.6 m lever and the map reads the ground low:
+        on ``slope:5@1.0`` the double-support samples on the ramp read 10–19 mm below the
+        truth, the single-support ones within 3 mm (the sole lies flat while it carries
+        the whole weight). The beams travel ≈ 40 % of each step in single support, so the
+        samples come in patches; the ends' test asks one patch under the heel and one under
+        the toe. Samples without a phase (written directly) count as single-support."""
+        lo, hi = min(x0, x1), max(x0, x1)
+        third = (hi - lo) / 3.0
+        xs, hs = self._map_x, self._map_h
+        flags = self._map_s if len(self._map_s) == len(xs) else [True] * len(xs)
+        pts = [(xm, h) for xm, h, f in zip(xs, hs, flags, strict=True)
+               if f and lo - margin <= xm <= hi + margin]
+        n_lo = sum(1 for xm, _ in pts if xm <= lo + third)
+        n_hi = sum(1 for xm, _ in pts if xm >= hi - third)
+        if n_lo < end_samples or n_hi < end_samples:
+            return None
+        a = np.array(pts)
+        xc = 0.5 * (lo + hi)
+        A = np.column_stack((np.ones(len(a)), a[:, 0] - xc))
+        coef, *_ = np.linalg.lstsq(A, a[:, 1], rcond=None)
+        return float(coef[0]), float(coef[1])
+
+    def turn(self, pitch: float) -> None:
+        """The map turned into a new support frame whose sole is pitched ``pitch`` [rad]
+        (toe up +) relative to the old one about its origin (call after :meth:`reroot`, which
+        moved the origin): each height h at x becomes h − x tan(pitch). :meth:`reroot`
+        shifts the map by the landed sole's height only; without the turn, samples taken
+        in the old frame keep the slope they had there, and a sole landed on a ramp from
+        level ground would see the ramp's slope behind it and none ahead (the samples the
+        beams take in the new frame)."""
+        if pitch == 0.0:
+            return
+        tp = math.tan(pitch)
+        self._map_h = [h - xm * tp for xm, h in zip(self._map_x, self._map_h, strict=True)]
 
     def edge_between(self, x0: float, x1: float, width: float = 0.04) -> float:
         """The largest change of the mapped ground across ``width`` [m] between x0 and x1
@@ -360,8 +408,9 @@ class GroundEstimator:
         if m and not blank and (not self._map_x or abs(lever - self._map_x[-1]) >= MAP_STEP):
             self._map_x.append(lever)  # the beams' spot ≈ the sources' x (beams near vertical)
             self._map_h.append(0.5 * (self.h[0] + self.h[1]))
+            self._map_s.append(self.single)
             if len(self._map_x) > MAP_SIZE:
-                del self._map_x[0], self._map_h[0]
+                del self._map_x[0], self._map_h[0], self._map_s[0]
         return self.h[0], self.h[1]
 
     def corrected(self, d: tuple[float, float], u_z: tuple[float, float]) -> tuple[float, float]:
