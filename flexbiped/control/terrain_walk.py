@@ -39,6 +39,11 @@ HOLD_DISTANCE = 0.02
 #: ``LANDING_PITCH_RATE`` [rad/s] (the swing sole's pitch target blends toward it).
 LANDING_PITCH_UNTIL = 0.6
 LANDING_PITCH_RATE = 0.5
+#: Fitted slopes below this are taken as level [–] (0.052 ≈ 3°): measured reads of the line
+#: on the level floor ±0.025, on the −5° ramp's uniform part up to 0.035, on ``slope:5@0.77``
+#: 0.037 (the support already on the ramp: truth 0); the first landing on ``slope:5@1.0``
+#: read 0.070 (truth 0.087).
+LANDING_PITCH_MIN = 0.052
 
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
@@ -161,7 +166,7 @@ class TerrainWalk:
             return
         slope = line[1]
         self.pitch_reads.append((t, ts.step, slope))
-        target = math.atan(slope) if abs(math.atan(slope)) >= ts.pitch_min else 0.0
+        target = math.atan(slope) if abs(math.atan(slope)) >= LANDING_PITCH_MIN else 0.0
         step = LANDING_PITCH_RATE * ts.dt
         ts.pitch += min(max(target - ts.pitch, -step), step)
 

@@ -266,7 +266,8 @@ class Walker:
         if self.terrain is not None and b.terrain_cog_follows_search:
             self.terrain.cog_follows_search = True
         if self.terrain is not None and b.terrain_landing_pitch:
-            self.terrain.landing_pitch = True
+            # the landing pitched to the map's line, the COG leaning over the pitched root
+            self.terrain.landing_pitch = self.terrain.cog_lean = True
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
                                          start, self._heel, self._toe, self._ell, self._z_g)

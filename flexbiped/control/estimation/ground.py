@@ -186,7 +186,8 @@ class GroundEstimator:
         self.z_landed = 0.0
         self._map_x: list[float] = []  # the map: beam spots (support frame) [m] ...
         self._map_h: list[float] = []  # ... and the ground there above the sole [m] ...
-        self._map_s: list[bool] = []  # ... and whether it was taken in single support
+        self._map_s: list[bool] = []  # ... and whether it was taken in single support ...
+        self._map_r: list[float] = []  # ... and the reading itself, r̄ − l τ κ [m]
         #: The walk is in single support this period (the walker sets it; each map sample
         #: records it: :meth:`line_at` reads single-support samples only).
         self.single = True
@@ -236,8 +237,8 @@ class GroundEstimator:
             return None
         return float(coef[0]), float(coef[1])
 
-    def line_at(self, x0: float, x1: float, margin: float = 0.03, end_samples: int = 3
-                ) -> tuple[float, float] | None:
+    def line_at(self, x0: float, x1: float, margin: float = 0.05, end_samples: int = 3,
+                raw: bool = True) -> tuple[float, float] | None:
         """A line fitted by least squares to the map's *single-support* samples over
         [x0 − margin, x1 + margin] [m] (support frame; a sole's length and a margin):
         (height at the middle of [x0, x1] [m], slope dz/dx [–]); None unless each end
@@ -253,10 +254,11 @@ class GroundEstimator:
         the toe. Samples without a phase (written directly) count as single-support."""
         lo, hi = min(x0, x1), max(x0, x1)
         third = (hi - lo) / 3.0
-        xs, hs = self._map_x, self._map_h
+        xs = self._map_x
+        hs = self._map_r if raw and len(self._map_r) == len(xs) else self._map_h
         flags = self._map_s if len(self._map_s) == len(xs) else [True] * len(xs)
         pts = [(xm, h) for xm, h, f in zip(xs, hs, flags, strict=True)
-               if f and lo - margin <= xm <= hi + margin]
+               if f and lo - margin <= xm <= hi + margin and math.isfinite(h)]
         n_lo = sum(1 for xm, _ in pts if xm <= lo + third)
         n_hi = sum(1 for xm, _ in pts if xm >= hi - third)
         if n_lo < end_samples or n_hi < end_samples:
@@ -279,6 +281,7 @@ class GroundEstimator:
             return
         tp = math.tan(pitch)
         self._map_h = [h - xm * tp for xm, h in zip(self._map_x, self._map_h, strict=True)]
+        self._map_r = [h - xm * tp for xm, h in zip(self._map_x, self._map_r, strict=False)]
 
     def edge_between(self, x0: float, x1: float, width: float = 0.04) -> float:
         """The largest change of the mapped ground across ``width`` [m] between x0 and x1
@@ -339,6 +342,7 @@ class GroundEstimator:
         if x_landed is not None:
             self._map_x = [xm - x_landed for xm in self._map_x]
             self._map_h = [h - z for h in self._map_h]
+            self._map_r = [h - z for h in self._map_r]
         self._blank_until = t + self.blank
         self._lever = math.nan
         self._e = [math.nan, math.nan]
@@ -362,6 +366,7 @@ class GroundEstimator:
         self.offset[0] += d
         self.offset[1] += d
         self._map_h = [v + d for v in self._map_h]
+        self._map_r = [v + d for v in self._map_r]
         self.h = [self.h[0] + d, self.h[1] + d]
         self._e = [e - d for e in self._e]  # the same readings: no edge to find next
         self.rereferences += 1
@@ -382,7 +387,7 @@ class GroundEstimator:
             P[:] = F @ P @ F.T + self.Q
         self._lever = lever
         lean = lever * tau * x[0] if use else 0.0
-        z, m = 0.0, 0
+        z, zr, m = 0.0, 0.0, 0
         for i in (0, 1):
             ri = r[i]
             if not math.isfinite(ri):
@@ -396,6 +401,7 @@ class GroundEstimator:
                 e = last
             self._e[i], self._t[i] = e, t
             z += ri - self.offset[i]
+            zr += ri
             m += 1
         if use and m and not blank:
             H = np.array([lever * tau, 1.0, 0.0])
@@ -409,8 +415,9 @@ class GroundEstimator:
             self._map_x.append(lever)  # the beams' spot ≈ the sources' x (beams near vertical)
             self._map_h.append(0.5 * (self.h[0] + self.h[1]))
             self._map_s.append(self.single)
+            self._map_r.append(zr / m - lean if use else math.nan)
             if len(self._map_x) > MAP_SIZE:
-                del self._map_x[0], self._map_h[0], self._map_s[0]
+                del self._map_x[0], self._map_h[0], self._map_s[0], self._map_r[0]
         return self.h[0], self.h[1]
 
     def corrected(self, d: tuple[float, float], u_z: tuple[float, float]) -> tuple[float, float]:
