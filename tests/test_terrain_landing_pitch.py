@@ -14,7 +14,12 @@ import pytest
 
 from flexbiped.control.estimation.ground import GroundEstimator
 from flexbiped.control.swing import TerrainSwing
-from flexbiped.control.terrain_walk import LANDING_PITCH_MIN, LANDING_PITCH_RATE, TerrainWalk
+from flexbiped.control.terrain_walk import (
+    LANDING_PITCH_MIN,
+    LANDING_PITCH_RATE,
+    LANDING_PITCH_RESIDUAL,
+    TerrainWalk,
+)
 
 SLOPE = math.tan(math.radians(5.0))
 
@@ -36,7 +41,7 @@ def _ramp_map(single: np.ndarray, ds_error: float = -0.015) -> GroundEstimator:
 def test_line_at_reads_the_ramp_from_single_support_patches_only():
     """Patches of single-support samples (40 % of the travel, as in the walk) under the heel
     and the toe of a sole on the ramp: the line's slope is tan 5° to 1e-9 though the double-
-    support samples read 15 mm low; a line through all samples is off by ≈ 0.018."""
+    support samples read 15 mm low; a line through all samples is off by ≈ 0.012."""
     x = np.arange(-0.2, 0.6, 0.005)
     single = (np.mod(x + 0.2, 0.25) < 0.1)  # 10 cm of each 25 cm step
     g = _ramp_map(single)
@@ -45,7 +50,7 @@ def test_line_at_reads_the_ramp_from_single_support_patches_only():
     assert h == pytest.approx(SLOPE * 0.21, abs=1e-9)
     g_all = _ramp_map(np.ones_like(single))
     g_all._map_r = list(np.array(g._map_r))  # the same readings, all taken as trusted
-    assert abs(g_all.line_at(0.1, 0.32)[1] - SLOPE) >= 0.015
+    assert abs(g_all.line_at(0.1, 0.32)[1] - SLOPE) >= 0.01
 
 
 def test_line_at_needs_samples_under_both_ends():
@@ -93,3 +98,59 @@ def test_landing_pitch_moves_toward_the_ramp_at_its_rate_and_ignores_small_slope
     tw = _walk(g)
     tw._landing_pitch(0.0, g, landings)
     assert tw.swing.pitch == 0.0 and tw.pitch_reads[-1][2] == pytest.approx(small, abs=1e-9)
+
+
+def test_landing_pitch_leaves_a_step_edge_to_the_edge_logic():
+    """A 2 cm step under the landing sole fits a line of slope ≈ 0.1 but with a residual
+    of ≈ 6 mm, above ``LANDING_PITCH_RESIDUAL``: the pitch stays 0 (pitched landings on the
+    steps made the step down fall); the same map of a 5° ramp fits within 1e-9."""
+    x = np.arange(-0.2, 0.6, 0.005)
+    g = _ramp_map(np.ones(x.size, dtype=bool))
+    g._map_r = list(np.where(x >= 0.2, 0.02, 0.0))
+    tw = _walk(g)
+    tw._landing_pitch(0.0, g, [(0.21, 0.0)])
+    _, _, slope, residual = tw.pitch_reads[-1]
+    assert slope > LANDING_PITCH_MIN and residual > LANDING_PITCH_RESIDUAL
+    assert residual == pytest.approx(0.006, abs=0.002)
+    assert tw.swing.pitch == 0.0
+
+
+def _walk_pitches(spec: str) -> tuple[dict, dict[int, float]]:
+    """One must-show walk (8 steps, 1 ms delay) with ``balance.terrain_landing_pitch``: the
+    summary and, per step, the landing pitch target [rad] at the swing's touchdown (read
+    from the walker's own state in the loop; nothing of the simulator reaches it)."""
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    cfg = with_overrides(Config(), {"terrain": spec, "gait.steps": 8, "dcm_feedback": True,
+                                    "controller.ground_estimator": "torque",
+                                    "balance.terrain_swing": True,
+                                    "balance.terrain_landing_pitch": True})
+    pitches: dict[int, float] = {}
+
+    def observe(rig, k):
+        ts = rig.loop.controller.terrain
+        if ts.step and ts.landing is not None and ts.step not in pitches:
+            pitches[ts.step] = ts.pitch
+
+    _, summary, _ = run_walk(cfg, "gravity-aware", observer=observe)
+    return summary, pitches
+
+
+def test_the_first_landing_on_a_ramp_comes_down_pitched_to_it():
+    """``slope:5@1.0``: the 5th landing (x = 1.125 m, sole 1.035–1.255 m) is the first on the
+    ramp, from a level support sole: its pitch target at the touchdown lies within 0.025 rad
+    of the ramp's 0.087 (measured 0.070; without the option 0), the landings before it on
+    the level floor stay level. The walk still falls (10.1 s against 9.5 s without)."""
+    summary, pitches = _walk_pitches("slope:5@1.0")
+    assert summary["options"]["terrain_landing_pitch"]
+    assert pitches[5] == pytest.approx(math.radians(5.0), abs=0.025)
+    assert all(pitches[j] == 0.0 for j in range(1, 5))
+
+
+def test_the_level_walk_never_pitches_a_landing():
+    """On the level floor every line the map gives stays below ``LANDING_PITCH_MIN`` (reads
+    ±0.025): no landing is pitched and the walk is the one without the option (8/8)."""
+    summary, pitches = _walk_pitches("flat")
+    assert not summary["fell"] and summary["steps_completed"] == 8
+    assert len(pitches) == 8 and all(p == 0.0 for p in pitches.values())

@@ -44,6 +44,10 @@ LANDING_PITCH_RATE = 0.5
 #: 0.037 (the support already on the ramp: truth 0); the first landing on ``slope:5@1.0``
 #: read 0.070 (truth 0.087).
 LANDING_PITCH_MIN = 0.052
+#: A line whose residual RMS exceeds this is no ramp [m] (the pitch is left as it is): the
+#: lines over ramps and level ground read 0.3–2.3 mm, those across the 2 cm steps' edges
+#: 5.7–26 mm (``step:±0.02@0.77``, 0 and 1 ms: pitched there, the step down fell at 7.5 s).
+LANDING_PITCH_RESIDUAL = 0.004
 
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
@@ -165,7 +169,9 @@ class TerrainWalk:
         if line is None:
             return
         slope = line[1]
-        self.pitch_reads.append((t, ts.step, slope))
+        self.pitch_reads.append((t, ts.step, slope, g.line_residual))
+        if g.line_residual > LANDING_PITCH_RESIDUAL:
+            return
         target = math.atan(slope) if abs(math.atan(slope)) >= LANDING_PITCH_MIN else 0.0
         step = LANDING_PITCH_RATE * ts.dt
         ts.pitch += min(max(target - ts.pitch, -step), step)

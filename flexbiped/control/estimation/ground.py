@@ -191,6 +191,8 @@ class GroundEstimator:
         #: The walk is in single support this period (the walker sets it; each map sample
         #: records it: :meth:`line_at` reads single-support samples only).
         self.single = True
+        #: The RMS residual of the last :meth:`line_at` fit [m].
+        self.line_residual = math.nan
 
     @property
     def stiffness(self) -> float:
@@ -267,6 +269,7 @@ class GroundEstimator:
         xc = 0.5 * (lo + hi)
         A = np.column_stack((np.ones(len(a)), a[:, 0] - xc))
         coef, *_ = np.linalg.lstsq(A, a[:, 1], rcond=None)
+        self.line_residual = float(np.sqrt(np.mean((A @ coef - a[:, 1]) ** 2)))
         return float(coef[0]), float(coef[1])
 
     def turn(self, pitch: float) -> None:
