@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexbiped.control.estimation.ground import sole_lean
-from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
+from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, blend, clear_of_edge
 
 if TYPE_CHECKING:
     from flexbiped.control.controller import Controller
@@ -48,6 +48,10 @@ LANDING_PITCH_MIN = 0.052
 #: lines over ramps and level ground read 0.3–2.3 mm, those across the 2 cm steps' edges
 #: 5.7–26 mm (``step:±0.02@0.77``, 0 and 1 ms: pitched there, the step down fell at 7.5 s).
 LANDING_PITCH_RESIDUAL = 0.004
+
+#: The COG lean over a newly pitched root (``TerrainSwing.cog_lean``) blends in over this
+#: fraction of the single support (0: a step at the root switch).
+LEAN_BLEND = 0.6
 
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
@@ -78,6 +82,10 @@ class TerrainWalk:
         self._ell, self._z_g = ell, z_g
         self._heights = False  # the swing's heights still to be read (new frame)
         self._turn = 0.0  # the new root's landed pitch (the map turns by it)
+        #: The COG lean over the pitched root applied now [m] (``TerrainSwing.cog_lean``;
+        #: the walker's stabilizer measures the COG less it) and its blend (from, to, t0).
+        self.lean_x = 0.0
+        self._lean_blend = (0.0, 0.0, -math.inf)
         #: (t, step, fitted slope [–]) of the landing-pitch reads (telemetry)
         self.pitch_reads: list[tuple[float, int, float]] = []
         self._replanned = False  # this swing's landing re-planned (double support)
@@ -93,6 +101,7 @@ class TerrainWalk:
             z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
             self._turn = prev
+            self._lean_blend = (self.lean_x, self._z_g * math.tan(ts.support_pitch), t)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._heights = True
@@ -205,10 +214,21 @@ class TerrainWalk:
         ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
                  self.sole_lean(float(c.p_f[0]), float(c.p_f[1])))
         c.swing_pitch = ts.pitch_offset(t)
-        if ts.cog_lean and ts.support_pitch != 0.0:
+        if ts.cog_lean:
             # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
             # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
-            buf[3] += self._z_g * math.tan(ts.support_pitch)
+            a, b, t0 = self._lean_blend
+            if LEAN_BLEND > 0.0:
+                w, dw, ddw = blend((t - t0) / (LEAN_BLEND * (ph.t1 - ph.t0)))
+                r = 1.0 / (LEAN_BLEND * (ph.t1 - ph.t0))
+            else:
+                w, dw, ddw, r = 1.0, 0.0, 0.0, 0.0
+            if ph.kind != "single":
+                w, dw, ddw = 1.0, 0.0, 0.0
+            self.lean_x = a + (b - a) * w
+            buf[3] += self.lean_x
+            buf[9] += (b - a) * dw * r
+            buf[15] += (b - a) * ddw * r * r
         if ph.kind == "double":
             z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z

@@ -476,6 +476,8 @@ class Walker:
         lean = self.lean
         if lean is not None:  # over a tilted sole (``control.balance.terrain_lean``)
             gx, gy = gx - lean.x, gy - lean.y
+        if self.terrain_walk is not None:  # over a pitched landing (``control.terrain_walk``)
+            gx -= self.terrain_walk.lean_x
         rot = c.heading.active  # a turning plan: the support frame's axes are yawed
         if rot:
             cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
