@@ -177,6 +177,57 @@ like an edge (:func:`clear_of_edge`, from the map's slope change) or hold the CO
 heel's limit (the COP at the heel edge for 0.3 s of single support is measurable from the
 DOB's ankle torque, ``SoleTilt``).
 
+Branch terrain8 (on main af51667): the +5° ramp traced from 1.0 m (1 ms, the must-show
+command, ``--cases slope:5@1.0``: falls 9.46 s, 30 %). No sole straddles the ramp's start
+there: the 4th landing's toe (x = 1.005 m) lies 5 mm over it (0.4 mm up), the 5th
+(x = 1.11 m, sole 1.02–1.24 m) is the first fully on it. In order (simulator's truth):
+(1) the 5th swing lands with its sole parallel to the level rear sole (pitch 0.022 rad, the
+ramp 0.087): toe first, heel 14 mm up; it carries 0–60 N through its double support;
+(2) as the support foot it stands on its toe for 0.13 s (true COP +120 mm, the COG 65 → 53 mm
+behind the ankle: ≈ 3 m/s² backward) until its heel comes down at 8.37 s; (3) flat on the
+ramp, the root frame is pitched 0.087 rad: the COG law holds the COG over the ankle along the
+sole's normal, z_g tan 5° ≈ 49 mm behind the gravity line (x_cmd −28 mm in the sole frame,
+the true COG −78 mm in the world at 8.5 s); from 8.47 s the COP sits on the heel edge (−80 mm)
+and the sole turns toe-up about its heel, 0.09 → 0.30 rad by 9.0 s; the 6th swing, in that
+turning frame, ends 40–60 mm above the ramp (``lost``) and the robot falls. The Δx_g estimate
+is within 4 mm of the truth until the 5th landing, 15–20 mm off in the toe phase (2), and goes
+60 mm wrong (−88 against −17 mm at 9.0 s) only once the sole has turned 0.2 rad: the fall,
+not its cause. Why ``balance.terrain_lean`` does not help (same walk, with it: 9.47 s, 27 %):
+its sole tilt ψ follows the truth (0.087 against 0.087–0.093 at 8.45–8.5 s), but the lean
+reads ψ only through ``SoleTilt.static``, which the 0.05 rad/s rate gate holds at 0.016 from
+8.3 to 9.15 s — the sole never rests on the ramp (0.087 → 0.110 rad in 8.45–8.7 s, the heel
+turn beginning) — so the lean stays 0.6 mm where ≈ 48 mm is asked; the gate opens at 9.2 s,
+in the fall (lean 80 mm). Oracle runs (diagnosis only, not kept: the true ramp pitch handed
+to ``pitch``): the landing pitch alone 9.93 s / 41 %; with the COG lean by the landed pitches
+(``cog_lean``) 10.14 s / 92 % — the heel turn of (3) then comes 0.4 s later, after the COG
+has stalled 20 mm behind the ankle, and ends the walk the same way.
+
+Built (``balance.terrain_landing_pitch``, off by default): the landing's pitch from a line
+through the map's *single-support* samples under the landing sole
+(``GroundEstimator.line_at``: in double support the rear sole turns toe-up about its heel by
+0.01–0.02 rad, which the rigid model misses, and the map there read the ramp 10–19 mm low;
+in single support within 3 mm; the raw reading r̄ − l τ κ, not the filter's lagging
+ground), read over the first 0.6 of the swing, moved at most 0.5 rad/s, 0 below 3°
+(``terrain_walk.LANDING_PITCH_MIN``: the reads on level ground ±0.025, on the −5° ramp's
+uniform part up to 0.037) and left alone where the line's residual exceeds 4 mm (a step edge:
+0.3–2.3 mm on ramps and level ground, 5.7–26 mm across the 2 cm steps); the map turned into
+each new support frame by the landed pitch (``GroundEstimator.turn``); the COG lean
+z_g tan(Σ landed pitches) (``cog_lean``) blended in over 0.6 of the single support and taken
+out of the stabilizer's measured COG, as ``terrain_lean`` does. Measured (must-show command
+plus ``--set balance.terrain_landing_pitch=true``, 8 steps; delay 0 / 1 ms): the 5th landing
+on ``slope:5@1.0`` is pitched 0.070 rad (truth 0.087; the patch under its heel, mapped in
+the previous frame, reads +5 mm off: the re-rooting's landed height from the double-support
+map); ``slope:5@1.0`` 9.36 s / 64 %, 10.05 s / 82 % (without: 9.42 s / 28 %, 9.46 s / 30 %);
+``slope:5@0.77`` 7.78 s / 75 %, 8.48 s / 50 % (8.15 s / 16 %, 8.07 s / 36 %): its 4th landing,
+the first on the ramp, read 0.10; ``slope:5@0.4`` unchanged (7.11 / 7.07 s: the laser zero
+taken over the ramp, and the straddling 2nd landing's line is no ramp); level, −5°, ±2 cm at
+0.77 m and rough unchanged to the digit (no landing is pitched there), also for IMU seeds 0–3.
+Still falling, for the reason of (3): the oracle shows that the landing pitch and the lean,
+even exact, leave the COG too slow to climb over the support ankle on the ramp. Next, not
+built: the pattern on a slope (the LIPM along gravity, the push-off that lifts the COG
+22 mm a step), or a search in the gravity frame (gyro) for the swing that the turning sole
+lifts.
+
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
 
