@@ -187,12 +187,14 @@ ramp 0.087): toe first, heel 14 mm up; it carries 0–60 N through its double su
 behind the ankle: ≈ 3 m/s² backward) until its heel comes down at 8.37 s; (3) flat on the
 ramp, the root frame is pitched 0.087 rad: the COG law holds the COG over the ankle along the
 sole's normal, z_g tan 5° ≈ 49 mm behind the gravity line (x_cmd −28 mm in the sole frame,
-the true COG −78 mm in the world at 8.5 s); from 8.47 s the COP sits on the heel edge (−80 mm)
+the true COG −78 mm in the world at 8.5 s); from 8.5 s the COP sits on the heel edge (−80 mm)
 and the sole turns toe-up about its heel, 0.09 → 0.30 rad by 9.0 s; the 6th swing, in that
-turning frame, ends 40–60 mm above the ramp (``lost``) and the robot falls. The Δx_g estimate
-is within 4 mm of the truth until the 5th landing, 15–20 mm off in the toe phase (2), and goes
-60 mm wrong (−88 against −17 mm at 9.0 s) only once the sole has turned 0.2 rad: the fall,
-not its cause. Why ``balance.terrain_lean`` does not help (same walk, with it: 9.47 s, 27 %):
+turning frame, ends ≈ 100 mm above the ramp (``lost``) and the robot falls. The Δx_g
+estimate's error against the truth: RMS 1.8 mm until the 5th single support (12.6 mm at
+most, at root switches), 8.9 mm (max 19) in the toe phase (2), 6.4 mm (max 15) in
+8.45–8.8 s, 45 mm (max 71; −88 against −17 mm at 9.0 s) in 8.8–9.0 s, once the sole has
+turned 0.15–0.3 rad: the fall, not its cause. Why ``balance.terrain_lean`` does not help
+(same walk, with it: 9.47 s, 27 %):
 its sole tilt ψ follows the truth (0.087 against 0.087–0.093 at 8.45–8.5 s), but the lean
 reads ψ only through ``SoleTilt.static``, which the 0.05 rad/s rate gate holds at 0.016 from
 8.3 to 9.15 s — the sole never rests on the ramp (0.087 → 0.110 rad in 8.45–8.7 s, the heel
