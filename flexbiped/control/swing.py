@@ -224,11 +224,17 @@ map); ``slope:5@1.0`` 9.36 s / 64 %, 10.05 s / 82 % (without: 9.42 s / 28 %, 9.4
 the first on the ramp, read 0.10; ``slope:5@0.4`` unchanged (7.11 / 7.07 s: the laser zero
 taken over the ramp, and the straddling 2nd landing's line is no ramp); level, −5°, ±2 cm at
 0.77 m and rough unchanged to the digit (no landing is pitched there), also for IMU seeds 0–3.
-Still falling, for the reason of (3): the oracle shows that the landing pitch and the lean,
-even exact, leave the COG too slow to climb over the support ankle on the ramp. Next, not
-built: the pattern on a slope (the LIPM along gravity, the push-off that lifts the COG
-22 mm a step), or a search in the gravity frame (gyro) for the swing that the turning sole
-lifts.
+Still falling. With the oracle pitch and the blended lean (10.19 s, 91 %) the single support
+on the ramp goes as on the level floor until 8.6 s (true COG −57 → +36 mm over the ankle, as
+−66 → +32 mm on the level floor), then the support sole lifts its heel (pitch 0.087 → 0.053
+rad at 8.65–8.72 s, true COP on the toe edge, +120 mm) while the stabilizer asks the ZMP at
+−50 mm and the COG lags its reference by 38 mm: the COG falls back behind the ankle (−4 mm at
+9.05 s) and the heel turn of (3) follows (0.09 → 0.29 rad, the 6th swing lost). On the level
+floor the COP moves to the heel at the end of each single support instead. Next, not
+built: why the ankle drives the COP to the toe there (the whole-body law against the
+stabilizer's ZMP on a pitched root); the pattern on a slope (the LIPM along gravity, the
+push-off that lifts the COG 22 mm a step); a search in the gravity frame (gyro) for the swing
+that the turning sole lifts.
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
