@@ -83,7 +83,8 @@ from flexbiped.params import Config, GaitParams
 from flexbiped.pattern.footsteps import FootstepPlan
 from flexbiped.pattern.plan_pattern import PlanPattern
 from flexbiped.pattern.polynomials import poly_eval, quintic
-from flexbiped.pattern.swing_momentum import swing_momentum_coefficients
+from flexbiped.pattern.swing_momentum import feedforward_terms, swing_momentum_coefficients
+from flexbiped.pattern.swing_profile import sole_margin_profile, sole_rooms
 from flexbiped.pattern.walking_pattern import WalkingPattern
 
 #: Standing time before the pattern starts [s] (the laser zero reference is taken then).
@@ -166,6 +167,18 @@ class Walker:
         #: the swing leg's momentum in the pattern (``pattern.swing_momentum``), or None
         self.swing_momentum = (swing_momentum_coefficients(model) if self.gait.swing_momentum
                                else None)
+        #: (g/ℓ, z_g/g, K_g/M) of the swing-momentum pattern's consistent feed-forward
+        #: (:meth:`_swing_feedforward`; the straight gait's pattern carries the momentum, a
+        #: footstep plan's does not), or None
+        self._swing_ff = ((cfg.belief.gravity / cfg.belief.pendulum_length,
+                           self.gait.z_g / self.g, cfg.belief.stiffness / cfg.belief.mass)
+                          if self.swing_momentum is not None and self.footsteps is None and
+                          self.gait.swing_momentum_feedforward else None)
+        #: the swing foot's forward profile (``gait.swing_profile``, ``pattern.swing_profile``)
+        self.swing_shape = None
+        if self.gait.swing_profile == "sole_margins":
+            self.swing_shape = sole_margin_profile(*sole_rooms(cfg.robot.as_designed(),
+                                                               cfg.balance.zmp_margin))
         #: per step but the last: its double support's duration [s] (the lift-off hold)
         self._ds = [self.gait.double_support] * max(self.gait.steps - 1, 0)
         self.pattern = self._make_pattern()
@@ -266,6 +279,9 @@ class Walker:
         self.terrain = TerrainSwing(dt) if b.terrain_swing else None
         if self.terrain is not None and b.terrain_cog_follows_search:
             self.terrain.cog_follows_search = True
+        if self.terrain is not None and b.terrain_landing_pitch:
+            # the landing pitched to the map's line, the COG leaning over the pitched root
+            self.terrain.landing_pitch = self.terrain.cog_lean = True
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
                                          start, self._heel, self._toe, self._ell, self._z_g)
@@ -320,6 +336,8 @@ class Walker:
                 "terrain_swing": b.terrain_swing,
                 "terrain_cog_follows_search": bool(self.terrain is not None and
                                                    self.terrain.cog_follows_search),
+                "terrain_landing_pitch": bool(self.terrain is not None and
+                                              self.terrain.landing_pitch),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
@@ -328,7 +346,9 @@ class Walker:
                 "swing_follows_lean": self._swing_down,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
-                "swing_momentum": self.swing_momentum is not None}
+                "swing_momentum": self.swing_momentum is not None,
+                "swing_momentum_feedforward": self._swing_ff is not None,
+                "swing_profile": self.gait.swing_profile}
 
     def _plan_changed(self, k: int) -> None:
         """The plan rows from index k on changed: refresh the Python floats the period reads
@@ -351,7 +371,8 @@ class Walker:
         if self.footsteps is None:
             ds = self._ds if len(self._ds) == max(self.gait.steps - 1, 0) else \
                 self._ds[:max(self.gait.steps - 1, 0)]
-            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum, ds, split)
+            return WalkingPattern(self.gait, self.g, landings, self.swing_momentum, ds, split,
+                                  self.swing_shape)
         plan = self.footsteps if landings is None else self.footsteps.with_landings(landings)
         if len(plan.steps) < len(self.footsteps.steps):  # the safe stop: it ends at rest
             plan = plan.with_final_double_support(self.gait.final_double_support)
@@ -482,6 +503,8 @@ class Walker:
         lean = self.lean
         if lean is not None:  # over a tilted sole (``control.balance.terrain_lean``)
             gx, gy = gx - lean.x, gy - lean.y
+        if self.terrain_walk is not None:  # over a pitched landing (``control.terrain_walk``)
+            gx -= self.terrain_walk.lean_x
         rot = c.heading.active  # a turning plan: the support frame's axes are yawed
         if rot:
             cs, sn = math.cos(c.heading.yaw), math.sin(c.heading.yaw)
@@ -649,6 +672,8 @@ class Walker:
                     buf[12 + i] += a
             else:
                 self._swing_fix = None
+        if self._swing_ff is not None and ph.kind == "single":
+            self._swing_feedforward(row, buf)
         # the non-root sole's height on the real floor (``control.balance.front_foot``)
         c, ff = self.controller, self.front_foot
         if self._load_ds and ph.step > 0 and c.support == ph.support:
@@ -660,6 +685,22 @@ class Walker:
         elif self._lower_front and ph.kind == "double":
             ff.follow_lean(ph, buf)  # down by the backward lean, bounded
         s.t, s.phase, s.support = t, ph.kind, ph.support
+
+    def _swing_feedforward(self, row: np.ndarray, buf: np.ndarray) -> None:
+        """The swing-momentum pattern's feed-forward through the flexible ankle, made
+        consistent with it (``gait.swing_momentum_feedforward``;
+        ``pattern.swing_momentum.feedforward_terms``): the reference's x acceleration, jerk
+        and snap gain the terms that make the controller's pendulum inverse read the
+        pattern's COG ZMP shift d as the swing leg's, not as spring load; the motor side then
+        follows the pattern and the spring stays unloaded. Without it the inverse moved the
+        motor side back by ≈ 0.33 d (the measured failure of ``gait.swing_momentum``: "the
+        motor-side COG lagged the corrected pattern by 20 mm, then surged", README). While
+        the controller blends its feed-forward in after lift-off (20 ms), a share of
+        (g/ℓ) d acts as a plain acceleration command."""
+        da, dj, ds = feedforward_terms(row, *self._swing_ff)
+        buf[15] += da
+        buf[21] += dj
+        buf[23] += ds
 
     # -- step adaptation ------------------------------------------------------------------
     def _adapt(self, t: float, k: int, ph) -> None:
