@@ -79,6 +79,17 @@ to −73 mm), so the option is off by default; −5° at 1 ms falls for two seed
 (sagittal: the support sole tips over its toe, 0.15 → 0.5 rad, as the ramp's walk does with
 the compensation off), and no rough walk reaches the plan's end standing.
 
+The hand-written driver (``examples/run_controller_loop.py --scenario walk --json --stabilizer
+--terrain T --set controller.ground_estimator=torque --set balance.terrain_swing=true [--set
+balance.landing_compliance=true] --seed N``, N = 0–3), off → on: level 99.0–99.9 % → 99.0–99.1
+%; ±2 cm@0.77 walk (101.0–101.8 %); −5°@0.4 walks 104.5–104.6 % → falls on every seed
+(7.63, 7.71, 7.84, 9.28 s); rough@0.4 falls 5.51 / 7.19 / 5.20 / 7.14 s → 6.32 / 7.08 / 8.20 /
+11.71 s; rough@0.77 9.12 / 9.11 / 9.00 / 7.84 s → 9.04 / 9.40 / 8.99 / 9.31 s. Where it still
+falls (rough@0.4 seed 0): the landed sole rocks onto its outer tripod at the lift-off itself,
+when the law has stopped (δ reached 0.01 rad only: the COP was inside the dead band until
+then); the root sole then spends its single support on its outer edge, the COG 40 mm outside
+the ankle, and the gate, seeing the edge, lets the compensation follow the tilt outward again.
+
 Nothing here reads the simulator: the DOB torques, the rigid Jacobian, design data.
 """
 
