@@ -90,6 +90,18 @@ when the law has stopped (δ reached 0.01 rad only: the COP was inside the dead 
 then); the root sole then spends its single support on its outer edge, the COG 40 mm outside
 the ankle, and the gate, seeing the edge, lets the compensation follow the tilt outward again.
 
+Also measured on the rough cases and dropped (seeds 0–3, 0.4 / 0.77 m): ``balance.zmp_margin``
+0.02 → 0.04 changes nothing, bit for bit — the stabilizer's ZMP limits never bind (at the
+lift-off above its ZMP sat at the ankle, −86 mm, the true COP on the edge, −134 mm: the COP
+comes from the stiff y law, not from the limits), so shrinking them to the supporting bushes
+cannot act; a COG lean z_g tan δ held over the landed sole after the root switch: the level
+walk falls (7.3–7.6 s; δ is the body's roll on the old root, not the ground's);
+``balance.terrain_lean`` with the law: earlier falls (5.75 s for 5.99 s at seed 0);
+``gait.double_support_load`` is overwritten by the terrain swing's double-support height
+(``TerrainWalk.fill``) — re-added after it (an experiment in the walker): the front foot lands
+20 ms earlier, level 99.4 % (Δx_g error 1.16 mm), rough still falls (5.57–8.18 s);
+``balance.step_adaptation``: 5.23–9.68 s; ``balance.dcm_phases = "both"``: earlier falls.
+
 Nothing here reads the simulator: the DOB torques, the rigid Jacobian, design data.
 """
 
