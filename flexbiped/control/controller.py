@@ -129,7 +129,8 @@ class Controller:
         self.fusion = (DeflectionFusion(self.dt, cfg.sensors.laser.spacing,
                                         cfg.belief.pendulum_length, cfg.belief, cfg.sensors.imu,
                                         cfg.sensors.laser, model, c.laser_gate,
-                                        c.laser_hold_time)
+                                        c.laser_hold_time,
+                                        foot_gyros=cfg.sensors.foot_gyros)
                        if c.estimator == "fusion" else None)
         #: The encoders-only rung's deflection: the belief's plant (``pendulum_model``).
         self.pendulum = PendulumPrediction(self.dt, cfg.belief)
@@ -437,7 +438,8 @@ class Controller:
         f.update(t, self.kin.vectors, self.support, laser, valid, m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid,
                  self.heading.to_support(task.item(15), task.item(16)),
-                 t0 <= t < t1, double)
+                 t0 <= t < t1, double, *((m.foot_gyro, m.foot_gyro_valid, self.kin.data.site_xmat)
+                                         if f.hinge is not None else ()))
         calibrated = t >= t1
         lad = self.ladder
         if f.n_lasers != 2 or lad.mode != "two-lasers":  # (the common case changes nothing)

@@ -36,6 +36,11 @@ class Measurement:
             upright); NaN when invalid. On the simulated robot it is one period old
             (``model.imu``).
         gyro_valid, accel_valid: the readings arrived and are plausible.
+        foot_gyro: (2, 3) angular velocity of the gyros on the [right, left] foot, each in
+            its foot's frame (x forward along the foot, y left, z up; ``model.imu``)
+            [rad/s], with noise and bias; NaN when absent (``sensors.foot_gyros`` off, or a
+            robot without them) or invalid.
+        foot_gyro_valid: (2,) bool per foot.
     """
 
     t: float
@@ -46,6 +51,8 @@ class Measurement:
     accel: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
     gyro_valid: bool = False
     accel_valid: bool = False
+    foot_gyro: np.ndarray = field(default_factory=lambda: np.full((2, 3), np.nan))
+    foot_gyro_valid: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=bool))
 
 
 @dataclass

@@ -43,7 +43,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from flexbiped.model.imu import add_imu
+from flexbiped.model.imu import add_foot_gyros, add_imu
 from flexbiped.model.inertia import box_inertia, rod_inertia
 from flexbiped.model.names import FLOOR, LASER_SITES, LEG_JOINTS, NOMINAL_KEY, PELVIS, SIDES
 from flexbiped.model.terrain import add_terrain
@@ -231,6 +231,8 @@ def build_spec(robot: RobotParams, laser: LaserParams, timestep: float = 0.001,
     add_imu(spec, pelvis)  # beyond the paper: gyro + accelerometer (model.imu)
     for side in SIDES:
         _add_leg(spec, pelvis, side, r)
+    add_foot_gyros(spec, (spec.body("right_foot"), spec.body("left_foot")),
+                   (0.0, 0.0, -r.hinge_height))  # every model carries them (model.imu)
     return spec
 
 

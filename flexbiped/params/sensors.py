@@ -107,12 +107,18 @@ class SensorParams(StrictModel):
     Attributes:
         faults: scheduled faults, ``"NAME@T"`` strings (``params.faults``; e.g.
             ``"laser-left@5"``), applied by the simulated sensors from time T on.
+        foot_gyros: beyond the paper — the robot carries a gyro on each foot (``model.imu``),
+            of the pelvis IMU's class: ``imu``'s gyro figures, noise scale and delay; the
+            simulated sensors fill ``Measurement.foot_gyro`` and the controller's fusion
+            reads the sole's pitch from them (``control.estimation.hinge_gyro``). Off by
+            default: the paper's and issue 14's sensing.
     """
 
     laser: LaserParams = Field(default_factory=LaserParams)
     encoder: EncoderParams = Field(default_factory=EncoderParams)
     imu: ImuParams = Field(default_factory=ImuParams)
     faults: list[str] = Field(default_factory=list)
+    foot_gyros: bool = False
 
     @field_validator("faults")
     @classmethod

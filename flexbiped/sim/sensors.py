@@ -25,7 +25,7 @@ import numpy as np
 
 from flexbiped.control.measurement import Measurement
 from flexbiped.errors import FlexbipedError
-from flexbiped.model.imu import ACCEL, GYRO
+from flexbiped.model.imu import ACCEL, FOOT_GYROS, GYRO
 from flexbiped.model.names import ACTUATED_JOINTS, LASER_SITES
 from flexbiped.params import EncoderParams, LaserParams, SensorParams
 from flexbiped.params.faults import Fault, parse_faults
@@ -216,6 +216,36 @@ class ImuModel:
         return gyro, accel, True
 
 
+class FootGyroModel:
+    """The gyros on the two feet (``model.imu.FOOT_GYROS``, ``sensors.foot_gyros``): the
+    pelvis gyro's error model (:class:`ImuModel`, the same BMI088 figures and noise scale),
+    each foot its own bias and noise.
+
+    Args:
+        model: the compiled robot. imu: IMU parameters (the gyro figures). dt: sample period
+            [s]. rng: its own random stream (the other sensors' streams stay as they were).
+    """
+
+    def __init__(self, model: mujoco.MjModel, imu: ImuParams, dt: float,
+                 rng: np.random.Generator):
+        adr = [int(model.sensor_adr[_id(model, mujoco.mjtObj.mjOBJ_SENSOR, n)])
+               for n in FOOT_GYROS]
+        self._idx = np.array([[a + i for i in range(3)] for a in adr], dtype=np.intp)
+        self.rng = rng
+        s = imu.noise_scale
+        self._sg = imu.gyro_noise_density * s / math.sqrt(dt)
+        self._wg = imu.gyro_bias_walk * s * math.sqrt(dt)
+        #: Current biases (2, 3), [right, left] (ground truth, for tests and logs) [rad/s].
+        self.bias = rng.standard_normal((2, 3)) * imu.gyro_bias_sigma * s
+        self._valid = np.ones(2, dtype=bool)
+
+    def read(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """(readings (2, 3) [rad/s], valid (2,))."""
+        n = self.rng.standard_normal((2, 2, 3))
+        self.bias = self.bias + self._wg * n[1]
+        return data.sensordata[self._idx] + self.bias + self._sg * n[0], self._valid.copy()
+
+
 class SampleDelay:
     """Hands out each value ``n`` calls after it was put in (``n`` = 0: at once)."""
 
@@ -256,11 +286,14 @@ class SensorSuite:
         self.encoder = EncoderModel(model, sensors.encoder)
         self.imu = (ImuModel(model, sensors.imu, dt, np.random.default_rng([seed, 1]))
                     if sensors.imu.enabled else None)
+        self.foot_gyros = (FootGyroModel(model, sensors.imu, dt, np.random.default_rng([seed, 2]))
+                           if sensors.foot_gyros else None)
         self.faults: list[Fault] = sorted(parse_faults(sensors.faults), key=lambda f: f.t)
         self._next_fault = 0
         self._bias_step = sensors.imu.fault_bias_step
         self._laser_delay = SampleDelay(_periods(sensors.laser.delay, dt, "laser.delay"))
         self._imu_delay = SampleDelay(_periods(sensors.imu.delay, dt, "imu.delay"))
+        self._foot_delay = SampleDelay(_periods(sensors.imu.delay, dt, "imu.delay"))
 
     def _apply_faults(self, t: float) -> None:
         """Switch on every fault whose time has come (once each)."""
@@ -296,7 +329,13 @@ class SensorSuite:
         laser, valid = self._laser_delay(self.laser.read(data))
         q = self.encoder.read(data)
         if self.imu is None:
-            return Measurement(t=t, q=q, laser=laser, laser_valid=valid)
-        gyro, accel, ok = self._imu_delay(self.imu.read(data))
-        # every field given: the defaults' two NaN arrays are not made (≈ 1.5 µs a period)
-        return Measurement(t, q, laser, valid, gyro, accel, ok, ok)
+            m = Measurement(t=t, q=q, laser=laser, laser_valid=valid)
+        else:
+            gyro, accel, ok = self._imu_delay(self.imu.read(data))
+            if self.foot_gyros is None:
+                # every field given: the defaults' two NaN arrays are not made (≈ 1.5 µs)
+                return Measurement(t, q, laser, valid, gyro, accel, ok, ok)
+            m = Measurement(t, q, laser, valid, gyro, accel, ok, ok)
+        if self.foot_gyros is not None:
+            m.foot_gyro, m.foot_gyro_valid = self._foot_delay(self.foot_gyros.read(data))
+        return m

@@ -179,6 +179,7 @@ import mujoco
 import numpy as np
 
 from flexbiped.control.estimation import fusion_kernel as fk
+from flexbiped.control.estimation.hinge_gyro import HingeGyro
 from flexbiped.model.names import SOLE_SITES
 
 #: Accelerometer tilt variance [rad²] (see the module note).
@@ -211,6 +212,9 @@ class DeflectionFusion:
         gate: laser plausibility gate [m] (as ``LaserGate``: jumps and stuck readings).
         hold: a source counts as alive this long after its last accepted reading [s].
         min_lever: |l| below this [m] refuses the lasers (ill-conditioned eq. 3).
+        foot_gyros: the robot has a gyro on each foot (``sensors.foot_gyros``): the root
+            hinge and its rate then come from :class:`~flexbiped.control.estimation.
+            hinge_gyro.HingeGyro`, anchored to this filter's estimate (off: today's fusion).
 
     Read after :meth:`update`: ``dq`` (hinge Δθ [rad]), ``dx`` (Δx_g [m]), ``dx_rate``
     [m/s], ``roll`` (Δφ [rad]), ``sigma_dx`` [m], ``n_lasers`` (beams alive, 0–2),
@@ -222,8 +226,10 @@ class DeflectionFusion:
 
     def __init__(self, dt: float, spacing: float, ell: float, belief, imu, laser,
                  model: mujoco.MjModel, gate: float, hold: float = 0.05,
-                 min_lever: float = 0.05, monitor_hold: float = 0.0):
+                 min_lever: float = 0.05, monitor_hold: float = 0.0, foot_gyros: bool = False):
         self.dt, self.L, self.ell = dt, spacing, ell
+        #: The foot-gyro hinge filter (``sensors.foot_gyros``), None without foot gyros.
+        self.hinge = HingeGyro(dt, imu, model) if foot_gyros else None
         s = imu.noise_scale
         m_tot, m_foot, x_foot, h = foot_masses(model)
         M, g = belief.mass, belief.gravity
@@ -295,7 +301,9 @@ class DeflectionFusion:
     def update(self, t: float, V: np.ndarray, support: str, laser: np.ndarray,
                valid: np.ndarray, gyro: np.ndarray, gyro_ok: bool, accel: np.ndarray,
                accel_ok: bool, a_cmd: tuple[float, float], calibrating: bool,
-               double: bool) -> None:
+               double: bool, foot_gyro: np.ndarray | None = None,
+               foot_valid: np.ndarray | None = None,
+               sole_xmat: np.ndarray | None = None) -> None:
         """One period.
 
         Args:
@@ -305,6 +313,9 @@ class DeflectionFusion:
                 (pelvis frame) [rad/s], [m/s²], and their validity. a_cmd: commanded COG
                 (ẍ, ÿ) [m/s²] (support frame). calibrating: inside the zero-reference
                 window (standing still). double: both feet on the floor.
+            foot_gyro, foot_valid: (2, 3) [rad/s] and (2,) ``Measurement.foot_gyro`` (read
+                only with ``foot_gyros``); sole_xmat: the rigid model's ``site_xmat``
+                (``SupportKinematics.data``, this period's encoders).
         """
         if not self._cal_done and not calibrating and self.S[fk.CAL_N] > 0:
             self._solve_calibration()
@@ -314,6 +325,14 @@ class DeflectionFusion:
             accel_ok, a_cmd[0], a_cmd[1], calibrating, double)
         if calibrating:
             self.static_dq = dqs
+        hg = self.hinge
+        if hg is not None and foot_gyro is not None:
+            hg.update(t, gyro, gyro_ok, foot_gyro, foot_valid, sole_xmat, _SUPPORT[support],
+                      not double, calibrating, self.dq, self.lasers_now)
+            if hg.active:
+                self.dq = hg.dq
+                self.dx = self.ell * math.tan(hg.dq)
+                self.dx_rate = self.ell * hg.rate
 
     def _solve_calibration(self) -> None:
         """At the end of the window: c_i the constant of the fit of D_i − l((1+ρ)Δθ_s +
