@@ -102,9 +102,9 @@ def test_step_takes_only_a_measurement_and_returns_a_command():
     assert hints[params[1]] is Measurement
     assert hints["return"] is Command
     fields = set(Measurement.__dataclass_fields__)
-    # encoders, lasers and the IMU (beyond the paper), nothing else
+    # encoders, lasers, the IMU and the foot gyros (beyond the paper), nothing else
     assert fields == {"t", "q", "laser", "laser_valid", "gyro", "accel", "gyro_valid",
-                      "accel_valid"}
+                      "accel_valid", "foot_gyro", "foot_gyro_valid"}
 
 
 @pytest.fixture(scope="module")

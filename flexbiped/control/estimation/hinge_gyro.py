@@ -222,7 +222,7 @@ class HingeGyro:
             noise scale). model: the controller's rigid model (its sole sites).
 
     Read after :meth:`update`: ``dq`` [rad], ``rate`` [rad/s], ``active`` (the filter ran;
-    else ``dq`` is the anchor passed in).
+    else ``dq`` is the anchor passed in), ``anchor`` (the fusion's Δθ passed in) [rad].
     """
 
     def __init__(self, dt: float, imu, model: mujoco.MjModel):
@@ -236,7 +236,7 @@ class HingeGyro:
         self.S = initial_state()
         self.sole_ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, n)
                                   for n in SOLE_SITES], dtype=np.int64)
-        self.dq = self.rate = 0.0
+        self.dq = self.rate = self.anchor = 0.0
         self.active = False
         # compile (or load) now, not inside a 1 kHz period
         xm = np.tile(np.eye(3).reshape(9), (model.nsite, 1))
@@ -249,6 +249,7 @@ class HingeGyro:
         """One period. ``sole_xmat``: the rigid model's ``site_xmat`` (pelvis at the
         identity, this period's encoders); ``support``: 0 right, 1 left; ``dq_anchor``: the
         fusion's root Δθ [rad]; ``lasers_now``: beams used this period."""
+        self.anchor = dq_anchor
         self.dq, self.rate, self.active = hinge_step(
             self.S, self.Pm, t, gyro, gyro_ok, foot, foot_ok, sole_xmat, self.sole_ids,
             support, single, calibrating, dq_anchor, lasers_now)

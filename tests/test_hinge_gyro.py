@@ -1,0 +1,204 @@
+"""The foot-gyro hinge filter (control.estimation.hinge_gyro) against an independent truth: a
+synthetic walk of rotations — a rigid chain with pitch, roll and yaw, a known hinge angle per
+foot, a root foot that pivots toe-down after each switch — seen by gyros with known biases and
+noise (BMI088 figures), anchored to a laser model that takes the foot's pitch for the hinge;
+plus the simulated foot gyros (sensors.foot_gyros) and the Measurement's defaults."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from flexbiped.control.estimation.hinge_gyro import HingeGyro
+from flexbiped.control.measurement import Measurement
+from flexbiped.model.biped import build_model
+from flexbiped.model.imu import FOOT_GYROS, FOOT_IMU_SITES
+from flexbiped.params import Config
+from flexbiped.sim.sensors import SensorSuite
+
+DT = 0.001
+CFG = Config()
+_, MODEL = build_model(CFG.robot.as_designed(), CFG.sensors.laser, CFG.belief.z_g,
+                       CFG.sim.timestep)
+
+
+def _rx(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _ry(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def _rz(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _vee_log(R):
+    """Rotation vector of R (small angles enough here: one period's rotation)."""
+    return 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+
+
+def _synthetic(T=7.0, step=0.5, ds=0.1):
+    """Per period: support, single, rigid Q_r of both feet, true hinges, the root's sole
+    pitch ψ, and the true body rates (pelvis, feet) in their own frames. The world is given
+    (pelvis turning in pitch, roll and yaw; each sole's pitch; each hinge), the encoders'
+    rigid chain closes it: Q_r,i = R_y(Δθ_i)ᵀ R_sole,iᵀ R_pelvis."""
+    n = int(round(T / DT))
+    t = np.arange(n) * DT
+    walk = t >= 1.0
+    k_step = np.where(walk, np.floor((t - 1.0) / step), -1).astype(int)
+    support = np.where(walk, k_step % 2, 0)
+    since = np.where(walk, (t - 1.0) - k_step * step, t)
+    single = walk & (since < step - ds)
+    ss = step - ds
+    w = 2 * math.pi / (2 * step)
+    tw = np.where(walk, t - 1.0, 0.0)
+    hinge = np.stack([0.015 * np.sin(w * tw + i * math.pi) - 6e-4 for i in range(2)], -1)
+    # sole pitches: the root pivots toe-down after each switch (5 mrad, decaying in 0.05 s),
+    # the swing foot swings (50 mrad), the landed front foot rolls onto its toe line in
+    # double support (0 → 5 mrad): the laser model's error where it is largest
+    psi = np.zeros((n, 2))
+    for k in range(n):
+        if not walk[k]:
+            continue
+        r, o = support[k], 1 - support[k]
+        if single[k]:
+            psi[k, r] = 5e-3 * math.exp(-since[k] / 0.05) if k_step[k] >= 1 else 0.0
+            psi[k, o] = 0.05 * math.sin(math.pi * since[k] / ss)
+        else:
+            psi[k, o] = 5e-3 * (since[k] - ss) / ds
+    Rp = np.array([_rz(0.08 * math.sin(w * x)) @ _rx(0.05 * math.sin(w * x + 1))
+                   @ _ry(0.04 * math.sin(w * x + 2)) if x > 0 else np.eye(3) for x in tw])
+    Rs = np.array([[_ry(psi[k, i]) for i in range(2)] for k in range(n)])
+    Qr = np.zeros((n, 2, 3, 3))
+    for k in range(n):
+        for i in range(2):
+            Qr[k, i] = _ry(hinge[k, i]).T @ Rs[k, i].T @ Rp[k]
+    wp = np.zeros((n, 3))
+    wf = np.zeros((n, 2, 3))
+    for k in range(1, n):
+        wp[k] = _vee_log(Rp[k - 1].T @ Rp[k]) / DT
+        for i in range(2):
+            wf[k, i] = _vee_log(Rs[k - 1, i].T @ Rs[k, i]) / DT
+    return t, support, single, Qr, hinge, psi[np.arange(n), support], wp, wf
+
+
+SYN = _synthetic()
+
+
+def _run(bias_p, bias_f, noise=1.0, seed=0, drop=None):
+    t, support, single, Qr, hinge, psi, wp, wf = SYN
+    n = len(t)
+    rng = np.random.default_rng(seed)
+    sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT) * noise
+    hg = HingeGyro(DT, CFG.sensors.imu, MODEL)
+    hg.sole_ids = np.array([0, 1], dtype=np.int64)
+    est, anchor, active = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=bool)
+    for k in range(n):
+        r = support[k]
+        # the laser model takes the root foot's pitch for the hinge (plus 14 µm / 0.44 m)
+        z = hinge[k, r] + psi[k] + 3e-5 * rng.standard_normal()
+        g = wp[k] + bias_p + sg * rng.standard_normal(3)
+        f = wf[k] + bias_f + sg * rng.standard_normal((2, 3))
+        ok = np.ones(2, dtype=bool)
+        if drop is not None and drop[0] <= t[k] < drop[1]:
+            ok[1] = False
+            f[1] = np.nan
+        xmat = np.stack([Qr[k, 0].T.reshape(9), Qr[k, 1].T.reshape(9)])
+        hg.update(t[k], g, True, f, ok, xmat, int(r), bool(single[k]), 0.3 <= t[k] < 1.0, z, 2)
+        est[k], anchor[k], active[k] = hg.dq, z, hg.active
+    return hg, est, anchor, active
+
+
+BIAS_P = np.array([0.004, -0.017, 0.012])  # rad/s, the data sheet's ±1 °/s class
+BIAS_F = np.array([[0.01, 0.015, -0.008], [-0.012, -0.02, 0.005]])
+
+
+def test_pivot_hinge_tracked_where_the_laser_model_fails():
+    t, support, single, Qr, hinge, psi, wp, wf = SYN
+    hg, est, anchor, active = _run(BIAS_P, BIAS_F)
+    root = hinge[np.arange(len(t)), support]
+    walk = t >= 1.0
+    assert active[walk].all()
+    pivot = walk & (psi > 1e-3)
+    e_new = np.sqrt(np.mean((est - root)[pivot] ** 2))
+    e_old = np.sqrt(np.mean((anchor - root)[pivot] ** 2))
+    assert e_old > 2.5e-3  # the anchor is off by the foot's pitch there
+    assert e_new < 0.25 * e_old, (e_new, e_old)
+    assert np.sqrt(np.mean((est - root)[walk] ** 2)) < 6e-4
+
+
+def test_standing_biases_recovered():
+    hg, *_ = _run(BIAS_P, BIAS_F, seed=3)
+    S = hg.S
+    from flexbiped.control.estimation import hinge_gyro as hgm
+
+    sig = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT) / math.sqrt(700)  # 0.29 mrad/s
+    assert np.allclose(S[hgm.B_P:hgm.B_P + 3], BIAS_P, atol=4 * sig)
+    assert np.allclose(S[hgm.B_F:hgm.B_F + 6].reshape(2, 3), BIAS_F, atol=4 * sig)
+
+
+def test_lost_foot_gyro_passes_the_anchor_then_restarts():
+    t, support, *_ = SYN
+    hg, est, anchor, active = _run(BIAS_P, BIAS_F, drop=(3.0, 3.5))
+    lost = (t >= 3.0) & (t < 3.5)
+    assert not active[lost].any()
+    assert np.array_equal(est[lost], anchor[lost])
+    assert active[(t >= 3.5) & (t < 7.0)].all()
+
+
+def test_without_gyros_it_never_runs():
+    hg = HingeGyro(DT, CFG.sensors.imu, MODEL)
+    xm = np.tile(np.eye(3).reshape(9), (MODEL.nsite, 1))
+    for k in range(1200):
+        hg.update(k * DT, np.full(3, np.nan), False, np.full((2, 3), np.nan),
+                  np.zeros(2, dtype=bool), xm, 0, False, 0.3 <= k * DT < 1.0, 1e-3, 2)
+        assert not hg.active and hg.dq == 1e-3
+
+
+def test_model_always_carries_the_foot_gyros():
+    for name, site in zip(FOOT_GYROS, FOOT_IMU_SITES, strict=True):
+        s = MODEL.sensor(name)
+        assert s.type[0] == mujoco.mjtSensor.mjSENS_GYRO
+        assert MODEL.site(site).bodyid[0] == MODEL.body(site.replace("_imu", "")).id
+
+
+def test_measurement_defaults_and_suite_off():
+    m = Measurement(0.0, np.zeros(12))
+    assert m.foot_gyro.shape == (2, 3) and np.isnan(m.foot_gyro).all()
+    assert not m.foot_gyro_valid.any()
+    data = mujoco.MjData(MODEL)
+    mujoco.mj_forward(MODEL, data)
+    assert np.isnan(SensorSuite(MODEL, CFG.sensors).measure(data).foot_gyro).all()
+
+
+def test_simulated_foot_gyros_bias_and_noise():
+    sensors = CFG.sensors.model_copy(update={"foot_gyros": True})
+    suite = SensorSuite(MODEL, sensors, seed=5)
+    data = mujoco.MjData(MODEL)
+    mujoco.mj_forward(MODEL, data)  # at rest: the ideal gyros read zero
+    r = np.array([suite.measure(data).foot_gyro for _ in range(2000)])
+    assert suite.measure(data).foot_gyro_valid.all()
+    sg = CFG.sensors.imu.gyro_noise_density / math.sqrt(DT)
+    assert np.allclose(r.std(axis=0), sg, rtol=0.1)
+    assert np.allclose(r.mean(axis=0), suite.foot_gyros.bias, atol=5 * sg / math.sqrt(2000))
+    assert np.all(np.abs(suite.foot_gyros.bias) < 5 * CFG.sensors.imu.gyro_bias_sigma)
+    assert suite.foot_gyros.bias.std() > 0.2 * CFG.sensors.imu.gyro_bias_sigma
+
+
+@pytest.mark.parametrize("seed", [0])
+def test_walk_with_foot_gyros_halves_the_error(seed):
+    from flexbiped.sim.walk import run_walk
+
+    cfg = CFG.model_copy(update={"sensors": CFG.sensors.model_copy(
+        update={"foot_gyros": True})})
+    _, summary, _ = run_walk(cfg, "gravity-aware")
+    assert not summary["fell"]
+    assert summary["travelled_distance"] > 0.9 * summary["planned_distance"]
+    # today's fusion: 0.42 mm RMS on this walk (fusion module note)
+    assert summary["metrics"]["dx_g_error_rms_m"] < 0.26e-3
