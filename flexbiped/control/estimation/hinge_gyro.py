@@ -36,7 +36,9 @@ both feet), δ_i foot i's:
 
 The low frequencies come from the fusion's laser model, a reading of the root's hinge
 z = Δθ_fusion with R = ``R_MID`` (1 mrad)² 0.25–0.6 s into single support — where the foot stands
-flat and the laser model is good (0.12 mm RMS) — and ``R_ELSE`` (10 mrad)² elsewhere. As a
+flat and the laser model is good (0.12 mm RMS) — and after ``T_STAND`` = 1.5 s on one root (a
+stance longer than a walking root's 1.2 s, single 0.8 + double 0.4: a standing foot, flat and
+loaded, as in ``identify``'s single-leg stance), ``R_ELSE`` (10 mrad)² elsewhere. As a
 complementary filter (steady state, one angle) the crossover is ω_c = √(2 σ_g² / (R dt)):
 11 rad/s mid-stance, 1.1 rad/s elsewhere — above it the gyros, below it the lasers. In double
 support a weak reading that both soles are flat, Δθ_front − Δθ_root = θ_r,root − θ_r,front
@@ -71,6 +73,9 @@ NO_LASER_GAIN = 100.0
 #: Mid-stance window [s] after the support switch (single support only) and the start of
 #: the DS constraint [s] after a switch.
 MID_T0, MID_T1, DS_T0 = 0.25, 0.6, 0.1
+#: A root standing longer than this [s] is a standing foot (flat, loaded): anchored as
+#: mid-stance (module note).
+T_STAND = 1.5
 #: Prior σ of the residual biases [rad/s] (module note): pelvis β, each foot δ_i.
 SIGMA_BETA, SIGMA_DELTA = 1e-3, 3e-4
 
@@ -85,8 +90,8 @@ Q_PREV = 52  # 18: previous rigid Q_r of each foot (row-major 3×3)
 HAVE_PREV = 70
 STATE_SIZE = 71
 # -- parameters -----------------------------------------------------------------------------
-(DT, QN, RMID, RELSE, RDS, NOLASER, T0, T1, TDS, SB, SD) = range(11)
-PARAM_SIZE = 11
+(DT, QN, RMID, RELSE, RDS, NOLASER, T0, T1, TDS, SB, SD, TST) = range(12)
+PARAM_SIZE = 12
 
 
 @njit(cache=True)
@@ -202,7 +207,7 @@ def hinge_step(S, Pm, t, gyro, gyro_ok, foot, foot_ok, xmat, sole_ids, support, 
             S[P + 5 * i + j] = Pk[i, j]
     h = np.zeros(5)
     if math.isfinite(dq_anchor):
-        r = Pm[RMID] if single and Pm[T0] <= since <= Pm[T1] else Pm[RELSE]
+        r = Pm[RMID] if (single and Pm[T0] <= since <= Pm[T1]) or since > Pm[TST] else Pm[RELSE]
         if lasers_now < 2:
             r *= Pm[NOLASER]
         h[root] = 1.0
@@ -230,7 +235,7 @@ class HingeGyro:
         Pm = np.zeros(PARAM_SIZE)
         Pm[DT], Pm[QN] = dt, (imu.gyro_noise_density * s) ** 2 * dt
         Pm[RMID], Pm[RELSE], Pm[RDS], Pm[NOLASER] = R_MID, R_ELSE, R_DS, NO_LASER_GAIN
-        Pm[T0], Pm[T1], Pm[TDS] = MID_T0, MID_T1, DS_T0
+        Pm[T0], Pm[T1], Pm[TDS], Pm[TST] = MID_T0, MID_T1, DS_T0, T_STAND
         Pm[SB], Pm[SD] = SIGMA_BETA * max(s, 1e-3), SIGMA_DELTA * max(s, 1e-3)
         self.Pm = Pm
         self.S = initial_state()
