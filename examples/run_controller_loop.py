@@ -26,7 +26,10 @@ Sensor errors added by this driver (its own models, independent of ``flexbiped.s
   0.014 °/s/√Hz, a zero-rate offset drawn with σ = 1 °/s per axis; accelerometer noise density
   160 µg/√Hz, a zero-g offset drawn with σ = 20 mg; both × ``--imu-noise-scale``. MuJoCo's
   accelerometer is an acceleration-stage sensor: after ``mj_step1`` it holds the previous
-  period's value, so the reading is 1 ms old, as a real bus read would be.
+  period's value, so the reading is 1 ms old, as a real bus read would be;
+* foot gyros (``--foot-gyros``; beyond the paper, ``sensors.foot_gyros``): MuJoCo's gyros
+  ``right_foot_gyro``/``left_foot_gyro`` of the MJCF (every exported model carries them), the
+  same BMI088 gyro errors, each foot its own offset; the controller is told it has them.
 
 Faults (``--fault NAME@T``, T seconds from the start of the run, repeatable):
 ``laser-left``, ``laser-right``, ``lasers`` (readings lost), ``laser-stuck-left`` (repeats its
@@ -43,7 +46,7 @@ walk``) or a footstep plan. Usage::
         [--plan F | --turn DEG | --arc-radius R | --side-step M | --pause S]
         [--terrain SPEC] [--push-at T --push-force N --push-duration S --push-direction x|y]
         [--fault NAME@T ...] [--laser-noise M] [--laser-dropout P] [--imu-noise-scale X]
-        [--no-imu]
+        [--no-imu] [--foot-gyros]
         [--stiffness-scale X] [--mass-scale X] [--seed N] [--json]
 
 Exit status: 0 standing at the end, 1 the robot fell, 2 bad input (one line on stderr).
@@ -67,7 +70,7 @@ from flexbiped.control.reference import StanceReference
 from flexbiped.control.walker import Walker
 from flexbiped.errors import ConfigError
 from flexbiped.model.biped import build_model
-from flexbiped.model.imu import ACCEL, GYRO
+from flexbiped.model.imu import ACCEL, FOOT_GYROS, GYRO
 from flexbiped.model.names import ACTUATED_JOINTS, FLEX_JOINTS, FOOT_BODIES, LASER_SITES, PELVIS
 from flexbiped.model.posture import single_stance_qpos
 from flexbiped.params import Config, load_belief
@@ -150,6 +153,7 @@ def _arguments() -> argparse.Namespace:
       help="probability that a laser reading is lost in a period")
     a("--imu-noise-scale", type=float, default=1.0)
     a("--no-imu", action="store_true", help="a driver without an IMU (the paper's sensing)")
+    a("--foot-gyros", action="store_true", help="read a gyro on each foot (sensors.foot_gyros)")
     a("--stiffness-scale", type=float, default=1.0,
       help="the robot's ankle springs against the belief's (the controller is not told)")
     a("--mass-scale", type=float, default=1.0,
@@ -184,6 +188,8 @@ def _config(args: argparse.Namespace) -> Config:
         # The controller is told the driver's delay: its observers' command history and its
         # delay design (control.delay_design) are made for it.
         over["sim.sensor_delay"] = args.delay * cfg.sim.control_period
+        if args.foot_gyros:
+            over["sensors.foot_gyros"] = True  # the robot has them: the fusion reads them
         return with_overrides(cfg, {**over, **_parse_set(args.set)})
     except (ConfigError, ValueError, OSError) as e:
         _fail(str(e).splitlines()[0])
@@ -226,6 +232,23 @@ class Imu:
         r = self.rng
         return (data.sensordata[self.gyro] + self.bg + r.normal(0.0, self.sg, 3),
                 data.sensordata[self.accel] + self.ba + r.normal(0.0, self.sa, 3))
+
+
+class FootGyros:
+    """The driver's foot-gyro read-out (``FOOT_GYROS`` of the MJCF, [right, left]): MuJoCo's
+    ideal gyros plus the pelvis gyro's BMI088-class errors, an offset per foot and axis."""
+
+    def __init__(self, model: mujoco.MjModel, dt: float, scale: float, rng):
+        ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, n) for n in FOOT_GYROS]
+        if min(ids) < 0:
+            _fail(f"--foot-gyros: the model has no sensors {FOOT_GYROS} (export it again)")
+        self.adr = np.array([[model.sensor_adr[i] + j for j in range(3)] for i in ids])
+        self.sg = GYRO_DENSITY * scale / math.sqrt(dt)
+        self.bg = rng.normal(0.0, scale * GYRO_OFFSET, (2, 3))
+        self.rng = rng
+
+    def read(self, data: mujoco.MjData) -> np.ndarray:
+        return data.sensordata[self.adr] + self.bg + self.rng.normal(0.0, self.sg, (2, 3))
 
 
 def _other_contact(model: mujoco.MjModel, data: mujoco.MjData, feet: set[int]) -> bool:
@@ -276,6 +299,8 @@ def main() -> None:
     enc_step = 2 * math.pi / cfg.sensors.encoder.counts_per_rev
     las = cfg.sensors.laser
     imu = None if args.no_imu else Imu(model, dt, args.imu_noise_scale, rng)
+    foot_gyros = (FootGyros(model, dt, args.imu_noise_scale, np.random.default_rng([args.seed, 2]))
+                  if args.foot_gyros else None)
     pelvis = model.body(PELVIS).id
     feet = {model.body(b).id for b in FOOT_BODIES}
     feet |= {b for b in range(model.nbody) if model.body_parentid[b] in feet}
@@ -320,6 +345,8 @@ def main() -> None:
             if "imu-bias" in active:
                 m.gyro = m.gyro + BIAS_STEP
             m.gyro_valid = m.accel_valid = True
+        if foot_gyros is not None:
+            m.foot_gyro, m.foot_gyro_valid = foot_gyros.read(data), np.ones(2, dtype=bool)
         cmd = driven.step(m)
         if not modes or modes[-1][1] != cmd.mode:
             modes.append((t, cmd.mode))
