@@ -166,7 +166,16 @@ after a switch). What was tried, each on the same recorded run replayed offline 
   an optimistic bound for any static foot model.
 
 Below ≈ 0.35 mm needs a measurement of the sole's contact (a force/COP sensor per foot, or
-the sole's pitch), which none of the controller's sensors gives. Two fixes here did help
+the sole's pitch), which none of the controller's sensors gives — so the seventh design adds
+one: a **gyro on each foot** (``sensors.foot_gyros``, off by default;
+``control.estimation.hinge_gyro``): the hinge rate from the gyros' difference, anchored to this
+filter's estimate mid-stance. Post hoc on recorded walks (``examples/foot_gyro_feasibility.py``)
+0.16–0.23 mm; in the loop (``walk --json``, reproduce's belief, 8 steps) 0.148 mm at 0 ms,
+0.169 at 1 ms (sensor seeds 1–3: 0.160, 0.173, 0.217), 0.174 at 2 ms, 0.294 at 3 ms,
+0.49–0.52 at 4 ms (seeds 0–3), against 0.48 / 0.42 / 0.47 / 0.61 / 0.74–2.0 mm for this
+filter. Only Δx_g comes from it: with its hinge also in the spring feed-forward (``dq``) the
+4 ms walk fell in 2 of 4 seeds, in the hand-written driver too (not understood; the gyro
+hinge carries the pivots' fast content, which reaches the ankle 4 ms late). Two fixes here did help
 the laser-loss rungs, not the healthy walk: the bias-step monitor's rest after a switch
 (above) and the stuck beam's full rewind.
 """
@@ -212,9 +221,12 @@ class DeflectionFusion:
         gate: laser plausibility gate [m] (as ``LaserGate``: jumps and stuck readings).
         hold: a source counts as alive this long after its last accepted reading [s].
         min_lever: |l| below this [m] refuses the lasers (ill-conditioned eq. 3).
-        foot_gyros: the robot has a gyro on each foot (``sensors.foot_gyros``): the root
-            hinge and its rate then come from :class:`~flexbiped.control.estimation.
-            hinge_gyro.HingeGyro`, anchored to this filter's estimate (off: today's fusion).
+        foot_gyros: the robot has a gyro on each foot (``sensors.foot_gyros``): Δx_g and
+            its rate then come from the root hinge of :class:`~flexbiped.control.estimation.
+            hinge_gyro.HingeGyro`, anchored to this filter's estimate; ``dq`` (the spring
+            feed-forward's Δθ) stays this filter's (measured: the gyro hinge in the ankle
+            feed-forward made the 4 ms walk fall in 2 of 4 seeds; in Δx_g alone 0 of 4).
+            Off: today's fusion.
 
     Read after :meth:`update`: ``dq`` (hinge Δθ [rad]), ``dx`` (Δx_g [m]), ``dx_rate``
     [m/s], ``roll`` (Δφ [rad]), ``sigma_dx`` [m], ``n_lasers`` (beams alive, 0–2),
@@ -329,8 +341,7 @@ class DeflectionFusion:
         if hg is not None and foot_gyro is not None:
             hg.update(t, gyro, gyro_ok, foot_gyro, foot_valid, sole_xmat, _SUPPORT[support],
                       not double, calibrating, self.dq, self.lasers_now)
-            if hg.active:
-                self.dq = hg.dq
+            if hg.active:  # Δx_g (eq. 4) from the gyro hinge; ``dq`` stays this filter's
                 self.dx = self.ell * math.tan(hg.dq)
                 self.dx_rate = self.ell * hg.rate
 

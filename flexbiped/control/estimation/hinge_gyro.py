@@ -51,9 +51,12 @@ Without a valid pelvis gyro and both foot gyros the filter passes the fusion's e
 restarts from it when they return (the biases of the standing window kept).
 
 These R and windows were chosen on one recorded walk (1 ms delay), then checked on others:
-post hoc, seeds 0–3 of the walk × 4 foot-gyro noise seeds, 0.16–0.23 mm RMS (today 0.42); 0 ms
-0.18–0.21, 2 ms 0.19–0.23, 4 ms 0.42–0.45 (today 2.0). With ideal foot gyros 0.17–0.19 mm: what
-is left is the pelvis gyro's noise and bias over the ≈ 1.5 s between a foot's anchors.
+post hoc (``examples/foot_gyro_feasibility.py``, without ``T_STAND``), seeds 0–3 of the walk ×
+4 foot-gyro noise seeds, 0.16–0.23 mm RMS (the fusion: 0.42); 0 ms 0.18–0.21, 2 ms 0.19–0.23,
+4 ms 0.42–0.45 (the fusion: 2.0). With ideal foot gyros 0.17–0.19 mm: what is left is the
+pelvis gyro's noise and bias over the ≈ 1.5 s between a foot's anchors. In the loop
+(``walk --json``, the fusion's Δx_g replaced, its Δθ kept for the spring feed-forward: see
+``fusion``): 0.148 / 0.169 / 0.174 / 0.294 mm at 0 / 1 / 2 / 3 ms, 0.49–0.52 at 4 ms.
 """
 
 from __future__ import annotations
