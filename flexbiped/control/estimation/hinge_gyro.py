@@ -43,9 +43,9 @@ complementary filter (steady state, one angle) the crossover is ω_c = √(2 σ_
 11 rad/s mid-stance, 1.1 rad/s elsewhere — above it the gyros, below it the lasers. In double
 support a weak reading that both soles are flat, Δθ_front − Δθ_root = θ_r,root − θ_r,front
 (θ_r,i the rigid pitch of Q_r,i), R = ``R_DS`` (32 mrad)²: it ties the landed foot's hinge,
-integrated since its last mid-stance ≈ 1.5 s before, to the root's. With fewer than two beams
-in the period the root reading's R grows by ``NO_LASER_GAIN`` (the fusion's estimate is then
-the IMU's).
+integrated since its last mid-stance ≈ 1.5 s before, to the root's. With one beam in the
+period the root reading's R grows by ``NO_LASER_GAIN``, with none by ``NO_BEAM_GAIN`` (the
+fusion's estimate is then the IMU's).
 
 Without a valid pelvis gyro and both foot gyros the filter passes the fusion's estimate on and
 restarts from it when they return (the biases of the standing window kept).
@@ -71,8 +71,10 @@ from flexbiped.model.names import SOLE_SITES
 
 #: Root-hinge reading variances [rad²] (module note) and the DS flat-soles constraint's.
 R_MID, R_ELSE, R_DS = 1e-6, 1e-4, 1e-3
-#: The root reading's variance grows by this without two beams in the period.
-NO_LASER_GAIN = 100.0
+#: The root reading's variance grows by this with one beam in the period, and by
+#: ``NO_BEAM_GAIN`` with none (the fusion's estimate is then the IMU's: ``--fault lasers@5``,
+#: Δx_g error ×1: 3.55 mm, ×100: 3.74, ×1000: 2.57; the fusion alone 2.99 — chosen on that run).
+NO_LASER_GAIN, NO_BEAM_GAIN = 100.0, 1000.0
 #: Mid-stance window [s] after the support switch (single support only) and the start of
 #: the DS constraint [s] after a switch.
 MID_T0, MID_T1, DS_T0 = 0.25, 0.6, 0.1
@@ -93,8 +95,8 @@ Q_PREV = 52  # 18: previous rigid Q_r of each foot (row-major 3×3)
 HAVE_PREV = 70
 STATE_SIZE = 71
 # -- parameters -----------------------------------------------------------------------------
-(DT, QN, RMID, RELSE, RDS, NOLASER, T0, T1, TDS, SB, SD, TST) = range(12)
-PARAM_SIZE = 12
+(DT, QN, RMID, RELSE, RDS, NOLASER, T0, T1, TDS, SB, SD, TST, NOBEAM) = range(13)
+PARAM_SIZE = 13
 
 
 @njit(cache=True)
@@ -212,7 +214,7 @@ def hinge_step(S, Pm, t, gyro, gyro_ok, foot, foot_ok, xmat, sole_ids, support, 
     if math.isfinite(dq_anchor):
         r = Pm[RMID] if (single and Pm[T0] <= since <= Pm[T1]) or since > Pm[TST] else Pm[RELSE]
         if lasers_now < 2:
-            r *= Pm[NOLASER]
+            r *= Pm[NOLASER] if lasers_now == 1 else Pm[NOBEAM]
         h[root] = 1.0
         _update(S, h, dq_anchor, r)
     if not single and since > Pm[TDS]:
@@ -237,7 +239,8 @@ class HingeGyro:
         s = imu.noise_scale
         Pm = np.zeros(PARAM_SIZE)
         Pm[DT], Pm[QN] = dt, (imu.gyro_noise_density * s) ** 2 * dt
-        Pm[RMID], Pm[RELSE], Pm[RDS], Pm[NOLASER] = R_MID, R_ELSE, R_DS, NO_LASER_GAIN
+        Pm[RMID], Pm[RELSE], Pm[RDS] = R_MID, R_ELSE, R_DS
+        Pm[NOLASER], Pm[NOBEAM] = NO_LASER_GAIN, NO_BEAM_GAIN
         Pm[T0], Pm[T1], Pm[TDS], Pm[TST] = MID_T0, MID_T1, DS_T0, T_STAND
         Pm[SB], Pm[SD] = SIGMA_BETA * max(s, 1e-3), SIGMA_DELTA * max(s, 1e-3)
         self.Pm = Pm
