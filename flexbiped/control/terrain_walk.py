@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexbiped.control.estimation.ground import sole_lean
-from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, clear_of_edge
+from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, blend, clear_of_edge
 
 if TYPE_CHECKING:
     from flexbiped.control.controller import Controller
@@ -33,6 +33,25 @@ if TYPE_CHECKING:
 #: A swing that touches down farther than this from its planned landing [m] is held where it
 #: touched (``control.swing``), not finished along the plan on the ground.
 HOLD_DISTANCE = 0.02
+
+#: The landing pitch (``TerrainSwing.landing_pitch``) is read from the map over the first
+#: ``LANDING_PITCH_UNTIL`` of the single support and moves toward it at most
+#: ``LANDING_PITCH_RATE`` [rad/s] (the swing sole's pitch target blends toward it).
+LANDING_PITCH_UNTIL = 0.6
+LANDING_PITCH_RATE = 0.5
+#: Fitted slopes below this are taken as level [–] (0.052 ≈ 3°): measured reads of the line
+#: on the level floor ±0.025, on the −5° ramp's uniform part up to 0.035, on ``slope:5@0.77``
+#: 0.037 (the support already on the ramp: truth 0); the first landing on ``slope:5@1.0``
+#: read 0.070 (truth 0.087).
+LANDING_PITCH_MIN = 0.052
+#: A line whose residual RMS exceeds this is no ramp [m] (the pitch is left as it is): the
+#: lines over ramps and level ground read 0.3–2.3 mm, those across the 2 cm steps' edges
+#: 5.7–26 mm (``step:±0.02@0.77``, 0 and 1 ms: pitched there, the step down fell at 7.5 s).
+LANDING_PITCH_RESIDUAL = 0.004
+
+#: The COG lean over a newly pitched root (``TerrainSwing.cog_lean``) blends in over this
+#: fraction of the single support (0: a step at the root switch).
+LEAN_BLEND = 0.6
 
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
@@ -62,6 +81,13 @@ class TerrainWalk:
         self._heel, self._toe = heel, toe
         self._ell, self._z_g = ell, z_g
         self._heights = False  # the swing's heights still to be read (new frame)
+        self._turn = 0.0  # the new root's landed pitch (the map turns by it)
+        #: The COG lean over the pitched root applied now [m] (``TerrainSwing.cog_lean``;
+        #: the walker's stabilizer measures the COG less it) and its blend (from, to, t0).
+        self.lean_x = 0.0
+        self._lean_blend = (0.0, 0.0, -math.inf)
+        #: (t, step, fitted slope [–]) of the landing-pitch reads (telemetry)
+        self.pitch_reads: list[tuple[float, int, float]] = []
         self._replanned = False  # this swing's landing re-planned (double support)
 
     def update(self, t: float, k: int, ph, landings: list[tuple[float, float]]):
@@ -74,6 +100,8 @@ class TerrainWalk:
             # starts from the height the front foot landed on, negated (and the ground's pitch)
             z0, prev = (-ts.z_front, ts.pitch) if ts.landing is not None else (0.0, 0.0)
             ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
+            self._turn = prev
+            self._lean_blend = (self.lean_x, self._z_g * math.tan(ts.support_pitch), t)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._heights = True
@@ -84,6 +112,8 @@ class TerrainWalk:
         if self._heights:  # the new root is in place: its frame's ground map
             self._heights = False
             g = c.ground
+            if g is not None and ts.landing_pitch:
+                g.turn(self._turn)
             if g is not None:
                 x = landings[ts.step - 1][0] - float(c.origin[0])
                 h = g.height_at(x)
@@ -101,6 +131,11 @@ class TerrainWalk:
                     plane = g.plane_at(x - self._heel, x + self._toe)
                     if plane is not None and abs(plane[1]) >= ts.pitch_min:
                         ts.pitch = math.atan(plane[1])
+        if c.ground is not None:
+            c.ground.single = ph.kind == "single"
+            if ts.landing_pitch and ph.kind == "single" and ts.landing is None and \
+                    t < ts.t0 + LANDING_PITCH_UNTIL * ts.T_ss:
+                self._landing_pitch(t, c.ground, landings)
         if ph.kind == "double" and ts.landed and ts.replan and not self._replanned:
             # the first period of the double support: re-plan from where the foot is
             self._replanned = True
@@ -120,6 +155,35 @@ class TerrainWalk:
             else:
                 ts.hold_xy = ts.hold_xy or (ts.hold_early_xy and far > HOLD_DISTANCE)
         return ph
+
+    def _landing_pitch(self, t: float, g, landings: list[tuple[float, float]]) -> None:
+        """The swing's landing pitch ``TerrainSwing.pitch`` [rad] (relative to the support
+        sole, toe up +) toward atan of the slope of the map's single-support line under the
+        landing sole (``GroundEstimator.line_at`` over the sole's design length), 0 where
+        that lies within ``TerrainSwing.pitch_min`` of level, by at most
+        ``LANDING_PITCH_RATE`` [rad/s]; unchanged where the map holds no such line.
+
+        Why: the swing plans a sole parallel to the support sole. The first landing on a
+        5° ramp then comes down on its toe tip, its heel 14–19 mm above the ramp
+        (``slope:5@1.0``: sole pitch 0.022 rad at the touchdown, the ramp 0.087): it carries
+        0–60 N in its double support, and as the support foot stands on its toe for 0.15 s
+        (true COP +120 mm, the COG 60 mm behind the ankle: ≈ 3 m/s² backward) — the COG
+        stalls and falls back over the heel. The beams pass over the landing's heel in the
+        previous step's single support and over its toe early in this one (0.44 m ahead of
+        the feet), so the fit is there in the swing's first quarter; the rate keeps the
+        pitch target continuous (the swing law tracks it in 0.2 s)."""
+        ts, c = self.swing, self.c
+        x = landings[ts.step - 1][0] - float(c.origin[0])
+        line = g.line_at(x - self._heel, x + self._toe)
+        if line is None:
+            return
+        slope = line[1]
+        self.pitch_reads.append((t, ts.step, slope, g.line_residual))
+        if g.line_residual > LANDING_PITCH_RESIDUAL:
+            return
+        target = math.atan(slope) if abs(math.atan(slope)) >= LANDING_PITCH_MIN else 0.0
+        step = LANDING_PITCH_RATE * ts.dt
+        ts.pitch += min(max(target - ts.pitch, -step), step)
 
     def _clear_edge(self, k: int, ph, g, x0: float, x: float,
                     landings: list[tuple[float, float]]):
@@ -150,10 +214,21 @@ class TerrainWalk:
         ts.shape(t, buf, ph.kind == "single", (float(c.origin[0]), float(c.origin[1])),
                  self.sole_lean(float(c.p_f[0]), float(c.p_f[1])))
         c.swing_pitch = ts.pitch_offset(t)
-        if ts.cog_lean and ts.support_pitch != 0.0:
+        if ts.cog_lean:
             # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
             # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
-            buf[3] += self._z_g * math.tan(ts.support_pitch)
+            a, b, t0 = self._lean_blend
+            if LEAN_BLEND > 0.0:
+                w, dw, ddw = blend((t - t0) / (LEAN_BLEND * (ph.t1 - ph.t0)))
+                r = 1.0 / (LEAN_BLEND * (ph.t1 - ph.t0))
+            else:
+                w, dw, ddw, r = 1.0, 0.0, 0.0, 0.0
+            if ph.kind != "single":
+                w, dw, ddw = 1.0, 0.0, 0.0
+            self.lean_x = a + (b - a) * w
+            buf[3] += self.lean_x
+            buf[9] += (b - a) * dw * r
+            buf[15] += (b - a) * ddw * r * r
         if ph.kind == "double":
             z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z
