@@ -417,7 +417,8 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
     whole lean (the walk falls at step 7), −37 mrad with the lean bounded by the rear foot's
     load (the walk ends); over the whole walk −160 → −41 mrad. The roll that is left comes
     with the COG law acting through a root foot that is losing its load. (The preset as it
-    was then: without ``balance.step_adaptation``.)"""
+    was then: without ``balance.step_adaptation``, and without
+    ``balance.load_share_from_zmp_cmd``: with it the whole-lean walk does not fall.)"""
     def rolls(on: bool):
         seen = []
 
@@ -429,7 +430,9 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
             seen.append((k, -math.asin(max(-1.0, min(1.0, R[6])))))
         s = _preset_walk(0.5333, 0.2667, 0.30, obs, **{"balance.front_lean_by_root_load": on,
                                                        "balance.step_adaptation": False,
-                                                       "gait.swing_momentum": False})
+                                                       "gait.swing_momentum": False,
+                                                       "balance.load_share_from_zmp_cmd":
+                                                       False})
         ks = np.array([k for k, _ in seen])
         pitch = np.array([p for _, p in seen])
         return s, pitch[(ks > 2000) & (ks < 3800)]
@@ -459,8 +462,9 @@ def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence()
     wider, never narrower than the plan's width (the crossover constraint; within 1 mm, the
     width is kept from the support foot's measured position). Measured: travel 0.95, band
     RMS 3.6 mm. (The preset as it was then, without ``gait.swing_momentum``: with it the
-    cell walks, travel 0.97.)"""
-    old = {"gait.swing_momentum": False}
+    cell walks, travel 0.97; and without ``balance.load_share_from_zmp_cmd``: with that but
+    not the swing-momentum pattern the cell falls, branch cadence6.)"""
+    old = {"gait.swing_momentum": False, "balance.load_share_from_zmp_cmd": False}
     s = _preset_walk(0.4, 0.2, 0.30, **old)
     assert s["options"]["step_adaptation"]
     assert not s["fell"] and s["steps_completed"] == 10
