@@ -362,6 +362,10 @@ class TerrainSwing:
     #: by the landed pitch (``GroundEstimator.turn``); the walker sets it from
     #: ``balance.terrain_landing_pitch`` (:mod:`control.terrain_walk`).
     landing_pitch = False
+    #: With ``landing_pitch``: the controller's pendulum-inverse feed-forward runs with
+    #: gravity tilted by ``support_pitch`` (``control.feedforward``; the walker sets it from
+    #: ``balance.terrain_pitch_feedforward``, :class:`control.terrain_walk.TerrainWalk`).
+    pitch_feedforward = False
 
     def __init__(self, dt: float, descend_speed: float = 0.1, max_extension: float = 0.05,
                  late_limit: float = 0.3, detector: TouchdownDetector | None = None):

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -52,6 +53,8 @@ LANDING_PITCH_RESIDUAL = 0.004
 #: The COG lean over a newly pitched root (``TerrainSwing.cog_lean``) blends in over this
 #: fraction of the single support (0: a step at the root switch).
 LEAN_BLEND = 0.6
+#: With ``TerrainSwing.pitch_feedforward`` the lean is a step at the root switch instead.
+LEAN_STEP = True
 
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
@@ -102,6 +105,9 @@ class TerrainWalk:
             ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
             self._turn = prev
             self._lean_blend = (self.lean_x, self._z_g * math.tan(ts.support_pitch), t)
+            if ts.pitch_feedforward and c.inverse.pitch != ts.support_pitch:
+                # the new root's gravity in the feed-forward (``control.feedforward``)
+                c.inverse = replace(c.inverse, pitch=ts.support_pitch)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
                         pitch0=-prev, move=(ph.swing_from, ph.swing_to))
             self._heights = True
@@ -218,9 +224,12 @@ class TerrainWalk:
             # the root's sole pitched by θ to the world: gravity leans by θ in its frame, and
             # the COG over the ankle along gravity lies z_g tan θ ahead of it along the sole
             a, b, t0 = self._lean_blend
-            if LEAN_BLEND > 0.0:
-                w, dw, ddw = blend((t - t0) / (LEAN_BLEND * (ph.t1 - ph.t0)))
-                r = 1.0 / (LEAN_BLEND * (ph.t1 - ph.t0))
+            # with the tilted feed-forward a step at the root switch (the world COG stays
+            # where it is: the new frame's coordinates jump by the lean), else blended
+            fraction = 0.0 if ts.pitch_feedforward and LEAN_STEP else LEAN_BLEND
+            if fraction > 0.0:
+                w, dw, ddw = blend((t - t0) / (fraction * (ph.t1 - ph.t0)))
+                r = 1.0 / (fraction * (ph.t1 - ph.t0))
             else:
                 w, dw, ddw, r = 1.0, 0.0, 0.0, 0.0
             if ph.kind != "single":

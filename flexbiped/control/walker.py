@@ -281,6 +281,8 @@ class Walker:
         if self.terrain is not None and b.terrain_landing_pitch:
             # the landing pitched to the map's line, the COG leaning over the pitched root
             self.terrain.landing_pitch = self.terrain.cog_lean = True
+            # the feed-forward through the ankle with gravity tilted by the landed pitch
+            self.terrain.pitch_feedforward = b.terrain_pitch_feedforward
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
                                          start, self._heel, self._toe, self._ell, self._z_g)
@@ -329,6 +331,8 @@ class Walker:
                                                    self.terrain.cog_follows_search),
                 "terrain_landing_pitch": bool(self.terrain is not None and
                                               self.terrain.landing_pitch),
+                "terrain_pitch_feedforward": bool(self.terrain is not None and
+                                                  self.terrain.pitch_feedforward),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,

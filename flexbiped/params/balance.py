@@ -229,6 +229,9 @@ Attributes:
         double support).
     terrain_landing_pitch: with ``terrain_swing``, the landing sole pitched to the line the
         map's single-support samples give under it (``TerrainWalk._landing_pitch``).
+    terrain_pitch_feedforward: with ``terrain_landing_pitch``, the pendulum-inverse
+        feed-forward (``control.feedforward``) runs with gravity tilted by the root sole's
+        landed pitch (``TerrainSwing.support_pitch``); level ground: unchanged.
 """
 
 from typing import Literal
@@ -270,6 +273,7 @@ class BalanceParams(StrictModel):
     terrain_lean: bool = False
     terrain_cog_follows_search: bool = False
     terrain_landing_pitch: bool = False
+    terrain_pitch_feedforward: bool = False
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
