@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexbiped.control.estimation.ground import sole_lean
+from flexbiped.control.estimation.sole_tilt import SoleTilt
 from flexbiped.control.swing import EDGE_CLEAR, EDGE_MIN, TerrainSwing, blend, clear_of_edge
 
 if TYPE_CHECKING:
@@ -56,6 +57,15 @@ LEAN_BLEND = 0.6
 #: With ``TerrainSwing.pitch_feedforward`` the lean is a step at the root switch instead.
 LEAN_STEP = True
 
+#: With ``TerrainSwing.pitch_feedforward``, a pitched root's pitch is re-measured by the IMU
+#: (``estimation.sole_tilt.SoleTilt.pitch``, the gyro and encoders): averaged over
+#: ``TILT_READ`` (s after the root switch, in single support) and, where it differs from the
+#: map's by more than ``TILT_MIN`` [rad], the lean and the feed-forward's gravity move to it
+#: by b(s) over ``TILT_BLEND`` (s after the switch); the root's pitch is then the IMU's.
+TILT_READ = (0.15, 0.3)
+TILT_BLEND = (0.3, 0.75)
+TILT_MIN = 0.005
+
 #: ``replan(k, j, (x, y))``: the walker's pattern re-planned at index k with step j landed at
 #: (x, y) [m] (world); returns the phase in force at k.
 Replan = Callable[[int, int, tuple[float, float]], object]
@@ -73,10 +83,12 @@ class TerrainWalk:
         heel, toe: the sole's length behind and ahead of the ankle [m] (design data).
         ell, z_g: the belief's pendulum length and COG height [m] (``sole_lean``, the COG
             lean over a pitched root sole).
+        window: the standing window [s] (the IMU's gyro bias, ``estimation.sole_tilt``).
     """
 
     def __init__(self, swing: TerrainSwing, controller: Controller, replan: Replan,
-                 start: float, heel: float, toe: float, ell: float, z_g: float) -> None:
+                 start: float, heel: float, toe: float, ell: float, z_g: float,
+                 window: tuple[float, float] = (0.3, 1.0)) -> None:
         self.swing = swing
         self.c = controller
         self._replan = replan
@@ -92,6 +104,41 @@ class TerrainWalk:
         #: (t, step, fitted slope [–]) of the landing-pitch reads (telemetry)
         self.pitch_reads: list[tuple[float, int, float]] = []
         self._replanned = False  # this swing's landing re-planned (double support)
+        #: the IMU's sole tilt (``pitch_feedforward``; :meth:`observe`), its reads over
+        #: ``TILT_READ`` this root, the root switch's time and the correction (from, to) [rad]
+        self.tilt = SoleTilt(swing.dt, window) if swing.pitch_feedforward else None
+        self._tilt_sum, self._tilt_n = 0.0, 0
+        self._t_root = -math.inf
+        self._tilt_fix: tuple[float, float] | None = None
+        #: (t, step, map pitch, IMU pitch) [rad] of each correction (telemetry)
+        self.tilt_fixes: list[tuple[float, int, float, float]] = []
+
+    def observe(self, m) -> None:
+        """The IMU's sole tilt, one period (``pitch_feedforward``; the walker calls it with
+        the measurement before :meth:`update`): the gyro, the rigid beam direction and the
+        support hinge's deflection from the ankle torque (``estimation.sole_tilt``). Over
+        ``TILT_READ`` of a pitched root's single support its pitch is averaged; then the
+        correction of the lean and of the feed-forward's gravity is set (:meth:`fill`)."""
+        tl, c = self.tilt, self.c
+        if tl is None or c.support is None:
+            return
+        kappa = 1.0 / (c.ground.stiffness if c.ground is not None else c.k_theta)
+        tl.update(m.t, m.gyro, m.gyro_valid, c.kin.vectors[4],
+                  kappa * c.support_ankle_torque())
+        ts = self.swing
+        if not tl.ready or ts.support_pitch == 0.0 or self._tilt_fix is not None:
+            return
+        dt = m.t - self._t_root
+        if TILT_READ[0] <= dt < TILT_READ[1] and m.gyro_valid:
+            self._tilt_sum += tl.pitch
+            self._tilt_n += 1
+        elif dt >= TILT_READ[1] and self._tilt_n > 0:
+            psi = self._tilt_sum / self._tilt_n
+            self._tilt_n = 0
+            if abs(psi - ts.support_pitch) > TILT_MIN:
+                self._tilt_fix = (ts.support_pitch, psi)
+                self.tilt_fixes.append((m.t, ts.step, ts.support_pitch, psi))
+                ts.support_pitch = psi
 
     def update(self, t: float, k: int, ph, landings: list[tuple[float, float]]):
         """Lift-off, the landing's height and pitch from the ground estimate, touchdown;
@@ -105,6 +152,8 @@ class TerrainWalk:
             ts.support_pitch += prev  # the new root's sole pitch to the world [rad]
             self._turn = prev
             self._lean_blend = (self.lean_x, self._z_g * math.tan(ts.support_pitch), t)
+            self._t_root, self._tilt_fix = t, None
+            self._tilt_sum, self._tilt_n = 0.0, 0
             if ts.pitch_feedforward and c.inverse.pitch != ts.support_pitch:
                 # the new root's gravity in the feed-forward (``control.feedforward``)
                 c.inverse = replace(c.inverse, pitch=ts.support_pitch)
@@ -238,11 +287,31 @@ class TerrainWalk:
             buf[3] += self.lean_x
             buf[9] += (b - a) * dw * r
             buf[15] += (b - a) * ddw * r * r
+            if self._tilt_fix is not None:
+                self._fix_tilt(t, buf)
         if ph.kind == "double":
             z, vz, az = ts.cog_height(t, ph.t0 + self.start, ph.t1 - ph.t0)
             buf[5] += z
             buf[11] += vz
             buf[17] += az
+
+    def _fix_tilt(self, t: float, buf: np.ndarray) -> None:
+        """The IMU's correction of a pitched root (:meth:`observe`): the lean from
+        z_g tan(map pitch) to z_g tan(IMU pitch) and the feed-forward's gravity with it, by
+        b(s) over ``TILT_BLEND`` after the root switch (``buf``: the reference sample)."""
+        p0, p1 = self._tilt_fix
+        t0, t1 = self._t_root + TILT_BLEND[0], self._t_root + TILT_BLEND[1]
+        r = 1.0 / (t1 - t0)
+        w, dw, ddw = blend((t - t0) * r)
+        d = self._z_g * (math.tan(p1) - math.tan(p0))
+        buf[3] += d * w
+        buf[9] += d * dw * r
+        buf[15] += d * ddw * r * r
+        self.lean_x += d * w
+        pitch = p0 + (p1 - p0) * w
+        c = self.c
+        if c.inverse.pitch != pitch:
+            c.inverse = replace(c.inverse, pitch=pitch)
 
     def sole_lean(self, x: float, y: float) -> float:
         """The rigid model's error in a sole's height at (x, y) [m] (support frame; 0 when the

@@ -285,7 +285,8 @@ class Walker:
             self.terrain.pitch_feedforward = b.terrain_pitch_feedforward
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
-                                         start, self._heel, self._toe, self._ell, self._z_g)
+                                         start, self._heel, self._toe, self._ell, self._z_g,
+                                         self.calibrate)
                              if self.terrain is not None else None)
         #: The COG lean over a tilted support sole (``control.balance.terrain_lean``; issue
         #: 16), or None; ``tilt`` its sole-tilt estimate (``estimation.sole_tilt``), or None.
@@ -384,6 +385,8 @@ class Walker:
         lean = self.lean
         if lean is not None:
             lean.update(m, c)
+        if self.terrain_walk is not None:  # the IMU's tilt of a pitched root (terrain_walk)
+            self.terrain_walk.observe(m)
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
         b = self.bal
