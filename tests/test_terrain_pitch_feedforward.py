@@ -77,3 +77,53 @@ def test_zero_pitch_is_the_level_form_bit_for_bit():
         assert inv.motor_side(*d) == level.motor_side(*d)
         xm = (M * d[2] + K * d[0]) / (K + M * G / ELL)
         assert level.motor_side(*d)[0] == xm
+
+
+def _walk(spec: str, delay: float | None = None) -> tuple[dict, dict]:
+    """One must-show walk (8 steps; the default 1 ms delay unless ``delay``) with
+    ``balance.terrain_landing_pitch`` and ``balance.terrain_pitch_feedforward``: the summary
+    and what the walker did, read from its own state in the loop (the feed-forward's pitch
+    over the walk, the IMU's corrections); nothing of the simulator reaches it."""
+    from flexbiped.params import Config, with_overrides
+    from flexbiped.sim.walk import run_walk
+
+    over = {"terrain": spec, "gait.steps": 8, "dcm_feedback": True,
+            "controller.ground_estimator": "torque", "balance.terrain_swing": True,
+            "balance.terrain_landing_pitch": True, "balance.terrain_pitch_feedforward": True}
+    if delay is not None:
+        over["sim.sensor_delay"] = delay
+    seen: dict = {"pitches": set(), "walker": None}
+
+    def observe(rig, k):
+        w = rig.loop.controller
+        seen["walker"] = w
+        seen["pitches"].add(round(w.controller.inverse.pitch, 6))
+
+    _, summary, _ = run_walk(with_overrides(Config(), over), "gravity-aware", observer=observe)
+    return summary, seen
+
+
+@pytest.mark.parametrize("deg", [5.0, -5.0])
+def test_the_ramps_from_one_metre_walk_with_the_tilted_feed_forward(deg):
+    """``slope:±5@1.0`` (1 ms): 8/8 steps, travel ≥ 90 % of the plan (measured 98.5 % up,
+    100.4 % down; without the option the +5° walk falls at 10.05 s after 82 %, the −5° at
+    13.27 s). The IMU re-measures the first pitched root within 10 mrad of the ramp's
+    ±0.0873 rad (the map read 0.068 up, −0.113 down)."""
+    summary, seen = _walk(f"slope:{deg:g}@1.0")
+    assert summary["options"]["terrain_pitch_feedforward"]
+    assert not summary["fell"] and summary["steps_completed"] == 8
+    assert summary["travelled_distance"] >= 0.9 * summary["planned_distance"]
+    fixes = seen["walker"].terrain_walk.tilt_fixes
+    assert fixes, "the IMU corrected no pitched root"
+    _, _, _, psi = fixes[0]
+    assert psi == pytest.approx(math.radians(deg), abs=0.010)
+    assert any(abs(p) > 0.05 for p in seen["pitches"])  # the feed-forward was tilted
+
+
+def test_on_the_level_floor_the_option_changes_nothing():
+    """Level floor: no root is pitched, so the feed-forward's pitch stays 0 (the level form
+    bit for bit) and the IMU corrects nothing; the walk completes as without the option."""
+    summary, seen = _walk("flat")
+    assert not summary["fell"] and summary["steps_completed"] == 8
+    assert seen["pitches"] == {0.0}
+    assert seen["walker"].terrain_walk.tilt_fixes == []
