@@ -236,6 +236,59 @@ stabilizer's ZMP on a pitched root); the pattern on a slope (the LIPM along grav
 push-off that lifts the COG 22 mm a step); a search in the gravity frame (gyro) for the swing
 that the turning sole lifts.
 
+Branch terrain10 (on main 0097244): why the ankle drove the COP to the toe late in the
+first single support on the ramp, against the stabilizer's ZMP (``slope:5@1.0``, 1 ms, with
+``terrain_landing_pitch``; the root switch onto the ramp at 8.20 s, single support to
+9.00 s). Two terms outside the LIPM on the pitched root, both measured against the
+simulator's truth:
+(1) **the lean's blend**: the COG reference leans z_g tan θ = 38.4 mm over 0.48 s
+(``terrain_walk.LEAN_BLEND``), a motor-side acceleration of up to ±0.96 m/s² the pattern's
+ZMP does not carry; its deceleration half loads the hinge by M a / K_g ≈ 24 mm: true Δx_g
++25.9 mm at 8.68 s (+8.7 mm at the same phase on the level floor), 26 N m on the hinge, the
+true COP +75…+96 mm at 8.63–8.73 s while the stabilizer asked −48 mm; the DCM then lags
+(8.6 mm against its reference's 82 mm at 8.9 s) and the COP sits on the heel edge.
+(2) **the feed-forward's gravity**: ``control.feedforward`` took gravity along the pitched
+sole's −z, read the 38 mm lean as a toppling offset and commanded the motor side at x_d/1.4
+(≈ 11 mm behind) expecting an 11 mm forward deflection that never comes (on the gravity
+line the spring carries nothing); the reaction-force term then pulled it back by the
+difference. With the lean as a step at the root switch and the level feed-forward, the toe
+phase is gone (COP −5…−30 mm at 8.6–8.7 s) but the encoder COG lags its reference by 9 mm
+(+14 mm ahead on the level floor) and the true COG ends the single support 69 mm behind the
+ankle (level +25 mm): falls at 9.97 s, 57 %.
+The fix (``balance.terrain_pitch_feedforward``, with ``terrain_landing_pitch``, off): the
+pendulum inverse with gravity tilted by the root's pitch (``PendulumInverse.pitch``), the
+lean a step at the root switch (the frame's coordinates jump by it: the world COG stays
+put; the stabilizer's switch continuity sees only the usual hinge jump, −29 mm), and the
+root's pitch re-measured by the IMU (``estimation.sole_tilt``, mean over 0.15–0.3 s after
+the switch, ``terrain_walk.TILT_READ``), the lean and the feed-forward's gravity moved to
+it over 0.3–0.75 s. Why the IMU: the map's landing pitch is off by ≈ −0.02 rad on odd
+steps (0.068 for 0.087 up, −0.113 for −0.087 down; ±0.02 alternating by foot on the
+level floor, below the 3° threshold there); with the map's pitch alone the +5° walk from
+1.0 m walked on seed 0 only (seeds 1–3 fell at 11.2 s) and the −5° one fell at 11.4 s
+(13.3 s without the option); with the true pitch (oracle, diagnosis only) both walked. The
+IMU read 0.0827 / 0.0917 (up) and −0.0850 / −0.0806 rad (down) for the first two pitched
+roots. Measured (the table's command plus ``--set balance.terrain_landing_pitch=true``,
+without → with ``--set balance.terrain_pitch_feedforward=true``; 8 steps; delay 0 / 1 ms):
+
+================  ==================================  ==================================
+case              delay 0                             delay 0.001 s
+================  ==================================  ==================================
+slope:5@1.0       9.36 s, 64 % → 9.43 s, 76 %         10.05 s, 82 % → 8/8, 98.5 %
+slope:-5@1.0      8/8, 98.3 % → 8/8, 98.9 %           13.27 s, 91 % → 8/8, 100.4 %
+slope:5@0.77      7.78 s, 75 % → 7.80 s, 74 %         8.49 s, 50 % → 8.34 s, 45 %
+slope:5@0.4       7.11 s → 7.11 s                     7.07 s → 7.07 s
+flat, −5°@0.4,    unchanged to the digit (no root is pitched: the feed-forward's pitch
+±2 cm @0.77       stays 0, the level form bit for bit, and the IMU corrects nothing)
+================  ==================================  ==================================
+
+IMU seeds 0–3 (1 ms): ``slope:5@1.0`` 8/8, 98.2–98.5 % on each (without: falls at
+10.04–10.05 s, 80–82 %); ``slope:-5@1.0`` 8/8, 98.8–100.4 % (without: falls at
+11.95–13.27 s); level, −5° from 0.4 m and ±2 cm at 0.77 m as without the option on each.
+Not fixed: ``slope:5@1.0`` without the delay falls sideways at 9.43 s — the 5th sole (the
+first on the ramp) lands 14 mm further in (y 0.084 against 0.098 m with the delay), rolls
+onto its outer edge (y_COP +0.165 m from 8.75 s) and the lateral DCM runs away; the 0.77 m
+and 0.4 m starts fail at the first landing on or across the ramp's start, as before.
+
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
 

@@ -231,7 +231,9 @@ Attributes:
         map's single-support samples give under it (``TerrainWalk._landing_pitch``).
     terrain_pitch_feedforward: with ``terrain_landing_pitch``, the pendulum-inverse
         feed-forward (``control.feedforward``) runs with gravity tilted by the root sole's
-        landed pitch (``TerrainSwing.support_pitch``); level ground: unchanged.
+        pitch (``TerrainSwing.support_pitch``: the landed map pitch, re-measured by the IMU
+        early in single support), and the COG lean over a pitched root is a step at the
+        root switch (``control.terrain_walk``); level ground: unchanged.
 """
 
 from typing import Literal
