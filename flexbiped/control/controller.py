@@ -129,7 +129,8 @@ class Controller:
         self.fusion = (DeflectionFusion(self.dt, cfg.sensors.laser.spacing,
                                         cfg.belief.pendulum_length, cfg.belief, cfg.sensors.imu,
                                         cfg.sensors.laser, model, c.laser_gate,
-                                        c.laser_hold_time)
+                                        c.laser_hold_time,
+                                        foot_gyros=cfg.sensors.foot_gyros)
                        if c.estimator == "fusion" else None)
         #: The encoders-only rung's deflection: the belief's plant (``pendulum_model``).
         self.pendulum = PendulumPrediction(self.dt, cfg.belief)
@@ -283,6 +284,11 @@ class Controller:
         #: The swing sole's pitch relative to the support sole that the walker asks [rad]
         #: (toe up +; ``control.swing``: the ground's slope at the landing). 0: parallel.
         self.swing_pitch = 0.0
+        #: The swing sole's roll relative to the support sole [rad] (left side up +;
+        #: ``control.balance.landing_compliance``). 0: parallel.
+        self.swing_roll = 0.0
+        #: The share of ``lateral_tilt_compensation`` in force, 0…1 (the walker's; 1: all).
+        self.lateral_tilt_gate = 1.0
         if compiled:
             self._warm_up()
 
@@ -437,7 +443,8 @@ class Controller:
         f.update(t, self.kin.vectors, self.support, laser, valid, m.gyro,
                  m.gyro_valid, m.accel, m.accel_valid,
                  self.heading.to_support(task.item(15), task.item(16)),
-                 t0 <= t < t1, double)
+                 t0 <= t < t1, double, *((m.foot_gyro, m.foot_gyro_valid, self.kin.data.site_xmat)
+                                         if f.hinge is not None else ()))
         calibrated = t >= t1
         lad = self.ladder
         if f.n_lasers != 2 or lad.mode != "two-lasers":  # (the common case changes nothing)
@@ -631,7 +638,7 @@ class Controller:
             # Δy_g, unseen by the encoders; the y command follows it (bounded, β-weighted)
             # instead of pulling the encoder COG back against the tipping.
             lim = self.lateral_tilt_limit
-            self.dy_g = self.beta * max(-lim, min(lim, self._dy_held))
+            self.dy_g = self.beta * self.lateral_tilt_gate * max(-lim, min(lim, self._dy_held))
             task[4] += self.dy_g
         # The reaction force (21), F_reac,x = −K_g Δx_g, enters (22) as −K_r F_reac
         # (relative to the deflection the feed-forward expects).
@@ -639,6 +646,7 @@ class Controller:
         # row 2 of R_swing_shank (rows 6-8 of the geometry are its columns)
         q_pitch, q_roll = level_angles_from_row(V.item(6, 2), V.item(7, 2), V.item(8, 2))
         q_pitch -= self.swing_pitch  # the walker's swing-sole pitch (control.swing; toe up +)
+        q_roll += self.swing_roll  # the landed sole's roll (balance.landing_compliance)
         b = self.beta
         # Support-side ankle motor carries the spring torque k_θ Δq (forward lean +);
         # weighted by β like the reaction force, so a laser fault fades it out.

@@ -223,6 +223,9 @@ Attributes:
         sole — the sole's pitch to the world from the pelvis gyro, the encoders and the
         ankle torque (``control.estimation.sole_tilt``), the COG reference and the
         stabilizer's measured COG moved by z_g tan ψ along the sole (``control.walker``).
+    landing_compliance: beyond the paper (issue 16): in double support the landed ankle's roll
+        turns its sole onto the ground while the DOB's COP estimate sits on one edge
+        (``control.balance.landing_compliance``).
     terrain_cog_follows_search: with ``terrain_swing``, in double support the COG height
         follows the late search's depth until the foot lands (``TerrainSwing.
         cog_follows_search``; off: it steps by the landed height at a landing inside the
@@ -274,6 +277,7 @@ class BalanceParams(StrictModel):
     terrain_swing: bool = False
     terrain_lean: bool = False
     terrain_cog_follows_search: bool = False
+    landing_compliance: bool = False
     terrain_landing_pitch: bool = False
     terrain_pitch_feedforward: bool = False
     lift_off_hold: bool = True
