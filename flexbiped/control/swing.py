@@ -287,7 +287,12 @@ IMU seeds 0–3 (1 ms): ``slope:5@1.0`` 8/8, 98.2–98.5 % on each (without: fal
 Not fixed: ``slope:5@1.0`` without the delay falls sideways at 9.43 s — the 5th sole (the
 first on the ramp) lands 14 mm further in (y 0.084 against 0.098 m with the delay), rolls
 onto its outer edge (y_COP +0.165 m from 8.75 s) and the lateral DCM runs away; the 0.77 m
-and 0.4 m starts fail at the first landing on or across the ramp's start, as before.
+and 0.4 m starts fail at the first landing on or across the ramp's start, as before (at
+0.77 m the first landing on the ramp, pitched 0.102, strikes at 1.4 kN, both feet leave the
+ground at 7.2 s, and the IMU read in that bounce gives 0.052 rad). Tried and dropped: reading
+the IMU only while the sole rests (``SoleTilt.rate`` < 0.1 rad/s, ≥ 75 samples): too few
+samples on the ramps from 1.0 m, no correction, and both fell again (12.78 s up, 11.40 s
+down, 1 ms).
 
 All positions are support-foot frame [m], times log time [s]. Nothing here reads the simulator.
 """
