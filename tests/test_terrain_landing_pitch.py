@@ -141,7 +141,8 @@ def test_the_first_landing_on_a_ramp_comes_down_pitched_to_it():
     """``slope:5@1.0``: the 5th landing (x = 1.125 m, sole 1.035–1.255 m) is the first on the
     ramp, from a level support sole: its pitch target at the touchdown lies within 0.025 rad
     of the ramp's 0.087 (measured 0.070; without the option 0), the landings before it on
-    the level floor stay level. The walk still falls (10.1 s against 9.5 s without)."""
+    the level floor stay level (with ``terrain_pitch_feedforward``, on by default, the walk
+    completes: ``tests/test_terrain_pitch_feedforward.py``)."""
     summary, pitches = _walk_pitches("slope:5@1.0")
     assert summary["options"]["terrain_landing_pitch"]
     assert pitches[5] == pytest.approx(math.radians(5.0), abs=0.025)

@@ -255,7 +255,8 @@ difference. With the lean as a step at the root switch and the level feed-forwar
 phase is gone (COP −5…−30 mm at 8.6–8.7 s) but the encoder COG lags its reference by 9 mm
 (+14 mm ahead on the level floor) and the true COG ends the single support 69 mm behind the
 ankle (level +25 mm): falls at 9.97 s, 57 %.
-The fix (``balance.terrain_pitch_feedforward``, with ``terrain_landing_pitch``, off): the
+The fix (``balance.terrain_pitch_feedforward``, on with ``terrain_landing_pitch`` and an IMU;
+``terrain_landing_pitch`` itself stays off by default): the
 pendulum inverse with gravity tilted by the root's pitch (``PendulumInverse.pitch``), the
 lean a step at the root switch (the frame's coordinates jump by it: the world COG stays
 put; the stabilizer's switch continuity sees only the usual hinge jump, −29 mm), and the
@@ -268,7 +269,7 @@ level floor, below the 3° threshold there); with the map's pitch alone the +5°
 (13.3 s without the option); with the true pitch (oracle, diagnosis only) both walked. The
 IMU read 0.0827 / 0.0917 (up) and −0.0850 / −0.0806 rad (down) for the first two pitched
 roots. Measured (the table's command plus ``--set balance.terrain_landing_pitch=true``,
-without → with ``--set balance.terrain_pitch_feedforward=true``; 8 steps; delay 0 / 1 ms):
+``--set balance.terrain_pitch_feedforward=false`` → without it; 8 steps; delay 0 / 1 ms):
 
 ================  ==================================  ==================================
 case              delay 0                             delay 0.001 s

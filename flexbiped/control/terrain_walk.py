@@ -113,6 +113,15 @@ class TerrainWalk:
         #: (t, step, map pitch, IMU pitch) [rad] of each correction (telemetry)
         self.tilt_fixes: list[tuple[float, int, float, float]] = []
 
+    @property
+    def tilted(self) -> bool:
+        """The pitched root's gravity in force (``pitch_feedforward`` and the IMU's tilt
+        running: its gyro bias learnt in the standing window). Without an IMU the map's
+        pitch alone is ≈ 0.02 rad off and the tilted feed-forward with it made the −5° ramp
+        from 1.0 m fall earlier (11.4 s against 13.3 s, 1 ms): the lean blends in and the
+        feed-forward stays level, as ``terrain_landing_pitch`` alone."""
+        return self.tilt is not None and self.tilt.ready
+
     def observe(self, m) -> None:
         """The IMU's sole tilt, one period (``pitch_feedforward``; the walker calls it with
         the measurement before :meth:`update`): the gyro, the rigid beam direction and the
@@ -154,7 +163,7 @@ class TerrainWalk:
             self._lean_blend = (self.lean_x, self._z_g * math.tan(ts.support_pitch), t)
             self._t_root, self._tilt_fix = t, None
             self._tilt_sum, self._tilt_n = 0.0, 0
-            if ts.pitch_feedforward and c.inverse.pitch != ts.support_pitch:
+            if self.tilted and c.inverse.pitch != ts.support_pitch:
                 # the new root's gravity in the feed-forward (``control.feedforward``)
                 c.inverse = replace(c.inverse, pitch=ts.support_pitch)
             ts.lift_off(t, ph.step, z0, 0.0, ph.t1 + self.start, ph.t1 - ph.t0,
@@ -275,7 +284,7 @@ class TerrainWalk:
             a, b, t0 = self._lean_blend
             # with the tilted feed-forward a step at the root switch (the world COG stays
             # where it is: the new frame's coordinates jump by the lean), else blended
-            fraction = 0.0 if ts.pitch_feedforward and LEAN_STEP else LEAN_BLEND
+            fraction = 0.0 if self.tilted and LEAN_STEP else LEAN_BLEND
             if fraction > 0.0:
                 w, dw, ddw = blend((t - t0) / (fraction * (ph.t1 - ph.t0)))
                 r = 1.0 / (fraction * (ph.t1 - ph.t0))

@@ -236,7 +236,9 @@ Attributes:
         feed-forward (``control.feedforward``) runs with gravity tilted by the root sole's
         pitch (``TerrainSwing.support_pitch``: the landed map pitch, re-measured by the IMU
         early in single support), and the COG lean over a pitched root is a step at the
-        root switch (``control.terrain_walk``); level ground: unchanged.
+        root switch (``control.terrain_walk``); on by default (it acts only with
+        ``terrain_landing_pitch`` and a running IMU, and only on a pitched root: level
+        ground unchanged to the digit); false: ``terrain_landing_pitch`` as it was.
 """
 
 from typing import Literal
@@ -279,7 +281,7 @@ class BalanceParams(StrictModel):
     terrain_cog_follows_search: bool = False
     landing_compliance: bool = False
     terrain_landing_pitch: bool = False
-    terrain_pitch_feedforward: bool = False
+    terrain_pitch_feedforward: bool = True
     lift_off_hold: bool = True
     hold_fraction: Positive = Field(default=0.5, le=1.0)
     hold_lag_factor: Positive = Field(default=1.0, le=10.0)
