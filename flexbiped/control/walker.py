@@ -296,9 +296,12 @@ class Walker:
         if self.terrain is not None and b.terrain_landing_pitch:
             # the landing pitched to the map's line, the COG leaning over the pitched root
             self.terrain.landing_pitch = self.terrain.cog_lean = True
+            # the feed-forward through the ankle with gravity tilted by the landed pitch
+            self.terrain.pitch_feedforward = b.terrain_pitch_feedforward
         #: The walker's side of those swings (``control.terrain_walk``), or None.
         self.terrain_walk = (TerrainWalk(self.terrain, self.controller, self._replan_landing,
-                                         start, self._heel, self._toe, self._ell, self._z_g)
+                                         start, self._heel, self._toe, self._ell, self._z_g,
+                                         self.calibrate)
                              if self.terrain is not None else None)
         #: The COG lean over a tilted support sole (``control.balance.terrain_lean``; issue
         #: 16), or None; ``tilt`` its sole-tilt estimate (``estimation.sole_tilt``), or None.
@@ -354,6 +357,8 @@ class Walker:
                                                    self.terrain.cog_follows_search),
                 "terrain_landing_pitch": bool(self.terrain is not None and
                                               self.terrain.landing_pitch),
+                "terrain_pitch_feedforward": bool(self.terrain is not None and
+                                                  self.terrain.pitch_feedforward),
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
@@ -405,6 +410,8 @@ class Walker:
         lean = self.lean
         if lean is not None:
             lean.update(m, c)
+        if self.terrain_walk is not None:  # the IMU's tilt of a pitched root (terrain_walk)
+            self.terrain_walk.observe(m)
         if c.ladder.stop and self.stopped_at is None:  # control.modes: the safe stop
             self._stop(t, k, ph)
         b = self.bal
