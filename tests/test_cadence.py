@@ -495,7 +495,9 @@ def test_agile_preset_walks_the_fastest_cadence():
 
 @pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
                    "× 0.35 m, in the final stance after its 10 steps (branch cadence6; the "
-                   "closing step adapted out to the widest step)")
+                   "closing step adapted out to the widest step); it walks with "
+                   "controller.odometry = 'imu' (next test), which costs the preset's early "
+                   "backward push 0.5 N s")
 def test_agile_preset_walks_the_fastest_longest_cell():
     """0.35 m at 0.4 s + 0.2 s (0.58 m/s): the preset falls at 8.86 s, in the final double
     support, travel 0.86 (measured, branch cadence6; step 8 before
@@ -503,6 +505,31 @@ def test_agile_preset_walks_the_fastest_longest_cell():
     s = _preset_walk(0.4, 0.2, 0.35)
     assert not s["fell"]
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+
+
+def test_the_fastest_longest_cell_walks_with_the_gyro_heading():
+    """The cause of the fall at 0.4 s + 0.2 s × 0.35 m (branch cadence7): the support feet
+    turn on their bushes, and on the straight gait the controller's frame keeps yaw 0
+    (``controller.odometry = "auto"`` → ``plan``). The hip yaws held at zero land each swing
+    foot at the pelvis's yaw, so the turn accumulates: the support foot turned by −2.5, +5.1,
+    −2.4, +6.6, −4.1, −13.2° in single supports 5–10, the landed feet stood at +9.8, +14.2°,
+    the heading ended 23.8° off and the lateral DCM error at touchdown grew from ≤ 1.1 cm
+    (steps 1–5) to 8.4, 9.5, 16.5 cm: the step adaptation chased that drift out to the widest
+    closing step. With the gyro's heading (``controller.odometry = "imu"``,
+    ``control.heading``) the plan is turned into the measured frame and the hip-yaw rows
+    land the swing foot on the plan's yaw: turns within single support ≤ 1.7°, the heading
+    ends 1.0° off, no lateral step is adapted, and the cell walks (travel 0.998; the
+    preset's grid 25 of 25, the paper's gait 99.2 % and 1.31 mm band RMS). The truth: the
+    summary's heading error (the sim's final pose against the plan)."""
+    s = _preset_walk(0.4, 0.2, 0.35, **{"controller.odometry": "imu"})
+    assert not s["fell"] and s["steps_completed"] == 10
+    assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+    assert abs(s["heading_error_deg"]) < 3.0
+    planned = np.array(s["landings_planned"])
+    landed = np.array(s["landings"])
+    assert np.abs(landed[:, 1] - planned[:, 1]).max() < 0.01  # no lateral adaptation
+    s_plan = _preset_walk(0.4, 0.2, 0.35)  # the preset's own odometry: yaw 0
+    assert s_plan["fell"] and abs(s_plan["heading_error_deg"]) > 10.0
 
 
 def test_swing_momentum_feedforward_keeps_the_spring_unloaded():
