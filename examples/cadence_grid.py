@@ -302,39 +302,39 @@ stabilizer's ZMP; now in the preset: 24). Also measured: the preset with
 The paper's gait (8 steps) with the preset: travel 0.9715, band RMS 1.30 mm (before: 0.971,
 3.47 mm).
 
-Branch cadence7 (main 9195485, 1 ms): the preset with the gyro's heading
-(``'{"config": "examples/configs/agile_walking.toml", "controller.odometry": "imu"}'``):
-25 of 25, travel 0.98-1.00. The preset alone falls at 0.4 s + 0.2 s x 0.35 m because the
-support feet turn on their bushes and the straight gait's frame keeps yaw 0 (the README's
-"The fastest longest cell"). Not in the preset: the push table's early backward cell drops
-from 10 to 9.5 N s.
+Branch cadence7 (main 9195485, 1 ms): ``imu``: the preset as it was with the gyro's heading
+(``"controller.odometry": "imu"``); ``heading``: and ``balance.heading_pelvis_on_support``
+(both now in the preset: 25 of 25; the preset before them 24, its 0.4 s + 0.2 s × 0.35 m cell
+fell at 8.86 s). The cause: the support feet turn on their bushes, and the straight gait's
+frame kept yaw 0 (the README's "The fastest longest cell"). ``imu`` alone lost the push
+table's early backward cell (9.5 N s); ``heading`` keeps it (10).
 
-    Ts + Td       L     imu
-    0.4+0.2       0.10  ok 0.99 2.3
-    0.4+0.2       0.20  ok 0.98 2.9
-    0.4+0.2       0.25  ok 0.99 3.4
-    0.4+0.2       0.30  ok 0.99 3.5
-    0.4+0.2       0.35  ok 1.00 4.1
-    0.5333+0.2667 0.10  ok 0.99 2.5
-    0.5333+0.2667 0.20  ok 0.99 4.1
-    0.5333+0.2667 0.25  ok 0.99 5.1
-    0.5333+0.2667 0.30  ok 0.99 6.2
-    0.5333+0.2667 0.35  ok 0.99 7.0
-    0.6667+0.3333 0.10  ok 0.99 0.7
-    0.6667+0.3333 0.20  ok 0.99 2.2
-    0.6667+0.3333 0.25  ok 0.98 3.6
-    0.6667+0.3333 0.30  ok 0.99 4.3
-    0.6667+0.3333 0.35  ok 0.99 5.5
-    0.8+0.4       0.10  ok 0.99 2.0
-    0.8+0.4       0.20  ok 1.00 1.4
-    0.8+0.4       0.25  ok 0.99 1.3
-    0.8+0.4       0.30  ok 0.99 2.4
-    0.8+0.4       0.35  ok 0.99 3.2
-    0.6+0.2       0.10  ok 0.99 3.3
-    0.6+0.2       0.20  ok 0.99 5.0
-    0.6+0.2       0.25  ok 0.99 5.7
-    0.6+0.2       0.30  ok 0.99 6.8
-    0.6+0.2       0.35  ok 1.00 7.4
+    Ts + Td       L     imu          heading
+    0.4+0.2       0.10  ok 0.99 2.3  ok 0.99 2.3
+    0.4+0.2       0.20  ok 0.98 2.9  ok 0.98 2.9
+    0.4+0.2       0.25  ok 0.99 3.4  ok 0.99 3.2
+    0.4+0.2       0.30  ok 0.99 3.5  ok 0.99 3.5
+    0.4+0.2       0.35  ok 1.00 4.1  ok 0.99 4.3
+    0.5333+0.2667 0.10  ok 0.99 2.5  ok 0.99 2.4
+    0.5333+0.2667 0.20  ok 0.99 4.1  ok 0.99 4.1
+    0.5333+0.2667 0.25  ok 0.99 5.1  ok 0.99 5.2
+    0.5333+0.2667 0.30  ok 0.99 6.2  ok 0.99 6.1
+    0.5333+0.2667 0.35  ok 0.99 7.0  ok 0.99 6.9
+    0.6667+0.3333 0.10  ok 0.99 0.7  ok 0.99 0.7
+    0.6667+0.3333 0.20  ok 0.99 2.2  ok 0.99 2.2
+    0.6667+0.3333 0.25  ok 0.98 3.6  ok 0.99 3.7
+    0.6667+0.3333 0.30  ok 0.99 4.3  ok 0.99 4.4
+    0.6667+0.3333 0.35  ok 0.99 5.5  ok 0.99 5.5
+    0.8+0.4       0.10  ok 0.99 2.0  ok 0.99 1.9
+    0.8+0.4       0.20  ok 1.00 1.4  ok 1.00 1.5
+    0.8+0.4       0.25  ok 0.99 1.3  ok 0.99 1.3
+    0.8+0.4       0.30  ok 0.99 2.4  ok 0.99 2.4
+    0.8+0.4       0.35  ok 0.99 3.2  ok 0.99 3.2
+    0.6+0.2       0.10  ok 0.99 3.3  ok 0.99 3.3
+    0.6+0.2       0.20  ok 0.99 5.0  ok 0.99 5.0
+    0.6+0.2       0.25  ok 0.99 5.7  ok 0.99 5.7
+    0.6+0.2       0.30  ok 0.99 6.8  ok 1.00 6.8
+    0.6+0.2       0.35  ok 1.00 7.4  ok 1.00 7.4
 """
 
 import json

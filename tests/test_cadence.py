@@ -394,6 +394,11 @@ def test_swing_ankle_rate_restarts_at_a_root_switch_and_fades_on_the_floor():
     assert abs(off) < 0.01 * 100.0 / 1600.0
 
 
+#: The agile preset as it was before branch cadence7 (no gyro heading): the tests that pin a
+#: mechanism or a fall measured on it keep it.
+HEADING_OFF = {"controller.odometry": "auto", "balance.heading_pelvis_on_support": False}
+
+
 #: The agile preset (``examples/configs/agile_walking.toml``) on a cadence cell.
 def _preset_walk(ss, ds, length, observer=None, **over):
     from pathlib import Path
@@ -432,7 +437,7 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
                                                        "balance.step_adaptation": False,
                                                        "gait.swing_momentum": False,
                                                        "balance.load_share_from_zmp_cmd":
-                                                       False})
+                                                       False, **HEADING_OFF})
         ks = np.array([k for k, _ in seen])
         pitch = np.array([p for _, p in seen])
         return s, pitch[(ks > 2000) & (ks < 3800)]
@@ -464,7 +469,8 @@ def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence()
     RMS 3.6 mm. (The preset as it was then, without ``gait.swing_momentum``: with it the
     cell walks, travel 0.97; and without ``balance.load_share_from_zmp_cmd``: with that but
     not the swing-momentum pattern the cell falls, branch cadence6.)"""
-    old = {"gait.swing_momentum": False, "balance.load_share_from_zmp_cmd": False}
+    old = {"gait.swing_momentum": False, "balance.load_share_from_zmp_cmd": False,
+           **HEADING_OFF}
     s = _preset_walk(0.4, 0.2, 0.30, **old)
     assert s["options"]["step_adaptation"]
     assert not s["fell"] and s["steps_completed"] == 10
@@ -489,25 +495,24 @@ def test_agile_preset_walks_the_fastest_cadence():
     assert s["options"]["swing_momentum"]
     assert not s["fell"] and s["steps_completed"] == 10
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
-    s_off = _preset_walk(0.4, 0.2, 0.25, **{"gait.swing_momentum": False})
+    s_off = _preset_walk(0.4, 0.2, 0.25, **{"gait.swing_momentum": False, **HEADING_OFF})
     assert s_off["fell"]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15 item 3: the preset falls at 0.4 s + 0.2 s "
-                   "× 0.35 m, in the final stance after its 10 steps (branch cadence6; the "
-                   "closing step adapted out to the widest step); it walks with "
-                   "controller.odometry = 'imu' (next test), which costs the preset's early "
-                   "backward push 0.5 N s")
 def test_agile_preset_walks_the_fastest_longest_cell():
-    """0.35 m at 0.4 s + 0.2 s (0.58 m/s): the preset falls at 8.86 s, in the final double
-    support, travel 0.86 (measured, branch cadence6; step 8 before
-    ``balance.load_share_from_zmp_cmd``, step 6 without the swing-momentum pattern)."""
+    """0.35 m at 0.4 s + 0.2 s (0.58 m/s), 10 steps: with the gyro's heading
+    (``controller.odometry = "imu"``, ``balance.heading_pelvis_on_support``, in the preset
+    since branch cadence7) it walks (measured: travel 0.994, heading 0.4° off, band RMS
+    4.3 mm). Without them it fell at 8.86 s, in the final double support, travel 0.86
+    (branch cadence6; the next test)."""
     s = _preset_walk(0.4, 0.2, 0.35)
-    assert not s["fell"]
+    assert s["options"]["heading_pelvis_on_support"]
+    assert not s["fell"] and s["steps_completed"] == 10
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
+    assert abs(s["heading_error_deg"]) < 3.0
 
 
-def test_the_fastest_longest_cell_walks_with_the_gyro_heading():
+def test_the_fastest_longest_cell_fell_because_the_feet_turn():
     """The cause of the fall at 0.4 s + 0.2 s × 0.35 m (branch cadence7): the support feet
     turn on their bushes, and on the straight gait the controller's frame keeps yaw 0
     (``controller.odometry = "auto"`` → ``plan``). The hip yaws held at zero land each swing
@@ -519,16 +524,16 @@ def test_the_fastest_longest_cell_walks_with_the_gyro_heading():
     ``control.heading``) the plan is turned into the measured frame and the hip-yaw rows
     land the swing foot on the plan's yaw: turns within single support ≤ 1.7°, the heading
     ends 1.0° off, no lateral step is adapted, and the cell walks (travel 0.998; the
-    preset's grid 25 of 25, the paper's gait 99.2 % and 1.31 mm band RMS). The truth: the
-    summary's heading error (the sim's final pose against the plan)."""
-    s = _preset_walk(0.4, 0.2, 0.35, **{"controller.odometry": "imu"})
+    preset's grid 25 of 25). The truth: the summary's heading error (the sim's final pose
+    against the plan). The gyro's heading alone, the pelvis still servoed to the world."""
+    s = _preset_walk(0.4, 0.2, 0.35, **{"balance.heading_pelvis_on_support": False})
     assert not s["fell"] and s["steps_completed"] == 10
     assert s["travelled_distance"] >= 0.9 * s["planned_distance"]
     assert abs(s["heading_error_deg"]) < 3.0
     planned = np.array(s["landings_planned"])
     landed = np.array(s["landings"])
     assert np.abs(landed[:, 1] - planned[:, 1]).max() < 0.01  # no lateral adaptation
-    s_plan = _preset_walk(0.4, 0.2, 0.35)  # the preset's own odometry: yaw 0
+    s_plan = _preset_walk(0.4, 0.2, 0.35, **HEADING_OFF)  # the straight gait's frame: yaw 0
     assert s_plan["fell"] and abs(s_plan["heading_error_deg"]) > 10.0
 
 
@@ -601,7 +606,7 @@ def test_swing_follows_lean_lands_without_a_jump_and_loads_sooner():
         cfg = with_overrides(load_config(preset), {
             "gait.steps": 10, "gait.single_support": 0.4, "gait.double_support": 0.2,
             "gait.step_length": 0.25, "gait.swing_follows_lean": on,
-            "gait.swing_momentum": False})
+            "gait.swing_momentum": False, **HEADING_OFF})
         cols, s, _ = run_walk(cfg, "gravity-aware")
         assert s["options"]["swing_follows_lean"] is on
         jumps, delays = [], []
@@ -646,7 +651,7 @@ def test_swing_leg_momentum_puts_the_cop_behind_the_lipm_zmp_at_fast_cadence():
     def shift(ss, ds, steps):
         cfg = with_overrides(load_config(preset), {
             "gait.steps": steps, "gait.single_support": ss, "gait.double_support": ds,
-            "gait.step_length": 0.25, "gait.swing_momentum": False})
+            "gait.step_length": 0.25, "gait.swing_momentum": False, **HEADING_OFF})
         cols, _, _ = run_walk(cfg, "gravity-aware")
         t, x, z = cols["t"], cols["x_com_true"], cols["z_com_true"]
         dt = t[1] - t[0]

@@ -78,6 +78,10 @@ def test_propose_solves_for_the_landing_that_pays_for_the_braking():
     assert with_swing[1] == plain[1]
 
 
+#: The agile preset as it was before branch cadence7 (no gyro heading).
+HEADING_OFF = {"controller.odometry": "auto", "balance.heading_pelvis_on_support": False}
+
+
 def _preset_push(impulse: float, **over):
     """(columns, summary) of the agile preset's 4-step walk pushed backward for 0.2 s early
     in single support (``examples/push_table.py``'s cell: 3.5 s, step 2's single support
@@ -116,8 +120,9 @@ def test_load_share_from_the_stabilizers_zmp_saves_the_early_backward_push():
     DCM behind the front sole's heel: the robot falls backward. With the share from the
     stabilizer's ZMP (``balance.load_share_from_zmp_cmd``) the DCM is over the front sole at
     the lift-off and the walk goes on."""
-    cols_off, off = _preset_push(10.0, **{"balance.load_share_from_zmp_cmd": False})
-    cols_on, on = _preset_push(10.0)
+    cols_off, off = _preset_push(10.0, **{"balance.load_share_from_zmp_cmd": False,
+                                          **HEADING_OFF})
+    cols_on, on = _preset_push(10.0, **HEADING_OFF)
     assert on["options"]["load_share_from_zmp_cmd"]
     assert off["fell"] and not on["fell"], (off["fall_reason"], on["fall_reason"])
     assert on["travelled_distance"] > 0.6 * on["planned_distance"]
@@ -125,3 +130,19 @@ def test_load_share_from_the_stabilizers_zmp_saves_the_early_backward_push():
     assert xi < heel - 0.01  # measured: 0.105 against 0.133 m
     xi, heel = _true_dcm_and_front_heel(cols_on, 4.6)
     assert xi > heel  # measured: 0.147 against 0.136 m
+
+
+@pytest.mark.slow
+def test_pelvis_held_on_the_support_foot_keeps_it_from_turning_after_a_push():
+    """10 N s backward early in single support with the gyro's heading
+    (``controller.odometry = "imu"``, branch cadence7). With the pelvis yaw servoed to the
+    world through the support hip yaw, the next support foot (right, 4.6–5.4 s) turns on its
+    bushes from +2.4 to +20.9° (+41° at most: the servo's reaction turns the foot further
+    while the load is on its edge) and the robot falls (6.11 s). Held to the support foot
+    (``balance.heading_pelvis_on_support``, in the preset) the walk goes on with the heading
+    0.04° off. The truth: the sim's fall and final pose."""
+    _, off = _preset_push(10.0, **{"balance.heading_pelvis_on_support": False})
+    _, on = _preset_push(10.0)
+    assert on["options"]["heading_pelvis_on_support"]
+    assert off["fell"] and not on["fell"], (off["fall_reason"], on["fall_reason"])
+    assert abs(on["heading_error_deg"]) < 2.0 < abs(off["heading_error_deg"])

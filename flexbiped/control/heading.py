@@ -80,6 +80,9 @@ class HeadingTask:
         self._kv = (float(null_Kv[0]), float(null_Kv[6]))
         self.active = False
         self.yaw_error = (0.0, 0.0)
+        #: single support: the pelvis yaw held relative to the support foot (its plan's yaw)
+        #: instead of the world's (``balance.heading_pelvis_on_support``, set by the walker)
+        self.pelvis_on_support = False
         self._q = np.zeros(12)
         self._w = np.zeros(12)
         self._walking = False  # the reference has entered its first single support
@@ -179,7 +182,9 @@ class HeadingTask:
         pel_rel, sw_rel = kin.yaws()
         sup_yaw, sw_yaw, sw_rate, sw_acc, pel_yaw, pel_rate, pel_acc = (float(v) for v in yaw)
         if ref.phase == "single":
-            e_p = _wrap(pel_rel - (pel_yaw - psi))
+            # pelvis_on_support: held to the support foot's planned yaw, not the world's
+            ref_rel = pel_yaw - (sup_yaw if self.pelvis_on_support else psi)
+            e_p = _wrap(pel_rel - ref_rel)
             e_f = _wrap((sw_yaw - psi) - sw_rel)
         elif not self._walking:  # the standing start: the pelvis held midway (the gyro's
             e_p, e_f = _wrap(pel_rel - 0.5 * sw_rel), 0.0  # bias is taken while it is still)

@@ -225,6 +225,7 @@ class Walker:
         self.estimator = DcmStabilizer(self.omega, b.dcm_gain, b.dcm_filter_cutoff, dt,
                                        b.max_offset, compiled=compiled)
         self.adapter = StepAdapter(b, self.omega)
+        self.controller.heading.pelvis_on_support = bool(b.heading_pelvis_on_support)
         #: A_x/(M g) [s²] of the swing leg's momentum for step adaptation's prediction
         #: (``balance.adaptation_swing_momentum``), or None
         self._adapt_swing = None
@@ -348,6 +349,7 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "adaptation_swing_momentum": self._adapt_swing is not None,
+                "heading_pelvis_on_support": bool(b.heading_pelvis_on_support),
                 "load_share_from_zmp_cmd": self._share_from_cmd,
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "front_foot_follows_lean": self._lower_front,

@@ -208,6 +208,16 @@ Attributes:
         shortening; ``control.balance.step_adaptation``). Measured (branch cadence6, agile
         preset, 10 N s backward early in single support): step 2 lands at 0.195 m instead
         of 0.213 m and the robot still falls (5.91 s); not in the preset.
+    heading_pelvis_on_support: with the yaw rows active (``controller.odometry`` ``imu``,
+        ``control.heading``), in single support the pelvis yaw is held to the support foot's
+        planned yaw instead of the world's; the swing foot still lands on the plan's world
+        yaw (issue 15, branch cadence7). The support hip yaw then puts no yaw moment on the
+        floor: a pelvis servoed to the world turns it through the support hip yaw, and its
+        reaction turns the support foot on its bushes further when the foot's friction
+        moment drops (the load on one edge). Measured (agile preset with ``odometry =
+        "imu"``, 10 N s backward early in single support): the support foot turned +2.4 →
+        +20.9° in the next single support (+41° at most) and the robot fell (6.11 s); with
+        this option the walk ends with the heading 0.04° off. Off by default.
     load_share_from_zmp_cmd: with ``gait.double_support_load``, the front foot's share of
         the weight in double support follows the ZMP the stabilizer asks for (the plan's
         ZMP plus its offset δp) instead of the plan's ZMP: the lever rule of the ZMP the
@@ -287,6 +297,7 @@ class BalanceParams(StrictModel):
     adaptation_threshold: NonNegative = Field(default=0.03, le=0.5)
     adaptation_swing_momentum: bool = False
     load_share_from_zmp_cmd: bool = False
+    heading_pelvis_on_support: bool = False
     adaptation_min_remaining: NonNegative = Field(default=0.12, le=2.0)
     adaptation_start: NonNegative = Field(default=0.15, le=2.0)
     adaptation_zmp_fraction: Positive = Field(default=0.5, le=1.0)
