@@ -349,6 +349,7 @@ class Walker:
                 "switch_continuity": bool(b.dcm_feedback and b.switch_continuity),
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "adaptation_swing_momentum": self._adapt_swing is not None,
+                "odometry": self.controller.heading.odometry.mode,
                 "heading_pelvis_on_support": bool(b.heading_pelvis_on_support),
                 "load_share_from_zmp_cmd": self._share_from_cmd,
                 "replan_at_touchdown": b.replan_at_touchdown,
