@@ -28,8 +28,39 @@ per axis, 1 kHz), and replays a hinge filter on the recording:
 The noise figures and windows are chosen on this same recording: the numbers are an
 optimistic bound, not a validated design.
 
-Run: ``PYTHONPATH=. python examples/foot_gyro_feasibility.py [--sensor-delay S] [--seeds N]``
-(one walk, ≈ 15 s, then the replay).
+**The beams with the sole's pitch** (``--beams``, :func:`beam_study`): could the lasers be
+used every period, with a beam model that knows the root sole's pitch ψ (from the foot gyro),
+so that they bound the pelvis gyro's drift? The study gives the beams the simulator's *true*
+ψ (any foot-gyro ψ is worse) and solves the exact rigid kinematics of the two beams
+(:func:`beam_distance`: the hinge about the sole's y at the hinge height, the sole's pose on
+the floor, the beam's floor distance −p_z/u_z) for the hinge and the sole's roll χ (which the
+two beams see: 0.05 mrad RMS off the true roll). Seeds 0–3 of the walk (1 ms), hinge error
+[mrad] / Δx_g error [mm] RMS over the pattern, the same on every seed to ±0.01:
+
+========================================================  =============  ============
+the sole's pose in the beam model                         hinge [mrad]   Δx_g [mm]
+========================================================  =============  ============
+today's fusion ((1 + ρ) Δθ + φ_load; in the loop)         0.83–0.84      0.418–0.425
+ψ = 0 (a rigid flat foot)                                 1.27–1.30      0.622–0.634
+true ψ, about the sole point                              0.67           0.342–0.345
+true ψ, about the toe / heel bush line by its sign        0.66–0.67      0.342–0.346
+true ψ and the true height of the sole point              0.10           0.035
+========================================================  =============  ============
+
+So the exact pivot model with the true ψ (0.34 mm) does **not** beat the foot-gyro filter in
+the loop (0.16–0.22 mm, 8 seeds), and is worse than today's fusion mid single support
+(0.71 against 0.27 mrad; the fusion's φ_load models the bushes' sinking there). What the
+beams miss is the **sole point's height** on its bushes: 0.27 mm RMS over the walk, +0.66 ±
+0.41 mm in the first 0.1 s after a switch, +0.35 mm 0.1–0.25 s into single support (the
+foot rolling on a bush edge, χ 6–8 mrad RMS), −0.07 mm late in single support; a 0.27 mm
+height is 0.6 mrad of hinge at the beams' 0.44 m lever. The pivot line explains little of it
+(0.23 mm RMS off). Even a height model fitted *on the truth* (z = 0.036 |χ| + 0.127 ψ⁺ −
+0.032 ψ⁻ − 0.3 mm; seed 0, checked on seed 1) leaves 0.12 mm of height and gives 0.29 mrad /
+0.139 mm with the true ψ — not well below the filter's 0.17 mm, with a fitted model, before
+any foot-gyro error in ψ. No sensor on the robot measures the sole's height.
+
+Run: ``PYTHONPATH=. python examples/foot_gyro_feasibility.py [--sensor-delay S] [--seeds N]
+[--seed K] [--beams]`` (one walk, ≈ 15 s, then the replay or the beam study).
 """
 
 from __future__ import annotations
@@ -41,7 +72,7 @@ import mujoco
 import numpy as np
 
 from flexbiped.cli.options import build, fault_overrides, sensing_overrides
-from flexbiped.model.names import FOOT_BODIES, SOLE_SITES
+from flexbiped.model.names import FLEX_JOINTS, FOOT_BODIES, SOLE_SITES
 from flexbiped.params.sensors import ImuParams
 from flexbiped.sim.walk import run_walk
 
@@ -50,7 +81,8 @@ def record(delay: float | None, seed: int | None = None) -> dict[str, np.ndarray
     """One walk (``seed``: the simulated sensors' noise stream, ``sim.seed``): per period the
     controller's signals and the simulator's truth."""
     cfg = build(None, {**sensing_overrides(delay), **fault_overrides(seed)})
-    rows: dict[str, list] = {k: [] for k in ("t", "support", "dq", "gyro", "Qr", "wf")}
+    rows: dict[str, list] = {k: [] for k in ("t", "support", "dq", "gyro", "Qr", "wf", "laser",
+                                             "V", "R_sole", "p_sole", "hinge")}
     ids: dict = {}
 
     def observe(rig, k):
@@ -59,6 +91,10 @@ def record(delay: float | None, seed: int | None = None) -> dict[str, np.ndarray
             ids["foot"] = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in FOOT_BODIES]
             ids["sole"] = [mujoco.mj_name2id(c.model, mujoco.mjtObj.mjOBJ_SITE, s)
                            for s in SOLE_SITES]
+            ids["true_sole"] = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s)
+                                for s in SOLE_SITES]
+            ids["hinge"] = [int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)])
+                            for j in FLEX_JOINTS]
         meas = rig.loop.measurement
         rows["t"].append(meas.t)
         rows["support"].append(1 if c.support == "left" else 0)
@@ -72,6 +108,13 @@ def record(delay: float | None, seed: int | None = None) -> dict[str, np.ndarray
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, b, v6, 1)
             wf.append(v6[:3].copy())
         rows["wf"].append(wf)
+        # for the beam study: the beams, the rigid geometry, the true root sole pose and hinge
+        i = rows["support"][-1]
+        rows["laser"].append(np.array(meas.laser))
+        rows["V"].append(c.kin.vectors.copy())
+        rows["R_sole"].append(d.site_xmat[ids["true_sole"][i]].reshape(3, 3).copy())
+        rows["p_sole"].append(d.site_xpos[ids["true_sole"][i]].copy())
+        rows["hinge"].append(-d.qpos[ids["hinge"][i]])  # model sign: + is a backward lean
 
     cols, summary, _ = run_walk(cfg, "gravity-aware", observer=observe)
     n = len(cols["t"])
@@ -83,6 +126,7 @@ def record(delay: float | None, seed: int | None = None) -> dict[str, np.ndarray
     rec["window"] = np.array([summary["settle_time"],
                               summary["settle_time"] + summary["pattern_duration"]])
     rec["ell"] = np.array(cfg.belief.pendulum_length)
+    rec["hinge_h"] = np.array(cfg.robot.hinge_height)
     return rec
 
 
@@ -140,13 +184,142 @@ def replay(rec: dict[str, np.ndarray], seed: int, ideal_feet: bool = False) -> n
     return out
 
 
+# -- the beams with the sole's pose (issue 14, sensing6) ---------------------------------------
+
+def _rot(axis: int, a: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) rotations by a [rad] about x (0) or y (1)."""
+    c, s = np.cos(a), np.sin(a)
+    R = np.zeros(a.shape + (3, 3))
+    if axis == 1:
+        R[..., 0, 0], R[..., 0, 2], R[..., 1, 1], R[..., 2, 0], R[..., 2, 2] = c, s, 1, -s, c
+    else:
+        R[..., 0, 0], R[..., 1, 1], R[..., 1, 2], R[..., 2, 1], R[..., 2, 2] = 1, c, -s, s, c
+    return R
+
+
+def beam_distance(a: np.ndarray, V: np.ndarray, i: int, h: float, R_f: np.ndarray,
+                  p_f: np.ndarray) -> np.ndarray:
+    """Beam i's floor distance [m] (i = 0 left, 1 right) for a hinge a [rad] (forward lean
+    positive, about the sole's y at the hinge height h [m]) on a sole whose pose on the floor
+    is (R_f, p_f) (the floor frame z up; p_f the sole point): the rigid beam source and
+    direction are rows 2 + i, 4 + i of ``SupportKinematics.vectors`` V (support sole frame).
+    Exact rigid kinematics: source p = p_f + R_f (h e_z + R_y(a) (p_r − h e_z)), direction
+    u = R_f R_y(a) u_r, distance −p_z / u_z."""
+    Ra = _rot(1, a)
+    pr = V[:, 2 + i].copy()
+    pr[:, 2] -= h
+    p1 = np.einsum("nij,nj->ni", Ra, pr)
+    p1[:, 2] += h
+    u1 = np.einsum("nij,nj->ni", Ra, V[:, 4 + i])
+    pz = p_f[:, 2] + np.einsum("nj,nj->n", R_f[:, 2], p1)
+    return -pz / np.einsum("nj,nj->n", R_f[:, 2], u1)
+
+
+def solve_beams(V: np.ndarray, laser: np.ndarray, h: float, pose) -> tuple[np.ndarray, np.ndarray]:
+    """(hinge a, sole roll χ) [rad] per period from the two beams: Newton on
+    d_i(a, χ) = laser_i, the sole's pose ``pose(χ) -> (R_f, p_f)`` (its pitch and height from
+    elsewhere, its roll about its own x axis the unknown the two beams see)."""
+    n = len(V)
+    a, chi = np.zeros(n), np.zeros(n)
+
+    def F(a, chi):
+        R_f, p_f = pose(chi)
+        return np.stack([beam_distance(a, V, i, h, R_f, p_f) - laser[:, i] for i in (0, 1)], 1)
+
+    e = 1e-6
+    if not np.any(pose(np.full(n, 1e-3))[0] != pose(np.zeros(n))[0]):
+        # the pose is given whole (roll too): each beam's own hinge, their mean
+        for _ in range(4):
+            f = F(a, chi)
+            a = a - f.mean(1) / ((F(a + e, chi) - F(a - e, chi)).mean(1) / (2 * e))
+        return a, chi
+    for _ in range(4):
+        f = F(a, chi)
+        Ja = (F(a + e, chi) - F(a - e, chi)) / (2 * e)
+        Jc = (F(a, chi + e) - F(a, chi - e)) / (2 * e)
+        det = Ja[:, 0] * Jc[:, 1] - Ja[:, 1] * Jc[:, 0]
+        a = a - (Jc[:, 1] * f[:, 0] - Jc[:, 0] * f[:, 1]) / det
+        chi = chi - (Ja[:, 0] * f[:, 1] - Ja[:, 1] * f[:, 0]) / det
+    return a, chi
+
+
+def beam_study(rec: dict[str, np.ndarray], pivots: tuple[float, float]) -> None:
+    """The beams' hinge with the sole's **true** pitch ψ (an upper bound for any ψ estimate:
+    a foot gyro's ψ can only be worse), for several models of the sole's pose; ``pivots``:
+    the toe and heel bush lines' x [m] (``model.biped.bush_offsets``). Prints the hinge and
+    Δx_g errors over the pattern, overall and by phase of the step."""
+    t, V, las, h = rec["t"], rec["V"], rec["laser"], float(rec["hinge_h"])
+    ell, hinge = float(rec["ell"]), rec["hinge"]
+    w = (t >= rec["window"][0]) & (t <= rec["window"][1])
+    R_true, p_true = rec["R_sole"], rec["p_sole"]
+    psi = np.arcsin(-R_true[:, 2, 0])  # the sole's pitch (toe down positive)
+    n = len(t)
+    z_true = np.zeros((n, 3))
+    z_true[:, 2] = p_true[:, 2]
+    x_piv = np.where(psi > 0, pivots[0], pivots[1])  # toe down: on the toe line
+
+    def about(ps, x_p, z):  # R_y(ps) R_x(χ) about (x_p, 0, 0), then z added
+        def pose(chi):
+            R = np.einsum("nij,njk->nik", _rot(1, ps), _rot(0, chi))
+            c = np.zeros((n, 3))
+            c[:, 0] = x_p
+            return R, c - np.einsum("nij,nj->ni", R, c) + z
+        return pose
+
+    zero = np.zeros(n)
+    models = {"true sole pose (rotation and position)": lambda chi: (R_true, z_true),
+              "true psi, true sole height": about(psi, zero, z_true),
+              "true psi, pivot line by its sign": about(psi, x_piv, 0 * z_true),
+              "true psi about the sole point": about(psi, zero, 0 * z_true),
+              "psi = 0 (rigid foot)": about(zero, zero, 0 * z_true)}
+    est = {"today's fusion (in the loop)": np.arctan(rec["dx_est"] / ell)}
+    for name, pose in models.items():
+        est[name] = solve_beams(V, las, h, pose)[0]
+    ok = w & np.all([np.isfinite(a) for a in est.values()], 0)
+    print(f"{'beams, hinge from':40s} hinge [mrad]  dx_g [mm] RMS")
+    for name, a in est.items():
+        print(f"{name:40s} {1e3 * np.sqrt(np.mean((a - hinge)[ok] ** 2)):8.3f}  "
+              f"{1e3 * np.sqrt(np.mean((ell * np.tan(a) - rec['dx_true'])[ok] ** 2)):8.3f}")
+    piv_z = x_piv * np.sin(psi)  # the sole point's height on its pivot line
+    cal = (t >= 0.3) & (t < 0.9)
+    z_rel = p_true[:, 2] - p_true[cal, 2].mean()
+    print(f"sole point height over the pattern: {1e3 * np.std(z_true[w, 2]):.3f} mm RMS; the "
+          f"pivot line's {1e3 * np.sqrt(np.mean((piv_z - z_rel)[w] ** 2)):.3f} mm RMS off it")
+    s, single = rec["support"], rec["single"]
+    since = np.zeros(n)
+    for k in range(1, n):
+        since[k] = 0.0 if s[k] != s[k - 1] else since[k - 1] + (t[k] - t[k - 1])
+    phases = {"0-0.1 s after the switch": since < 0.1,
+              "0.1-0.25 s single": single & (since >= 0.1) & (since < 0.25),
+              "0.25-0.6 s single": single & (since >= 0.25) & (since < 0.6),
+              "0.6 s- single": single & (since >= 0.6),
+              "double (0.1 s- after the switch)": ~single & (since >= 0.1)}
+    keys = ["today's fusion (in the loop)", "true psi, pivot line by its sign",
+            "true psi, true sole height"]
+    print(f"{'hinge error by phase [mrad RMS]':34s} time  fusion  pivot  true-height  "
+          f"sole height [mm]")
+    for name, sel in phases.items():
+        m = ok & sel
+        r = [1e3 * np.sqrt(np.mean((est[k] - hinge)[m] ** 2)) for k in keys]
+        print(f"{name:34s} {m.sum() / ok.sum():4.0%}  {r[0]:6.3f}  {r[1]:5.3f}  {r[2]:11.3f}  "
+              f"{1e3 * z_rel[m].mean():+.3f} ± {1e3 * z_rel[m].std():.3f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sensor-delay", type=float, default=None)
     ap.add_argument("--seeds", type=int, default=4, help="foot-gyro noise realisations")
     ap.add_argument("--seed", type=int, default=None, help="the walk's sensor seed (sim.seed)")
+    ap.add_argument("--beams", action="store_true",
+                    help="the beam study with the true sole pitch (beam_study) instead")
     a = ap.parse_args()
     rec = record(a.sensor_delay, a.seed)
+    if a.beams:
+        from flexbiped.model.biped import bush_offsets
+        from flexbiped.params.robot import RobotParams
+        b = bush_offsets(RobotParams())
+        beam_study(rec, (float(b[:, 0].max()), float(b[:, 0].min())))
+        return
     t = rec["t"]
     w = (t >= rec["window"][0]) & (t <= rec["window"][1])
     ell = float(rec["ell"])

@@ -202,3 +202,80 @@ def test_walk_with_foot_gyros_halves_the_error(seed):
     assert summary["travelled_distance"] > 0.9 * summary["planned_distance"]
     # today's fusion: 0.42 mm RMS on this walk (fusion module note)
     assert summary["metrics"]["dx_g_error_rms_m"] < 0.26e-3
+
+
+# -- the beam study's geometry (examples/foot_gyro_feasibility.py, ``beam_study``) ------------
+
+def _study():
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).parents[1] / "examples" / "foot_gyro_feasibility.py"
+    spec = importlib.util.spec_from_file_location("foot_gyro_feasibility", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _hom(R=None, p=(0.0, 0.0, 0.0)):
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = np.eye(3) if R is None else R, p
+    return T
+
+
+def _ry(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def _rx(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def test_beam_study_geometry_recovers_a_known_hinge_on_a_pivoting_sole():
+    """A sole pivoting toe-down by ψ on its toe line (x_p = 0.12 m) and rolled by χ about that
+    corner, a known hinge a: the beam distances built with 4×4 transforms (the beam's floor
+    point found by stepping along the ray, not by −p_z/u_z); ``beam_distance`` matches them and
+    ``solve_beams`` (ψ and the pivot given, χ unknown) gives back a and χ."""
+    fg = _study()
+    h, x_p = 0.06, 0.12
+    src = np.array([[0.44, 0.285, 0.85], [0.44, -0.125, 0.85]])  # left, right (sole frame)
+    u_r = np.array([[0.02, 0.0, -1.0], [0.02, 0.0, -1.0]])
+    u_r /= np.linalg.norm(u_r, axis=1, keepdims=True)
+    cases = [(2e-3, 5e-3, -3e-3), (-1.5e-3, 0.0, 4e-3), (3e-4, 2e-3, 0.0)]  # (a, ψ, χ)
+    n = len(cases)
+    V = np.zeros((n, 9, 3))
+    V[:, 2:4], V[:, 4:6] = src, u_r
+    laser = np.zeros((n, 2))
+    for k, (a, psi, chi) in enumerate(cases):
+        piv = np.array([x_p, 0.0, 0.0])
+        T_floor = _hom(p=piv) @ _hom(_ry(psi) @ _rx(chi)) @ _hom(p=-piv)
+        T_hinge = _hom(p=(0, 0, h)) @ _hom(_ry(a)) @ _hom(p=(0, 0, -h))
+        T = T_floor @ T_hinge
+        for i in (0, 1):
+            p = (T @ np.append(src[i], 1.0))[:3]
+            u = T[:3, :3] @ u_r[i]
+            lo, hi = 0.0, 2.0  # bisection for the ray's floor crossing
+            for _ in range(80):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if (p + mid * u)[2] > 0 else (lo, mid)
+            laser[k, i] = lo
+    psi = np.array([c[1] for c in cases])
+
+    def pose(chi):
+        R = np.einsum("nij,njk->nik", fg._rot(1, psi), fg._rot(0, chi))
+        c = np.zeros((n, 3))
+        c[:, 0] = x_p
+        return R, c - np.einsum("nij,nj->ni", R, c)
+
+    a_true = np.array([c[0] for c in cases])
+    chi_true = np.array([c[2] for c in cases])
+    for i in (0, 1):
+        d = fg.beam_distance(a_true, V, i, h, *pose(chi_true))
+        assert np.allclose(d, laser[:, i], atol=1e-9)
+    a, chi = fg.solve_beams(V, laser, h, pose)
+    assert np.allclose(a, a_true, atol=1e-8)
+    assert np.allclose(chi, chi_true, atol=1e-8)
+    # the fusion's model (the sole's pitch read as hinge) is off by about ψ (1 − x_p/l)
+    a0, _ = fg.solve_beams(V, laser, h, lambda c: (fg._rot(0, c), np.zeros((n, 3))))
+    assert abs(a0[0] - a_true[0]) > 0.5 * psi[0] * (1 - x_p / 0.44)
