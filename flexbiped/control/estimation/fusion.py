@@ -117,10 +117,15 @@ budget below).
 Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met). ``walk --json`` reports
 ``metrics.dx_g_error_rms_m`` over the pattern; gravity-aware 8-step walk on reproduce's
 belief (K_g 1192.97 N/m): 0.43 mm at the default 1 ms delay (mean −0.21 mm), 0.48 mm at 0,
-0.53 at 2 ms, 0.78 at 4 ms. The error is no lag (shifting the estimate by ±1 ms raises
-it to 0.67–0.72 mm) and eq. (4) itself is not it: ℓ tan(true root hinge) matches the truth
-to 0.06 mm. The estimate's hinge angle is off by 0.85 mrad RMS. Where, by phase of the
-step (time since the root switched; the simulator's root-sole forces for the COP; 1 ms):
+0.53 at 2 ms (an earlier commit). Measured again on the merge of sensing5 (``walk --seed N
+--json``, default belief): 1 ms, sensor seeds 0–7, 0.417–0.535 mm (pooled RMS 0.437); 0 ms
+0.481, 2 ms 0.473 (seed 0); 4 ms, seeds 0–7, 2.00 / 1.49 / 0.74 / 1.59 / 1.28 / 0.67 / 1.24
+/ 1.38 mm (pooled 1.36; the 0.78 mm once written here is an earlier commit's seed 0, as is
+the monitor rest's 1.20 → 0.78 above — the rest is off). The error is no lag (shifting the
+estimate by ±1 ms raises it to 0.67–0.72 mm) and eq. (4) itself is not it: ℓ tan(true
+root hinge) matches the truth to 0.06 mm. The estimate's hinge angle is off by 0.85 mrad
+RMS. Where, by phase of the step (time since the root switched; the simulator's root-sole
+forces for the COP; 1 ms):
 
 =============================================  ======  =======  ======  ========  =========
 window                                         time    RMS      mean    share of  root COP
@@ -170,14 +175,19 @@ the sole's pitch), which none of the controller's sensors gives — so the seven
 one: a **gyro on each foot** (``sensors.foot_gyros``, off by default;
 ``control.estimation.hinge_gyro``): the hinge rate from the gyros' difference, anchored to this
 filter's estimate mid-stance. Post hoc on recorded walks (``examples/foot_gyro_feasibility.py``)
-0.16–0.23 mm; in the loop (``walk --json``, reproduce's belief, 8 steps) 0.148 mm at 0 ms,
-0.169 at 1 ms (sensor seeds 1–3: 0.160, 0.173, 0.217), 0.174 at 2 ms, 0.294 at 3 ms,
-0.49–0.52 at 4 ms (seeds 0–3), against 0.48 / 0.42 / 0.47 / 0.61 / 0.74–2.0 mm for this
-filter. Only Δx_g comes from it: with its hinge also in the spring feed-forward (``dq``) the
-4 ms walk fell in 2 of 4 seeds, in the hand-written driver too (not understood; the gyro
-hinge carries the pivots' fast content, which reaches the ankle 4 ms late). Two fixes here did help
-the laser-loss rungs, not the healthy walk: the bias-step monitor's rest after a switch
-(above) and the stuck beam's full rewind.
+0.16–0.23 mm; in the loop (``walk --config fg.toml --seed N --json``, 8 steps, the default
+belief) at 1 ms 0.169 / 0.160 / 0.173 / 0.217 mm on sensor seeds 0–3 (seen while designing)
+and 0.193 / 0.201 / 0.180 / 0.167 on seeds 4–7 (held out): pooled 0.183 mm, 2 of 8 above
+0.2 (this filter alone: 0.417–0.535); seeds 0–3 at 0 ms 0.148–0.192, 2 ms 0.174–0.232,
+4 ms 0.490–0.516 (this filter: 0.67–2.0 over seeds 0–7). Using the beams every period with a
+model that knows the sole's pitch does not help: the sole point's height on its bushes
+(0.27 mm RMS), which no sensor sees, costs them 0.34 mm even with the true pitch
+(``hinge_gyro``'s note, ``examples/foot_gyro_feasibility.py --beams``). Only Δx_g comes
+from it: with its hinge also in the spring feed-forward (``dq``) the 4 ms walk fell in 2 of 4
+seeds, in the hand-written driver too (not understood; the gyro hinge carries the pivots'
+fast content, which reaches the ankle 4 ms late). Two fixes here did help the laser-loss
+rungs, not the healthy walk: the bias-step monitor's rest after a switch (above) and the stuck
+beam's full rewind.
 """
 
 from __future__ import annotations

@@ -54,9 +54,27 @@ These R and windows were chosen on one recorded walk (1 ms delay), then checked 
 post hoc (``examples/foot_gyro_feasibility.py``, without ``T_STAND``), seeds 0–3 of the walk ×
 4 foot-gyro noise seeds, 0.16–0.23 mm RMS (the fusion: 0.42); 0 ms 0.18–0.21, 2 ms 0.19–0.23,
 4 ms 0.42–0.45 (the fusion: 2.0). With ideal foot gyros 0.17–0.19 mm: what is left is the
-pelvis gyro's noise and bias over the ≈ 1.5 s between a foot's anchors. In the loop
-(``walk --json``, the fusion's Δx_g replaced, its Δθ kept for the spring feed-forward: see
-``fusion``): 0.148 / 0.169 / 0.174 / 0.294 mm at 0 / 1 / 2 / 3 ms, 0.49–0.52 at 4 ms.
+pelvis gyro's noise and bias over the ≈ 1.5 s between a foot's anchors.
+
+**Measured in the loop** (``walk --config fg.toml --seed N --json``, ``fg.toml`` holding
+``[sensors] foot_gyros = true``; ``metrics.dx_g_error_rms_m``; the default belief,
+gravity-aware, 8 steps; the fusion's Δx_g replaced, its Δθ kept for the spring feed-forward:
+see ``fusion``). At 1 ms, sensor seeds 0–3 (seen while designing) 0.169 / 0.160 / 0.173 /
+0.217 mm, seeds 4–7 (held out) 0.193 / 0.201 / 0.180 / 0.167 mm: pooled RMS 0.183 mm, 2 of
+8 above 0.2 — issue 14's ≤ 0.2 mm is met on average, with no margin (the fusion alone on the
+same seeds: 0.417–0.535 mm). Seeds 0–3: 0 ms 0.148–0.192, 2 ms 0.174–0.232, 4 ms
+0.490–0.516 mm (the fusion alone at 4 ms, seeds 0–7: 0.67–2.00 mm); 3 ms 0.294 (seed 0).
+
+**The beams every period with the sole's pitch: measured not to help.** The lasers are
+precise (σ_D 14 µm, 2.3e-5 rad on two beams) and could bound the pelvis gyro's drift at every
+period if their model knew the root sole's pose. Post hoc with the simulator's *true* sole
+pitch ψ and the exact beam kinematics (``examples/foot_gyro_feasibility.py --beams``, seeds
+0–3), the sole rotated by ψ about its toe or heel bush line gives the hinge to 0.67 mrad RMS
+(Δx_g 0.34 mm) — worse than this filter in the loop, because the sole point's **height** on
+its bushes (0.27 mm RMS; +0.66 mm just after a switch, the foot also rolling on a bush edge)
+moves the beams as 0.6 mrad of hinge and no sensor on the robot sees it (with the true
+height too: 0.10 mrad, 0.035 mm). So the beams stay anchors where the fusion's foot model
+holds (mid single support) and weak elsewhere, as above.
 """
 
 from __future__ import annotations
