@@ -152,10 +152,12 @@ after a switch). What was tried, each on the same recorded run replayed offline 
 * the pelvis pitch from the gyro, the beams down-weighted (a laser model error σ of 0.3, 1,
   3 mrad in R; or 2–30 mrad decaying over 50–200 ms after each switch): Θ gets closer to the
   true pitch (1.03 → 0.31 mrad RMS) but Δx_g worsens (0.52–0.73 mm). The beams read a
-  pivoting foot's pitch with only (x_s − x_pivot)/l ≈ 0.73 (toe) / 0.82 (heel) of the
-  gyro's weight and its lifted hinge as a backward tilt, which partly cancels the missing
-  foot pitch; with the true pelvis pitch and today's foot model the error is 0.46 mm, with
-  the true pelvis *and* sole pitch 0.09 mm;
+  pivoting foot's pitch with (x_s − x_pivot)/l ≈ 0.73 (toe, x_pivot +0.12 m) / 1.18 (heel,
+  −0.08 m; 0.82 was written here before: the exact beam kinematics of
+  ``examples/foot_gyro_feasibility.py`` give 1.18) of the gyro's weight and its lifted hinge
+  as a backward tilt, which partly cancels the missing foot pitch; with the true pelvis
+  pitch and today's foot model the error is 0.46 mm, with the true pelvis *and* sole pitch
+  0.09 mm;
 * the foot's pitch from that beams-vs-gyro difference (a pivot state): the difference is
   λ φ_f with λ = |x_pivot|/l = 0.27 / 0.18, so 0.2 mrad of pelvis-pitch error is 0.75–1.1
   mrad of foot pitch (0.37–0.55 mm); post hoc even with the true sole height 0.65–0.98 mm;
