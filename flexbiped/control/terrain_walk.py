@@ -95,6 +95,9 @@ class TerrainWalk:
         self.start = start
         self._heel, self._toe = heel, toe
         self._ell, self._z_g = ell, z_g
+        if swing.landing_pitch and controller.ground is not None:
+            # the raw map's re-rooting shift from its own line at the landing (estimation.ground)
+            controller.ground.sole = (heel, toe)
         self._heights = False  # the swing's heights still to be read (new frame)
         self._turn = 0.0  # the new root's landed pitch (the map turns by it)
         #: The COG lean over the pitched root applied now [m] (``TerrainSwing.cog_lean``;

@@ -193,6 +193,12 @@ class GroundEstimator:
         self.single = True
         #: The RMS residual of the last :meth:`line_at` fit [m].
         self.line_residual = math.nan
+        #: The sole's heel and toe lengths [m] (design data; the walker's
+        #: ``terrain_landing_pitch`` sets them): the raw map then moves at :meth:`reroot` by
+        #: :meth:`raw_height_at`, else by the filtered map's height, as the rest.
+        self.sole: tuple[float, float] | None = None
+        #: The raw map's shift at the last re-rooting [m].
+        self.z_landed_raw = 0.0
 
     @property
     def stiffness(self) -> float:
@@ -272,6 +278,27 @@ class GroundEstimator:
         self.line_residual = float(np.sqrt(np.mean((A @ coef - a[:, 1]) ** 2)))
         return float(coef[0]), float(coef[1])
 
+    def raw_height_at(self, x: float) -> float | None:
+        """The raw single-support map's ground at x [m] (support frame) above the support
+        sole's plane [m]: :meth:`line_at` over the sole (``sole``: heel and toe lengths [m])
+        evaluated at x; None without ``sole`` or where the map holds no such line.
+
+        Why (the raw map's shift at :meth:`reroot`): the raw samples are taken in single
+        support, the sole lying flat; moved into the landed sole's frame they must drop by the
+        ground's height at the landing *in that same map*. :meth:`height_at` reads the
+        filtered map, which also holds the double-support samples (the rear sole toe-up): on
+        the level floor it put the landings +3.0…+3.3 mm (right foot) and −4.3…−4.9 mm (left)
+        high, the true ground 0 (``slope`` of the next landing's line then ±0.016…0.023 by
+        foot, the previous frame's samples ±3–6 mm off the new ones; flat, 1 ms, commit
+        9195485). The line's own height leaves both frames' samples on one line."""
+        if self.sole is None:
+            return None
+        heel, toe = self.sole
+        line = self.line_at(x - heel, x + toe)
+        if line is None:
+            return None
+        return line[0] - line[1] * 0.5 * (toe - heel)  # the line's middle is x + (toe − heel)/2
+
     def turn(self, pitch: float) -> None:
         """The map turned into a new support frame whose sole is pitched ``pitch`` [rad]
         (toe up +) relative to the old one about its origin (call after :meth:`reroot`, which
@@ -343,9 +370,12 @@ class GroundEstimator:
         self.offset[0] -= z
         self.offset[1] -= z
         if x_landed is not None:
+            zr = self.raw_height_at(x_landed)
+            zr = z if zr is None else zr
+            self.z_landed_raw = zr
             self._map_x = [xm - x_landed for xm in self._map_x]
             self._map_h = [h - z for h in self._map_h]
-            self._map_r = [h - z for h in self._map_r]
+            self._map_r = [h - zr for h in self._map_r]
         self._blank_until = t + self.blank
         self._lever = math.nan
         self._e = [math.nan, math.nan]
