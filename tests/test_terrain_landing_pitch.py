@@ -155,3 +155,29 @@ def test_the_level_walk_never_pitches_a_landing():
     summary, pitches = _walk_pitches("flat")
     assert not summary["fell"] and summary["steps_completed"] == 8
     assert len(pitches) == 8 and all(p == 0.0 for p in pitches.values())
+
+
+@pytest.mark.parametrize("sole", [None, (0.09, 0.13)])
+def test_reroot_moves_the_raw_map_by_its_own_line_at_the_landing(sole):
+    """The raw single-support map on a 5° ramp; the double-support samples (and so the
+    filtered map, ``height_at``) read 15 mm low. Re-rooted onto a sole landed at 0.25 m on
+    the ramp and turned by its slope, the raw samples must lie at 0 (the new sole's plane):
+    with ``sole`` (the walker's ``terrain_landing_pitch``) they do, to 1e-9; moved by the
+    filtered map's height instead (``sole`` None, as before) they sit 15 mm high — the
+    offset that made the next landing's line tilt by foot on the level floor."""
+    x = np.arange(-0.2, 0.6, 0.005)
+    single = (np.mod(x + 0.2, 0.25) < 0.1)
+    g = _ramp_map(single)
+    # the filtered map (_ramp_map: the same samples) holds the DS samples, 15 mm low at 0.25 m
+    g.sole = sole
+    xl = 0.25
+    g.reroot(0.0, 0.0, xl)
+    g.turn(math.atan(SLOPE))
+    xs, hr, flags = np.array(g._map_x), np.array(g._map_r), np.array(g._map_s)
+    on = flags & (xs >= -0.1) & (xs <= 0.3)  # single-support samples on the ramp, new frame
+    err = float(np.max(np.abs(hr[on])))
+    if sole is None:
+        assert err == pytest.approx(0.015, abs=1e-3)
+    else:
+        assert err < 1e-9
+        assert g.z_landed_raw == pytest.approx(SLOPE * xl, abs=1e-9)
