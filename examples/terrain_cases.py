@@ -14,7 +14,8 @@ walk, or until 0.5 s before a fall (``analysis.terrain_metrics.walk_case``). Usa
         [--stabilizer] [--ground-estimator torque] [--set balance.terrain_swing=true] [--json]
 
 The must-show configuration is ``--stabilizer --ground-estimator torque --set
-balance.terrain_swing=true`` (``tests/test_terrain.py``).
+balance.terrain_swing=true`` (``tests/test_terrain.py``); a case that needs more names it in
+:data:`CASE_OPTIONS`.
 """
 
 from __future__ import annotations
@@ -29,7 +30,13 @@ from flexbiped.params import Config, with_overrides
 
 #: The must-show cases (issue 16) and the level floor.
 CASES = ("flat", "slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4",
-         "rough:0.01@0.4", "step:0.02@0.77", "step:-0.02@0.77")
+         "rough:0.01@0.4", "step:0.02@0.77", "step:-0.02@0.77", "slope:-5@1.0")
+#: The options a case needs beyond the command line's (a ``--set`` of the same key wins):
+#: the −5° ramp from 1.0 m walks with the landing pitch (``balance.terrain_landing_pitch``;
+#: ``terrain_pitch_feedforward`` is on by default), on IMU seeds 0–3 at 0 and 1 ms, here and in
+#: ``examples/run_controller_loop.py`` (98.5–99.3 %; terrain12, commit 45a80f3).
+CASE_OPTIONS: dict[str, dict[str, object]] = {
+    "slope:-5@1.0": {"balance.terrain_landing_pitch": True}}
 
 
 def main() -> None:
@@ -56,7 +63,7 @@ def main() -> None:
         cfg = with_overrides(Config(), {
             "terrain": spec, "gait.steps": a.steps, "sim.sensor_delay": a.sensor_delay,
             "controller.ground_estimator": a.ground_estimator, "dcm_feedback": a.stabilizer,
-            **extra})
+            **CASE_OPTIONS.get(spec, {}), **extra})
         t0 = time.perf_counter()
         row = walk_case(cfg, a.controller)
         row["wall_s"] = round(time.perf_counter() - t0, 1)

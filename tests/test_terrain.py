@@ -162,12 +162,13 @@ WALKED = ("slope:-5@0.4", "step:0.02@0.77", "step:-0.02@0.77")
 FALLS = ("slope:5@0.4", "rough:0.01@0.4", "step:0.02@0.4", "step:-0.02@0.4")
 
 
-def _terrain_walk(spec: str, delay: float | None = None) -> dict:
+def _terrain_walk(spec: str, delay: float | None = None, **options) -> dict:
     from flexbiped.analysis.terrain_metrics import walk_case
 
     cfg = with_overrides(CFG, {"terrain": spec, "dcm_feedback": True,
                                "controller.ground_estimator": "torque",
-                               "balance.terrain_swing": True, "sim.sensor_delay": delay})
+                               "balance.terrain_swing": True, "sim.sensor_delay": delay,
+                               **options})
     return walk_case(cfg, "gravity-aware")
 
 
@@ -180,6 +181,20 @@ def test_must_show_8_steps_no_fall_90_percent_travel(spec, delay):
     98.7 % 2.5 mm; 2 cm down 99.7 % 3.0 mm / 99.7 % 2.9 mm."""
     r = _terrain_walk(spec, delay)
     assert r["terrain"] == spec and r["sensor_delay"] == delay
+    assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
+    assert r["dx_g_error_rms_m"] <= 0.005
+
+
+@pytest.mark.parametrize("delay", [None, 0.0])
+def test_down_ramp_from_1m_walks_with_the_landing_pitch(delay):
+    """``slope:-5@1.0`` (the robot on the level floor for its first four landings, then down
+    the ramp) with ``balance.terrain_landing_pitch`` (and ``terrain_pitch_feedforward``, on by
+    default): 8/8 steps, travel ≥ 90 %, Δx_g within 5 mm RMS. Measured (terrain12,
+    ``examples/terrain_cases.py``, IMU seeds 0–3): 1 ms 99.0–99.3 %, 4.0–4.1 mm; 0 ms
+    98.6–99.0 %, 3.7–3.8 mm; ``run_controller_loop.py`` 98.5–99.3 % on the same seeds and
+    delays. Without the landing pitch it fell at 13.3 s (README "Terrain")."""
+    r = _terrain_walk("slope:-5@1.0", delay, **{"balance.terrain_landing_pitch": True})
+    assert r["terrain"] == "slope:-5@1" and r["sensor_delay"] == delay  # the spec normalised
     assert not r["fell"] and r["steps"] == 8 and r["travel_fraction"] >= 0.9
     assert r["dx_g_error_rms_m"] <= 0.005
 
