@@ -58,7 +58,7 @@ def largest(args: tuple) -> tuple:
             lo, imp = imp, 2.0 * imp
         else:
             hi = imp
-    while hi is not None and lo > 0 and hi - lo > 0.5:
+    while hi is not None and hi - lo > 0.5:  # from [0, 2] too when 2 N s falls
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if survives(ctrl, phase, direction, mid, over) else (lo, mid)
     return args, lo

@@ -301,3 +301,24 @@ def test_cog_law_growth_separates_the_gain_sets():
                   [(K + M * g / ell) / M, D / M, -K / M, -D / M]])
     assert grow == pytest.approx(np.linalg.eigvals(A).real.max(), abs=1e-6)
     assert 0.5 < grow < 2.0
+
+
+def test_double_support_reaction_is_the_single_support_law_without_feed_forward():
+    """``double_support_reaction`` (the stabilizer's reaction force in double support): on a
+    double-support plant as stiff as one ankle, the loop is the single-support loop without the
+    pendulum inverse — and without it the double-support loop has no K_r term at all (its
+    matrix does not change with K_r)."""
+    from dataclasses import replace
+
+    from flexbiped.control.balance.loop_model import combined_loop_matrix
+
+    kw = {"law": "measured", "measure": "held", "delay": 0.001}
+    ds = combined_loop_matrix(GA, *PLANT, 1.0, 25.0, phase="double",
+                              double_support_reaction=True, **kw)
+    ss = combined_loop_matrix(GA, *PLANT, 1.0, 25.0, phase="single", feedforward=False, **kw)
+    np.testing.assert_array_equal(ds, ss)
+    off = combined_loop_matrix(GA, *PLANT, 1.0, 25.0, phase="double", **kw)
+    off_kr = combined_loop_matrix(replace(GA, K_r=2 * GA.K_r), *PLANT, 1.0, 25.0,
+                                  phase="double", **kw)
+    np.testing.assert_array_equal(off, off_kr)
+    assert not np.array_equal(ds, off)

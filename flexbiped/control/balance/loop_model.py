@@ -84,7 +84,8 @@ def combined_loop_matrix(gains: CogGains, mass: float, stiffness: float, damping
                          feedforward: bool | None = None, measure: str | None = None,
                          law: str = "measured", phase: str = "single",
                          filter_order: int = 3, delay: float = 0.0,
-                         ds_stiffness_scale: float = 1.0) -> np.ndarray:
+                         ds_stiffness_scale: float = 1.0,
+                         double_support_reaction: bool = False) -> np.ndarray:
     """The state matrix A of the combined loop (module docstring; ``STATES`` + filter).
 
     Args:
@@ -97,6 +98,9 @@ def combined_loop_matrix(gains: CogGains, mass: float, stiffness: float, damping
         filter_order: n filter stages (the snap needs n = 3).
         delay: sensing-to-actuation delay d [s] (first-order Padé on the command).
         ds_stiffness_scale: the plant's stiffness in double support, × K_g.
+        double_support_reaction: the reaction force (22) acts in double support too
+            (``balance.double_support_reaction``, on with the stabilizer); default off, as
+            ``controller.reaction_in_double_support``.
     """
     if law not in LAWS:
         raise ValueError(f"law {law!r}: expected one of {LAWS}")
@@ -109,7 +113,7 @@ def combined_loop_matrix(gains: CogGains, mass: float, stiffness: float, damping
     measure = ("load" if gains.K_r > 0 else "motor") if measure is None else measure
     K_r = gains.K_r
     if phase == "double":
-        ff, K_r = False, 0.0
+        ff, K_r = False, (K_r if double_support_reaction else 0.0)
     E = np.eye(n)
     xm, vm, xl, vl, xc, vc, _h = E[0:7]
     stages = [E[7 + i] for i in range(filter_order)]
