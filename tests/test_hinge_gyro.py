@@ -8,7 +8,6 @@ import math
 
 import mujoco
 import numpy as np
-import pytest
 
 from flexbiped.control.estimation.hinge_gyro import HingeGyro
 from flexbiped.control.measurement import Measurement
@@ -191,17 +190,24 @@ def test_simulated_foot_gyros_bias_and_noise():
     assert suite.foot_gyros.bias.std() > 0.2 * CFG.sensors.imu.gyro_bias_sigma
 
 
-@pytest.mark.parametrize("seed", [0])
-def test_walk_with_foot_gyros_halves_the_error(seed):
+def test_walk_with_foot_gyros_halves_the_error():
+    """The same walk (sensor seed 0) with and without the foot gyros: the Δx_g estimate error
+    at least halves, and meets issue 14's 0.2 mm there (measured 0.169 against 0.424 mm;
+    over seeds 0–7 0.160–0.217 mm, pooled 0.183: README, "With foot gyros")."""
     from flexbiped.sim.walk import run_walk
 
-    cfg = CFG.model_copy(update={"sensors": CFG.sensors.model_copy(
-        update={"foot_gyros": True})})
-    _, summary, _ = run_walk(cfg, "gravity-aware")
-    assert not summary["fell"]
-    assert summary["travelled_distance"] > 0.9 * summary["planned_distance"]
-    # today's fusion: 0.42 mm RMS on this walk (fusion module note)
-    assert summary["metrics"]["dx_g_error_rms_m"] < 0.26e-3
+    err = {}
+    for on in (False, True):
+        cfg = CFG.model_copy(update={
+            "sensors": CFG.sensors.model_copy(update={"foot_gyros": on}),
+            "sim": CFG.sim.model_copy(update={"seed": 0})})
+        _, summary, _ = run_walk(cfg, "gravity-aware")
+        assert not summary["fell"]
+        assert summary["travelled_distance"] > 0.9 * summary["planned_distance"]
+        assert summary["options"]["foot_gyros"] is on
+        err[on] = summary["metrics"]["dx_g_error_rms_m"]
+    assert err[True] < 0.5 * err[False]
+    assert err[True] < 0.2e-3
 
 
 # -- the beam study's geometry (examples/foot_gyro_feasibility.py, ``beam_study``) ------------

@@ -125,7 +125,7 @@ def test_load_share_from_the_stabilizers_zmp_saves_the_early_backward_push():
     cols_on, on = _preset_push(10.0, **HEADING_OFF)
     assert on["options"]["load_share_from_zmp_cmd"]
     assert off["fell"] and not on["fell"], (off["fall_reason"], on["fall_reason"])
-    assert on["travelled_distance"] > 0.6 * on["planned_distance"]
+    assert on["travelled_distance"] > 0.9 * on["planned_distance"]  # measured 0.93
     xi, heel = _true_dcm_and_front_heel(cols_off, 4.6)
     assert xi < heel - 0.01  # measured: 0.105 against 0.133 m
     xi, heel = _true_dcm_and_front_heel(cols_on, 4.6)

@@ -323,6 +323,8 @@ class Controller:
             "laser_terms_for_robust": self.cfg.controller.laser_terms_for_robust,
             "ground_estimator": self.cfg.controller.ground_estimator,
             "estimator": self.estimator,
+            # the foot gyros act through the fusion only (``sensors.foot_gyros``)
+            "foot_gyros": bool(self.fusion is not None and self.fusion.hinge is not None),
             "nominal_inertia": self.cfg.controller.nominal_inertia,
             "delay_design": self.delay_design.as_dict(),
         }

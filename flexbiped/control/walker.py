@@ -350,7 +350,9 @@ class Walker:
                 "step_adaptation": bool(b.dcm_feedback and b.step_adaptation),
                 "adaptation_swing_momentum": self._adapt_swing is not None,
                 "odometry": self.controller.heading.odometry.mode,
-                "heading_pelvis_on_support": bool(b.heading_pelvis_on_support),
+                "heading_pelvis_on_support": bool(b.heading_pelvis_on_support and
+                                                  self.controller.heading.odometry.mode
+                                                  != "plan"),
                 "load_share_from_zmp_cmd": self._share_from_cmd,
                 "replan_at_touchdown": b.replan_at_touchdown,
                 "front_foot_follows_lean": self._lower_front,
@@ -360,8 +362,12 @@ class Walker:
                                                    self.terrain.cog_follows_search),
                 "terrain_landing_pitch": bool(self.terrain is not None and
                                               self.terrain.landing_pitch),
+                # acts only on the IMU's re-read of the root's pitch (TerrainWalk.tilted)
                 "terrain_pitch_feedforward": bool(self.terrain is not None and
-                                                  self.terrain.pitch_feedforward),
+                                                  self.terrain.landing_pitch and
+                                                  self.terrain.pitch_feedforward and
+                                                  self.cfg.sensors.imu.enabled),
+                "landing_compliance": self.landing is not None,
                 "landing_lean": self.gait.landing_lean if self._lean_landing else "off",
                 "stiff_walking_double_support": self._stiff_ds,
                 "double_support_load": self._load_ds,
@@ -370,9 +376,11 @@ class Walker:
                 "swing_follows_lean": self._swing_down,
                 "lift_off_hold": self.hold is not None,
                 "lateral_amplitude": self.pattern.lateral_amplitude,
-                "swing_momentum": self.swing_momentum is not None,
+                # the straight gait's pattern only (a footstep plan's carries neither)
+                "swing_momentum": self.swing_momentum is not None and self.footsteps is None,
                 "swing_momentum_feedforward": self._swing_ff is not None,
-                "swing_profile": self.gait.swing_profile}
+                "swing_profile": (self.gait.swing_profile if self.footsteps is None
+                                  else "quintic")}
 
     def _plan_changed(self, k: int) -> None:
         """The plan rows from index k on changed: refresh the Python floats the period reads

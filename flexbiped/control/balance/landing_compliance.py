@@ -191,6 +191,7 @@ class LandingCompliance:
                     self._base[1] += self._alpha * (tr - self._base[1])
         elif not root_is_rear or self._base is None:
             self.delta = 0.0
+            self.fz = 0.0  # no landed foot to subtract from the root's load (edge_share)
         else:
             fz, tr = self._wrench()
             fz -= self._base[0]
