@@ -184,7 +184,7 @@ def replay(rec: dict[str, np.ndarray], seed: int, ideal_feet: bool = False) -> n
     return out
 
 
-# -- the beams with the sole's pose (issue 14, sensing6) ---------------------------------------
+# -- the beams with the sole's pose (issue 14) ---------------------------------------------------
 
 def _rot(axis: int, a: np.ndarray) -> np.ndarray:
     """(n, 3, 3) rotations by a [rad] about x (0) or y (1)."""

@@ -34,7 +34,7 @@ CASES = ("flat", "slope:5@0.4", "slope:-5@0.4", "step:0.02@0.4", "step:-0.02@0.4
 #: The options a case needs beyond the command line's (a ``--set`` of the same key wins):
 #: the −5° ramp from 1.0 m walks with the landing pitch (``balance.terrain_landing_pitch``;
 #: ``terrain_pitch_feedforward`` is on by default), on IMU seeds 0–3 at 0 and 1 ms, here and in
-#: ``examples/run_controller_loop.py`` (98.5–99.3 %; terrain12, commit 45a80f3).
+#: ``examples/run_controller_loop.py`` (98.5–99.3 %; measured 2026-12-15).
 CASE_OPTIONS: dict[str, dict[str, object]] = {
     "slope:-5@1.0": {"balance.terrain_landing_pitch": True}}
 

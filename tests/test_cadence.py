@@ -394,7 +394,7 @@ def test_swing_ankle_rate_restarts_at_a_root_switch_and_fades_on_the_floor():
     assert abs(off) < 0.01 * 100.0 / 1600.0
 
 
-#: The agile preset as it was before branch cadence7 (no gyro heading): the tests that pin a
+#: The agile preset without the gyro heading (odometry "auto", no pelvis hold): the tests that pin a
 #: mechanism or a fall measured on it keep it.
 HEADING_OFF = {"controller.odometry": "auto", "balance.heading_pelvis_on_support": False}
 
@@ -451,8 +451,8 @@ def test_rear_sole_rolls_less_when_the_front_foot_follows_the_hinge_only():
 
 
 def test_agile_preset_walks_the_fast_long_cell():
-    """0.30 m at 0.533 s + 0.267 s (0.375 m/s), 10 steps: fell at step 9 with the preset of
-    main 57ebd40; with ``front_lean_by_root_load`` and ``swing_level_rate`` it walks
+    """0.30 m at 0.533 s + 0.267 s (0.375 m/s), 10 steps: fell at step 9 with the preset
+    before them; with ``front_lean_by_root_load`` and ``swing_level_rate`` it walks
     (measured: travel 0.96, band RMS 5.6 mm; the preset's grid 22 of 25)."""
     s = _preset_walk(0.5333, 0.2667, 0.30)
     assert not s["fell"] and s["steps_completed"] == 10
@@ -461,14 +461,14 @@ def test_agile_preset_walks_the_fast_long_cell():
 
 def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence():
     """0.30 m at 0.4 s + 0.2 s (0.5 m/s), 10 steps: the preset without step adaptation falls
-    at step 9; with it (``balance.step_adaptation``, in the preset since branch cadence4) the
+    at step 9; with it (``balance.step_adaptation``, in the preset) the
     load's DCM lag moves the landings: steps 3, 4, 6 and 8 are shortened by 3.3–6.1 cm (the
     load lags the plan, ``examples/cadence_grid.py``), steps 9 and 10 land 3.6 and 4.9 cm
     wider, never narrower than the plan's width (the crossover constraint; within 1 mm, the
     width is kept from the support foot's measured position). Measured: travel 0.95, band
     RMS 3.6 mm. (The preset as it was then, without ``gait.swing_momentum``: with it the
     cell walks, travel 0.97; and without ``balance.load_share_from_zmp_cmd``: with that but
-    not the swing-momentum pattern the cell falls, branch cadence6.)"""
+    not the swing-momentum pattern the cell falls.)"""
     old = {"gait.swing_momentum": False, "balance.load_share_from_zmp_cmd": False,
            **HEADING_OFF}
     s = _preset_walk(0.4, 0.2, 0.30, **old)
@@ -488,7 +488,7 @@ def test_agile_preset_adapts_its_steps_and_walks_0_30_m_at_the_fastest_cadence()
 
 def test_agile_preset_walks_the_fastest_cadence():
     """0.25 m at 0.4 s + 0.2 s (0.42 m/s), 10 steps: with the swing-momentum pattern and its
-    consistent feed-forward (``gait.swing_momentum``, in the preset since branch cadence5) it
+    consistent feed-forward (``gait.swing_momentum``, in the preset) it
     walks (measured: travel 0.966, band RMS 3.2 mm); without them the preset fell at step 7
     (step 6 without step adaptation either)."""
     s = _preset_walk(0.4, 0.2, 0.25)
@@ -501,10 +501,10 @@ def test_agile_preset_walks_the_fastest_cadence():
 
 def test_agile_preset_walks_the_fastest_longest_cell():
     """0.35 m at 0.4 s + 0.2 s (0.58 m/s), 10 steps: with the gyro's heading
-    (``controller.odometry = "imu"``, ``balance.heading_pelvis_on_support``, in the preset
-    since branch cadence7) it walks (measured: travel 0.994, heading 0.4° off, band RMS
+    (``controller.odometry = "imu"``, ``balance.heading_pelvis_on_support``, in the preset)
+    it walks (measured: travel 0.994, heading 0.4° off, band RMS
     4.3 mm). Without them it fell at 8.86 s, in the final double support, travel 0.86
-    (branch cadence6; the next test)."""
+    (``HEADING_OFF``; the next test)."""
     s = _preset_walk(0.4, 0.2, 0.35)
     assert s["options"]["heading_pelvis_on_support"]
     assert not s["fell"] and s["steps_completed"] == 10
@@ -513,7 +513,7 @@ def test_agile_preset_walks_the_fastest_longest_cell():
 
 
 def test_the_fastest_longest_cell_fell_because_the_feet_turn():
-    """The cause of the fall at 0.4 s + 0.2 s × 0.35 m (branch cadence7): the support feet
+    """The cause of the fall at 0.4 s + 0.2 s × 0.35 m (``HEADING_OFF``): the support feet
     turn on their bushes, and on the straight gait the controller's frame keeps yaw 0
     (``controller.odometry = "auto"`` → ``plan``). The hip yaws held at zero land each swing
     foot at the pelvis's yaw, so the turn accumulates: the support foot turned by −2.5, +5.1,

@@ -1,4 +1,4 @@
-"""Step adaptation with the swing leg's momentum (issue 15, branch cadence6).
+"""Step adaptation with the swing leg's momentum (issue 15).
 
 The truth the closed form is checked against: the DCM of the LIPM with the ZMP pinned at the
 sole's edge, integrated numerically with the swing foot's ZMP shift d = A_x ẍ_f / (M g) of
@@ -78,7 +78,7 @@ def test_propose_solves_for_the_landing_that_pays_for_the_braking():
     assert with_swing[1] == plain[1]
 
 
-#: The agile preset as it was before branch cadence7 (no gyro heading).
+#: The agile preset without the gyro heading (odometry "auto", no pelvis hold).
 HEADING_OFF = {"controller.odometry": "auto", "balance.heading_pelvis_on_support": False}
 
 
@@ -135,7 +135,7 @@ def test_load_share_from_the_stabilizers_zmp_saves_the_early_backward_push():
 @pytest.mark.slow
 def test_pelvis_held_on_the_support_foot_keeps_it_from_turning_after_a_push():
     """10 N s backward early in single support with the gyro's heading
-    (``controller.odometry = "imu"``, branch cadence7). With the pelvis yaw servoed to the
+    (``controller.odometry = "imu"``). With the pelvis yaw servoed to the
     world through the support hip yaw, the next support foot (right, 4.6–5.4 s) turns on its
     bushes from +2.4 to +20.9° (+41° at most: the servo's reaction turns the foot further
     while the load is on its edge) and the robot falls (6.11 s). Held to the support foot

@@ -189,7 +189,7 @@ def test_must_show_8_steps_no_fall_90_percent_travel(spec, delay):
 def test_down_ramp_from_1m_walks_with_the_landing_pitch(delay):
     """``slope:-5@1.0`` (the robot on the level floor for its first four landings, then down
     the ramp) with ``balance.terrain_landing_pitch`` (and ``terrain_pitch_feedforward``, on by
-    default): 8/8 steps, travel ≥ 90 %, Δx_g within 5 mm RMS. Measured (terrain12,
+    default): 8/8 steps, travel ≥ 90 %, Δx_g within 5 mm RMS. Measured (2026-12-15,
     ``examples/terrain_cases.py``, IMU seeds 0–3): 1 ms 99.0–99.3 %, 4.0–4.1 mm; 0 ms
     98.6–99.0 %, 3.7–3.8 mm; ``run_controller_loop.py`` 98.5–99.3 % on the same seeds and
     delays. Without the landing pitch it fell at 13.3 s (README "Terrain")."""

@@ -69,8 +69,8 @@ def test_replayed_on_a_walk_against_the_true_contact_force(flat_walk):
     for a, b in pairs:
         assert 0.0 <= b - a <= 0.008, (a, b)
     assert all(math.isnan(b) for a, b in zip(truth, found, strict=True) if math.isnan(a))
-    # the counts classify as the truth does (with the stabilizer on, main's default since
-    # a3572e7, the second touchdown of this walk comes 143 ms after the plan: late)
+    # the counts classify as the truth does (with the stabilizer on, the default),
+    # the second touchdown of this walk comes 143 ms after the plan: late)
     expect = {"early": 0, "late": 0, "on_time": 0}
     for T, a in zip(planned, truth, strict=True):
         if math.isfinite(a):

@@ -29,7 +29,7 @@ the controller's own are called through their entry points (``control.fast_call`
 fusion's, fed the driver's arrays, keeps the dispatcher); ``arr.item(i)``, not
 ``arr[i].item()`` (a NumPy scalar first: 4× slower). Measured (``flexbiped bench
 --repeat 2``, this 2-core machine, the same minute): step median 20 µs with the fusion
-estimator (main 57ebd40: 27.6 µs).
+estimator (27.6 µs for the code as it stood earlier on 2026-12-15).
 """
 
 from __future__ import annotations

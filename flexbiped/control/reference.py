@@ -3,7 +3,7 @@
 Any object with ``sample(t) -> sample`` works, where the sample has the attributes of
 :class:`ReferenceSample` — ``task`` included, the stacked (18,) vector the controller reads
 (``flexbiped.pattern.WalkingPattern`` and :class:`GridReference` provide them; a reference
-written for the session-1 contract without ``task`` must add it). Positions are in
+written for the first contract without ``task`` must add it). Positions are in
 the world frame; the controller moves them into the support-foot frame with the support
 footprint ``support_pos`` (feet do not yaw in these gaits).
 """

@@ -9,8 +9,8 @@ cadences).
 
 **Pushes while walking** (``examples/push_table.py``: the largest 0.2 s push a 4-step walk
 survives, doubling from 2 N s and bisecting to 0.5 N s; N s forward / backward / sideways;
-issue 15's target ≥ 10 / ≥ 10 / ≥ 6 at every phase; branch pushes, after the merge of main
-7745899):
+issue 15's target ≥ 10 / ≥ 10 / ≥ 6 at every phase; measured 2026-12-15 with
+``balance.terrain_swing`` available):
 
 =====================  ==============  ==============  ==============  ==============
 set, stabilizer        early single    late single     early double    late double
@@ -29,10 +29,10 @@ paper, pushes          13 / 8.5 / 8.5  13 / 7.5 / 8    25.5 / 5 / 13.5 16.5 / 8.
 paper, on              13 / 9.5 / 8.5  13 / 9 / 8      26 / 5 / 13.5   16.5 / 8 / 9.5
 =====================  ==============  ==============  ==============  ==============
 
-("main": the stabilizer as it was on main 8875dc9; "pushes": branch pushes 890d56b, before
-the lift-off hold; "on": branch pushes2, the lift-off hold on; "1 ms delay":
+("main": the stabilizer before the fixes below; "pushes": with them, before
+the lift-off hold; "on": the lift-off hold on; "1 ms delay":
 ``sim.sensor_delay`` 0.001 (the rows above it: 0); "default delay": one control period
-(``sim.sensor_delay`` None, after the merge of sensing3; "no hold": ``lift_off_hold``
+(``sim.sensor_delay`` None, with its delay design; "no hold": ``lift_off_hold``
 false there); "sole roll 0.12": ``front_foot_sole_roll`` 0.12, "—" not measured.)
 Robust falls in the nominal 4-step walk (6.7 s, the final double support) with the
 stabilizer on or off: 0 in every cell. Survival on the grid 2, 4, … N s below each entry:
@@ -121,7 +121,7 @@ support 10 N s then fell at 6.5–6.9 s instead of 5.4, 8 N s fell); ``hold_frac
 of the nominal walk: band RMS 6.18 mm, +32 %); a re-plan that put the COG jump into the
 stabilizer's offset (the offset kept the old lateral schedule for 0.5 s).
 
-Cadence (issue 15 item 3, branch cadence): the stabilizer is neither needed for the cells
+Cadence (issue 15 item 3): the stabilizer is neither needed for the cells
 that walk nor enough for the others — on the 25-cell grid (0.6–1.2 s × 0.10–0.35 m, 10 steps)
 4 cells walk with it off and 4 with it on (3 and 3 at a 1 ms sensor delay); the causes of the
 fast-cadence falls (the load not crossing in double support, the front foot's soft
@@ -169,7 +169,7 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   adaptation, 13 with it (re-planning at once), 12 re-planning at touchdown
   (``replan_at_touchdown``): the adapted steps move (see ``docs/fig_push_walk.png``) but do
   not yet catch more pushes than the ankle and the COG law. In the agile preset it is on
-  (branch cadence4): at 0.4 s + 0.2 s the load lags the plan by the hinge's lean at every
+  (measured 2026-12-15): at 0.4 s + 0.2 s the load lags the plan by the hinge's lean at every
   lift-off, and the adapted steps (shorter, the last ones wider) walk 0.30 m there (the grid
   22 → 23 of 25; the paper's gait unchanged; the preset's push table within ±2.5 N s per
   cell, backward late in single support still 8 N s: README).
@@ -205,13 +205,13 @@ Attributes:
     adaptation_zmp_fraction: share of the sole the prediction lets the ankle use.
     adaptation_swing_momentum: the prediction counts the DCM the swing foot's own move to
         the new landing costs (its braking moves the DCM back by κ = 0.09–0.26 of the
-        shortening; ``control.balance.step_adaptation``). Measured (branch cadence6, agile
+        shortening; ``control.balance.step_adaptation``). Measured (2026-12-15, agile
         preset, 10 N s backward early in single support): step 2 lands at 0.195 m instead
         of 0.213 m and the robot still falls (5.91 s); not in the preset.
     heading_pelvis_on_support: with the yaw rows active (``controller.odometry`` ``imu``,
         ``control.heading``), in single support the pelvis yaw is held to the support foot's
         planned yaw instead of the world's; the swing foot still lands on the plan's world
-        yaw (issue 15, branch cadence7). The support hip yaw then puts no yaw moment on the
+        yaw (issue 15). The support hip yaw then puts no yaw moment on the
         floor: a pelvis servoed to the world turns it through the support hip yaw, and its
         reaction turns the support foot on its bushes further when the foot's friction
         moment drops (the load on one edge). Measured (agile preset with ``odometry =
@@ -222,7 +222,7 @@ Attributes:
         the weight in double support follows the ZMP the stabilizer asks for (the plan's
         ZMP plus its offset δp) instead of the plan's ZMP: the lever rule of the ZMP the
         feedback wants, so that the load law does not move the COP forward on the plan's
-        schedule while the DCM is behind (``Walker._fill``). Measured (branch cadence6,
+        schedule while the DCM is behind (``Walker._fill``). Measured (2026-12-15,
         agile preset, 10 N s backward early in single support, the sim's truth): with the
         plan's share the front foot took 58 → 272 N over the double support after the
         adapted step while the true DCM stood at 0.08–0.10 m, 2–5 cm *behind* the rear ankle

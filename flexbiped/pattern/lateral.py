@@ -33,7 +33,7 @@ cells (0.6 s + 0.2 s × 0.25 m: falls at step 3 → 10 steps, fell in the final 
 0.69; 0.533 + 0.267 s × 0.10 m walks) but breaks the paper's timing (1.2 s × 0.20/0.25 m fall
 at step 5 with d = 0.03 m): not a default, not the fix.
 
-Why the fast cadences fall (issue 15, measured on main 8875dc9 + this branch; gravity-aware,
+Why the fast cadences fall (issue 15, measured 2026-12-15; gravity-aware,
 stabilizer off unless said; ``examples/cadence_diagnose.py`` prints the lateral state at each
 lift-off from a walk log; sole heights, foot loads and angular momentum from the simulator):
 
@@ -83,7 +83,7 @@ The swing's timing and height, the ankle resonance (ω_a = 6.3 rad/s, 1.0 Hz: th
 touchdown is its ringing after the lift-off surge) and the hip-roll torque (≤ 97 N m of 200)
 were checked as well; the torque limits are not reached. Stiffer bushes (solref 0.002 s
 instead of 0.005 s) change nothing at 0.6 s + 0.2 s; neither do the touchdown-ended swings of
-``balance.terrain_swing`` (main 7745899). With ``gait.closing_step`` (the last step beside the
+``balance.terrain_swing``. With ``gait.closing_step`` (the last step beside the
 previous footprint) the long steps no longer fall in the final stance (1.2 s × 0.30 m walks);
 with it and the stiff walking double support of 3. the grid has 8 of 25 cells walking (every
 cell of 1.0 s and 1.2 s up to 0.30 m); the 0.6–0.8 s periods still fall after 3–6 steps
@@ -91,7 +91,7 @@ cell of 1.0 s and 1.2 s up to 0.30 m); the 0.6–0.8 s periods still fall after 
 (``balance.dcm_lateral``, any phase, encoder or laser measure, with or without the tilt
 compensation) made every cell tried fall earlier, the paper's gait included.
 
-Branch cadence2 (measured at ``sim.sensor_delay`` 0.001 s; grid in ``examples/cadence_grid.py``):
+Measured at ``sim.sensor_delay`` 0.001 s (grid in ``examples/cadence_grid.py``):
 
 * 2 and 3 are now options (``gait``, off by default): ``stiff_walking_double_support`` (3 in the
   code: 6/25 cells walk, 9 with the closing step); ``landing_lean`` (the front foot follows the

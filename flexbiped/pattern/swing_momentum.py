@@ -43,7 +43,7 @@ foot's lift at ±0.08…0.16 m is ≈ 2 mm.
 **Its feed-forward through the ankle** (:func:`feedforward_terms`; the walker adds them with
 ``gait.swing_momentum_feedforward``). The controller's pendulum inverse reads the COG's LIPM
 ZMP as spring load; fed this pattern as it is, it moves the motor side back by ≈ 0.33 d and
-the pattern fails (measured, branch cadence4: the 0.4 s cells fell sooner than with the
+the pattern fails (measured 2026-12-15: the 0.4 s cells fell sooner than with the
 LIPM pattern). With the terms the motor side follows the pattern; the agile preset then
 walks 24 of the 25 cadence cells (``examples/cadence_grid.py``).
 """

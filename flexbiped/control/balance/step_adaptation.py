@@ -24,8 +24,8 @@ against that plan: proposals within one step replace, not add to, each other (me
 adding up errors against the re-planned pattern moved a 6 N s push's step by 78 mm where
 ~30 mm were due; the next step then went back 0.25 m and the robot fell).
 
-**The swing leg's momentum** (``balance.adaptation_swing_momentum``, off by default; issue 15,
-branch cadence6). Moving the landing moves the swing foot, and the swing leg's angular
+**The swing leg's momentum** (``balance.adaptation_swing_momentum``, off by default; issue 15).
+Moving the landing moves the swing foot, and the swing leg's angular
 momentum moves the ZMP the COG feels by d = A_x ẍ_f / (M g) (``pattern.swing_momentum``; A_x
 = −1.78 kg m on this robot). With the ZMP at the sole's edge (where adaptation acts) that
 shifts the DCM at touchdown by

@@ -117,10 +117,10 @@ budget below).
 Walking error budget (issue 14's target ≤ 0.2 mm RMS is not met). ``walk --json`` reports
 ``metrics.dx_g_error_rms_m`` over the pattern; gravity-aware 8-step walk on reproduce's
 belief (K_g 1192.97 N/m): 0.43 mm at the default 1 ms delay (mean −0.21 mm), 0.48 mm at 0,
-0.53 at 2 ms (an earlier commit). Measured again on the merge of sensing5 (``walk --seed N
+0.53 at 2 ms (measured earlier on 2026-12-15). Measured again 2026-12-15 (``walk --seed N
 --json``, default belief): 1 ms, sensor seeds 0–7, 0.417–0.535 mm (pooled RMS 0.437); 0 ms
 0.481, 2 ms 0.473 (seed 0); 4 ms, seeds 0–7, 2.00 / 1.49 / 0.74 / 1.59 / 1.28 / 0.67 / 1.24
-/ 1.38 mm (pooled 1.36; the 0.78 mm once written here is an earlier commit's seed 0, as is
+/ 1.38 mm (pooled 1.36; the 0.78 mm once written here is an earlier measurement's seed 0, as is
 the monitor rest's 1.20 → 0.78 above — the rest is off). The error is no lag (shifting the
 estimate by ±1 ms raises it to 0.67–0.72 mm) and eq. (4) itself is not it: ℓ tan(true
 root hinge) matches the truth to 0.06 mm. The estimate's hinge angle is off by 0.85 mrad

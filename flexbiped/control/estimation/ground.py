@@ -81,7 +81,7 @@ kinematics (which misplace the landed sole by the old hinge's lean × the step l
 swing law does not press the foot to z = 0, e.g. when a walker holds it at its touchdown).
 
 Measured in the closed loop (gravity-aware, the fusion estimator and main's DCM stabilizer,
-the paper's gait, 8 steps, commit dc70880; error RMS of the Δx_g estimate against the truth from
+the paper's gait, 8 steps, 2026-12-15; error RMS of the Δx_g estimate against the truth from
 the start of the walk until a foot reaches the terrain, i.e. while only the beams see it):
 ramps of ±3° and ±5° from x = 0.4 m: off 3.2–5.4 mm, ``edges`` the same, ``torque`` 0.5–0.6 mm;
 a 2 cm step up / down at x = 0.765 m (the beams cross the edge at t ≈ 4.7 s,
@@ -126,7 +126,7 @@ def sole_lean(dx_g: float, dy_g: float, ell: float, z_g: float, x: float, y: flo
     rolls on the sole's edge by Δy_g/z_g (eq. 1's roll as a lateral lean), which the encoders
     do not see: x Δx_g/ℓ + y Δy_g/z_g, bounded ±5 cm.
 
-    Measured on a level walk (gravity-aware, 8 steps, stabilizer on, commit 973114a; the
+    Measured on a level walk (gravity-aware, 8 steps, stabilizer on, 2026-12-15; the
     swing sole's true height from the simulator): true minus model fits
     −1.13 x Δx_g/ℓ − 1.23 y Δy_g/z_g with 0.26 mm RMS residual (of 4.3 mm); at the root
     switches of a level walk with touchdown-ended swings the model put the landed sole

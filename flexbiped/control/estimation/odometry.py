@@ -9,7 +9,7 @@ the root sole's (x, y) and yaw ψ — is what this estimator keeps. Each period:
   origin ← origin + R(ψ) p_f, ψ ← ψ + ψ_f (dead reckoning through the feet).
 * **Gyro** (``mode = "imu"``, beyond the paper's sensing; issue 11's IMU). The feet do not
   hold their yaw: on their four rubber bushes they turn under the swing leg's yaw moment
-  (measured on main 8875dc9, 16 steps, gravity-aware: both feet turn together by ±1.5° within
+  (measured 2026-12-15, 16 steps, gravity-aware: both feet turn together by ±1.5° within
   a stride and −0.5° per stride net, −8.5° after 16 steps and the final stance) — invisible to
   the encoders. The pelvis's world yaw ψ_p is integrated from the gyro's z rate (pelvis
   nearly level: the body rates' tilt coupling ω_x sin θ is second order), and the support

@@ -22,7 +22,7 @@ level floor the swing polynomial's last millimetres take long: the bushes meet t
 Measured on the walk logs of ``sim.estimation_log`` (``analysis.terrain_metrics``; gravity-
 aware gains, 8 steps; the truth: the swing foot's bush forces > 20 N for 5 ms after it had left
 the floor): on the level floor the swing foot meets the floor 80–180 ms before T, lightly
-(20–90 N, bouncing). Over six logs on commit c9d37ca (level, −3°, +5°, a 2 cm step up and down
+(20–90 N, bouncing). Over six logs (2026-12-15; level, −3°, +5°, a 2 cm step up and down
 at 0.765 m, rough ±1 cm; 25 true touchdowns) the detector found 24 within 1–4 ms after the
 truth and counted the late one on the down slope (+241 ms after T) as late; the 25th — the
 toe scuffing the step's riser 0.1 s into the swing, before the detector is armed — it found
