@@ -11,7 +11,7 @@ a preset given as ``"config": FILE`` (e.g. ``'{"config":
 ``1.2,0.8``; ``all``: every one) keeps only those step periods (0.8 is the 0.6 s + 0.2 s
 gait); LENGTHS (optional, e.g. ``0.35``) only those step lengths.
 
-Measured on branch cadence2 with main da80f63 merged (gravity-aware, 10 steps, stabilizer
+Measured 2026-12-15 (gravity-aware, 10 steps, stabilizer
 off, ``sim.sensor_delay`` set to 0.001 s unless said). Per cell: ``ok`` (no fall) or ``F<n>``
 (fell, n steps completed), travel / plan, Δx_g band RMS [mm]. Columns: ``default``;
 ``stiff``: ``gait.stiff_walking_double_support``
@@ -19,8 +19,9 @@ off, ``sim.sensor_delay`` set to 0.001 s unless said). Per cell: ``ok`` (no fall
 ``+close``: and ``gait.closing_step``; ``lean DS``: ``gait.landing_lean = "double_support"``;
 ``load``: ``gait.double_support_load`` (the front foot's height follows the plan's share of the
 weight, ``FrontFoot.load_dz``); ``load+stiff``; ``best``: load + stiff + closing step; ``best 0
-ms``: the same at zero delay. ``*``: measured before the merge of main da80f63 (pushes, turning
-plans; the default column was 3 both before and after, load + stiff + close 13 before).
+ms``: the same at zero delay. ``*``: measured before the push-table stabilizer changes and
+the turning plans (the default column was 3 both before and after, load + stiff + close 13
+before).
 
     Ts + Td       L     default      stiff*       +close*      lean DS*
     0.4+0.2       0.10  F4 -.16 4.3  F5 -.04 3.8  F5 -.01 5.3  F10 .95 4.2
@@ -78,10 +79,11 @@ plans; the default column was 3 both before and after, load + stiff + close 13 b
     0.6+0.2       0.35  F4 .46 7.6   F5 .57 7.7   F5 .60 7.7   F7 .73 10.3
     cells that walk         9            12           12           13
 
-After the merge of main d32fc31 (sensing3: the default delay is now one period, 1 ms, with its
-delay design; no override): ``default`` 4/25, ``best`` (load + stiff + close) 13/25; robust and
+At the default delay of one control period (1 ms, with its delay design; no override):
+``default`` 4/25, ``best`` (load + stiff + close) 13/25; robust and
 paper gains with their defaults 1 and 0; ``paper best*``: the paper set with the best options
-(before that merge, ``sim.sensor_delay`` 0.001) 4; robust with them 0 (4 without a fall).
+(measured with ``sim.sensor_delay`` 0.001 before that default) 4; robust with them 0 (4
+without a fall).
 
     Ts + Td       L     default      best         robust       paper        paper best*
     0.4+0.2       0.10  F7 -.12 4.5  ok .88 1.3   F4 .30 4.2   F6 -.25 5.2  F7 -.10 3.7
@@ -119,7 +121,7 @@ in z in the walking double supports (x, y compliant; a patch of ``Controller._fo
 The must-show (every cell no fall, travel ≥ 0.9) is **not met**; what is left is in
 ``pattern.lateral``.
 
-Beam occlusion (branch beams: ``controller.beam_occlusion``, default on — a beam whose ray may
+Beam occlusion (``controller.beam_occlusion``, default on — a beam whose ray may
 meet a foot of the rigid model is invalid while it may, ``control.estimation.beam_occlusion``),
 the 0.35 m column at 1 ms (``... out.json all 0.35``); before: the tables above.
 
@@ -141,12 +143,12 @@ IMU), then the fall. (The paper's gait with the best options shows the same, sma
 error 3.3 mm RMS, 20 mm largest, against 0.42 mm with the default options.)
 
 The paper's gait (8 steps, 0.8 s + 0.4 s × 0.25 m, gravity-aware), Δx_g band RMS and travel:
-default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms, main d32fc31); load + stiff 4.21 mm 0.963
+default 5.45 mm 0.977 (0 ms), 5.39 mm 0.977 (1 ms); load + stiff 4.21 mm 0.963
 (0 ms), 4.14 mm 0.960 (1 ms); best (with the closing step) 3.96 mm 0.964 (0 ms), 3.92 mm 0.960
 (1 ms); lean DS 4.72 mm 0.981 (0 ms). Largest |Δx_g| 21.3 → 16.9 mm (load + stiff, 1 ms).
 
-The agile preset (``'{"config": "examples/configs/agile_walking.toml"}'``) after the merge of
-main a18d9b3, 1 ms delay: ``before``: without ``balance.front_lean_by_root_load`` and
+The agile preset (``'{"config": "examples/configs/agile_walking.toml"}'``) measured 2026-12-15,
+1 ms delay: ``before``: without ``balance.front_lean_by_root_load`` and
 ``gait.swing_level_rate`` (18 of 25); ``after``: the preset with both (22 of 25).
 
     Ts + Td       L     before       after
@@ -177,10 +179,10 @@ main a18d9b3, 1 ms delay: ``before``: without ``balance.front_lean_by_root_load`
     0.6+0.2       0.35  F7 .68 7.4   ok .98 5.7
     cells that walk         18           22
 
-(``before`` 0.533 s × 0.30 m walks but travels 0.89: it fell at step 9 before the merge; the
-preset's 17 of the README were measured before it.)
+(``before`` 0.533 s × 0.30 m walks but travels 0.89: it fell at step 9 with the code of earlier
+that day, when the README's 17 of 25 for the preset were measured.)
 
-Branch cadence4 (main cc7d7a5, 1 ms): ``before``: the preset as it was (22 of 25); ``adapt``:
+Step adaptation (1 ms): ``before``: the preset without it (22 of 25); ``adapt``:
 with ``balance.step_adaptation`` (now in the preset: 23); ``follow``: the preset with
 ``gait.swing_follows_lean`` (20; off); ``DS tilt``: a trial, not kept. It moved the COG
 reference forward in the walking double supports by z_g θ, θ the rear frame's tilt from the
@@ -227,7 +229,7 @@ falls sideways. Step adaptation shortens the steps (the 0.30 m cell: steps 3, 4,
 controller's feed-forward through the ankle read the pattern's COG ZMP shift as spring load
 and moved the motor side back (next table).
 
-Branch cadence5 (main af51667, 1 ms): ``before``: the preset as it was (23 of 25);
+The swing leg's momentum (1 ms): ``before``: the preset without it (23 of 25);
 ``after``: with ``gait.swing_momentum`` and its consistent feed-forward
 (``gait.swing_momentum_feedforward``, ``pattern.swing_momentum.feedforward_terms``; now in
 the preset: 24); ``profile``: the preset as it was with ``gait.swing_profile =
@@ -266,7 +268,7 @@ sideways over the last support sole: the closing step never takes load).
     0.6+0.2       0.35  ok .97 5.0   ok .98 6.8   ok .97 7.0
     cells that walk     23           24           23
 
-Branch cadence6 (main fd0ad7d, 1 ms): ``before``: the preset as it was (cadence5's ``after``);
+The load share (1 ms): ``before``: the preset without it (the previous table's ``after``);
 ``share``: with ``balance.load_share_from_zmp_cmd`` (the load law's share from the
 stabilizer's ZMP; now in the preset: 24). Also measured: the preset with
 ``balance.dcm_uses_lasers`` 23 (loses 0.6 s + 0.2 s × 0.35 m: it falls after its 10 steps).
@@ -302,7 +304,7 @@ stabilizer's ZMP; now in the preset: 24). Also measured: the preset with
 The paper's gait (8 steps) with the preset: travel 0.9715, band RMS 1.30 mm (before: 0.971,
 3.47 mm).
 
-Branch cadence7 (main 9195485, 1 ms): ``imu``: the preset as it was with the gyro's heading
+The gyro's heading (1 ms): ``imu``: the previous table's preset with the gyro's heading
 (``"controller.odometry": "imu"``); ``heading``: and ``balance.heading_pelvis_on_support``
 (both now in the preset: 25 of 25; the preset before them 24, its 0.4 s + 0.2 s × 0.35 m cell
 fell at 8.86 s). The cause: the support feet turn on their bushes, and the straight gait's

@@ -158,7 +158,7 @@ def test_front_foot_meets_the_floor_sooner_in_double_support():
     carries more of the first half of every double support of the nominal 8-step walk
     (measured: first 20 N after 0.03–0.23 s → 0.02–0.12 s; mean load over the first 0.2 s
     0–37 N, zero in three of seven → 40–50 N), and the vibration is no worse (5.85 →
-    5.41 mm) — measured with the reaction force faded out in double support (main's
+    5.41 mm) — measured with the reaction force faded out in double support (the
     default); with it acting there the nominal walk needs the front foot down (it fell
     without: the walker applies it only with the front foot following the lean)."""
     runs = {}

@@ -38,8 +38,8 @@ z = 0), as the encoders measure the foot:
    the root, its sole the new z = 0) the COG reference z stays continuous (:meth:`cog_height`).
 
 Measured (``examples/terrain_cases.py --stabilizer --ground-estimator torque --set
-balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS; branch
-terrain5 on main 799d841; the default delay is one period, 1 ms):
+balance.terrain_swing=true``; gravity-aware, 8 steps; fell / travel / Δx_g error RMS;
+2026-12-15; the default delay is one period, 1 ms):
 
 =================  ======================  =============================
 case               sensor delay 0          sensor delay 0.001 s
@@ -65,7 +65,7 @@ with the foot 23 mm up, a touchdown held in the air — now a held touchdown mus
 needed (it broke the undelayed step down). Tried and dropped: ``map_pitch`` (gated by
 ``GroundEstimator.plane_at``) with ``cog_lean`` on the +5° ramp: falls earlier (7.18 s at
 0.4 m, 7.66 s at 0.77 m, against 7.15 / 8.23 s); the final stance on the −5° ramp at 1 ms
-(before the merge of main) tipped forward at 13.5 s, the COG held along the sole normal.
+(in an earlier measurement that day) tipped forward at 13.5 s, the COG held along the sole normal.
 
 What each choice bought (same table, one switch back): the map's heights on ramps
 (``map_height`` without the edge test): −5° falls at 6.7 s (the map's −13 mm at the first
@@ -84,7 +84,7 @@ rigid model's relative sole pitch drifted to −0.04…−0.08 rad (the hinges' 
 the walk fell at 5.5 s; shifting the COG reference by z_g tan 5° on the up-ramp (true slope,
 as an oracle): still falls (8.3–8.6 s at 0.77 m).
 
-Why the +5° ramp still falls (branch terrain6, with ``balance.terrain_lean``, which keeps
+Why the +5° ramp still falls (with ``balance.terrain_lean``, which keeps
 the COG over the ankle along gravity on a tilted sole: ``control.balance.terrain_lean``).
 Measured on ``slope:5@0.77`` (the first landing fully on the ramp, no straddle), in order:
 (1) the swing lands 5–7 mm above its plan (the ramp) still descending at ≈ 0.15 m/s and the
@@ -108,7 +108,7 @@ the ramp is +0.087: the map's ±10 mm there); pressing at most 2–4 mm under th
 double-support gains follow its −30 mm command by 7 mm), also with stiff double supports;
 lowering the landed foot by the lean's change in double support (−5° fell at 7.8 s).
 
-Branch terrain7 (on main d5d65c8): why the +5° ramp from 0.4 m falls, traced at 0 and 1 ms
+Why the +5° ramp from 0.4 m falls, traced at 0 and 1 ms
 (the same): the 2nd landing (x = 0.375 m) straddles the ramp's start (toe on the ramp, sole
 toe-up 0.027–0.043 rad) and in its double support carries 0–20 N for 0.15 s; as the support
 foot in the 3rd step its COP sits on the heel edge (−81 mm) from mid-single-support, the COG
@@ -120,10 +120,9 @@ raises it as fast (world z 34 → 37 mm); the search gives up (``lost``) at 0.3 
 rise then stepped down by 27 mm in one period (:meth:`cog_height`): both feet left the
 ground for 70 ms. Not the front-foot bounce of the 0.77 m trace above: there is no contact.
 
-Three switches, each off (measured after the merge of main cc7d7a5 with the table's
+Three switches, each off (measured 2026-12-15 with the table's
 command, 8 steps, GA, fell / travel; base = all off, as main). ``relower`` and
-``soft_landing`` made the −5° ramp fall and were removed after the measurement (branch
-terrain7 has them):
+``soft_landing`` made the −5° ramp fall and were removed after the measurement):
 
 ===================  ================  ================  ================  ================
 case, delay 0 / 1ms  base              cog_follows_      relower           soft_landing
@@ -147,10 +146,10 @@ off (98.3–98.7 %, 103.1 %, 98.4–99.7 %); +5° 6.67 s on each (off: 7.05–7.
 controller.ground_estimator=torque --set balance.terrain_swing=true --seed N``, N = 0–3,
 ``--set balance.terrain_cog_follows_search=true``): level 98.4–99.0 %, −5° 104.3–104.6 %,
 ±2 cm 99.8–101.7 % walk on every seed, +5° falls at 6.67 s (31.5 %; off 7.05–7.07 s,
-4.7–5.5 %). Off by the rule (it changes the level walk, slightly) — the lead may turn it on.
-Before the merge (main d5d65c8) it tipped the −5° ramp's final stance at 1 ms (11.53 s): the
-fusion's bias-step rest main has since made an option (82bb439) did the same to that stance
-in the driver.
+4.7–5.5 %). Off by default: it changes the level walk, slightly.
+Earlier it tipped the −5° ramp's final stance at 1 ms (11.53 s): the fusion's bias-step
+rest (now ``DeflectionFusion(monitor_hold=...)``, off by default) did the same to that stance in the
+driver.
 ``relower`` (the landed foot re-lowered while it carries < 10 N): on the −5° ramp the 4th
 landing comes down on its toe (−0.175 rad, the ramp −0.087), loses its load 0.2 s into the
 double support, is lowered 4 mm more onto the toe, and as the support foot rolls over it
@@ -158,7 +157,7 @@ double support, is lowered 4 mm more onto the toe, and as the support foot rolls
 ramp falls at 7.6–7.7 s. None of the three reaches the +5° ramp's cause: the rear sole
 straddling the ramp's start.
 
-Also tried and dropped here (branch terrain7): (1) the landed foot's ankle roll following
+Also tried and dropped here: (1) the landed foot's ankle roll following
 its DOB roll torque from the touchdown, φ̇ = −(τ̂₅ − τ̂_free) / b, |φ| ≤ 0.06 rad (a
 ``swing_roll`` beside ``swing_pitch`` in the controller): b = 30 N m s/rad: the level walk
 fell at 7.0 s — in double support the landed ankle carries the lateral weight transfer's
@@ -177,7 +176,7 @@ like an edge (:func:`clear_of_edge`, from the map's slope change) or hold the CO
 heel's limit (the COP at the heel edge for 0.3 s of single support is measurable from the
 DOB's ankle torque, ``SoleTilt``).
 
-Branch terrain8 (on main af51667): the +5° ramp traced from 1.0 m (1 ms, the must-show
+The +5° ramp traced from 1.0 m (1 ms, the must-show
 command, ``--cases slope:5@1.0``: falls 9.46 s, 30 %). No sole straddles the ramp's start
 there: the 4th landing's toe (x = 1.005 m) lies 5 mm over it (0.4 mm up), the 5th
 (x = 1.11 m, sole 1.02–1.24 m) is the first fully on it. In order (simulator's truth):
@@ -236,7 +235,7 @@ stabilizer's ZMP on a pitched root); the pattern on a slope (the LIPM along grav
 push-off that lifts the COG 22 mm a step); a search in the gravity frame (gyro) for the swing
 that the turning sole lifts.
 
-Branch terrain10 (on main 0097244): why the ankle drove the COP to the toe late in the
+Why the ankle drove the COP to the toe late in the
 first single support on the ramp, against the stabilizer's ZMP (``slope:5@1.0``, 1 ms, with
 ``terrain_landing_pitch``; the root switch onto the ramp at 8.20 s, single support to
 9.00 s). Two terms outside the LIPM on the pitched root, both measured against the

@@ -62,8 +62,8 @@ figures of this analysis are drawn by ``examples/push_table.py figure``):
    the robot rolls over it: the "backward" falls are lateral falls, which no step can catch
    (the swing foot may not cross over), and which step adaptation, acting on the landing
    before the touchdown, did not prevent.
-   (Main's 3 N s late in single support forward was an artefact of the bisection: survival
-   was not monotonic there — 4 N s fell, 6–10 N s walked on.)
+   (The ``main`` row's 3 N s late in single support forward was an artefact of the
+   bisection: survival was not monotonic there — 4 N s fell, 6–10 N s walked on.)
 
 The fixes (on with ``dcm_feedback``): ``front_foot_follows_lean`` — in double support the
 front foot's target follows the floor down by r · Δx_g/ℓ when the measured lean is backward,
@@ -76,7 +76,8 @@ walk), and only with the front foot down (not with ``terrain_swing``, whose swin
 foot's height: with both the level walk fell; without the front foot down the nominal walk
 fell too). ``controller.reaction_in_double_support`` fades it out there by default because
 the deflection jumped at each touchdown as the front foot took the load. Nominal 8-step
-gravity-aware walk: Δx_g band RMS 5.45 mm off, 5.85 on main, **4.68** now (travel 0.974).
+gravity-aware walk: Δx_g band RMS 5.45 mm off, 5.85 before these fixes, **4.68** now
+(travel 0.974).
 
 Tried and not kept (measured on 8–9 of the failing cells): step adaptation on (with the
 front foot down: ±0.5–2 N s per cell, no cell gained beyond 0.5); the DCM feedback in both
@@ -165,7 +166,7 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   short of its adapted target (the foot 12–14 mm lower than the rigid model believed).
 * ``zmp_margin`` 0.02 m inside the sole edges for the stabilizer's ZMP.
 * ``step_adaptation`` false: measured on 24 pushes (6 and 10 N s, 4 phases, 3 directions,
-  gravity-aware, after the merge of the fault ladder), the stabilizer survived 14 without
+  gravity-aware, with the degradation ladder in place), the stabilizer survived 14 without
   adaptation, 13 with it (re-planning at once), 12 re-planning at touchdown
   (``replan_at_touchdown``): the adapted steps move (see ``docs/fig_push_walk.png``) but do
   not yet catch more pushes than the ankle and the COG law. In the agile preset it is on
@@ -182,7 +183,7 @@ gravity-aware walk, Δx_g band RMS 5.37 mm with the stabilizer off; ``tests/test
   ``max_step_length`` ahead of and ``max_step_back`` behind the support foot, step widths in
   [``min_step_width``, ``max_step_width``] (the lateral crossover constraint), at most
   ``max_adaptation`` from the plan; and no narrower than the plan's ``gait.step_width``
-  unless ``allow_narrowing`` (measured after the merge of the fault ladder: a 6 N s sideways
+  unless ``allow_narrowing`` (measured with the degradation ladder in place: a 6 N s sideways
   push early in single support, caught with the plan's width as the floor; with steps
   narrowed to 0.12 m the COG rolled over the narrow foot's outer edge, and so did a 6 N s
   backward push in early double support).

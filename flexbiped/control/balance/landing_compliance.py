@@ -56,7 +56,7 @@ balance.terrain_swing=true [--set balance.landing_compliance=true] --set sim.see
 delay 0 / 1 ms):
 
 =================  ======================================  =================================
-case               off (main)                              on
+case               off (the default)                       on
 =================  ======================================  =================================
 flat  0 ms         98.1 % on each seed                     99.0 % on each
 flat  1 ms         98.3–98.7 %                             99.1 % on each
